@@ -1,0 +1,61 @@
+// The feature detection network (thesis 4.2.1, 6.1.2): per-pixel features computed only inside
+// a region of the frame (around the swarm), never over the whole frame.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace swarmtrack {
+
+enum class Preprocess { None, Gaussian, Median, Bilateral };
+
+// Which maps to build. Scents and intensities ask for the maps they read.
+struct FeatureSet {
+  bool gradient = false;   // Sobel magnitude, |grad| / 255 clipped to 0..1
+  bool laplacian = false;  // Laplacian zero crossings where the Sobel magnitude exceeds 16
+  bool lbp = false;        // simplified 8-neighbour LBP codes
+  bool motion = false;     // |I(t) - I(t-1)| / 255 on grey levels
+  bool salient = false;    // 1 within `salient_radius` of a KLT point, else 0
+};
+
+class FeatureMaps {
+ public:
+  // Buffers are allocated once per frame size so that later frames allocate nothing.
+  void allocate(const cv::Size& frame_size);
+  // Builds the requested maps over `region` (clipped to the frame) of an 8-bit BGR frame.
+  void compute(const cv::Mat& frame, const cv::Rect& region, const FeatureSet& set,
+               Preprocess preprocess, int gaussian_aperture, double salient_radius);
+  // Forgets the previous frame (motion starts again from zero).
+  void resetMotion() { have_previous_ = false; }
+
+  const cv::Rect& region() const { return region_; }
+  bool contains(int x, int y) const { return region_.contains(cv::Point(x, y)); }
+
+  // Accessors in frame coordinates; (x, y) must lie inside region().
+  const cv::Vec3b& colour(int x, int y) const { return colour_.at<cv::Vec3b>(y, x); }
+  float gradient(int x, int y) const { return gradient_.at<float>(y, x); }
+  uint8_t zeroCrossing(int x, int y) const { return zero_crossing_.at<uint8_t>(y, x); }
+  uint8_t lbp(int x, int y) const { return lbp_.at<uint8_t>(y, x); }
+  float motion(int x, int y) const { return motion_.at<float>(y, x); }
+  uint8_t salient(int x, int y) const { return salient_.at<uint8_t>(y, x); }
+
+ private:
+  cv::Rect region_;
+  bool have_previous_ = false;
+  cv::Size size_;
+  // Full-frame buffers; only the current region is valid.
+  cv::Mat colour_, grey_, previous_grey_, dx_, dy_, raw_gradient_, gradient_, laplacian_,
+      zero_crossing_, lbp_, motion_, salient_;
+  std::vector<cv::Point2f> corners_;
+};
+
+// Simplified LBP code of the 3x3 neighbourhood centred on (x, y) of an 8-bit grey image:
+// bit k is set when neighbour k (clockwise from the top-left) is >= the centre.
+uint8_t lbpCode(const cv::Mat& grey, int x, int y);
+
+// Laplacian zero crossing at (x, y): the sign changes towards the right or lower neighbour and
+// the gradient magnitude exceeds `min_gradient`.
+bool isZeroCrossing(const cv::Mat& laplacian16s, const cv::Mat& gradient32f, int x, int y,
+                    float min_gradient);
+
+}  // namespace swarmtrack

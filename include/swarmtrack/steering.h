@@ -1,0 +1,73 @@
+// Steering rules of the tracking swarm (thesis 4.4). Each rule returns a vector; the caller
+// weighs and adds them (equation 4.8), as in Reynolds' boids.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <vector>
+
+namespace swarmtrack {
+
+using Vec2 = Eigen::Vector2d;
+
+struct HuntResult {
+  Vec2 vector = Vec2::Zero();  // V1, equation 4.3
+  double comfort = 0.0;        // c_p, equation 4.4
+};
+
+// Rule 1, hunt: the interest-weighted mean offset to the preys of the n x n window around x
+// (every `stride` pixels, for pyramid-like wide searches). `interest(qx, qy)` returns beta_qp >= 0,
+// or a negative value for a pixel that cannot be read (outside the frame).
+template <class Interest>
+HuntResult hunt(const Vec2& x, int n, int stride, Interest&& interest) {
+  HuntResult r;
+  const int half = n / 2;
+  const int cx = int(std::lround(x.x())), cy = int(std::lround(x.y()));
+  double sum = 0.0, sx = 0.0, sy = 0.0;
+  for (int j = -half; j <= half; ++j) {
+    const int qy = cy + j * stride;
+    for (int i = -half; i <= half; ++i) {
+      const int qx = cx + i * stride;
+      const double beta = interest(qx, qy);
+      if (beta <= 0.0) continue;
+      sum += beta;
+      sx += (qx - x.x()) * beta;
+      sy += (qy - x.y()) * beta;
+      if (beta > r.comfort) r.comfort = beta;
+    }
+  }
+  if (sum > 0.0) r.vector = Vec2(sx / sum, sy / sum);
+  return r;
+}
+
+// Sums over the whole swarm, from which each particle's view of its flockmates (everyone but
+// itself) is derived in O(1).
+struct SwarmSums {
+  Vec2 weighted_position = Vec2::Zero();  // sum of c_r x_r
+  Vec2 weighted_velocity = Vec2::Zero();  // sum of c_r v_r
+  double weight = 0.0;                    // sum of c_r
+};
+
+// Rule 2, cohesion (4.5): towards the comfort-weighted centre of the flockmates.
+Vec2 cohesion(const Vec2& x, const Vec2& v, double c, const SwarmSums& sums);
+// Rule 3, alignment (4.6): the comfort-weighted mean velocity of the flockmates.
+Vec2 alignment(const Vec2& x, const Vec2& v, double c, const SwarmSums& sums);
+// Rule 4, separation (4.7): away from each flockmate closer than n/2 (Manhattan distance).
+Vec2 separation(const Vec2& x, const std::vector<Vec2>& neighbours, int n);
+
+// Buckets positions on a grid of cell side n/2 so separation looks only at adjacent cells.
+class NeighbourGrid {
+ public:
+  void build(const std::vector<Vec2>& positions, double cell);
+  // Every position (other than index `self`) in the 3x3 cells around positions[self].
+  void near(const std::vector<Vec2>& positions, size_t self, std::vector<Vec2>& out) const;
+
+ private:
+  int cellIndex(const Vec2& p, int* cx, int* cy) const;
+  double cell_ = 1.0;
+  double x0_ = 0.0, y0_ = 0.0;
+  int cols_ = 0, rows_ = 0;
+  std::vector<int> head_, next_;
+};
+
+}  // namespace swarmtrack

@@ -1,0 +1,124 @@
+// The tracking swarm of thesis chapter 4: predator particles hunting prey pixels by scent.
+#pragma once
+
+#include <random>
+#include <vector>
+
+#include "swarmtrack/feature_maps.h"
+#include "swarmtrack/noise_wave.h"
+#include "swarmtrack/pheromone_map.h"
+#include "swarmtrack/steering.h"
+#include "swarmtrack/tracker.h"
+
+namespace swarmtrack {
+
+// Which features make a particle's scent (4.6, 6.1.2).
+enum ScentFlags : unsigned {
+  kScentColour = 1u << 0,
+  kScentLbp = 1u << 1,
+  kScentGradient = 1u << 2,
+  kScentLaplacian = 1u << 3,
+};
+
+// Which intensities modulate the attraction (4.6, 6.1.1).
+enum IntensityFlags : unsigned {
+  kIntensityGradient = 1u << 0,
+  kIntensityInvertedGradient = 1u << 1,
+  kIntensityMotion = 1u << 2,
+  kIntensitySalient = 1u << 3,
+  kIntensityPheromone = 1u << 4,
+};
+
+enum class IntensityCombination { Product, Average };  // equations 4.11, 4.12
+enum class Weighting { Static, NoiseWave };            // 4.5.1, 4.5.2
+
+struct SwarmParams {
+  int particles = 150;                  // 6.1.1: "about 150"
+  int window = 11;                      // n, hunt window side (4.5)
+  double delta = 5.0;                   // scent bandwidth on the RGB scale (4.6)
+  unsigned scent = kScentColour;
+  int scent_list_size = 1;              // ||sl_p|| (4.5)
+  unsigned intensity = 0;
+  IntensityCombination combination = IntensityCombination::Product;
+  double salient_radius = 3.0;          // lambda (4.6)
+  double momentum = 0.1;                // w0
+  double hunt = 1.0;                    // w1
+  double cohesion = 0.3;                // w2
+  double alignment = 0.5;               // w3
+  double separation = 0.01;             // w4
+  Weighting weighting = Weighting::Static;
+  double wave_min_step = 0.02;          // noise wave section lengths: 5..50 frames
+  double wave_max_step = 0.2;
+  Preprocess preprocess = Preprocess::None;      // 4.7.1
+  bool weighted_windows = false;                 // 4.7.2
+  bool tiredness = false;                        // 4.7.2
+  double exploration = 0.0;                      // 4.7.3, random steps in units of n/2
+  int pyramid_levels = 0;                        // 4.7.3, wider strides for low comfort
+  double evaporation = 0.1;                      // 4.7.4, fraction lost per frame
+  unsigned seed = 0;
+  LossDetector loss;                             // thresholds for `lost` (state unused)
+};
+
+// Changes to these need a new init(): the particles and their scents are built from them.
+bool needsReinit(const SwarmParams& a, const SwarmParams& b);
+
+class SwarmTracker : public Tracker {
+ public:
+  explicit SwarmTracker(const SwarmParams& params = {});
+
+  // Takes new settings; structural ones (see needsReinit) apply at the next init().
+  void setParams(const SwarmParams& params);
+  const SwarmParams& params() const { return params_; }
+
+  void init(const cv::Mat& frame, const cv::Rect2d& box) override;
+  Estimate update(const cv::Mat& frame) override;
+  cv::Rect readRegion(const cv::Size& frame_size) const override;
+  void particles(std::vector<ParticleSample>& out) const override;
+
+  struct Scent {
+    cv::Vec3b colour;
+    float gradient = 0.f;
+    uint8_t zero_crossing = 0;
+    uint8_t lbp = 0;
+  };
+  struct Particle {
+    Vec2 x = Vec2::Zero();
+    Vec2 v = Vec2::Zero();
+    double comfort = 0.0;
+    double tiredness = 0.0;
+    std::vector<Scent> scents;
+    std::vector<NoiseWave> waves;  // one per rule (hunt, cohesion, alignment, separation)
+  };
+  const std::vector<Particle>& swarm() const { return swarm_; }
+
+  // Attraction alpha_qp (4.10) of the prey at (x, y) for particle p; maps must cover (x, y).
+  double attraction(const Particle& p, int x, int y) const;
+  // Product (4.11) or mean (4.12) of the active intensities at (x, y).
+  double intensity(int x, int y) const;
+
+ private:
+  FeatureSet requiredFeatures() const;
+  int margin() const;
+  cv::Rect swarmBounds() const;
+  Scent scentAt(int x, int y) const;
+  double leadership(const Particle& p) const;
+  double interest(const Particle& p, int qx, int qy, int stride) const;
+  void computeMaps(const cv::Mat& frame);
+  Estimate estimate();
+
+  SwarmParams params_;
+  std::mt19937 rng_;
+  std::vector<Particle> swarm_;
+  FeatureMaps maps_;
+  PheromoneMap pheromones_;
+  NeighbourGrid grid_;
+  std::vector<Vec2> positions_, near_, hunt_vectors_;
+  LossDetector loss_;
+  std::vector<float> window_weights_;
+  cv::Size frame_size_;
+  cv::Size2d box_size_;
+  double reference_comfort_ = 1.0;
+  bool initialised_ = false;
+};
+
+}  // namespace swarmtrack

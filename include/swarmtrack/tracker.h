@@ -1,0 +1,61 @@
+// The interface every swarmtrack core tracker implements (OpenCV-style: init, then update).
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace swarmtrack {
+
+// What a tracker says about its target after a frame.
+struct Estimate {
+  cv::Rect2d box;              // estimated box, in frame pixels
+  cv::Point2d centre;          // weighted centroid (may differ from the box centre)
+  cv::Point2d velocity;        // pixels per frame
+  double dispersion = 0.0;     // weighted RMS distance of the particles to the centre
+  double confidence = 0.0;     // 0 (no evidence) .. 1 (as good as on the first frame)
+  bool lost = false;           // confidence stayed below the lost threshold
+};
+
+// One particle as applications see it (for drawing or analysis).
+struct ParticleSample {
+  float x = 0.f;
+  float y = 0.f;
+  float weight = 0.f;  // the particle's own tracking quality, 0..1
+};
+
+class Tracker {
+ public:
+  virtual ~Tracker() = default;
+
+  // Starts tracking `box` in `frame` (8-bit BGR). The box must lie inside the frame.
+  virtual void init(const cv::Mat& frame, const cv::Rect2d& box) = 0;
+
+  // Follows the target into the next frame (same size as the one given to init).
+  virtual Estimate update(const cv::Mat& frame) = 0;
+
+  // The part of the next frame that update() will read, so callers can prepare only that
+  // (e.g. convert colour) instead of the whole frame. Before init: the whole frame.
+  virtual cv::Rect readRegion(const cv::Size& frame_size) const = 0;
+
+  // The particles after the last init/update.
+  virtual void particles(std::vector<ParticleSample>& out) const = 0;
+};
+
+// Lost/found decision with hysteresis, shared by every tracker: lost after `lost_frames`
+// consecutive frames below `lost_threshold`, found again at `found_threshold` or above.
+class LossDetector {
+ public:
+  double lost_threshold = 0.25;
+  double found_threshold = 0.4;
+  int lost_frames = 3;
+
+  void reset() { lost_ = false; below_ = 0; }
+  bool update(double confidence);
+  bool lost() const { return lost_; }
+
+ private:
+  bool lost_ = false;
+  int below_ = 0;
+};
+
+}  // namespace swarmtrack

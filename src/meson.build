@@ -1,0 +1,17 @@
+core_sources = files(
+  'feature_maps.cpp',
+  'loss_detector.cpp',
+  'noise_wave.cpp',
+  'pheromone_map.cpp',
+  'steering.cpp',
+  'swarm_tracker.cpp',
+)
+
+core_lib = static_library('swarmtrack-core', core_sources,
+  include_directories : inc,
+  dependencies : [opencv_dep, eigen_dep],
+  pic : true,
+  install : false)
+
+core_dep = declare_dependency(link_with : core_lib, include_directories : inc,
+  dependencies : [opencv_dep, eigen_dep])

@@ -1,0 +1,312 @@
+#include "swarmtrack/swarm_tracker.h"
+
+#include <algorithm>
+#include <bitset>
+#include <cmath>
+
+namespace swarmtrack {
+
+namespace {
+constexpr int kRules = 4;              // hunt, cohesion, alignment, separation
+constexpr double kTiringJump = 0.5;    // a jump longer than n * this tires the particle
+constexpr double kTiring = 0.25, kRecovery = 0.1;
+}  // namespace
+
+bool needsReinit(const SwarmParams& a, const SwarmParams& b) {
+  return a.particles != b.particles || a.scent != b.scent ||
+         a.scent_list_size != b.scent_list_size || a.weighting != b.weighting ||
+         a.seed != b.seed || a.window != b.window || a.wave_min_step != b.wave_min_step ||
+         a.wave_max_step != b.wave_max_step || (a.intensity != b.intensity);
+}
+
+SwarmTracker::SwarmTracker(const SwarmParams& params) : params_(params), rng_(params.seed) {}
+
+void SwarmTracker::setParams(const SwarmParams& params) {
+  params_ = params;
+  params_.window = std::max(3, params_.window | 1);
+  pheromones_.setEvaporation(params_.evaporation);
+  loss_.lost_threshold = params_.loss.lost_threshold;
+  loss_.found_threshold = params_.loss.found_threshold;
+  loss_.lost_frames = params_.loss.lost_frames;
+  const int n = params_.window, half = n / 2;
+  window_weights_.assign(size_t(n) * n, 1.0f);
+  const double sigma = n / 4.0;
+  for (int j = -half; j <= half; ++j)
+    for (int i = -half; i <= half; ++i)
+      window_weights_[size_t(j + half) * n + (i + half)] =
+          float(std::exp(-(i * i + j * j) / (2 * sigma * sigma)));
+}
+
+FeatureSet SwarmTracker::requiredFeatures() const {
+  FeatureSet set;
+  const unsigned s = params_.scent, i = params_.intensity;
+  set.gradient = (s & kScentGradient) || (i & (kIntensityGradient | kIntensityInvertedGradient));
+  set.laplacian = s & kScentLaplacian;
+  set.lbp = s & kScentLbp;
+  set.motion = i & kIntensityMotion;
+  set.salient = i & kIntensitySalient;
+  return set;
+}
+
+int SwarmTracker::margin() const {
+  return (params_.window / 2) * (1 << std::clamp(params_.pyramid_levels, 0, 4)) + 2;
+}
+
+cv::Rect SwarmTracker::swarmBounds() const {
+  if (swarm_.empty()) return {};
+  Vec2 lo = swarm_[0].x, hi = swarm_[0].x;
+  for (const Particle& p : swarm_) {
+    lo = lo.cwiseMin(p.x);
+    hi = hi.cwiseMax(p.x);
+  }
+  return cv::Rect(cv::Point(int(std::floor(lo.x())), int(std::floor(lo.y()))),
+                  cv::Point(int(std::ceil(hi.x())) + 1, int(std::ceil(hi.y())) + 1));
+}
+
+cv::Rect SwarmTracker::readRegion(const cv::Size& frame_size) const {
+  const cv::Rect frame(0, 0, frame_size.width, frame_size.height);
+  if (!initialised_) return frame;
+  const int m = margin();
+  const cv::Rect b = swarmBounds();
+  return cv::Rect(b.x - m, b.y - m, b.width + 2 * m, b.height + 2 * m) & frame;
+}
+
+SwarmTracker::Scent SwarmTracker::scentAt(int x, int y) const {
+  Scent s;
+  s.colour = maps_.colour(x, y);
+  if (params_.scent & kScentGradient) s.gradient = maps_.gradient(x, y);
+  if (params_.scent & kScentLaplacian) s.zero_crossing = maps_.zeroCrossing(x, y);
+  if (params_.scent & kScentLbp) s.lbp = maps_.lbp(x, y);
+  return s;
+}
+
+double SwarmTracker::attraction(const Particle& p, int x, int y) const {
+  const unsigned flags = params_.scent;
+  const Scent q = scentAt(x, y);
+  double best = 0.0;
+  for (const Scent& s : p.scents) {
+    // L1 distance in RGB units: every feature is scaled to 0..255 before summing.
+    double d = 0.0;
+    if (flags & kScentColour)
+      d += std::abs(int(q.colour[0]) - s.colour[0]) + std::abs(int(q.colour[1]) - s.colour[1]) +
+           std::abs(int(q.colour[2]) - s.colour[2]);
+    if (flags & kScentGradient) d += 255.0 * std::abs(q.gradient - s.gradient);
+    if (flags & kScentLaplacian) d += 255.0 * std::abs(int(q.zero_crossing) - s.zero_crossing);
+    if (flags & kScentLbp) d += 255.0 / 8.0 * std::bitset<8>(q.lbp ^ s.lbp).count();
+    best = std::max(best, std::exp(-d / params_.delta));
+  }
+  return best;
+}
+
+double SwarmTracker::intensity(int x, int y) const {
+  const unsigned f = params_.intensity;
+  if (!f) return 1.0;
+  double product = 1.0, sum = 0.0;
+  int m = 0;
+  auto add = [&](double g) {
+    product *= g;
+    sum += g;
+    ++m;
+  };
+  if (f & kIntensityGradient) add(maps_.gradient(x, y));
+  if (f & kIntensityInvertedGradient) add(1.0 - maps_.gradient(x, y));
+  if (f & kIntensityMotion) add(1.0 + maps_.motion(x, y));
+  if (f & kIntensitySalient) add(maps_.salient(x, y) ? 1.0 : 0.5);
+  if (f & kIntensityPheromone) add(1.0 + pheromones_.at(x, y));
+  // 4.12 prints sum / (m + 1); a constant factor changes neither the hunt vector nor the
+  // relative comfort, so the plain mean keeps beta on the same scale as the product.
+  return params_.combination == IntensityCombination::Product ? product : sum / m;
+}
+
+double SwarmTracker::interest(const Particle& p, int qx, int qy, int stride) const {
+  if (!maps_.contains(qx, qy)) return -1.0;
+  double beta = attraction(p, qx, qy) * intensity(qx, qy);
+  if (params_.weighted_windows) {
+    const int n = params_.window, half = n / 2;
+    const int i = (qx - int(std::lround(p.x.x()))) / stride + half;
+    const int j = (qy - int(std::lround(p.x.y()))) / stride + half;
+    beta *= window_weights_[size_t(j) * n + i];
+  }
+  return beta;
+}
+
+double SwarmTracker::leadership(const Particle& p) const {
+  return params_.tiredness ? p.comfort * (1.0 - p.tiredness) : p.comfort;
+}
+
+void SwarmTracker::computeMaps(const cv::Mat& frame) {
+  maps_.compute(frame, readRegion(frame.size()), requiredFeatures(), params_.preprocess,
+                params_.window, params_.salient_radius);
+}
+
+void SwarmTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
+  CV_Assert(frame.type() == CV_8UC3);
+  setParams(params_);
+  rng_.seed(params_.seed);
+  frame_size_ = frame.size();
+  const cv::Rect2d box = box_in & cv::Rect2d(0, 0, frame.cols, frame.rows);
+  CV_Assert(box.width > 0 && box.height > 0);
+  box_size_ = box.size();
+
+  // Lay the swarm out as a regular grid over the box, about `particles` of them.
+  const int wanted = std::max(1, params_.particles);
+  const int cols = std::max(1, int(std::lround(std::sqrt(wanted * box.width / box.height))));
+  const int rows = std::max(1, int(std::lround(double(wanted) / cols)));
+  swarm_.assign(size_t(cols) * rows, Particle{});
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      Particle& p = swarm_[size_t(r) * cols + c];
+      p.x = Vec2(box.x + (c + 0.5) * box.width / cols, box.y + (r + 0.5) * box.height / rows);
+    }
+
+  initialised_ = true;
+  loss_.reset();
+  maps_.resetMotion();
+  if (params_.intensity & kIntensityPheromone) pheromones_.reset(frame.size(), params_.evaporation);
+  computeMaps(frame);
+
+  // Scents: the prey under the particle, plus (for longer lists) preys of its window that
+  // lie on the target.
+  const int half = params_.window / 2;
+  std::uniform_int_distribution<int> offset(-half, half);
+  const cv::Rect inside = cv::Rect(box) & maps_.region();
+  for (Particle& p : swarm_) {
+    const int px = std::clamp(int(p.x.x()), inside.x, inside.x + inside.width - 1);
+    const int py = std::clamp(int(p.x.y()), inside.y, inside.y + inside.height - 1);
+    p.scents.assign(1, scentAt(px, py));
+    for (int k = 1; k < params_.scent_list_size; ++k) {
+      const int qx = std::clamp(px + offset(rng_), inside.x, inside.x + inside.width - 1);
+      const int qy = std::clamp(py + offset(rng_), inside.y, inside.y + inside.height - 1);
+      p.scents.push_back(scentAt(qx, qy));
+    }
+    p.waves.clear();
+    if (params_.weighting == Weighting::NoiseWave)
+      for (int k = 0; k < kRules; ++k)
+        p.waves.emplace_back(rng_, params_.wave_min_step, params_.wave_max_step);
+  }
+
+  // The comfort of a swarm sitting on its own preys is what confidence is measured against.
+  double total = 0.0;
+  for (Particle& p : swarm_) {
+    p.comfort = hunt(p.x, params_.window, 1, [&](int qx, int qy) {
+                  return interest(p, qx, qy, 1);
+                }).comfort;
+    total += p.comfort;
+  }
+  reference_comfort_ = std::max(1e-9, total / swarm_.size());
+}
+
+Estimate SwarmTracker::update(const cv::Mat& frame) {
+  CV_Assert(initialised_ && frame.size() == frame_size_ && frame.type() == CV_8UC3);
+  computeMaps(frame);
+  const bool pheromones = params_.intensity & kIntensityPheromone;
+  if (pheromones) pheromones_.tick();
+  const int n = params_.window;
+  const int levels = std::clamp(params_.pyramid_levels, 0, 4);
+
+  // Rule 1 first for every particle: it also gives this frame's comfort, which weighs the
+  // flocking rules of everyone else.
+  hunt_vectors_.resize(swarm_.size());
+  for (size_t i = 0; i < swarm_.size(); ++i) {
+    Particle& p = swarm_[i];
+    // Lower comfort searches a coarser, wider window (4.7.3).
+    const int level = std::min(levels, int((1.0 - std::min(1.0, p.comfort)) * (levels + 1)));
+    const int stride = 1 << level;
+    const HuntResult h = hunt(p.x, n, stride, [&](int qx, int qy) {
+      return interest(p, qx, qy, stride);
+    });
+    hunt_vectors_[i] = h.vector;
+    p.comfort = h.comfort;
+  }
+
+  SwarmSums sums;
+  positions_.resize(swarm_.size());
+  for (size_t i = 0; i < swarm_.size(); ++i) {
+    const Particle& p = swarm_[i];
+    const double c = leadership(p);
+    sums.weighted_position += c * p.x;
+    sums.weighted_velocity += c * p.v;
+    sums.weight += c;
+    positions_[i] = p.x;
+  }
+  grid_.build(positions_, n * 0.5);
+
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
+  const double max_speed = double(n) * (1 << levels);
+  for (size_t i = 0; i < swarm_.size(); ++i) {
+    Particle& p = swarm_[i];
+    double w[kRules] = {params_.hunt, params_.cohesion, params_.alignment, params_.separation};
+    if (params_.weighting == Weighting::NoiseWave)
+      for (int k = 0; k < kRules; ++k) w[k] *= 2.0 * p.waves[k].next(rng_);  // mean w_k
+    const double c = leadership(p);
+    grid_.near(positions_, i, near_);
+    Vec2 v = params_.momentum * p.v + w[0] * hunt_vectors_[i] +
+             w[1] * cohesion(p.x, p.v, c, sums) + w[2] * alignment(p.x, p.v, c, sums) +
+             w[3] * separation(p.x, near_, n);
+    if (params_.exploration > 0.0) {
+      const double a = angle(rng_);
+      v += params_.exploration * (1.0 - std::min(1.0, p.comfort)) * (n * 0.5) *
+           Vec2(std::cos(a), std::sin(a));
+    }
+    // A particle cannot move further than it can see.
+    const double speed = v.norm();
+    if (speed > max_speed) v *= max_speed / speed;
+    p.v = v;
+    p.x += v;
+    p.x.x() = std::clamp(p.x.x(), 0.0, frame_size_.width - 1.0);
+    p.x.y() = std::clamp(p.x.y(), 0.0, frame_size_.height - 1.0);
+    if (params_.tiredness)
+      p.tiredness = speed > n * kTiringJump ? std::min(1.0, p.tiredness + kTiring)
+                                            : std::max(0.0, p.tiredness - kRecovery);
+    if (pheromones) pheromones_.deposit(int(std::lround(p.x.x())), int(std::lround(p.x.y())),
+                                        std::min(1.0, p.comfort));
+  }
+  return estimate();
+}
+
+Estimate SwarmTracker::estimate() {
+  Estimate e;
+  double weight = 0.0, comfort = 0.0;
+  Vec2 centre = Vec2::Zero(), velocity = Vec2::Zero(), mean = Vec2::Zero();
+  for (const Particle& p : swarm_) {
+    const double c = leadership(p);
+    centre += c * p.x;
+    velocity += c * p.v;
+    weight += c;
+    comfort += p.comfort;
+    mean += p.x;
+  }
+  if (weight > 1e-12) {
+    centre /= weight;
+    velocity /= weight;
+  } else {  // no particle finds anything: fall back to the plain mean
+    centre = mean / double(swarm_.size());
+    weight = 0.0;
+  }
+  double spread = 0.0, spread_weight = 0.0;
+  for (const Particle& p : swarm_) {
+    const double c = weight > 0.0 ? leadership(p) : 1.0;
+    spread += c * (p.x - centre).squaredNorm();
+    spread_weight += c;
+  }
+  e.centre = {centre.x(), centre.y()};
+  e.velocity = {velocity.x(), velocity.y()};
+  e.dispersion = spread_weight > 0.0 ? std::sqrt(spread / spread_weight) : 0.0;
+  e.confidence = std::clamp(comfort / swarm_.size() / reference_comfort_, 0.0, 1.0);
+  // The swarm wanders over the object instead of outlining it, so the box keeps the size it
+  // was given and follows the centroid.
+  const cv::Rect2d frame(0, 0, frame_size_.width, frame_size_.height);
+  e.box = cv::Rect2d(centre.x() - box_size_.width / 2, centre.y() - box_size_.height / 2,
+                     box_size_.width, box_size_.height) & frame;
+  e.lost = loss_.update(e.confidence);
+  return e;
+}
+
+void SwarmTracker::particles(std::vector<ParticleSample>& out) const {
+  out.resize(swarm_.size());
+  for (size_t i = 0; i < swarm_.size(); ++i)
+    out[i] = {float(swarm_[i].x.x()), float(swarm_[i].x.y()),
+              float(std::clamp(swarm_[i].comfort, 0.0, 1.0))};
+}
+
+}  // namespace swarmtrack

@@ -1,0 +1,58 @@
+#include "synthetic_scene.h"
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace swarmtrack {
+
+namespace {
+// Smooth random texture: coloured blobs over a base colour, blurred a little.
+cv::Mat texture(cv::Size size, cv::Scalar base, cv::Scalar spread, int blobs, cv::RNG& rng) {
+  cv::Mat img(size, CV_8UC3, base);
+  for (int i = 0; i < blobs; ++i) {
+    cv::Scalar c(base[0] + rng.uniform(-spread[0], spread[0]),
+                 base[1] + rng.uniform(-spread[1], spread[1]),
+                 base[2] + rng.uniform(-spread[2], spread[2]));
+    const cv::Point centre(rng.uniform(0, size.width), rng.uniform(0, size.height));
+    const int r = rng.uniform(2, std::max(3, std::min(size.width, size.height) / 6));
+    cv::circle(img, centre, r, c, cv::FILLED, cv::LINE_AA);
+  }
+  cv::GaussianBlur(img, img, {3, 3}, 0);
+  return img;
+}
+}  // namespace
+
+SyntheticScene::SyntheticScene(cv::Size frame, cv::Size object, unsigned seed) : seed_(seed) {
+  cv::RNG rng(seed);
+  // Greens and blues behind; warm reds and yellows on the object.
+  background_ = texture(frame, {120, 140, 60}, {60, 50, 40}, frame.area() / 150, rng);
+  object_ = texture(object, {40, 120, 220}, {30, 70, 30}, object.area() / 40, rng);
+}
+
+cv::Rect2d SyntheticScene::box(int t) const {
+  const cv::Size f = background_.size(), o = object_.size();
+  // A Lissajous path over most of the frame, at up to about 3 pixels per frame.
+  const double ax = (f.width - o.width) * 0.4, ay = (f.height - o.height) * 0.4;
+  const double cx = f.width / 2.0 + ax * std::sin(t * 0.021);
+  const double cy = f.height / 2.0 + ay * std::sin(t * 0.033 + 0.7);
+  return {cx - o.width / 2.0, cy - o.height / 2.0, double(o.width), double(o.height)};
+}
+
+void SyntheticScene::render(int t, cv::Mat& frame) const {
+  background_.copyTo(frame);
+  if (visible(t)) {
+    const cv::Rect2d b = box(t);
+    const cv::Rect r(int(std::lround(b.x)), int(std::lround(b.y)), object_.cols, object_.rows);
+    object_.copyTo(frame(r));
+  }
+  // Sensor noise, different on every frame but reproducible.
+  cv::RNG rng(seed_ * 7919u + unsigned(t));
+  cv::Mat noise(frame.size(), CV_16SC3);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 1.5);
+  cv::Mat sum;
+  frame.convertTo(sum, CV_16SC3);
+  sum += noise;
+  sum.convertTo(frame, CV_8UC3);
+}
+
+}  // namespace swarmtrack

@@ -1,0 +1,26 @@
+// A generated test scene: a textured object moving over a textured background, with its true
+// box on every frame. Used by the tests and by the main job when no input video is given.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+namespace swarmtrack {
+
+class SyntheticScene {
+ public:
+  SyntheticScene(cv::Size frame = {320, 240}, cv::Size object = {40, 40}, unsigned seed = 1);
+  // Frame `t` (8-bit BGR) and the object's box on it.
+  void render(int t, cv::Mat& frame_bgr) const;
+  cv::Rect2d box(int t) const;
+  cv::Size frameSize() const { return background_.size(); }
+  // When true, frames in [hide_from, hide_to) show no object (it has left the scene).
+  void hide(int from, int to) { hide_from_ = from; hide_to_ = to; }
+  bool visible(int t) const { return t < hide_from_ || t >= hide_to_; }
+
+ private:
+  cv::Mat background_, object_;
+  unsigned seed_;
+  int hide_from_ = -1, hide_to_ = -1;
+};
+
+}  // namespace swarmtrack
