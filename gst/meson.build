@@ -1,0 +1,36 @@
+plugins_install_dir = get_option('libdir') / 'gstreamer-1.0'
+
+# The particle meta lives in a small library so applications can read it.
+meta_lib = library('gstswarmtrackmeta-1.0', 'particlemeta.c',
+  include_directories : inc,
+  dependencies : [gst_dep, gstvideo_dep],
+  version : '0.1.0',
+  install : true)
+meta_dep = declare_dependency(link_with : meta_lib, include_directories : inc,
+  dependencies : [gst_dep, gstvideo_dep])
+install_headers('../include/gst/swarmtrack/particlemeta.h', subdir : 'gstreamer-1.0/gst/swarmtrack')
+
+gst_shell_sources = files(
+  'frame_convert.cpp',
+  'overlay.cpp',
+  'roi_parse.cpp',
+  'gsttrackerbase.cpp',
+  'gstswarmtrack.cpp',
+)
+
+# Everything but plugin registration, so tests can link the same code.
+shell_lib = static_library('gstswarmtrack-shell', gst_shell_sources,
+  dependencies : [core_dep, meta_dep, gstbase_dep, gstvideo_dep],
+  pic : true)
+shell_dep = declare_dependency(link_whole : shell_lib,
+  include_directories : include_directories('.'),
+  dependencies : [core_dep, meta_dep, gstbase_dep, gstvideo_dep])
+
+gstswarmtrack = library('gstswarmtrack', 'plugin.cpp',
+  dependencies : [shell_dep],
+  install : true,
+  install_dir : plugins_install_dir)
+
+pkg = import('pkgconfig')
+pkg.generate(meta_lib, name : 'gstreamer-swarmtrack-1.0',
+  description : 'swarmtrack particle metadata', subdirs : 'gstreamer-1.0')

@@ -25,9 +25,6 @@ void SwarmTracker::setParams(const SwarmParams& params) {
   params_ = params;
   params_.window = std::max(3, params_.window | 1);
   pheromones_.setEvaporation(params_.evaporation);
-  loss_.lost_threshold = params_.loss.lost_threshold;
-  loss_.found_threshold = params_.loss.found_threshold;
-  loss_.lost_frames = params_.loss.lost_frames;
   const int n = params_.window, half = n / 2;
   window_weights_.assign(size_t(n) * n, 1.0f);
   const double sigma = n / 4.0;

@@ -56,7 +56,6 @@ struct SwarmParams {
   int pyramid_levels = 0;                        // 4.7.3, wider strides for low comfort
   double evaporation = 0.1;                      // 4.7.4, fraction lost per frame
   unsigned seed = 0;
-  LossDetector loss;                             // thresholds for `lost` (state unused)
 };
 
 // Changes to these need a new init(): the particles and their scents are built from them.
@@ -113,7 +112,6 @@ class SwarmTracker : public Tracker {
   PheromoneMap pheromones_;
   NeighbourGrid grid_;
   std::vector<Vec2> positions_, near_, hunt_vectors_;
-  LossDetector loss_;
   std::vector<float> window_weights_;
   cv::Size frame_size_;
   cv::Size2d box_size_;

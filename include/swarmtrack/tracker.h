@@ -23,6 +23,23 @@ struct ParticleSample {
   float weight = 0.f;  // the particle's own tracking quality, 0..1
 };
 
+// Lost/found decision with hysteresis, shared by every tracker: lost after `lost_frames`
+// consecutive frames below `lost_threshold`, found again at `found_threshold` or above.
+class LossDetector {
+ public:
+  double lost_threshold = 0.25;
+  double found_threshold = 0.4;
+  int lost_frames = 3;
+
+  void reset() { lost_ = false; below_ = 0; }
+  bool update(double confidence);
+  bool lost() const { return lost_; }
+
+ private:
+  bool lost_ = false;
+  int below_ = 0;
+};
+
 class Tracker {
  public:
   virtual ~Tracker() = default;
@@ -39,23 +56,16 @@ class Tracker {
 
   // The particles after the last init/update.
   virtual void particles(std::vector<ParticleSample>& out) const = 0;
-};
 
-// Lost/found decision with hysteresis, shared by every tracker: lost after `lost_frames`
-// consecutive frames below `lost_threshold`, found again at `found_threshold` or above.
-class LossDetector {
- public:
-  double lost_threshold = 0.25;
-  double found_threshold = 0.4;
-  int lost_frames = 3;
+  // When Estimate::lost turns on and off (see LossDetector).
+  void setLossThresholds(double lost, double found, int frames = 3) {
+    loss_.lost_threshold = lost;
+    loss_.found_threshold = found;
+    loss_.lost_frames = frames;
+  }
 
-  void reset() { lost_ = false; below_ = 0; }
-  bool update(double confidence);
-  bool lost() const { return lost_; }
-
- private:
-  bool lost_ = false;
-  int below_ = 0;
+ protected:
+  LossDetector loss_;
 };
 
 }  // namespace swarmtrack

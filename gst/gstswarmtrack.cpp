@@ -1,0 +1,282 @@
+#include "gstswarmtrack.h"
+
+#include "swarmtrack/swarm_tracker.h"
+
+GST_DEBUG_CATEGORY_STATIC (gst_swarmtrack_debug);
+#define GST_CAT_DEFAULT gst_swarmtrack_debug
+
+using swarmtrack::SwarmParams;
+
+struct _GstSwarmtrack {
+  GstTrackerBase parent;
+  SwarmParams params;           // under the object lock
+};
+
+G_DEFINE_TYPE (GstSwarmtrack, gst_swarmtrack, GST_TYPE_TRACKER_BASE);
+GST_ELEMENT_REGISTER_DEFINE (swarmtrack, "swarmtrack", GST_RANK_NONE, GST_TYPE_SWARMTRACK);
+
+/* ---- enum and flag types ---- */
+
+#define DEFINE_GTYPE(func, kind, name, ...) \
+  static GType func (void) { \
+    static GType type = 0; \
+    static const G##kind##Value values[] = { __VA_ARGS__, {0, NULL, NULL} }; \
+    if (g_once_init_enter (&type)) { \
+      GType t = g_##kind##_register_static (name, values); \
+      g_once_init_leave (&type, t); \
+    } \
+    return type; \
+  }
+
+#define g_Flags_register_static g_flags_register_static
+#define g_Enum_register_static g_enum_register_static
+
+DEFINE_GTYPE (scent_flags_get_type, Flags, "GstSwarmtrackScent",
+    {swarmtrack::kScentColour, "RGB colour", "colour"},
+    {swarmtrack::kScentLbp, "Simplified LBP texture code", "lbp"},
+    {swarmtrack::kScentGradient, "Sobel gradient magnitude", "gradient"},
+    {swarmtrack::kScentLaplacian, "Laplacian zero crossings (gradient above 16)", "laplacian"})
+DEFINE_GTYPE (intensity_flags_get_type, Flags, "GstSwarmtrackIntensity",
+    {swarmtrack::kIntensityGradient, "Gradient magnitude", "gradient"},
+    {swarmtrack::kIntensityInvertedGradient, "1 - gradient magnitude", "inverted-gradient"},
+    {swarmtrack::kIntensityMotion, "1 + frame difference", "motion"},
+    {swarmtrack::kIntensitySalient, "Halved away from KLT points", "salient"},
+    {swarmtrack::kIntensityPheromone, "1 + pheromone concentration", "pheromone"})
+DEFINE_GTYPE (combination_get_type, Enum, "GstSwarmtrackCombination",
+    {int (swarmtrack::IntensityCombination::Product), "Product of intensities (4.11)", "product"},
+    {int (swarmtrack::IntensityCombination::Average), "Mean of intensities (4.12)", "average"})
+DEFINE_GTYPE (weighting_get_type, Enum, "GstSwarmtrackWeighting",
+    {int (swarmtrack::Weighting::Static), "The rule weights as set", "static"},
+    {int (swarmtrack::Weighting::NoiseWave),
+        "Per particle and rule, a smooth random wave with the set weight as mean", "noise-wave"})
+DEFINE_GTYPE (preprocess_get_type, Enum, "GstSwarmtrackPreprocess",
+    {int (swarmtrack::Preprocess::None), "None", "none"},
+    {int (swarmtrack::Preprocess::Gaussian), "Gaussian blur as wide as the window", "gaussian"},
+    {int (swarmtrack::Preprocess::Median), "5x5 median", "median"},
+    {int (swarmtrack::Preprocess::Bilateral), "5x5 bilateral (range 64)", "bilateral"})
+
+/* ---- numeric properties, described once ---- */
+
+enum {
+  PROP_0,
+  PROP_SCENT, PROP_INTENSITY, PROP_COMBINATION, PROP_WEIGHTS, PROP_PREPROCESS,
+  PROP_WEIGHTED_WINDOWS, PROP_TIREDNESS, PROP_SEED,
+  PROP_FIRST_NUMERIC,
+};
+
+struct NumericProperty {
+  const char *name, *nick, *blurb;
+  double min, max;
+  double SwarmParams::*real;    // one of these two is set
+  int SwarmParams::*integer;
+};
+
+static const NumericProperty numeric[] = {
+  {"particles", "Particles", "About how many particles make the swarm", 1, 20000,
+      nullptr, &SwarmParams::particles},
+  {"window", "Window", "Side n of each particle's hunting window, pixels (odd)", 3, 101,
+      nullptr, &SwarmParams::window},
+  {"scent-list-size", "Scent list size", "Scents each particle remembers", 1, 16,
+      nullptr, &SwarmParams::scent_list_size},
+  {"pyramid-levels", "Pyramid levels",
+      "Uncomfortable particles search up to 2^levels wider windows (0 = off)", 0, 4,
+      nullptr, &SwarmParams::pyramid_levels},
+  {"delta", "Delta", "Scent bandwidth on the RGB scale: lower is more selective", 0.1, 255,
+      &SwarmParams::delta, nullptr},
+  {"salient-radius", "Salient radius", "Salient point neighbourhood lambda, pixels", 0.5, 50,
+      &SwarmParams::salient_radius, nullptr},
+  {"momentum", "Momentum", "w0: fraction of the previous velocity kept", 0, 1,
+      &SwarmParams::momentum, nullptr},
+  {"hunt", "Hunt weight", "w1: pull towards the preys", 0, 10, &SwarmParams::hunt, nullptr},
+  {"cohesion", "Cohesion weight", "w2: pull towards the flockmates' weighted centre", 0, 10,
+      &SwarmParams::cohesion, nullptr},
+  {"alignment", "Alignment weight", "w3: follow the flockmates' weighted velocity", 0, 10,
+      &SwarmParams::alignment, nullptr},
+  {"separation", "Separation weight", "w4: push away from flockmates closer than n/2", 0, 10,
+      &SwarmParams::separation, nullptr},
+  {"exploration", "Exploration",
+      "Random steps of up to this many half-windows for particles without comfort (0 = off)",
+      0, 10, &SwarmParams::exploration, nullptr},
+  {"evaporation", "Evaporation", "Fraction of the pheromones that evaporates each frame", 0, 1,
+      &SwarmParams::evaporation, nullptr},
+  {"wave-min-step", "Noise wave minimum step",
+      "Noise-wave weights: the slowest change per frame (1/longest section)", 0.001, 1,
+      &SwarmParams::wave_min_step, nullptr},
+  {"wave-max-step", "Noise wave maximum step",
+      "Noise-wave weights: the fastest change per frame (1/shortest section)", 0.001, 1,
+      &SwarmParams::wave_max_step, nullptr},
+};
+static constexpr guint kNumeric = G_N_ELEMENTS (numeric);
+
+static gboolean
+configure (GstTrackerBase * base, swarmtrack::Tracker * tracker)
+{
+  auto *swarm = static_cast < swarmtrack::SwarmTracker * >(tracker);
+  const SwarmParams & wanted = GST_SWARMTRACK (base)->params;
+  if (swarmtrack::needsReinit (swarm->params (), wanted))
+    return FALSE;
+  swarm->setParams (wanted);
+  return TRUE;
+}
+
+static swarmtrack::Tracker *
+create (GstTrackerBase * base)
+{
+  return new swarmtrack::SwarmTracker (GST_SWARMTRACK (base)->params);
+}
+
+static void
+gst_swarmtrack_set_property (GObject * object, guint id, const GValue * value,
+    GParamSpec * pspec)
+{
+  GstSwarmtrack *self = GST_SWARMTRACK (object);
+  SwarmParams & p = self->params;
+
+  GST_OBJECT_LOCK (self);
+  if (id >= PROP_FIRST_NUMERIC && id < PROP_FIRST_NUMERIC + kNumeric) {
+    const NumericProperty & n = numeric[id - PROP_FIRST_NUMERIC];
+    if (n.real)
+      p.*n.real = g_value_get_double (value);
+    else
+      p.*n.integer = g_value_get_int (value);
+  } else {
+    switch (id) {
+      case PROP_SCENT:
+        p.scent = g_value_get_flags (value);
+        if (!p.scent) {
+          GST_WARNING_OBJECT (self, "an empty scent means nothing to hunt: using colour");
+          p.scent = swarmtrack::kScentColour;
+        }
+        break;
+      case PROP_INTENSITY:
+        p.intensity = g_value_get_flags (value);
+        break;
+      case PROP_COMBINATION:
+        p.combination = swarmtrack::IntensityCombination (g_value_get_enum (value));
+        break;
+      case PROP_WEIGHTS:
+        p.weighting = swarmtrack::Weighting (g_value_get_enum (value));
+        break;
+      case PROP_PREPROCESS:
+        p.preprocess = swarmtrack::Preprocess (g_value_get_enum (value));
+        break;
+      case PROP_WEIGHTED_WINDOWS:
+        p.weighted_windows = g_value_get_boolean (value);
+        break;
+      case PROP_TIREDNESS:
+        p.tiredness = g_value_get_boolean (value);
+        break;
+      case PROP_SEED:
+        p.seed = g_value_get_uint (value);
+        break;
+      default:
+        G_OBJECT_WARN_INVALID_PROPERTY_ID (object, id, pspec);
+        break;
+    }
+  }
+  gst_tracker_base_settings_changed (GST_TRACKER_BASE (self));
+  GST_OBJECT_UNLOCK (self);
+}
+
+static void
+gst_swarmtrack_get_property (GObject * object, guint id, GValue * value, GParamSpec * pspec)
+{
+  GstSwarmtrack *self = GST_SWARMTRACK (object);
+  const SwarmParams & p = self->params;
+
+  GST_OBJECT_LOCK (self);
+  if (id >= PROP_FIRST_NUMERIC && id < PROP_FIRST_NUMERIC + kNumeric) {
+    const NumericProperty & n = numeric[id - PROP_FIRST_NUMERIC];
+    if (n.real)
+      g_value_set_double (value, p.*n.real);
+    else
+      g_value_set_int (value, p.*n.integer);
+  } else {
+    switch (id) {
+      case PROP_SCENT: g_value_set_flags (value, p.scent); break;
+      case PROP_INTENSITY: g_value_set_flags (value, p.intensity); break;
+      case PROP_COMBINATION: g_value_set_enum (value, int (p.combination)); break;
+      case PROP_WEIGHTS: g_value_set_enum (value, int (p.weighting)); break;
+      case PROP_PREPROCESS: g_value_set_enum (value, int (p.preprocess)); break;
+      case PROP_WEIGHTED_WINDOWS: g_value_set_boolean (value, p.weighted_windows); break;
+      case PROP_TIREDNESS: g_value_set_boolean (value, p.tiredness); break;
+      case PROP_SEED: g_value_set_uint (value, p.seed); break;
+      default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, id, pspec); break;
+    }
+  }
+  GST_OBJECT_UNLOCK (self);
+}
+
+static void
+gst_swarmtrack_init (GstSwarmtrack * self)
+{
+  new (&self->params) SwarmParams ();
+}
+
+static void
+gst_swarmtrack_finalize (GObject * object)
+{
+  GST_SWARMTRACK (object)->params.~SwarmParams ();
+  G_OBJECT_CLASS (gst_swarmtrack_parent_class)->finalize (object);
+}
+
+static void
+gst_swarmtrack_class_init (GstSwarmtrackClass * klass)
+{
+  GObjectClass *gobject_class = G_OBJECT_CLASS (klass);
+  GstTrackerBaseClass *base_class = GST_TRACKER_BASE_CLASS (klass);
+  const SwarmParams d;
+  const GParamFlags rw = GParamFlags (G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+      GST_PARAM_MUTABLE_PLAYING);
+
+  GST_DEBUG_CATEGORY_INIT (gst_swarmtrack_debug, "swarmtrack", 0, "swarmtrack element");
+  gobject_class->set_property = gst_swarmtrack_set_property;
+  gobject_class->get_property = gst_swarmtrack_get_property;
+  gobject_class->finalize = gst_swarmtrack_finalize;
+  base_class->create_tracker = create;
+  base_class->configure_tracker = configure;
+
+  for (guint i = 0; i < kNumeric; ++i) {
+    const NumericProperty & n = numeric[i];
+    GParamSpec *spec = n.real
+        ? g_param_spec_double (n.name, n.nick, n.blurb, n.min, n.max, d.*n.real, rw)
+        : g_param_spec_int (n.name, n.nick, n.blurb, int (n.min), int (n.max), d.*n.integer, rw);
+    g_object_class_install_property (gobject_class, PROP_FIRST_NUMERIC + i, spec);
+  }
+  g_object_class_install_property (gobject_class, PROP_SCENT,
+      g_param_spec_flags ("scent", "Scent", "Features that make a prey's scent",
+          scent_flags_get_type (), d.scent, rw));
+  g_object_class_install_property (gobject_class, PROP_INTENSITY,
+      g_param_spec_flags ("intensity", "Intensity", "Features that modulate the attraction",
+          intensity_flags_get_type (), d.intensity, rw));
+  g_object_class_install_property (gobject_class, PROP_COMBINATION,
+      g_param_spec_enum ("combination", "Combination", "How intensities combine",
+          combination_get_type (), int (d.combination), rw));
+  g_object_class_install_property (gobject_class, PROP_WEIGHTS,
+      g_param_spec_enum ("weights", "Weights", "How rule weights evolve",
+          weighting_get_type (), int (d.weighting), rw));
+  g_object_class_install_property (gobject_class, PROP_PREPROCESS,
+      g_param_spec_enum ("preprocess", "Preprocess", "Noise filter applied around the swarm",
+          preprocess_get_type (), int (d.preprocess), rw));
+  g_object_class_install_property (gobject_class, PROP_WEIGHTED_WINDOWS,
+      g_param_spec_boolean ("weighted-windows", "Weighted windows",
+          "Preys far from the window centre count less (penalises jumps)",
+          d.weighted_windows, rw));
+  g_object_class_install_property (gobject_class, PROP_TIREDNESS,
+      g_param_spec_boolean ("tiredness", "Tiredness",
+          "Particles tire after long jumps and lead less until they recover", d.tiredness, rw));
+  g_object_class_install_property (gobject_class, PROP_SEED,
+      g_param_spec_uint ("seed", "Seed", "Seed of the random generators (runs are reproducible)",
+          0, G_MAXUINT, d.seed, rw));
+
+  gst_element_class_set_static_metadata (GST_ELEMENT_CLASS (klass),
+      "Swarm tracker", "Filter/Analyzer/Video",
+      "Tracks an object with a swarm of predator particles (boids) that hunt its colours and "
+      "textures; attaches ROI and particle metadata and can draw the track",
+      "swarmtrack developers");
+  gst_type_mark_as_plugin_api (scent_flags_get_type (), GstPluginAPIFlags (0));
+  gst_type_mark_as_plugin_api (intensity_flags_get_type (), GstPluginAPIFlags (0));
+  gst_type_mark_as_plugin_api (combination_get_type (), GstPluginAPIFlags (0));
+  gst_type_mark_as_plugin_api (weighting_get_type (), GstPluginAPIFlags (0));
+  gst_type_mark_as_plugin_api (preprocess_get_type (), GstPluginAPIFlags (0));
+}

@@ -1,0 +1,626 @@
+#include "gsttrackerbase.h"
+
+#include <deque>
+#include <memory>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "frame_convert.h"
+#include "gst/swarmtrack/particlemeta.h"
+#include "overlay.h"
+#include "roi_parse.h"
+#include "swarmtrack/tracker.h"
+
+#include <opencv2/imgproc.hpp>
+
+GST_DEBUG_CATEGORY_STATIC (gst_tracker_base_debug);
+#define GST_CAT_DEFAULT gst_tracker_base_debug
+
+namespace {
+
+constexpr guint kDefaultDraw = GST_TRACKER_DRAW_BOX;
+constexpr double kDefaultLostThreshold = 0.25;
+constexpr double kDefaultFoundThreshold = 0.4;
+constexpr size_t kTrailLength = 64;
+
+// What the user asked for; read and written under the object lock.
+struct Settings {
+  std::string roi;
+  bool target_pending = false;  // a new target waits for the next frame
+  cv::Rect2d pending_box;
+  bool clear_pending = false;   // forget the target on the next frame
+  guint draw = kDefaultDraw;
+  gboolean post_messages = FALSE;
+  double lost_threshold = kDefaultLostThreshold;
+  double found_threshold = kDefaultFoundThreshold;
+  bool params_dirty = false;
+};
+
+// What the stream built; touched only by the streaming thread (and by state changes, when
+// no streaming thread runs).
+struct State {
+  std::unique_ptr<swarmtrack::Tracker> tracker;
+  bool has_target = false;
+  bool need_init = false;
+  cv::Rect2d target_box;  // as the user set it
+  cv::Rect2d box;         // where the target is now
+  guint track_id = 0;
+  guint next_track_id = 1;
+  bool lost = false;
+  std::deque<cv::Point2f> trail;
+  cv::Size size;
+  cv::Mat bgr, scratch;
+  std::vector<swarmtrack::ParticleSample> particles;
+  swarmtrack::Overlay overlay;
+
+  // Starts the current target again on the next frame, from `from`.
+  void rearm(const cv::Rect2d& from) {
+    tracker.reset();
+    box = from;
+    need_init = has_target;
+    lost = false;
+    trail.clear();
+  }
+};
+
+}  // namespace
+
+struct GstTrackerBasePrivate {
+  Settings settings;
+  State state;
+};
+using Private = GstTrackerBasePrivate;
+
+enum {
+  PROP_0,
+  PROP_ROI,
+  PROP_DRAW,
+  PROP_POST_MESSAGES,
+  PROP_LOST_THRESHOLD,
+  PROP_FOUND_THRESHOLD,
+};
+
+enum { SIGNAL_SET_TARGET, SIGNAL_RESET, N_SIGNALS };
+static guint signals[N_SIGNALS];
+
+G_DEFINE_ABSTRACT_TYPE_WITH_CODE (GstTrackerBase, gst_tracker_base, GST_TYPE_VIDEO_FILTER,
+    G_ADD_PRIVATE (GstTrackerBase)
+    GST_DEBUG_CATEGORY_INIT (gst_tracker_base_debug, "trackerbase", 0,
+        "swarmtrack elements' shared base"));
+
+static Private *
+priv (GstTrackerBase * self)
+{
+  return static_cast < Private * >(gst_tracker_base_get_instance_private (self));
+}
+
+GType
+gst_tracker_draw_flags_get_type (void)
+{
+  static GType type = 0;
+  static const GFlagsValue values[] = {
+    {GST_TRACKER_DRAW_BOX, "The estimated bounding box", "box"},
+    {GST_TRACKER_DRAW_CENTROID, "The weighted centroid", "centroid"},
+    {GST_TRACKER_DRAW_PARTICLES, "Every particle, coloured by its weight", "particles"},
+    {GST_TRACKER_DRAW_TRAILS, "The centroid's recent path", "trails"},
+    {0, NULL, NULL}
+  };
+  if (g_once_init_enter (&type)) {
+    GType t = g_flags_register_static ("GstTrackerDrawFlags", values);
+    g_once_init_leave (&type, t);
+  }
+  return type;
+}
+
+#define VIDEO_FORMATS \
+  "{ RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, ARGB, ABGR, I420, NV12 }"
+
+static std::string
+box_to_string (const cv::Rect2d & b)
+{
+  gchar buf[4][G_ASCII_DTOSTR_BUF_SIZE];
+  gchar *s = g_strdup_printf ("%s,%s,%s,%s",
+      g_ascii_formatd (buf[0], sizeof buf[0], "%.6g", b.x),
+      g_ascii_formatd (buf[1], sizeof buf[1], "%.6g", b.y),
+      g_ascii_formatd (buf[2], sizeof buf[2], "%.6g", b.width),
+      g_ascii_formatd (buf[3], sizeof buf[3], "%.6g", b.height));
+  std::string out (s);
+  g_free (s);
+  return out;
+}
+
+/* Object lock held. */
+static void
+request_target (GstTrackerBase * self, const cv::Rect2d & box)
+{
+  Settings & s = priv (self)->settings;
+  s.pending_box = box;
+  s.target_pending = true;
+  s.clear_pending = false;
+  s.roi = box_to_string (box);
+}
+
+/* Object lock held. */
+static void
+request_clear (GstTrackerBase * self)
+{
+  Settings & s = priv (self)->settings;
+  s.target_pending = false;
+  s.clear_pending = true;
+  s.roi.clear ();
+}
+
+void
+gst_tracker_base_settings_changed (GstTrackerBase * self)
+{
+  priv (self)->settings.params_dirty = true;
+}
+
+static void
+gst_tracker_base_set_target (GstTrackerBase * self, gdouble x, gdouble y, gdouble w, gdouble h)
+{
+  if (!(w > 0 && h > 0) || !std::isfinite (x) || !std::isfinite (y)) {
+    GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS,
+        ("Ignored target %g,%g,%g,%g: it needs a finite position and a positive width and "
+            "height. The target is unchanged.", x, y, w, h), (NULL));
+    return;
+  }
+  GST_OBJECT_LOCK (self);
+  request_target (self, cv::Rect2d (x, y, w, h));
+  GST_OBJECT_UNLOCK (self);
+}
+
+static void
+gst_tracker_base_reset (GstTrackerBase * self)
+{
+  GST_OBJECT_LOCK (self);
+  request_clear (self);
+  GST_OBJECT_UNLOCK (self);
+}
+
+static void
+gst_tracker_base_set_property (GObject * object, guint prop_id, const GValue * value,
+    GParamSpec * pspec)
+{
+  GstTrackerBase *self = GST_TRACKER_BASE (object);
+  Settings & s = priv (self)->settings;
+
+  switch (prop_id) {
+    case PROP_ROI:{
+      const gchar *text = g_value_get_string (value);
+      cv::Rect2d box;
+      if (!text || !*text) {
+        GST_OBJECT_LOCK (self);
+        request_clear (self);
+        GST_OBJECT_UNLOCK (self);
+      } else if (swarmtrack::parseRoi (text, &box)) {
+        GST_OBJECT_LOCK (self);
+        request_target (self, box);
+        GST_OBJECT_UNLOCK (self);
+      } else {
+        GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS,
+            ("Ignored roi \"%s\": expected \"x,y,w,h\" in pixels, with a positive width and "
+                "height. The target is unchanged.", text), (NULL));
+      }
+      break;
+    }
+    case PROP_DRAW:
+      GST_OBJECT_LOCK (self);
+      s.draw = g_value_get_flags (value);
+      GST_OBJECT_UNLOCK (self);
+      break;
+    case PROP_POST_MESSAGES:
+      GST_OBJECT_LOCK (self);
+      s.post_messages = g_value_get_boolean (value);
+      GST_OBJECT_UNLOCK (self);
+      break;
+    case PROP_LOST_THRESHOLD:
+      GST_OBJECT_LOCK (self);
+      s.lost_threshold = g_value_get_double (value);
+      s.params_dirty = true;
+      GST_OBJECT_UNLOCK (self);
+      break;
+    case PROP_FOUND_THRESHOLD:
+      GST_OBJECT_LOCK (self);
+      s.found_threshold = g_value_get_double (value);
+      s.params_dirty = true;
+      GST_OBJECT_UNLOCK (self);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+}
+
+static void
+gst_tracker_base_get_property (GObject * object, guint prop_id, GValue * value,
+    GParamSpec * pspec)
+{
+  GstTrackerBase *self = GST_TRACKER_BASE (object);
+  Settings & s = priv (self)->settings;
+
+  GST_OBJECT_LOCK (self);
+  switch (prop_id) {
+    case PROP_ROI:
+      g_value_set_string (value, s.roi.c_str ());
+      break;
+    case PROP_DRAW:
+      g_value_set_flags (value, s.draw);
+      break;
+    case PROP_POST_MESSAGES:
+      g_value_set_boolean (value, s.post_messages);
+      break;
+    case PROP_LOST_THRESHOLD:
+      g_value_set_double (value, s.lost_threshold);
+      break;
+    case PROP_FOUND_THRESHOLD:
+      g_value_set_double (value, s.found_threshold);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+  GST_OBJECT_UNLOCK (self);
+}
+
+static const gchar *
+element_name (GstTrackerBase * self)
+{
+  GstElementFactory *factory = gst_element_get_factory (GST_ELEMENT (self));
+  return factory ? GST_OBJECT_NAME (factory) : G_OBJECT_TYPE_NAME (self);
+}
+
+static gboolean
+gst_tracker_base_set_info (GstVideoFilter * filter, GstCaps *, GstVideoInfo *,
+    GstCaps *, GstVideoInfo * out_info)
+{
+  GstTrackerBase *self = GST_TRACKER_BASE (filter);
+  State & st = priv (self)->state;
+  const cv::Size size (GST_VIDEO_INFO_WIDTH (out_info), GST_VIDEO_INFO_HEIGHT (out_info));
+
+  if (st.size != size) {
+    if (st.size.area () > 0 && st.has_target) {
+      // Same place in the picture at the new resolution.
+      const double sx = double (size.width) / st.size.width;
+      const double sy = double (size.height) / st.size.height;
+      auto scale =[&](const cv::Rect2d & b) {
+        return cv::Rect2d (b.x * sx, b.y * sy, b.width * sx, b.height * sy);
+      };
+      st.target_box = scale (st.target_box);
+      st.rearm (scale (st.box));
+      GST_INFO_OBJECT (self, "resolution %dx%d -> %dx%d: tracking again from the scaled box",
+          st.size.width, st.size.height, size.width, size.height);
+    } else {
+      st.tracker.reset ();
+      st.need_init = st.has_target;
+    }
+    st.size = size;
+    st.bgr.create (size, CV_8UC3);
+  }
+  return TRUE;
+}
+
+static gboolean
+gst_tracker_base_start (GstBaseTransform * trans)
+{
+  State & st = priv (GST_TRACKER_BASE (trans))->state;
+  st.size = cv::Size ();
+  return TRUE;
+}
+
+static gboolean
+gst_tracker_base_stop (GstBaseTransform * trans)
+{
+  GstTrackerBase *self = GST_TRACKER_BASE (trans);
+  State & st = priv (self)->state;
+  // Back to READY: the next run starts from the target as the user set it.
+  st.rearm (st.target_box);
+  st.bgr.release ();
+  st.scratch.release ();
+  st.size = cv::Size ();
+  return TRUE;
+}
+
+static gboolean
+gst_tracker_base_sink_event (GstBaseTransform * trans, GstEvent * event)
+{
+  GstTrackerBase *self = GST_TRACKER_BASE (trans);
+  if (GST_EVENT_TYPE (event) == GST_EVENT_FLUSH_STOP) {
+    State & st = priv (self)->state;
+    GST_DEBUG_OBJECT (self, "flush: tracking again from the last box");
+    st.rearm (st.box);
+  }
+  return GST_BASE_TRANSFORM_CLASS (gst_tracker_base_parent_class)->sink_event (trans, event);
+}
+
+namespace {
+
+struct FrameResult {
+  swarmtrack::Estimate estimate;
+  bool lost_changed = false;
+  guint track_id = 0;
+};
+
+cv::Scalar weight_colour (float w)
+{
+  return cv::Scalar (255 * (1 - w), 255 * w, 0);
+}
+
+void
+build_overlay (State & st, guint draw, const swarmtrack::Estimate & e)
+{
+  swarmtrack::Overlay & o = st.overlay;
+  o.clear ();
+  if (draw & GST_TRACKER_DRAW_TRAILS && st.trail.size () >= 2)
+    o.polyline (std::vector < cv::Point2f > (st.trail.begin (), st.trail.end ()),
+        cv::Scalar (0, 200, 255), 1);
+  if (draw & GST_TRACKER_DRAW_PARTICLES)
+    for (const auto & p:st.particles)
+      o.circle (cv::Point2d (p.x, p.y), 1.5f, weight_colour (p.weight), cv::FILLED);
+  if (draw & GST_TRACKER_DRAW_BOX)
+    o.rect (e.box, e.lost ? cv::Scalar (255, 40, 40) : cv::Scalar (40, 255, 40), 2);
+  if (draw & GST_TRACKER_DRAW_CENTROID)
+    o.circle (e.centre, 3.f, cv::Scalar (255, 255, 0), cv::FILLED);
+}
+
+void
+attach_meta (GstBuffer * buf, const gchar * name, const State & st,
+    const swarmtrack::Estimate & e)
+{
+  const guint x = guint (std::lround (e.box.x)), y = guint (std::lround (e.box.y));
+  const guint w = guint (std::max (1L, std::lround (e.box.width)));
+  const guint h = guint (std::max (1L, std::lround (e.box.height)));
+  GstVideoRegionOfInterestMeta *roi =
+      gst_buffer_add_video_region_of_interest_meta (buf, name, x, y, w, h);
+  roi->id = gint (st.track_id);
+  gst_video_region_of_interest_meta_add_param (roi,
+      gst_structure_new ("tracking",
+          "confidence", G_TYPE_DOUBLE, e.confidence,
+          "lost", G_TYPE_BOOLEAN, gboolean (e.lost),
+          "centre-x", G_TYPE_DOUBLE, e.centre.x,
+          "centre-y", G_TYPE_DOUBLE, e.centre.y,
+          "velocity-x", G_TYPE_DOUBLE, e.velocity.x,
+          "velocity-y", G_TYPE_DOUBLE, e.velocity.y,
+          "dispersion", G_TYPE_DOUBLE, e.dispersion, NULL));
+
+  GstSwarmtrackParticleMeta *pm =
+      gst_buffer_add_swarmtrack_particle_meta (buf, st.track_id, guint (st.particles.size ()));
+  for (size_t i = 0; i < st.particles.size (); ++i)
+    pm->particles[i] = {st.particles[i].x, st.particles[i].y, st.particles[i].weight};
+}
+
+GstStructure *
+track_structure (const gchar * name, GstBaseTransform * trans, GstBuffer * buf,
+    const FrameResult & r)
+{
+  const GstClockTime pts = GST_BUFFER_PTS (buf);
+  const GstSegment *seg = &trans->segment;
+  const swarmtrack::Estimate & e = r.estimate;
+  return gst_structure_new (name,
+      "timestamp", G_TYPE_UINT64, pts,
+      "stream-time", G_TYPE_UINT64, gst_segment_to_stream_time (seg, GST_FORMAT_TIME, pts),
+      "running-time", G_TYPE_UINT64, gst_segment_to_running_time (seg, GST_FORMAT_TIME, pts),
+      "track-id", G_TYPE_UINT, r.track_id,
+      "x", G_TYPE_DOUBLE, e.box.x, "y", G_TYPE_DOUBLE, e.box.y,
+      "width", G_TYPE_DOUBLE, e.box.width, "height", G_TYPE_DOUBLE, e.box.height,
+      "centre-x", G_TYPE_DOUBLE, e.centre.x, "centre-y", G_TYPE_DOUBLE, e.centre.y,
+      "confidence", G_TYPE_DOUBLE, e.confidence,
+      "lost", G_TYPE_BOOLEAN, gboolean (e.lost), NULL);
+}
+
+}  // namespace
+
+static GstFlowReturn
+gst_tracker_base_transform_ip (GstBaseTransform * trans, GstBuffer * buf)
+{
+  GstTrackerBase *self = GST_TRACKER_BASE (trans);
+  GstTrackerBaseClass *klass = GST_TRACKER_BASE_GET_CLASS (self);
+  GstVideoFilter *filter = GST_VIDEO_FILTER (trans);
+  Private *p = priv (self);
+  State & st = p->state;
+
+  if (!filter->negotiated)
+    return GST_FLOW_NOT_NEGOTIATED;
+
+  // Take the user's requests, then work without the lock.
+  GST_OBJECT_LOCK (self);
+  Settings & s = p->settings;
+  if (s.clear_pending) {
+    st.has_target = false;
+    st.rearm (cv::Rect2d ());
+    s.clear_pending = false;
+  }
+  if (s.target_pending) {
+    st.has_target = true;
+    st.target_box = s.pending_box;
+    st.track_id = st.next_track_id++;
+    st.rearm (s.pending_box);
+    s.target_pending = false;
+  }
+  const guint draw = s.draw;
+  const gboolean post_messages = s.post_messages;
+  bool create = st.has_target && (st.need_init || !st.tracker);
+  if (st.has_target && st.tracker && s.params_dirty && !create) {
+    if (!klass->configure_tracker (self, st.tracker.get ())) {
+      st.need_init = true;
+      create = true;
+    }
+  }
+  if (create)
+    st.tracker.reset (klass->create_tracker (self));
+  if (st.tracker)
+    st.tracker->setLossThresholds (s.lost_threshold, s.found_threshold);
+  s.params_dirty = false;
+  GST_OBJECT_UNLOCK (self);
+
+  if (!st.has_target)
+    return GST_FLOW_OK;         // nothing to track: the buffer passes untouched
+
+  const cv::Rect2d frame_rect (0, 0, st.size.width, st.size.height);
+  if (st.need_init) {
+    const cv::Rect2d clipped = st.box & frame_rect;
+    if (clipped.width < 1 || clipped.height < 1) {
+      GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS,
+          ("The target box %s lies outside the %dx%d frame (or is empty): not tracking. "
+              "Set a box inside the frame.", box_to_string (st.box).c_str (),
+              st.size.width, st.size.height), (NULL));
+      st.has_target = false;
+      st.tracker.reset ();
+      return GST_FLOW_OK;
+    }
+    if (clipped != st.box)
+      GST_INFO_OBJECT (self, "target box %s clipped to the frame",
+          box_to_string (st.box).c_str ());
+    st.box = clipped;
+  }
+
+  GstVideoFrame frame;
+  const bool drawing = draw != 0;
+  if (!gst_video_frame_map (&frame, &filter->in_info, buf,
+          GstMapFlags ((drawing ? GST_MAP_READWRITE : GST_MAP_READ) |
+              GST_VIDEO_FRAME_MAP_FLAG_NO_REF))) {
+    GST_ELEMENT_WARNING (self, STREAM, FAILED,
+        ("Could not map a video frame: it was passed on without tracking."), (NULL));
+    return GST_FLOW_OK;
+  }
+
+  FrameResult r;
+  r.track_id = st.track_id;
+  try {
+    swarmtrack::frameRegionToBgr (&frame, st.tracker->readRegion (st.size), st.bgr, st.scratch);
+    if (st.need_init) {
+      st.tracker->init (st.bgr, st.box);
+      st.need_init = false;
+      r.estimate.box = st.box;
+      r.estimate.centre = (st.box.tl () + st.box.br ()) * 0.5;
+      r.estimate.confidence = 1.0;
+    } else {
+      r.estimate = st.tracker->update (st.bgr);
+    }
+  } catch (const cv::Exception & ex) {
+    gst_video_frame_unmap (&frame);
+    GST_ELEMENT_WARNING (self, LIBRARY, FAILED,
+        ("Tracking failed on this frame; the target is dropped and buffers keep flowing."),
+        ("OpenCV: %s", ex.what ()));
+    st.has_target = false;
+    st.tracker.reset ();
+    return GST_FLOW_OK;
+  }
+  const swarmtrack::Estimate & e = r.estimate;
+  st.box = e.box;
+  r.lost_changed = e.lost != st.lost;
+  st.lost = e.lost;
+  st.tracker->particles (st.particles);
+  st.trail.emplace_back (float (e.centre.x), float (e.centre.y));
+  if (st.trail.size () > kTrailLength)
+    st.trail.pop_front ();
+
+  const gchar *name = element_name (self);
+  attach_meta (buf, name, st, e);
+  if (drawing) {
+    build_overlay (st, draw, e);
+    st.overlay.render (&frame);
+  }
+  gst_video_frame_unmap (&frame);
+
+  // Messages go out with no lock held.
+  if (post_messages)
+    gst_element_post_message (GST_ELEMENT (self),
+        gst_message_new_element (GST_OBJECT (self), track_structure (name, trans, buf, r)));
+  if (r.lost_changed) {
+    gchar *event = g_strdup_printf ("%s-%s", name, e.lost ? "lost" : "found");
+    GST_INFO_OBJECT (self, "track %u %s", r.track_id, e.lost ? "lost" : "found again");
+    gst_element_post_message (GST_ELEMENT (self),
+        gst_message_new_element (GST_OBJECT (self), track_structure (event, trans, buf, r)));
+    g_free (event);
+  }
+  return GST_FLOW_OK;
+}
+
+static void
+gst_tracker_base_init (GstTrackerBase * self)
+{
+  new (priv (self)) Private ();
+  gst_base_transform_set_in_place (GST_BASE_TRANSFORM (self), TRUE);
+}
+
+static void
+gst_tracker_base_finalize (GObject * object)
+{
+  priv (GST_TRACKER_BASE (object))->~Private ();
+  G_OBJECT_CLASS (gst_tracker_base_parent_class)->finalize (object);
+}
+
+static void
+gst_tracker_base_class_init (GstTrackerBaseClass * klass)
+{
+  GObjectClass *gobject_class = G_OBJECT_CLASS (klass);
+  GstElementClass *element_class = GST_ELEMENT_CLASS (klass);
+  GstBaseTransformClass *trans_class = GST_BASE_TRANSFORM_CLASS (klass);
+  GstVideoFilterClass *filter_class = GST_VIDEO_FILTER_CLASS (klass);
+
+  gobject_class->set_property = gst_tracker_base_set_property;
+  gobject_class->get_property = gst_tracker_base_get_property;
+  gobject_class->finalize = gst_tracker_base_finalize;
+
+  const GParamFlags rw = GParamFlags (G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+      GST_PARAM_MUTABLE_PLAYING);
+  g_object_class_install_property (gobject_class, PROP_ROI,
+      g_param_spec_string ("roi", "Region of interest",
+          "The target as \"x,y,w,h\" in pixels of the incoming frames. Setting it (also while "
+          "playing) starts a new track on the next frame; an empty string stops tracking. A "
+          "box partly outside the frame is clipped.", "", rw));
+  g_object_class_install_property (gobject_class, PROP_DRAW,
+      g_param_spec_flags ("draw", "Draw",
+          "What to draw on the frames. With nothing to draw, frames are only read.",
+          GST_TYPE_TRACKER_DRAW_FLAGS, kDefaultDraw, rw));
+  g_object_class_install_property (gobject_class, PROP_POST_MESSAGES,
+      g_param_spec_boolean ("post-messages", "Post messages",
+          "Post an element message (named after the element) with the track on every frame. "
+          "Lost and found messages are always posted.", FALSE, rw));
+  g_object_class_install_property (gobject_class, PROP_LOST_THRESHOLD,
+      g_param_spec_double ("lost-threshold", "Lost threshold",
+          "The target counts as lost after 3 frames with confidence below this", 0.0, 1.0,
+          kDefaultLostThreshold, rw));
+  g_object_class_install_property (gobject_class, PROP_FOUND_THRESHOLD,
+      g_param_spec_double ("found-threshold", "Found threshold",
+          "A lost target counts as found again when confidence reaches this", 0.0, 1.0,
+          kDefaultFoundThreshold, rw));
+
+  klass->set_target = gst_tracker_base_set_target;
+  klass->reset = gst_tracker_base_reset;
+  /**
+   * GstTrackerBase::set-target:
+   * Tracks the box (x, y, width, height in pixels) from the next frame on.
+   */
+  signals[SIGNAL_SET_TARGET] = g_signal_new ("set-target", G_TYPE_FROM_CLASS (klass),
+      GSignalFlags (G_SIGNAL_RUN_LAST | G_SIGNAL_ACTION),
+      G_STRUCT_OFFSET (GstTrackerBaseClass, set_target), NULL, NULL, NULL, G_TYPE_NONE, 4,
+      G_TYPE_DOUBLE, G_TYPE_DOUBLE, G_TYPE_DOUBLE, G_TYPE_DOUBLE);
+  /**
+   * GstTrackerBase::reset:
+   * Forgets the target: buffers pass untouched until a new one is set.
+   */
+  signals[SIGNAL_RESET] = g_signal_new ("reset", G_TYPE_FROM_CLASS (klass),
+      GSignalFlags (G_SIGNAL_RUN_LAST | G_SIGNAL_ACTION),
+      G_STRUCT_OFFSET (GstTrackerBaseClass, reset), NULL, NULL, NULL, G_TYPE_NONE, 0);
+
+  GstCaps *caps = gst_caps_from_string (GST_VIDEO_CAPS_MAKE (VIDEO_FORMATS));
+  gst_element_class_add_pad_template (element_class,
+      gst_pad_template_new ("sink", GST_PAD_SINK, GST_PAD_ALWAYS, caps));
+  gst_element_class_add_pad_template (element_class,
+      gst_pad_template_new ("src", GST_PAD_SRC, GST_PAD_ALWAYS, caps));
+  gst_caps_unref (caps);
+
+  trans_class->start = gst_tracker_base_start;
+  trans_class->stop = gst_tracker_base_stop;
+  trans_class->sink_event = gst_tracker_base_sink_event;
+  trans_class->transform_ip = gst_tracker_base_transform_ip;
+  trans_class->passthrough_on_same_caps = FALSE;
+  trans_class->transform_ip_on_passthrough = FALSE;
+  filter_class->set_info = gst_tracker_base_set_info;
+
+  gst_type_mark_as_plugin_api (GST_TYPE_TRACKER_BASE, GstPluginAPIFlags (0));
+  gst_type_mark_as_plugin_api (GST_TYPE_TRACKER_DRAW_FLAGS, GstPluginAPIFlags (0));
+}

@@ -1,0 +1,112 @@
+#include "gst/swarmtrack/particlemeta.h"
+
+#include <gst/video/video.h>
+#include <string.h>
+
+GType
+gst_swarmtrack_particle_meta_api_get_type (void)
+{
+  static GType type = 0;
+  /* Positions depend on the frame's geometry: dropped or rescaled like ROI metas. */
+  static const gchar *tags[] = { GST_META_TAG_VIDEO_STR,
+    GST_META_TAG_VIDEO_SIZE_STR, GST_META_TAG_VIDEO_ORIENTATION_STR, NULL };
+
+  if (g_once_init_enter (&type)) {
+    GType t = gst_meta_api_type_register ("GstSwarmtrackParticleMetaAPI", tags);
+    g_once_init_leave (&type, t);
+  }
+  return type;
+}
+
+static gboolean
+particle_meta_init (GstMeta * meta, gpointer params, GstBuffer * buffer)
+{
+  GstSwarmtrackParticleMeta *m = (GstSwarmtrackParticleMeta *) meta;
+  (void) params;
+  (void) buffer;
+  m->track_id = 0;
+  m->n_particles = 0;
+  m->particles = NULL;
+  return TRUE;
+}
+
+static void
+particle_meta_free (GstMeta * meta, GstBuffer * buffer)
+{
+  GstSwarmtrackParticleMeta *m = (GstSwarmtrackParticleMeta *) meta;
+  (void) buffer;
+  g_free (m->particles);
+  m->particles = NULL;
+}
+
+static gboolean
+particle_meta_transform (GstBuffer * dest, GstMeta * meta, GstBuffer * buffer,
+    GQuark type, gpointer data)
+{
+  GstSwarmtrackParticleMeta *src = (GstSwarmtrackParticleMeta *) meta;
+  GstSwarmtrackParticleMeta *dst;
+  (void) buffer;
+
+  if (GST_META_TRANSFORM_IS_COPY (type)) {
+    dst = gst_buffer_add_swarmtrack_particle_meta (dest, src->track_id,
+        src->n_particles);
+    if (!dst)
+      return FALSE;
+    if (src->n_particles)
+      memcpy (dst->particles, src->particles,
+          src->n_particles * sizeof (GstSwarmtrackParticle));
+    return TRUE;
+  }
+  if (GST_VIDEO_META_TRANSFORM_IS_SCALE (type)) {
+    GstVideoMetaTransform *trans = data;
+    gdouble sx = (gdouble) GST_VIDEO_INFO_WIDTH (trans->out_info) /
+        GST_VIDEO_INFO_WIDTH (trans->in_info);
+    gdouble sy = (gdouble) GST_VIDEO_INFO_HEIGHT (trans->out_info) /
+        GST_VIDEO_INFO_HEIGHT (trans->in_info);
+    guint i;
+
+    dst = gst_buffer_add_swarmtrack_particle_meta (dest, src->track_id,
+        src->n_particles);
+    if (!dst)
+      return FALSE;
+    for (i = 0; i < src->n_particles; i++) {
+      dst->particles[i].x = (gfloat) (src->particles[i].x * sx);
+      dst->particles[i].y = (gfloat) (src->particles[i].y * sy);
+      dst->particles[i].weight = src->particles[i].weight;
+    }
+    return TRUE;
+  }
+  return FALSE;                 /* other transforms invalidate positions */
+}
+
+const GstMetaInfo *
+gst_swarmtrack_particle_meta_get_info (void)
+{
+  static const GstMetaInfo *info = NULL;
+
+  if (g_once_init_enter ((GstMetaInfo **) & info)) {
+    const GstMetaInfo *mi =
+        gst_meta_register (GST_SWARMTRACK_PARTICLE_META_API_TYPE,
+        "GstSwarmtrackParticleMeta", sizeof (GstSwarmtrackParticleMeta),
+        particle_meta_init, particle_meta_free, particle_meta_transform);
+    g_once_init_leave ((GstMetaInfo **) & info, (GstMetaInfo *) mi);
+  }
+  return info;
+}
+
+GstSwarmtrackParticleMeta *
+gst_buffer_add_swarmtrack_particle_meta (GstBuffer * buffer, guint track_id,
+    guint n_particles)
+{
+  GstSwarmtrackParticleMeta *m;
+
+  g_return_val_if_fail (GST_IS_BUFFER (buffer), NULL);
+  m = (GstSwarmtrackParticleMeta *) gst_buffer_add_meta (buffer,
+      GST_SWARMTRACK_PARTICLE_META_INFO, NULL);
+  if (!m)
+    return NULL;
+  m->track_id = track_id;
+  m->n_particles = n_particles;
+  m->particles = g_new0 (GstSwarmtrackParticle, n_particles ? n_particles : 1);
+  return m;
+}

@@ -1,0 +1,14 @@
+#include <gst/gst.h>
+
+#include "gstswarmtrack.h"
+
+static gboolean
+plugin_init (GstPlugin * plugin)
+{
+  return GST_ELEMENT_REGISTER (swarmtrack, plugin);
+}
+
+#define PACKAGE "swarmtrack"
+GST_PLUGIN_DEFINE (GST_VERSION_MAJOR, GST_VERSION_MINOR, swarmtrack,
+    "Object trackers built on swarm intelligence", plugin_init, "0.1.0", "LGPL",
+    "swarmtrack", "https://github.com/swarmtrack/swarmtrack")
