@@ -27,6 +27,28 @@ Vec2 separation(const Vec2& x, const std::vector<Vec2>& neighbours, int n) {
   return away;
 }
 
+SwarmCentre weightedCentre(const std::vector<Vec2>& x, const std::vector<Vec2>& v,
+                           const std::vector<double>& weight) {
+  SwarmCentre c;
+  if (x.empty()) return c;
+  double total = 0.0;
+  for (double w : weight) total += w;
+  const bool plain = total <= 1e-12;
+  if (plain) total = double(x.size());
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double w = plain ? 1.0 : weight[i];
+    c.position += w * x[i];
+    c.velocity += w * v[i];
+  }
+  c.position /= total;
+  c.velocity /= total;
+  double spread = 0.0;
+  for (size_t i = 0; i < x.size(); ++i)
+    spread += (plain ? 1.0 : weight[i]) * (x[i] - c.position).squaredNorm();
+  c.dispersion = std::sqrt(spread / total);
+  return c;
+}
+
 int NeighbourGrid::cellIndex(const Vec2& p, int* cx, int* cy) const {
   *cx = std::clamp(int((p.x() - x0_) / cell_), 0, cols_ - 1);
   *cy = std::clamp(int((p.y() - y0_) / cell_), 0, rows_ - 1);

@@ -263,32 +263,21 @@ Estimate SwarmTracker::update(const cv::Mat& frame) {
 
 Estimate SwarmTracker::estimate() {
   Estimate e;
-  double weight = 0.0, comfort = 0.0;
-  Vec2 centre = Vec2::Zero(), velocity = Vec2::Zero(), mean = Vec2::Zero();
-  for (const Particle& p : swarm_) {
-    const double c = leadership(p);
-    centre += c * p.x;
-    velocity += c * p.v;
-    weight += c;
-    comfort += p.comfort;
-    mean += p.x;
+  positions_.resize(swarm_.size());
+  velocities_.resize(swarm_.size());
+  weights_.resize(swarm_.size());
+  double comfort = 0.0;
+  for (size_t i = 0; i < swarm_.size(); ++i) {
+    positions_[i] = swarm_[i].x;
+    velocities_[i] = swarm_[i].v;
+    weights_[i] = leadership(swarm_[i]);
+    comfort += swarm_[i].comfort;
   }
-  if (weight > 1e-12) {
-    centre /= weight;
-    velocity /= weight;
-  } else {  // no particle finds anything: fall back to the plain mean
-    centre = mean / double(swarm_.size());
-    weight = 0.0;
-  }
-  double spread = 0.0, spread_weight = 0.0;
-  for (const Particle& p : swarm_) {
-    const double c = weight > 0.0 ? leadership(p) : 1.0;
-    spread += c * (p.x - centre).squaredNorm();
-    spread_weight += c;
-  }
+  const SwarmCentre c = weightedCentre(positions_, velocities_, weights_);
+  const Vec2 centre = c.position;
   e.centre = {centre.x(), centre.y()};
-  e.velocity = {velocity.x(), velocity.y()};
-  e.dispersion = spread_weight > 0.0 ? std::sqrt(spread / spread_weight) : 0.0;
+  e.velocity = {c.velocity.x(), c.velocity.y()};
+  e.dispersion = c.dispersion;
   e.confidence = std::clamp(comfort / swarm_.size() / reference_comfort_, 0.0, 1.0);
   // The swarm wanders over the object instead of outlining it, so the box keeps the size it
   // was given and follows the centroid.

@@ -55,6 +55,16 @@ Vec2 alignment(const Vec2& x, const Vec2& v, double c, const SwarmSums& sums);
 // Rule 4, separation (4.7): away from each flockmate closer than n/2 (Manhattan distance).
 Vec2 separation(const Vec2& x, const std::vector<Vec2>& neighbours, int n);
 
+// Equations 4.1 and 4.2: the comfort-weighted centroid and velocity of a swarm, with the
+// weighted RMS distance to the centroid. With all weights zero, plain means.
+struct SwarmCentre {
+  Vec2 position = Vec2::Zero();
+  Vec2 velocity = Vec2::Zero();
+  double dispersion = 0.0;
+};
+SwarmCentre weightedCentre(const std::vector<Vec2>& x, const std::vector<Vec2>& v,
+                           const std::vector<double>& weight);
+
 // Buckets positions on a grid of cell side n/2 so separation looks only at adjacent cells.
 class NeighbourGrid {
  public:

@@ -111,7 +111,8 @@ class SwarmTracker : public Tracker {
   FeatureMaps maps_;
   PheromoneMap pheromones_;
   NeighbourGrid grid_;
-  std::vector<Vec2> positions_, near_, hunt_vectors_;
+  std::vector<Vec2> positions_, velocities_, near_, hunt_vectors_;
+  std::vector<double> weights_;
   std::vector<float> window_weights_;
   cv::Size frame_size_;
   cv::Size2d box_size_;

@@ -1,0 +1,158 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "swarmtrack/swarm_tracker.h"
+#include "synthetic_scene.h"
+
+using namespace swarmtrack;
+
+namespace {
+// A flat image with one patch of another colour.
+cv::Mat twoColours(cv::Vec3b bg, cv::Vec3b patch) {
+  cv::Mat img(60, 60, CV_8UC3, cv::Scalar(bg[0], bg[1], bg[2]));
+  img(cv::Rect(20, 20, 20, 20)).setTo(cv::Scalar(patch[0], patch[1], patch[2]));
+  return img;
+}
+}  // namespace
+
+TEST(Attraction, Equation410WithDelta5) {
+  cv::Mat img = twoColours({100, 100, 100}, {110, 102, 100});  // L1 distance 12
+  SwarmParams p;
+  p.particles = 4;
+  SwarmTracker t(p);
+  t.init(img, cv::Rect2d(20, 20, 20, 20));
+  const auto& particle = t.swarm()[0];
+  EXPECT_NEAR(t.attraction(particle, 30, 30), 1.0, 1e-12);              // its own colour
+  EXPECT_NEAR(t.attraction(particle, 21, 30), 1.0, 1e-12);
+  // A background pixel in its window (x = 19 is 1 pixel left of the patch).
+  EXPECT_NEAR(t.attraction(particle, 19, 25), std::exp(-12.0 / 5.0), 1e-12);
+}
+
+TEST(Attraction, ScentListTakesTheBestMatch) {
+  cv::Mat img(40, 40, CV_8UC3, cv::Scalar(0, 0, 0));
+  for (int x = 0; x < 40; ++x) img.col(x).setTo(cv::Scalar(x * 6, 0, 0));  // a ramp
+  SwarmParams p;
+  p.particles = 1;
+  p.scent_list_size = 8;
+  SwarmTracker t(p);
+  t.init(img, cv::Rect2d(10, 10, 20, 20));
+  const auto& particle = t.swarm()[0];
+  double best = 0.0;
+  for (const auto& s : particle.scents)
+    best = std::max(best, std::exp(-std::abs(int(img.at<cv::Vec3b>(15, 25)[0]) - s.colour[0]) / 5.0));
+  ASSERT_EQ(particle.scents.size(), 8u);
+  EXPECT_NEAR(t.attraction(particle, 25, 15), best, 1e-12);
+  EXPECT_GT(best, std::exp(-6.0));
+}
+
+TEST(Intensity, ProductAndAverage) {
+  // On a step edge: gradient 1 there, 0 away from it.
+  cv::Mat img(40, 40, CV_8UC3, cv::Scalar(0, 0, 0));
+  img.colRange(20, 40).setTo(cv::Scalar(255, 255, 255));
+  SwarmParams p;
+  p.particles = 4;
+  p.intensity = kIntensityGradient | kIntensitySalient;
+  SwarmTracker t(p);
+  t.init(img, cv::Rect2d(10, 10, 20, 20));
+  // Away from the edge and from any corner: gradient 0, salient 0.5.
+  EXPECT_NEAR(t.intensity(12, 20), 0.0, 1e-12);
+  p.combination = IntensityCombination::Average;
+  t.setParams(p);
+  EXPECT_NEAR(t.intensity(12, 20), (0.0 + 0.5) / 2, 1e-12);
+  p.intensity = kIntensityInvertedGradient;
+  SwarmTracker inv(p);
+  inv.init(img, cv::Rect2d(10, 10, 20, 20));
+  EXPECT_NEAR(inv.intensity(12, 20), 1.0, 1e-12);
+  EXPECT_NEAR(inv.intensity(20, 20), 0.0, 1e-12);
+}
+
+TEST(SwarmTracker, LaysOutAboutTheRequestedParticlesInsideTheBox) {
+  cv::Mat img(100, 100, CV_8UC3, cv::Scalar(1, 2, 3));
+  SwarmParams p;
+  SwarmTracker t(p);
+  t.init(img, cv::Rect2d(10, 20, 40, 30));
+  EXPECT_NEAR(double(t.swarm().size()), 150.0, 15.0);
+  for (const auto& q : t.swarm()) {
+    EXPECT_GT(q.x.x(), 10);
+    EXPECT_LT(q.x.x(), 50);
+    EXPECT_GT(q.x.y(), 20);
+    EXPECT_LT(q.x.y(), 50);
+  }
+  // The tracker only asks for the area around the swarm.
+  const cv::Rect r = t.readRegion(img.size());
+  EXPECT_LT(r.area(), 60 * 50);
+  EXPECT_TRUE(r.contains(cv::Point(10, 20)));
+}
+
+TEST(SwarmTracker, FollowsAPatchThatJumps) {
+  cv::Mat a = twoColours({30, 200, 30}, {20, 20, 220});
+  SwarmParams p;
+  p.particles = 50;
+  SwarmTracker t(p);
+  t.init(a, cv::Rect2d(20, 20, 20, 20));
+  cv::Mat b(60, 60, CV_8UC3, cv::Scalar(30, 200, 30));
+  b(cv::Rect(24, 22, 20, 20)).setTo(cv::Scalar(20, 20, 220));  // moved by (4, 2)
+  Estimate e;
+  for (int i = 0; i < 10; ++i) e = t.update(b);
+  EXPECT_NEAR(e.centre.x, 34.0, 2.0);
+  EXPECT_NEAR(e.centre.y, 32.0, 2.0);
+  EXPECT_GT(e.confidence, 0.9);
+  EXPECT_FALSE(e.lost);
+}
+
+TEST(SwarmTracker, LosesATargetThatVanishes) {
+  cv::Mat a = twoColours({30, 200, 30}, {20, 20, 220});
+  SwarmTracker t;
+  t.setLossThresholds(0.25, 0.4);
+  t.init(a, cv::Rect2d(20, 20, 20, 20));
+  cv::Mat empty(60, 60, CV_8UC3, cv::Scalar(30, 200, 30));
+  Estimate e;
+  for (int i = 0; i < 5; ++i) e = t.update(empty);
+  EXPECT_LT(e.confidence, 0.05);
+  EXPECT_TRUE(e.lost);
+  for (int i = 0; i < 3; ++i) e = t.update(a);
+  EXPECT_FALSE(e.lost);
+}
+
+TEST(SwarmTracker, SameSeedSameTrack) {
+  SyntheticScene scene;
+  SwarmParams p;
+  p.weighting = Weighting::NoiseWave;
+  p.seed = 3;
+  SwarmTracker a(p), b(p);
+  cv::Mat f;
+  scene.render(0, f);
+  a.init(f, scene.box(0));
+  b.init(f, scene.box(0));
+  for (int i = 1; i < 30; ++i) {
+    scene.render(i, f);
+    const Estimate ea = a.update(f), eb = b.update(f);
+    ASSERT_EQ(ea.centre, eb.centre);
+  }
+}
+
+// The end-to-end criterion: the centre stays on the object on at least 95% of the frames of a
+// textured object moving over a textured background.
+class EndToEnd : public ::testing::TestWithParam<Weighting> {};
+
+TEST_P(EndToEnd, CentreStaysOnTheObject) {
+  SyntheticScene scene({320, 240}, {40, 40}, 5);
+  SwarmParams p;
+  p.weighting = GetParam();
+  SwarmTracker t(p);
+  cv::Mat f;
+  scene.render(0, f);
+  t.init(f, scene.box(0));
+  const int frames = 300;
+  int inside = 0;
+  for (int i = 1; i < frames; ++i) {
+    scene.render(i, f);
+    const Estimate e = t.update(f);
+    inside += scene.box(i).contains(e.centre);
+  }
+  EXPECT_GE(inside, 0.95 * (frames - 1));
+}
+
+INSTANTIATE_TEST_SUITE_P(Weights, EndToEnd,
+                         ::testing::Values(Weighting::Static, Weighting::NoiseWave));
