@@ -11,3 +11,13 @@ foreach name, src : core_tests
   exe = executable('test_' + name, src, dependencies : [core_dep, scene_dep, gtest_dep])
   test(name, exe, suite : 'core', timeout : 120)
 endforeach
+
+support_lib = static_library('gst-test-support', 'gst_test_support.cpp',
+  dependencies : [shell_dep, gstcheck_dep, gtest_dep])
+element_test_deps = [shell_dep, scene_dep, gstcheck_dep, gtest_dep]
+foreach name : ['frame_convert', 'element']
+  exe = executable('test_' + name, 'test_' + name + '.cpp',
+    link_with : support_lib, dependencies : element_test_deps)
+  test(name, exe, suite : 'element', timeout : 300,
+    env : ['GST_PLUGIN_SYSTEM_PATH_1_0=', 'GST_REGISTRY_UPDATE=no'])
+endforeach

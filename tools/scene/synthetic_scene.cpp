@@ -29,7 +29,8 @@ SyntheticScene::SyntheticScene(cv::Size frame, cv::Size object, unsigned seed) :
   object_ = texture(object, {40, 120, 220}, {30, 70, 30}, object.area() / 40, rng);
 }
 
-cv::Rect2d SyntheticScene::box(int t) const {
+cv::Rect2d SyntheticScene::box(int frame) const {
+  const double t = frame * speed_;
   const cv::Size f = background_.size(), o = object_.size();
   // A Lissajous path over most of the frame, at up to about 3 pixels per frame.
   const double ax = (f.width - o.width) * 0.4, ay = (f.height - o.height) * 0.4;

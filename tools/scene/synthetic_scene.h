@@ -16,11 +16,14 @@ class SyntheticScene {
   // When true, frames in [hide_from, hide_to) show no object (it has left the scene).
   void hide(int from, int to) { hide_from_ = from; hide_to_ = to; }
   bool visible(int t) const { return t < hide_from_ || t >= hide_to_; }
+  // Scales the object's speed along its path (1 = up to about 3 pixels per frame).
+  void setSpeed(double speed) { speed_ = speed; }
 
  private:
   cv::Mat background_, object_;
   unsigned seed_;
   int hide_from_ = -1, hide_to_ = -1;
+  double speed_ = 1.0;
 };
 
 }  // namespace swarmtrack

@@ -1,0 +1,331 @@
+// GstHarness tests of the swarmtrack element (and so of the shared tracker base).
+#include "gst_test_support.h"
+#include "synthetic_scene.h"
+
+using namespace swarmtrack;
+using namespace swarmtrack::test;
+
+namespace {
+
+class Element : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    registerElements();
+    h_ = gst_harness_new("swarmtrack");
+    bus_ = gst_bus_new();
+    gst_element_set_bus(h_->element, bus_);
+    setFormat(GST_VIDEO_FORMAT_BGRx, 320, 240);
+  }
+  void TearDown() override {
+    gst_harness_teardown(h_);
+    gst_object_unref(bus_);
+  }
+  void setFormat(GstVideoFormat f, int w, int ht, bool padded = false) {
+    info_ = makeInfo(f, w, ht, padded);
+    scene_ = SyntheticScene({w, ht}, {40, 40}, 1);
+    gst_harness_set_src_caps_str(h_, capsString(info_).c_str());
+  }
+  // Pushes frame t of the scene and returns what comes out (owned by the caller).
+  GstBuffer* push(int t) {
+    cv::Mat bgr;
+    scene_.render(t, bgr);
+    return gst_harness_push_and_pull(h_, makeBuffer(bgr, info_, t * GST_SECOND / 30));
+  }
+  void set(const char* prop, const char* value) {
+    gst_util_set_object_arg(G_OBJECT(h_->element), prop, value);
+  }
+  std::string roiOf(int t) {
+    const cv::Rect2d b = scene_.box(t);
+    return std::to_string(b.x) + "," + std::to_string(b.y) + "," + std::to_string(b.width) +
+           "," + std::to_string(b.height);
+  }
+  // Element messages named `name` waiting on the bus.
+  int countMessages(const char* name) {
+    int n = 0;
+    while (GstMessage* m = gst_bus_pop_filtered(bus_, GST_MESSAGE_ELEMENT)) {
+      if (gst_structure_has_name(gst_message_get_structure(m), name)) ++n;
+      gst_message_unref(m);
+    }
+    return n;
+  }
+  bool popWarning(std::string* text) {
+    GstMessage* m = gst_bus_pop_filtered(bus_, GST_MESSAGE_WARNING);
+    if (!m) return false;
+    GError* err = nullptr;
+    gst_message_parse_warning(m, &err, nullptr);
+    *text = err->message;
+    g_error_free(err);
+    gst_message_unref(m);
+    return true;
+  }
+
+  GstHarness* h_ = nullptr;
+  GstBus* bus_ = nullptr;
+  GstVideoInfo info_;
+  SyntheticScene scene_;
+};
+
+bool centreInside(GstVideoRegionOfInterestMeta* m, const cv::Rect2d& truth) {
+  return truth.contains(cv::Point2d(roiParam(m, "centre-x"), roiParam(m, "centre-y")));
+}
+
+}  // namespace
+
+TEST_F(Element, PassesBuffersUntouchedWithoutATarget) {
+  GstBuffer* out = push(0);
+  EXPECT_EQ(roiMeta(out), nullptr);
+  EXPECT_EQ(gst_buffer_get_swarmtrack_particle_meta(out), nullptr);
+  gst_buffer_unref(out);
+}
+
+TEST_F(Element, MetadataOnEveryBuffer) {
+  set("roi", roiOf(0).c_str());
+  for (int t = 0; t < 60; ++t) {
+    GstBuffer* out = push(t);
+    GstVideoRegionOfInterestMeta* m = roiMeta(out);
+    ASSERT_NE(m, nullptr) << "frame " << t;
+    EXPECT_STREQ(g_quark_to_string(m->roi_type), "swarmtrack");
+    EXPECT_EQ(m->id, 1);
+    const double conf = roiParam(m, "confidence");
+    EXPECT_GE(conf, 0.0);
+    EXPECT_LE(conf, 1.0);
+    EXPECT_FALSE(roiParam(m, "lost"));
+    EXPECT_FALSE(std::isnan(roiParam(m, "velocity-x")));
+    EXPECT_TRUE(centreInside(m, scene_.box(t))) << "frame " << t;
+    GstSwarmtrackParticleMeta* pm = gst_buffer_get_swarmtrack_particle_meta(out);
+    ASSERT_NE(pm, nullptr);
+    EXPECT_EQ(pm->track_id, 1u);
+    EXPECT_NEAR(pm->n_particles, 150, 15);
+    for (guint i = 0; i < pm->n_particles; ++i) {
+      ASSERT_GE(pm->particles[i].weight, 0.f);
+      ASSERT_LE(pm->particles[i].weight, 1.f);
+    }
+    // The meta survives a copy.
+    GstBuffer* copy = gst_buffer_copy(out);
+    GstSwarmtrackParticleMeta* cm = gst_buffer_get_swarmtrack_particle_meta(copy);
+    ASSERT_NE(cm, nullptr);
+    ASSERT_EQ(cm->n_particles, pm->n_particles);
+    EXPECT_EQ(cm->particles[3].x, pm->particles[3].x);
+    EXPECT_NE(cm->particles, pm->particles);
+    gst_buffer_unref(copy);
+    gst_buffer_unref(out);
+  }
+}
+
+TEST_F(Element, RetargetByPropertyWhilePlaying) {
+  set("roi", roiOf(0).c_str());
+  for (int t = 0; t < 5; ++t) gst_buffer_unref(push(t));
+  set("roi", "10,20,30,40");
+  GstBuffer* out = push(5);
+  GstVideoRegionOfInterestMeta* m = roiMeta(out);
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->id, 2);  // a new track
+  EXPECT_EQ(m->x, 10u);
+  EXPECT_EQ(m->y, 20u);
+  EXPECT_EQ(m->w, 30u);
+  EXPECT_EQ(m->h, 40u);
+  gst_buffer_unref(out);
+  gchar* roi = nullptr;
+  g_object_get(h_->element, "roi", &roi, NULL);
+  EXPECT_STREQ(roi, "10,20,30,40");
+  g_free(roi);
+}
+
+TEST_F(Element, RetargetBySignalAndReset) {
+  gst_buffer_unref(push(0));
+  g_signal_emit_by_name(h_->element, "set-target", 50.0, 60.0, 20.0, 10.0);
+  GstBuffer* out = push(1);
+  ASSERT_NE(roiMeta(out), nullptr);
+  EXPECT_EQ(roiMeta(out)->x, 50u);
+  EXPECT_EQ(roiMeta(out)->id, 1);
+  gst_buffer_unref(out);
+  g_signal_emit_by_name(h_->element, "set-target", 100.0, 60.0, 20.0, 10.0);
+  out = push(2);
+  EXPECT_EQ(roiMeta(out)->id, 2);
+  gst_buffer_unref(out);
+  g_signal_emit_by_name(h_->element, "reset");
+  out = push(3);
+  EXPECT_EQ(roiMeta(out), nullptr);
+  gst_buffer_unref(out);
+}
+
+TEST_F(Element, FlushStartsTheTrackAgain) {
+  set("roi", roiOf(0).c_str());
+  set("draw", "trails");
+  for (int t = 0; t < 20; ++t) gst_buffer_unref(push(t));
+  GstBuffer* before = push(20);
+  EXPECT_LT(roiParam(roiMeta(before), "confidence"), 1.0);  // tracking, not initialising
+  gst_buffer_unref(before);
+  ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_start()));
+  ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_stop(TRUE)));
+  GstSegment seg;
+  gst_segment_init(&seg, GST_FORMAT_TIME);
+  gst_harness_push_event(h_, gst_event_new_segment(&seg));
+  GstBuffer* after = push(21);
+  GstVideoRegionOfInterestMeta* m = roiMeta(after);
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(roiParam(m, "confidence"), 1.0);  // re-initialised on this frame
+  EXPECT_EQ(roiParam(m, "velocity-x"), 0.0);
+  EXPECT_EQ(m->id, 1);                         // the same target
+  EXPECT_TRUE(centreInside(m, scene_.box(21)));
+  gst_buffer_unref(after);
+}
+
+TEST_F(Element, MalformedRoiWarnsAndKeepsTheTarget) {
+  set("roi", "10,20,30,40");
+  gst_buffer_unref(push(0));
+  for (const char* bad : {"1,2,3", "a,b,c,d", "10,20,0,40", "10,20,30,-4", "1,2,3,4,5",
+                          "10;20;30;40", "nan,1,2,3", "1e400,0,5,5"}) {
+    set("roi", bad);
+    std::string text;
+    ASSERT_TRUE(popWarning(&text)) << bad;
+    EXPECT_NE(text.find(bad), std::string::npos) << text;
+    gchar* roi = nullptr;
+    g_object_get(h_->element, "roi", &roi, NULL);
+    EXPECT_STREQ(roi, "10,20,30,40");
+    g_free(roi);
+  }
+  GstBuffer* out = push(1);
+  ASSERT_NE(roiMeta(out), nullptr);
+  EXPECT_EQ(roiMeta(out)->id, 1);  // still the first track
+  gst_buffer_unref(out);
+}
+
+TEST_F(Element, BoxPartlyOutsideIsClipped) {
+  set("roi", "-10,-20,40,50");
+  GstBuffer* out = push(0);
+  GstVideoRegionOfInterestMeta* m = roiMeta(out);
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->x, 0u);
+  EXPECT_EQ(m->y, 0u);
+  EXPECT_EQ(m->w, 30u);
+  EXPECT_EQ(m->h, 30u);
+  gst_buffer_unref(out);
+  set("roi", "300,200,100,100");
+  out = push(1);
+  EXPECT_EQ(roiMeta(out)->w, 20u);
+  EXPECT_EQ(roiMeta(out)->h, 40u);
+  gst_buffer_unref(out);
+}
+
+TEST_F(Element, BoxWhollyOutsideWarnsAndBuffersFlow) {
+  set("roi", "1000,1000,20,20");
+  GstBuffer* out = push(0);
+  ASSERT_NE(out, nullptr);
+  EXPECT_EQ(roiMeta(out), nullptr);
+  gst_buffer_unref(out);
+  std::string text;
+  ASSERT_TRUE(popWarning(&text));
+  EXPECT_NE(text.find("outside"), std::string::npos) << text;
+  out = push(1);  // still flowing, still not tracking
+  EXPECT_EQ(roiMeta(out), nullptr);
+  gst_buffer_unref(out);
+}
+
+TEST_F(Element, ResolutionChangeScalesTheBox) {
+  set("roi", roiOf(0).c_str());
+  for (int t = 0; t < 10; ++t) gst_buffer_unref(push(t));
+  GstBuffer* last = push(10);
+  const double x = roiMeta(last)->x, w = roiMeta(last)->w;
+  gst_buffer_unref(last);
+  setFormat(GST_VIDEO_FORMAT_BGRx, 640, 480);
+  GstBuffer* out = push(11);
+  GstVideoRegionOfInterestMeta* m = roiMeta(out);
+  ASSERT_NE(m, nullptr);
+  EXPECT_NEAR(m->w, 2 * w, 2);
+  EXPECT_NEAR(m->x, 2 * x, 2);
+  gst_buffer_unref(out);
+  for (int t = 12; t < 20; ++t) {
+    out = push(t);
+    ASSERT_NE(roiMeta(out), nullptr);
+    gst_buffer_unref(out);
+  }
+  setFormat(GST_VIDEO_FORMAT_I420, 81, 61);  // down to an odd, tiny size
+  for (int t = 20; t < 25; ++t) {
+    out = push(t);
+    ASSERT_NE(roiMeta(out), nullptr);
+    EXPECT_LE(roiMeta(out)->x + roiMeta(out)->w, 81u);
+    gst_buffer_unref(out);
+  }
+}
+
+TEST_F(Element, NoCopyWhenNothingIsDrawn) {
+  set("roi", roiOf(0).c_str());
+  // A twin buffer shares the memory, so any write mapping would have to copy it.
+  auto pushShared = [&](int t, GstMemory** shared) {
+    cv::Mat bgr;
+    scene_.render(t, bgr);
+    GstBuffer* in = makeBuffer(bgr, info_, t);
+    GstBuffer* twin = gst_buffer_copy(in);
+    *shared = gst_buffer_peek_memory(twin, 0);
+    GstBuffer* out = gst_harness_push_and_pull(h_, in);
+    EXPECT_EQ(out, in) << "the same buffer comes out";
+    EXPECT_NE(roiMeta(out), nullptr);
+    const bool same = gst_buffer_peek_memory(out, 0) == *shared;
+    gst_buffer_unref(out);
+    gst_buffer_unref(twin);
+    return same;
+  };
+  GstMemory* mem;
+  set("draw", "");
+  for (int t = 0; t < 3; ++t) EXPECT_TRUE(pushShared(t, &mem)) << "memory not copied";
+  // The same check sees the copy a drawing needs.
+  set("draw", "box");
+  EXPECT_FALSE(pushShared(3, &mem));
+}
+
+TEST_F(Element, PostsTrackLostAndFoundMessages) {
+  scene_.setSpeed(0.2);  // slow, so that it comes back within the swarm's reach
+  set("roi", roiOf(0).c_str());
+  set("post-messages", "true");
+  for (int t = 0; t < 10; ++t) gst_buffer_unref(push(t));
+  EXPECT_EQ(countMessages("swarmtrack"), 10);
+  set("post-messages", "false");
+  scene_.hide(10, 20);
+  for (int t = 10; t < 20; ++t) gst_buffer_unref(push(t));
+  // Drain: lost once while hidden, found once when back.
+  int lost = 0, found = 0, track = 0;
+  while (GstMessage* m = gst_bus_pop_filtered(bus_, GST_MESSAGE_ELEMENT)) {
+    const GstStructure* s = gst_message_get_structure(m);
+    lost += gst_structure_has_name(s, "swarmtrack-lost");
+    found += gst_structure_has_name(s, "swarmtrack-found");
+    track += gst_structure_has_name(s, "swarmtrack");
+    if (gst_structure_has_name(s, "swarmtrack-lost")) {
+      guint64 rt;
+      EXPECT_TRUE(gst_structure_get_uint64(s, "running-time", &rt));
+      EXPECT_TRUE(gst_structure_has_field(s, "confidence"));
+    }
+    gst_message_unref(m);
+  }
+  EXPECT_EQ(lost, 1);
+  EXPECT_EQ(track, 0);
+  for (int t = 20; t < 30 && !found; ++t) {
+    gst_buffer_unref(push(t));
+    found += countMessages("swarmtrack-found");
+  }
+  EXPECT_EQ(found, 1);
+}
+
+TEST_F(Element, TracksInEveryFormat) {
+  const GstVideoFormat formats[] = {GST_VIDEO_FORMAT_RGB,  GST_VIDEO_FORMAT_BGR,
+                                    GST_VIDEO_FORMAT_RGBx, GST_VIDEO_FORMAT_BGRx,
+                                    GST_VIDEO_FORMAT_xRGB, GST_VIDEO_FORMAT_xBGR,
+                                    GST_VIDEO_FORMAT_RGBA, GST_VIDEO_FORMAT_BGRA,
+                                    GST_VIDEO_FORMAT_ARGB, GST_VIDEO_FORMAT_ABGR,
+                                    GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_NV12};
+  for (GstVideoFormat f : formats) {
+    SCOPED_TRACE(gst_video_format_to_string(f));
+    setFormat(f, 318, 238, true);  // padded strides, width not a multiple of 4
+    set("draw", "box+centroid+particles+trails");
+    set("roi", roiOf(0).c_str());
+    int inside = 0;
+    for (int t = 0; t < 40; ++t) {
+      GstBuffer* out = push(t);
+      GstVideoRegionOfInterestMeta* m = roiMeta(out);
+      ASSERT_NE(m, nullptr);
+      inside += centreInside(m, scene_.box(t));
+      gst_buffer_unref(out);
+    }
+    EXPECT_GE(inside, 38);
+  }
+}

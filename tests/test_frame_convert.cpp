@@ -1,0 +1,124 @@
+// frameRegionToBgr and Overlay::render on every supported layout, with padded strides and odd
+// sizes, against GStreamer's own converter.
+#include <opencv2/imgproc.hpp>
+
+#include "frame_convert.h"
+#include "gst_test_support.h"
+#include "overlay.h"
+#include "synthetic_scene.h"
+
+using namespace swarmtrack;
+using namespace swarmtrack::test;
+
+namespace {
+
+const GstVideoFormat kFormats[] = {
+    GST_VIDEO_FORMAT_RGB,  GST_VIDEO_FORMAT_BGR,  GST_VIDEO_FORMAT_RGBx, GST_VIDEO_FORMAT_BGRx,
+    GST_VIDEO_FORMAT_xRGB, GST_VIDEO_FORMAT_xBGR, GST_VIDEO_FORMAT_RGBA, GST_VIDEO_FORMAT_BGRA,
+    GST_VIDEO_FORMAT_ARGB, GST_VIDEO_FORMAT_ABGR, GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_NV12};
+
+bool isYuv(GstVideoFormat f) { return f == GST_VIDEO_FORMAT_I420 || f == GST_VIDEO_FORMAT_NV12; }
+
+struct Case {
+  GstVideoFormat format;
+  int width, height;
+};
+
+std::string name(const ::testing::TestParamInfo<Case>& info) {
+  return std::string(gst_video_format_to_string(info.param.format)) + "_" +
+         std::to_string(info.param.width) + "x" + std::to_string(info.param.height);
+}
+
+std::vector<Case> cases() {
+  std::vector<Case> out;
+  for (GstVideoFormat f : kFormats) {
+    out.push_back({f, 150, 100});  // width not a multiple of 4, padded strides
+    out.push_back({f, 151, 99});   // odd sizes
+  }
+  return out;
+}
+
+class Layouts : public ::testing::TestWithParam<Case> {
+ protected:
+  void SetUp() override { registerElements(); }
+};
+
+}  // namespace
+
+TEST_P(Layouts, RegionConversionMatchesGStreamer) {
+  const Case c = GetParam();
+  SyntheticScene scene({c.width, c.height}, {30, 30}, 2);
+  cv::Mat bgr;
+  scene.render(0, bgr);
+  const GstVideoInfo info = makeInfo(c.format, c.width, c.height, true);
+  GstBuffer* buf = makeBuffer(bgr, info, 0);
+  const cv::Mat reference = toBgr(buf, info);  // GStreamer's view of the same buffer
+
+  GstVideoFrame frame;
+  ASSERT_TRUE(gst_video_frame_map(&frame, &info, buf, GST_MAP_READ));
+  cv::Mat out(c.height, c.width, CV_8UC3, cv::Scalar(0, 0, 0)), scratch;
+  // An odd region touching the right and bottom edges.
+  const cv::Rect region(13, 7, c.width - 13, c.height - 7);
+  frameRegionToBgr(&frame, region, out, scratch);
+  gst_video_frame_unmap(&frame);
+
+  cv::Mat diff;
+  cv::absdiff(out(region), reference(region), diff);
+  const double mean = cv::mean(diff.reshape(1))[0];
+  double worst;
+  cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
+  if (isYuv(c.format)) {
+    // Chroma upsampling differs between OpenCV and GStreamer at sharp colour edges; a swapped
+    // or misplaced plane would be far off (see FlatColoursExact for the strict check).
+    EXPECT_LT(mean, 5.0) << "worst " << worst;
+  } else {
+    EXPECT_EQ(worst, 0.0);
+  }
+  // Outside the region nothing was written (4:2:0 layouts may round it out to even bounds).
+  const int untouched = isYuv(c.format) ? 12 : 13;
+  EXPECT_EQ(cv::countNonZero(out(cv::Rect(0, 0, untouched, c.height)).reshape(1)), 0);
+  gst_buffer_unref(buf);
+}
+
+TEST_P(Layouts, FlatColoursExact) {
+  const Case c = GetParam();
+  for (const cv::Scalar& colour : {cv::Scalar(200, 30, 60), cv::Scalar(20, 220, 90)}) {
+    cv::Mat bgr(c.height, c.width, CV_8UC3, colour);
+    const GstVideoInfo info = makeInfo(c.format, c.width, c.height, true);
+    GstBuffer* buf = makeBuffer(bgr, info, 0);
+    GstVideoFrame frame;
+    ASSERT_TRUE(gst_video_frame_map(&frame, &info, buf, GST_MAP_READ));
+    cv::Mat out(c.height, c.width, CV_8UC3, cv::Scalar(0, 0, 0)), scratch;
+    frameRegionToBgr(&frame, cv::Rect(31, 17, 40, 33), out, scratch);
+    gst_video_frame_unmap(&frame);
+    const cv::Vec3b px = out.at<cv::Vec3b>(30, 50);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(px[k], colour[k], isYuv(c.format) ? 4 : 0) << k;
+    gst_buffer_unref(buf);
+  }
+}
+
+TEST_P(Layouts, OverlayDrawsInTheRightColour) {
+  const Case c = GetParam();
+  cv::Mat grey(c.height, c.width, CV_8UC3, cv::Scalar(128, 128, 128));
+  const GstVideoInfo info = makeInfo(c.format, c.width, c.height, true);
+  GstBuffer* buf = makeBuffer(grey, info, 0);
+  Overlay overlay;
+  overlay.rect(cv::Rect2d(20, 20, 60, 40), cv::Scalar(0, 255, 0), 4);   // green (RGB)
+  overlay.circle(cv::Point2d(110, 60), 6, cv::Scalar(255, 0, 0), -1);  // red, filled
+  GstVideoFrame frame;
+  ASSERT_TRUE(gst_video_frame_map(&frame, &info, buf, GST_MAP_READWRITE));
+  overlay.render(&frame);
+  gst_video_frame_unmap(&frame);
+  const cv::Mat out = toBgr(buf, info);
+  const cv::Vec3b edge = out.at<cv::Vec3b>(21, 50), inside = out.at<cv::Vec3b>(40, 50),
+                  dot = out.at<cv::Vec3b>(60, 110);
+  EXPECT_GT(edge[1], 200) << "green on the box edge";
+  EXPECT_LT(edge[2], 60);
+  EXPECT_LT(edge[0], 60);
+  EXPECT_NEAR(inside[1], 128, 3) << "untouched inside the box";
+  EXPECT_GT(dot[2], 200) << "red in the dot";
+  EXPECT_LT(dot[1], 60);
+  gst_buffer_unref(buf);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllFormats, Layouts, ::testing::ValuesIn(cases()), name);
