@@ -14,6 +14,7 @@ thread_dep = dependency('threads')
 inc = include_directories('include')
 
 subdir('src')
+subdir('tools/scene')
 subdir('gst')
 subdir('tools')
 if get_option('tests')

@@ -10,6 +10,7 @@ namespace {
 constexpr int kRules = 4;              // hunt, cohesion, alignment, separation
 constexpr double kTiringJump = 0.5;    // a jump longer than n * this tires the particle
 constexpr double kTiring = 0.25, kRecovery = 0.1;
+constexpr int kReferenceFrames = 10;  // frames that set the comfort level of a good track
 }  // namespace
 
 bool needsReinit(const SwarmParams& a, const SwarmParams& b) {
@@ -171,6 +172,7 @@ void SwarmTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
     const int px = std::clamp(int(p.x.x()), inside.x, inside.x + inside.width - 1);
     const int py = std::clamp(int(p.x.y()), inside.y, inside.y + inside.height - 1);
     p.scents.assign(1, scentAt(px, py));
+    p.comfort = 1.0;  // it sits on its prey
     for (int k = 1; k < params_.scent_list_size; ++k) {
       const int qx = std::clamp(px + offset(rng_), inside.x, inside.x + inside.width - 1);
       const int qy = std::clamp(py + offset(rng_), inside.y, inside.y + inside.height - 1);
@@ -182,15 +184,11 @@ void SwarmTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
         p.waves.emplace_back(rng_, params_.wave_min_step, params_.wave_max_step);
   }
 
-  // The comfort of a swarm sitting on its own preys is what confidence is measured against.
-  double total = 0.0;
-  for (Particle& p : swarm_) {
-    p.comfort = hunt(p.x, params_.window, 1, [&](int qx, int qy) {
-                  return interest(p, qx, qy, 1);
-                }).comfort;
-    total += p.comfort;
-  }
-  reference_comfort_ = std::max(1e-9, total / swarm_.size());
+  // Confidence compares the swarm's mean comfort with what it reached on the first frames it
+  // tracked: that level includes the video's own noise, which the init frame (every particle
+  // exactly on its prey) does not show.
+  reference_comfort_ = 0.0;
+  reference_frames_ = 0;
 }
 
 Estimate SwarmTracker::update(const cv::Mat& frame) {
@@ -278,7 +276,11 @@ Estimate SwarmTracker::estimate() {
   e.centre = {centre.x(), centre.y()};
   e.velocity = {c.velocity.x(), c.velocity.y()};
   e.dispersion = c.dispersion;
-  e.confidence = std::clamp(comfort / swarm_.size() / reference_comfort_, 0.0, 1.0);
+  const double mean_comfort = comfort / swarm_.size();
+  if (reference_frames_ < kReferenceFrames) {
+    reference_comfort_ += (mean_comfort - reference_comfort_) / ++reference_frames_;
+  }
+  e.confidence = std::clamp(mean_comfort / std::max(1e-9, reference_comfort_), 0.0, 1.0);
   // The swarm wanders over the object instead of outlining it, so the box keeps the size it
   // was given and follows the centroid.
   const cv::Rect2d frame(0, 0, frame_size_.width, frame_size_.height);

@@ -154,7 +154,7 @@ TEST_F(Element, FlushStartsTheTrackAgain) {
   set("draw", "trails");
   for (int t = 0; t < 20; ++t) gst_buffer_unref(push(t));
   GstBuffer* before = push(20);
-  EXPECT_LT(roiParam(roiMeta(before), "confidence"), 1.0);  // tracking, not initialising
+  EXPECT_NE(roiParam(roiMeta(before), "velocity-x"), 0.0);  // tracking, not initialising
   gst_buffer_unref(before);
   ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_start()));
   ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_stop(TRUE)));
@@ -166,6 +166,7 @@ TEST_F(Element, FlushStartsTheTrackAgain) {
   ASSERT_NE(m, nullptr);
   EXPECT_EQ(roiParam(m, "confidence"), 1.0);  // re-initialised on this frame
   EXPECT_EQ(roiParam(m, "velocity-x"), 0.0);
+  EXPECT_EQ(roiParam(m, "velocity-y"), 0.0);
   EXPECT_EQ(m->id, 1);                         // the same target
   EXPECT_TRUE(centreInside(m, scene_.box(21)));
   gst_buffer_unref(after);

@@ -1,4 +1,4 @@
-scene_lib = static_library('swarmtrack-scene', 'scene/synthetic_scene.cpp',
-  dependencies : [opencv_dep], pic : true)
-scene_dep = declare_dependency(link_with : scene_lib,
-  include_directories : include_directories('scene'), dependencies : [opencv_dep])
+gstapp_dep = dependency('gstreamer-app-1.0')
+executable('swarmtrack-render', 'render.cpp',
+  dependencies : [shell_dep, scene_dep, gstapp_dep],
+  install : true)

@@ -116,7 +116,8 @@ class SwarmTracker : public Tracker {
   std::vector<float> window_weights_;
   cv::Size frame_size_;
   cv::Size2d box_size_;
-  double reference_comfort_ = 1.0;
+  double reference_comfort_ = 0.0;
+  int reference_frames_ = 0;
   bool initialised_ = false;
 };
 
