@@ -21,3 +21,14 @@ foreach name : ['frame_convert', 'element']
   test(name, exe, suite : 'element', timeout : 300,
     env : ['GST_PLUGIN_SYSTEM_PATH_1_0=', 'GST_REGISTRY_UPDATE=no'])
 endforeach
+
+pipelines_test = executable('test_pipelines', 'test_pipelines.cpp',
+  dependencies : [gst_dep, gtest_dep],
+  cpp_args : ['-DSWARMTRACK_SOURCE_DIR="' + meson.project_source_root() + '"'])
+test('pipelines', pipelines_test, suite : 'user', timeout : 300, depends : gstswarmtrack,
+  env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])
+
+render_test = find_program('test_render.sh')
+test('main_job', render_test, suite : 'user', timeout : 300,
+  args : [swarmtrack_render.full_path()], depends : [gstswarmtrack, swarmtrack_render],
+  env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])

@@ -1,4 +1,4 @@
 gstapp_dep = dependency('gstreamer-app-1.0')
-executable('swarmtrack-render', 'render.cpp',
+swarmtrack_render = executable('swarmtrack-render', 'render.cpp',
   dependencies : [shell_dep, scene_dep, gstapp_dep],
   install : true)
