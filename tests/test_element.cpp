@@ -330,3 +330,26 @@ TEST_F(Element, TracksInEveryFormat) {
     EXPECT_GE(inside, 38);
   }
 }
+
+TEST_F(Element, PropertiesChangeWhilePlaying) {
+  set("roi", roiOf(0).c_str());
+  for (int t = 0; t < 5; ++t) gst_buffer_unref(push(t));
+  // A weight applies in place: same particles, same track.
+  set("cohesion", "0.5");
+  GstBuffer* out = push(5);
+  EXPECT_NEAR(gst_buffer_get_swarmtrack_particle_meta(out)->n_particles, 150, 15);
+  EXPECT_NE(roiParam(roiMeta(out), "velocity-x"), 0.0);  // not re-initialised
+  gst_buffer_unref(out);
+  // The particle count rebuilds the swarm from the current box, on the same track.
+  set("particles", "40");
+  out = push(6);
+  EXPECT_NEAR(gst_buffer_get_swarmtrack_particle_meta(out)->n_particles, 40, 6);
+  EXPECT_EQ(roiMeta(out)->id, 1);
+  EXPECT_TRUE(centreInside(roiMeta(out), scene_.box(6)));
+  gst_buffer_unref(out);
+  for (int t = 7; t < 30; ++t) {
+    out = push(t);
+    EXPECT_TRUE(centreInside(roiMeta(out), scene_.box(t))) << t;
+    gst_buffer_unref(out);
+  }
+}

@@ -89,6 +89,7 @@ TEST(SwarmTracker, FollowsAPatchThatJumps) {
   cv::Mat a = twoColours({30, 200, 30}, {20, 20, 220});
   SwarmParams p;
   p.particles = 50;
+  p.weighting = Weighting::Static;  // noise waves let it wander inside a flat patch
   SwarmTracker t(p);
   t.init(a, cv::Rect2d(20, 20, 20, 20));
   cv::Mat b(60, 60, CV_8UC3, cv::Scalar(30, 200, 30));

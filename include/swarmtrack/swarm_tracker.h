@@ -46,7 +46,7 @@ struct SwarmParams {
   double cohesion = 0.3;                // w2
   double alignment = 0.5;               // w3
   double separation = 0.01;             // w4
-  Weighting weighting = Weighting::Static;
+  Weighting weighting = Weighting::NoiseWave;        // best in 6.1.2 and here (see README)
   double wave_min_step = 0.02;          // noise wave section lengths: 5..50 frames
   double wave_max_step = 0.2;
   Preprocess preprocess = Preprocess::None;      // 4.7.1
