@@ -1,5 +1,6 @@
 #include "gstswarmtrack.h"
 
+#include "property_helpers.h"
 #include "swarmtrack/swarm_tracker.h"
 
 GST_DEBUG_CATEGORY_STATIC (gst_swarmtrack_debug);
@@ -17,39 +18,25 @@ GST_ELEMENT_REGISTER_DEFINE (swarmtrack, "swarmtrack", GST_RANK_NONE, GST_TYPE_S
 
 /* ---- enum and flag types ---- */
 
-#define DEFINE_GTYPE(func, kind, name, ...) \
-  static GType func (void) { \
-    static GType type = 0; \
-    static const G##kind##Value values[] = { __VA_ARGS__, {0, NULL, NULL} }; \
-    if (g_once_init_enter (&type)) { \
-      GType t = g_##kind##_register_static (name, values); \
-      g_once_init_leave (&type, t); \
-    } \
-    return type; \
-  }
-
-#define g_Flags_register_static g_flags_register_static
-#define g_Enum_register_static g_enum_register_static
-
-DEFINE_GTYPE (scent_flags_get_type, Flags, "GstSwarmtrackScent",
+SWARMTRACK_DEFINE_GTYPE (scent_flags_get_type, flags, Flags, "GstSwarmtrackScent",
     {swarmtrack::kScentColour, "RGB colour", "colour"},
     {swarmtrack::kScentLbp, "Simplified LBP texture code", "lbp"},
     {swarmtrack::kScentGradient, "Sobel gradient magnitude", "gradient"},
     {swarmtrack::kScentLaplacian, "Laplacian zero crossings (gradient above 16)", "laplacian"})
-DEFINE_GTYPE (intensity_flags_get_type, Flags, "GstSwarmtrackIntensity",
+SWARMTRACK_DEFINE_GTYPE (intensity_flags_get_type, flags, Flags, "GstSwarmtrackIntensity",
     {swarmtrack::kIntensityGradient, "Gradient magnitude", "gradient"},
     {swarmtrack::kIntensityInvertedGradient, "1 - gradient magnitude", "inverted-gradient"},
     {swarmtrack::kIntensityMotion, "1 + frame difference", "motion"},
     {swarmtrack::kIntensitySalient, "Halved away from KLT points", "salient"},
     {swarmtrack::kIntensityPheromone, "1 + pheromone concentration", "pheromone"})
-DEFINE_GTYPE (combination_get_type, Enum, "GstSwarmtrackCombination",
+SWARMTRACK_DEFINE_GTYPE (combination_get_type, enum, Enum, "GstSwarmtrackCombination",
     {int (swarmtrack::IntensityCombination::Product), "Product of intensities (4.11)", "product"},
     {int (swarmtrack::IntensityCombination::Average), "Mean of intensities (4.12)", "average"})
-DEFINE_GTYPE (weighting_get_type, Enum, "GstSwarmtrackWeighting",
+SWARMTRACK_DEFINE_GTYPE (weighting_get_type, enum, Enum, "GstSwarmtrackWeighting",
     {int (swarmtrack::Weighting::Static), "The rule weights as set", "static"},
     {int (swarmtrack::Weighting::NoiseWave),
         "Per particle and rule, a smooth random wave with the set weight as mean", "noise-wave"})
-DEFINE_GTYPE (preprocess_get_type, Enum, "GstSwarmtrackPreprocess",
+SWARMTRACK_DEFINE_GTYPE (preprocess_get_type, enum, Enum, "GstSwarmtrackPreprocess",
     {int (swarmtrack::Preprocess::None), "None", "none"},
     {int (swarmtrack::Preprocess::Gaussian), "Gaussian blur as wide as the window", "gaussian"},
     {int (swarmtrack::Preprocess::Median), "5x5 median", "median"},
@@ -64,47 +51,42 @@ enum {
   PROP_FIRST_NUMERIC,
 };
 
-struct NumericProperty {
-  const char *name, *nick, *blurb;
-  double min, max;
-  double SwarmParams::*real;    // one of these two is set
-  int SwarmParams::*integer;
-};
-
+using NumericProperty = swarmtrack::NumericProperty < SwarmParams >;
 static const NumericProperty numeric[] = {
-  {"particles", "Particles", "About how many particles make the swarm", 1, 20000,
-      nullptr, &SwarmParams::particles},
-  {"window", "Window", "Side n of each particle's hunting window, pixels (odd)", 3, 101,
-      nullptr, &SwarmParams::window},
-  {"scent-list-size", "Scent list size", "Scents each particle remembers", 1, 16,
-      nullptr, &SwarmParams::scent_list_size},
+  {"particles", "Particles", "About how many particles make the swarm", 1, 20000, true,
+      SWARMTRACK_FIELD (SwarmParams, particles)},
+  {"window", "Window", "Side n of each particle's hunting window, pixels (odd)", 3, 101, true,
+      SWARMTRACK_FIELD (SwarmParams, window)},
+  {"scent-list-size", "Scent list size", "Scents each particle remembers", 1, 16, true,
+      SWARMTRACK_FIELD (SwarmParams, scent_list_size)},
   {"pyramid-levels", "Pyramid levels",
-      "Uncomfortable particles search up to 2^levels wider windows (0 = off)", 0, 4,
-      nullptr, &SwarmParams::pyramid_levels},
+      "Uncomfortable particles search up to 2^levels wider windows (0 = off)", 0, 4, true,
+      SWARMTRACK_FIELD (SwarmParams, pyramid_levels)},
   {"delta", "Delta", "Scent bandwidth on the RGB scale: lower is more selective", 0.1, 255,
-      &SwarmParams::delta, nullptr},
+      false, SWARMTRACK_FIELD (SwarmParams, delta)},
   {"salient-radius", "Salient radius", "Salient point neighbourhood lambda, pixels", 0.5, 50,
-      &SwarmParams::salient_radius, nullptr},
-  {"momentum", "Momentum", "w0: fraction of the previous velocity kept", 0, 1,
-      &SwarmParams::momentum, nullptr},
-  {"hunt", "Hunt weight", "w1: pull towards the preys", 0, 10, &SwarmParams::hunt, nullptr},
+      false, SWARMTRACK_FIELD (SwarmParams, salient_radius)},
+  {"momentum", "Momentum", "w0: fraction of the previous velocity kept", 0, 1, false,
+      SWARMTRACK_FIELD (SwarmParams, momentum)},
+  {"hunt", "Hunt weight", "w1: pull towards the preys", 0, 10, false,
+      SWARMTRACK_FIELD (SwarmParams, hunt)},
   {"cohesion", "Cohesion weight", "w2: pull towards the flockmates' weighted centre", 0, 10,
-      &SwarmParams::cohesion, nullptr},
+      false, SWARMTRACK_FIELD (SwarmParams, cohesion)},
   {"alignment", "Alignment weight", "w3: follow the flockmates' weighted velocity", 0, 10,
-      &SwarmParams::alignment, nullptr},
+      false, SWARMTRACK_FIELD (SwarmParams, alignment)},
   {"separation", "Separation weight", "w4: push away from flockmates closer than n/2", 0, 10,
-      &SwarmParams::separation, nullptr},
+      false, SWARMTRACK_FIELD (SwarmParams, separation)},
   {"exploration", "Exploration",
       "Random steps of up to this many half-windows for particles without comfort (0 = off)",
-      0, 10, &SwarmParams::exploration, nullptr},
+      0, 10, false, SWARMTRACK_FIELD (SwarmParams, exploration)},
   {"evaporation", "Evaporation", "Fraction of the pheromones that evaporates each frame", 0, 1,
-      &SwarmParams::evaporation, nullptr},
+      false, SWARMTRACK_FIELD (SwarmParams, evaporation)},
   {"wave-min-step", "Noise wave minimum step",
-      "Noise-wave weights: the slowest change per frame (1/longest section)", 0.001, 1,
-      &SwarmParams::wave_min_step, nullptr},
+      "Noise-wave weights: the slowest change per frame (1/longest section)", 0.001, 1, false,
+      SWARMTRACK_FIELD (SwarmParams, wave_min_step)},
   {"wave-max-step", "Noise wave maximum step",
-      "Noise-wave weights: the fastest change per frame (1/shortest section)", 0.001, 1,
-      &SwarmParams::wave_max_step, nullptr},
+      "Noise-wave weights: the fastest change per frame (1/shortest section)", 0.001, 1, false,
+      SWARMTRACK_FIELD (SwarmParams, wave_max_step)},
 };
 static constexpr guint kNumeric = G_N_ELEMENTS (numeric);
 
@@ -134,11 +116,7 @@ gst_swarmtrack_set_property (GObject * object, guint id, const GValue * value,
 
   GST_OBJECT_LOCK (self);
   if (id >= PROP_FIRST_NUMERIC && id < PROP_FIRST_NUMERIC + kNumeric) {
-    const NumericProperty & n = numeric[id - PROP_FIRST_NUMERIC];
-    if (n.real)
-      p.*n.real = g_value_get_double (value);
-    else
-      p.*n.integer = g_value_get_int (value);
+    swarmtrack::numeric_set (numeric[id - PROP_FIRST_NUMERIC], p, value);
   } else {
     switch (id) {
       case PROP_SCENT:
@@ -186,11 +164,7 @@ gst_swarmtrack_get_property (GObject * object, guint id, GValue * value, GParamS
 
   GST_OBJECT_LOCK (self);
   if (id >= PROP_FIRST_NUMERIC && id < PROP_FIRST_NUMERIC + kNumeric) {
-    const NumericProperty & n = numeric[id - PROP_FIRST_NUMERIC];
-    if (n.real)
-      g_value_set_double (value, p.*n.real);
-    else
-      g_value_set_int (value, p.*n.integer);
+    swarmtrack::numeric_get (numeric[id - PROP_FIRST_NUMERIC], p, value);
   } else {
     switch (id) {
       case PROP_SCENT: g_value_set_flags (value, p.scent); break;
@@ -236,13 +210,9 @@ gst_swarmtrack_class_init (GstSwarmtrackClass * klass)
   base_class->create_tracker = create;
   base_class->configure_tracker = configure;
 
-  for (guint i = 0; i < kNumeric; ++i) {
-    const NumericProperty & n = numeric[i];
-    GParamSpec *spec = n.real
-        ? g_param_spec_double (n.name, n.nick, n.blurb, n.min, n.max, d.*n.real, rw)
-        : g_param_spec_int (n.name, n.nick, n.blurb, int (n.min), int (n.max), d.*n.integer, rw);
-    g_object_class_install_property (gobject_class, PROP_FIRST_NUMERIC + i, spec);
-  }
+  for (guint i = 0; i < kNumeric; ++i)
+    g_object_class_install_property (gobject_class, PROP_FIRST_NUMERIC + i,
+        swarmtrack::numeric_spec (numeric[i], d, rw));
   g_object_class_install_property (gobject_class, PROP_SCENT,
       g_param_spec_flags ("scent", "Scent", "Features that make a prey's scent",
           scent_flags_get_type (), d.scent, rw));

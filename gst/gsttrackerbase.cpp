@@ -52,6 +52,7 @@ struct State {
   cv::Size size;
   cv::Mat bgr, scratch;
   std::vector<swarmtrack::ParticleSample> particles;
+  std::vector<swarmtrack::LinkSample> links;
   swarmtrack::Overlay overlay;
 
   // Starts the current target again on the next frame, from `from`.
@@ -104,6 +105,8 @@ gst_tracker_draw_flags_get_type (void)
     {GST_TRACKER_DRAW_CENTROID, "The weighted centroid", "centroid"},
     {GST_TRACKER_DRAW_PARTICLES, "Every particle, coloured by its weight", "particles"},
     {GST_TRACKER_DRAW_TRAILS, "The centroid's recent path", "trails"},
+    {GST_TRACKER_DRAW_LINKS, "Links between particles, coloured by strain", "links"},
+    {GST_TRACKER_DRAW_MASSES, "Particles coloured by their mass", "masses"},
     {0, NULL, NULL}
   };
   if (g_once_init_enter (&type)) {
@@ -347,6 +350,14 @@ cv::Scalar weight_colour (float w)
   return cv::Scalar (255 * (1 - w), 255 * w, 0);
 }
 
+// White at rest, towards red when stretched and blue when compressed (full at 50%).
+cv::Scalar strain_colour (float strain)
+{
+  const double t = std::clamp (std::abs (strain) * 2.0, 0.0, 1.0);
+  return strain > 0 ? cv::Scalar (255, 255 * (1 - t), 255 * (1 - t))
+      : cv::Scalar (255 * (1 - t), 255 * (1 - t), 255);
+}
+
 void
 build_overlay (State & st, guint draw, const swarmtrack::Estimate & e)
 {
@@ -355,9 +366,20 @@ build_overlay (State & st, guint draw, const swarmtrack::Estimate & e)
   if (draw & GST_TRACKER_DRAW_TRAILS && st.trail.size () >= 2)
     o.polyline (std::vector < cv::Point2f > (st.trail.begin (), st.trail.end ()),
         cv::Scalar (0, 200, 255), 1);
-  if (draw & GST_TRACKER_DRAW_PARTICLES)
+  if (draw & GST_TRACKER_DRAW_LINKS)
+    for (const auto & l:st.links) {
+      const auto & a = st.particles[l.a], &b = st.particles[l.b];
+      o.polyline ({cv::Point2f (a.x, a.y), cv::Point2f (b.x, b.y)}, strain_colour (l.strain), 1);
+    }
+  if (draw & (GST_TRACKER_DRAW_PARTICLES | GST_TRACKER_DRAW_MASSES)) {
+    float heaviest = 0.f;
     for (const auto & p:st.particles)
-      o.circle (cv::Point2d (p.x, p.y), 1.5f, weight_colour (p.weight), cv::FILLED);
+      heaviest = std::max (heaviest, p.mass);
+    const bool by_mass = (draw & GST_TRACKER_DRAW_MASSES) && heaviest > 0.f;
+    for (const auto & p:st.particles)
+      o.circle (cv::Point2d (p.x, p.y), by_mass ? 2.5f : 1.5f,
+          weight_colour (by_mass ? p.mass / heaviest : p.weight), cv::FILLED);
+  }
   if (draw & GST_TRACKER_DRAW_BOX)
     o.rect (e.box, e.lost ? cv::Scalar (255, 40, 40) : cv::Scalar (40, 255, 40), 2);
   if (draw & GST_TRACKER_DRAW_CENTROID)
@@ -384,10 +406,16 @@ attach_meta (GstBuffer * buf, const gchar * name, const State & st,
           "velocity-y", G_TYPE_DOUBLE, e.velocity.y,
           "dispersion", G_TYPE_DOUBLE, e.dispersion, NULL));
 
-  GstSwarmtrackParticleMeta *pm =
-      gst_buffer_add_swarmtrack_particle_meta (buf, st.track_id, guint (st.particles.size ()));
-  for (size_t i = 0; i < st.particles.size (); ++i)
-    pm->particles[i] = {st.particles[i].x, st.particles[i].y, st.particles[i].weight};
+  GstSwarmtrackParticleMeta *pm = gst_buffer_add_swarmtrack_particle_meta (buf, st.track_id,
+      guint (st.particles.size ()), guint (st.links.size ()));
+  for (size_t i = 0; i < st.particles.size (); ++i) {
+    const auto & p = st.particles[i];
+    pm->particles[i] = {p.x, p.y, p.weight, p.mass};
+  }
+  for (size_t i = 0; i < st.links.size (); ++i) {
+    const auto & l = st.links[i];
+    pm->links[i] = {l.a, l.b, l.rest, l.strain};
+  }
 }
 
 GstStructure *
@@ -512,6 +540,7 @@ gst_tracker_base_transform_ip (GstBaseTransform * trans, GstBuffer * buf)
   r.lost_changed = e.lost != st.lost;
   st.lost = e.lost;
   st.tracker->particles (st.particles);
+  st.tracker->links (st.links);
   st.trail.emplace_back (float (e.centre.x), float (e.centre.y));
   if (st.trail.size () > kTrailLength)
     st.trail.pop_front ();

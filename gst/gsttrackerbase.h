@@ -21,6 +21,8 @@ typedef enum {
   GST_TRACKER_DRAW_CENTROID = (1 << 1),
   GST_TRACKER_DRAW_PARTICLES = (1 << 2),
   GST_TRACKER_DRAW_TRAILS = (1 << 3),
+  GST_TRACKER_DRAW_LINKS = (1 << 4),
+  GST_TRACKER_DRAW_MASSES = (1 << 5),
 } GstTrackerDrawFlags;
 
 GType gst_tracker_draw_flags_get_type (void);

@@ -1,9 +1,10 @@
 plugins_install_dir = get_option('libdir') / 'gstreamer-1.0'
 
 # The particle meta lives in a small library so applications can read it.
+libm = meson.get_compiler('c').find_library('m', required : false)
 meta_lib = library('gstswarmtrackmeta-1.0', 'particlemeta.c',
   include_directories : inc,
-  dependencies : [gst_dep, gstvideo_dep],
+  dependencies : [gst_dep, gstvideo_dep, libm],
   version : '0.1.0',
   install : true)
 meta_dep = declare_dependency(link_with : meta_lib, include_directories : inc,

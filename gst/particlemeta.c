@@ -1,6 +1,7 @@
 #include "gst/swarmtrack/particlemeta.h"
 
 #include <gst/video/video.h>
+#include <math.h>
 #include <string.h>
 
 GType
@@ -27,6 +28,8 @@ particle_meta_init (GstMeta * meta, gpointer params, GstBuffer * buffer)
   m->track_id = 0;
   m->n_particles = 0;
   m->particles = NULL;
+  m->n_links = 0;
+  m->links = NULL;
   return TRUE;
 }
 
@@ -36,7 +39,9 @@ particle_meta_free (GstMeta * meta, GstBuffer * buffer)
   GstSwarmtrackParticleMeta *m = (GstSwarmtrackParticleMeta *) meta;
   (void) buffer;
   g_free (m->particles);
+  g_free (m->links);
   m->particles = NULL;
+  m->links = NULL;
 }
 
 static gboolean
@@ -49,12 +54,12 @@ particle_meta_transform (GstBuffer * dest, GstMeta * meta, GstBuffer * buffer,
 
   if (GST_META_TRANSFORM_IS_COPY (type)) {
     dst = gst_buffer_add_swarmtrack_particle_meta (dest, src->track_id,
-        src->n_particles);
+        src->n_particles, src->n_links);
     if (!dst)
       return FALSE;
-    if (src->n_particles)
-      memcpy (dst->particles, src->particles,
-          src->n_particles * sizeof (GstSwarmtrackParticle));
+    memcpy (dst->particles, src->particles,
+        src->n_particles * sizeof (GstSwarmtrackParticle));
+    memcpy (dst->links, src->links, src->n_links * sizeof (GstSwarmtrackLink));
     return TRUE;
   }
   if (GST_VIDEO_META_TRANSFORM_IS_SCALE (type)) {
@@ -66,13 +71,18 @@ particle_meta_transform (GstBuffer * dest, GstMeta * meta, GstBuffer * buffer,
     guint i;
 
     dst = gst_buffer_add_swarmtrack_particle_meta (dest, src->track_id,
-        src->n_particles);
+        src->n_particles, src->n_links);
     if (!dst)
       return FALSE;
     for (i = 0; i < src->n_particles; i++) {
+      dst->particles[i] = src->particles[i];
       dst->particles[i].x = (gfloat) (src->particles[i].x * sx);
       dst->particles[i].y = (gfloat) (src->particles[i].y * sy);
-      dst->particles[i].weight = src->particles[i].weight;
+    }
+    /* Rest lengths change with the geometry; strains do not (for uniform scaling). */
+    for (i = 0; i < src->n_links; i++) {
+      dst->links[i] = src->links[i];
+      dst->links[i].rest = (gfloat) (src->links[i].rest * sqrt (sx * sy));
     }
     return TRUE;
   }
@@ -96,7 +106,7 @@ gst_swarmtrack_particle_meta_get_info (void)
 
 GstSwarmtrackParticleMeta *
 gst_buffer_add_swarmtrack_particle_meta (GstBuffer * buffer, guint track_id,
-    guint n_particles)
+    guint n_particles, guint n_links)
 {
   GstSwarmtrackParticleMeta *m;
 
@@ -108,5 +118,7 @@ gst_buffer_add_swarmtrack_particle_meta (GstBuffer * buffer, guint track_id,
   m->track_id = track_id;
   m->n_particles = n_particles;
   m->particles = g_new0 (GstSwarmtrackParticle, n_particles ? n_particles : 1);
+  m->n_links = n_links;
+  m->links = g_new0 (GstSwarmtrackLink, n_links ? n_links : 1);
   return m;
 }

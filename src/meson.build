@@ -1,10 +1,15 @@
 core_sources = files(
   'feature_maps.cpp',
-  'loss_detector.cpp',
+  'layout.cpp',
   'noise_wave.cpp',
+  'patch_matcher.cpp',
   'pheromone_map.cpp',
+  'ragdoll.cpp',
+  'ragdoll_tracker.cpp',
   'steering.cpp',
   'swarm_tracker.cpp',
+  'tracker.cpp',
+  'view_bank.cpp',
 )
 
 core_lib = static_library('swarmtrack-core', core_sources,

@@ -10,7 +10,6 @@ namespace {
 constexpr int kRules = 4;              // hunt, cohesion, alignment, separation
 constexpr double kTiringJump = 0.5;    // a jump longer than n * this tires the particle
 constexpr double kTiring = 0.25, kRecovery = 0.1;
-constexpr int kReferenceFrames = 10;  // frames that set the comfort level of a good track
 }  // namespace
 
 bool needsReinit(const SwarmParams& a, const SwarmParams& b) {
@@ -184,11 +183,9 @@ void SwarmTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
         p.waves.emplace_back(rng_, params_.wave_min_step, params_.wave_max_step);
   }
 
-  // Confidence compares the swarm's mean comfort with what it reached on the first frames it
-  // tracked: that level includes the video's own noise, which the init frame (every particle
-  // exactly on its prey) does not show.
-  reference_comfort_ = 0.0;
-  reference_frames_ = 0;
+  // Confidence is the mean comfort against the level of the first tracked frames: the init
+  // frame, with every particle exactly on its prey, does not show the video's noise.
+  confidence_.reset();
 }
 
 Estimate SwarmTracker::update(const cv::Mat& frame) {
@@ -276,11 +273,7 @@ Estimate SwarmTracker::estimate() {
   e.centre = {centre.x(), centre.y()};
   e.velocity = {c.velocity.x(), c.velocity.y()};
   e.dispersion = c.dispersion;
-  const double mean_comfort = comfort / swarm_.size();
-  if (reference_frames_ < kReferenceFrames) {
-    reference_comfort_ += (mean_comfort - reference_comfort_) / ++reference_frames_;
-  }
-  e.confidence = std::clamp(mean_comfort / std::max(1e-9, reference_comfort_), 0.0, 1.0);
+  e.confidence = confidence_(comfort / swarm_.size());
   // The swarm wanders over the object instead of outlining it, so the box keeps the size it
   // was given and follows the centroid.
   const cv::Rect2d frame(0, 0, frame_size_.width, frame_size_.height);

@@ -116,8 +116,7 @@ class SwarmTracker : public Tracker {
   std::vector<float> window_weights_;
   cv::Size frame_size_;
   cv::Size2d box_size_;
-  double reference_comfort_ = 0.0;
-  int reference_frames_ = 0;
+  ConfidenceScale confidence_;
   bool initialised_ = false;
 };
 

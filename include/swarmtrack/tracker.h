@@ -21,6 +21,14 @@ struct ParticleSample {
   float x = 0.f;
   float y = 0.f;
   float weight = 0.f;  // the particle's own tracking quality, 0..1
+  float mass = 0.f;    // its mass in a ragdoll, relative (0 where particles have none)
+};
+
+// A distance constraint between two particles, as applications see it.
+struct LinkSample {
+  unsigned a = 0, b = 0;  // particle indices
+  float rest = 0.f;       // rest length, pixels
+  float strain = 0.f;     // (length - rest) / rest: > 0 stretched, < 0 compressed
 };
 
 // Lost/found decision with hysteresis, shared by every tracker: lost after `lost_frames`
@@ -40,6 +48,20 @@ class LossDetector {
   int below_ = 0;
 };
 
+// Turns a raw quality (mean comfort, mean match quality...) into a confidence in 0..1 by
+// comparing it with the level reached over the first frames of the track, which includes the
+// video's own noise and the target's own look.
+class ConfidenceScale {
+ public:
+  static constexpr int kFrames = 10;
+  void reset() { reference_ = 0.0; frames_ = 0; }
+  double operator()(double raw);
+
+ private:
+  double reference_ = 0.0;
+  int frames_ = 0;
+};
+
 class Tracker {
  public:
   virtual ~Tracker() = default;
@@ -56,6 +78,8 @@ class Tracker {
 
   // The particles after the last init/update.
   virtual void particles(std::vector<ParticleSample>& out) const = 0;
+  // The links between particles (none for trackers without structure).
+  virtual void links(std::vector<LinkSample>& out) const { out.clear(); }
 
   // When Estimate::lost turns on and off (see LossDetector).
   void setLossThresholds(double lost, double found, int frames = 3) {

@@ -11,13 +11,22 @@ typedef struct {
   gfloat x;       /* position in frame pixels */
   gfloat y;
   gfloat weight;  /* the particle's own tracking quality, 0..1 */
+  gfloat mass;    /* its mass in a ragdoll (relative); 0 for particles without mass */
 } GstSwarmtrackParticle;
+
+typedef struct {
+  guint a, b;     /* indices of the linked particles */
+  gfloat rest;    /* rest length, pixels */
+  gfloat strain;  /* (length - rest) / rest: > 0 stretched, < 0 compressed */
+} GstSwarmtrackLink;
 
 typedef struct {
   GstMeta meta;
   guint track_id;                    /* the id of the track's GstVideoRegionOfInterestMeta */
   guint n_particles;
   GstSwarmtrackParticle *particles;  /* n_particles entries, owned by the meta */
+  guint n_links;
+  GstSwarmtrackLink *links;          /* n_links entries (ragdolltrack), owned by the meta */
 } GstSwarmtrackParticleMeta;
 
 GType gst_swarmtrack_particle_meta_api_get_type (void);
@@ -26,9 +35,9 @@ GType gst_swarmtrack_particle_meta_api_get_type (void);
 const GstMetaInfo *gst_swarmtrack_particle_meta_get_info (void);
 #define GST_SWARMTRACK_PARTICLE_META_INFO (gst_swarmtrack_particle_meta_get_info ())
 
-/* Adds a meta with room for n_particles (contents zeroed). */
+/* Adds a meta with room for n_particles and n_links (contents zeroed). */
 GstSwarmtrackParticleMeta *gst_buffer_add_swarmtrack_particle_meta (GstBuffer *buffer,
-    guint track_id, guint n_particles);
+    guint track_id, guint n_particles, guint n_links);
 
 /* The first particle meta of the buffer, or NULL. Iterate with
  * gst_buffer_iterate_meta_filtered() and GST_SWARMTRACK_PARTICLE_META_API_TYPE for several. */

@@ -1,5 +1,7 @@
 #include "swarmtrack/tracker.h"
 
+#include <algorithm>
+
 namespace swarmtrack {
 
 bool LossDetector::update(double confidence) {
@@ -14,6 +16,11 @@ bool LossDetector::update(double confidence) {
     below_ = 0;
   }
   return lost_;
+}
+
+double ConfidenceScale::operator()(double raw) {
+  if (frames_ < kFrames) reference_ += (raw - reference_) / ++frames_;
+  return std::clamp(raw / std::max(1e-9, reference_), 0.0, 1.0);
 }
 
 }  // namespace swarmtrack

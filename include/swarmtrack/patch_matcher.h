@@ -1,0 +1,41 @@
+// The visual process of a ragdoll particle (thesis 5.4.2): colour templates of a fixed size,
+// searched by SSD in a window three times as large, both resampled from the frame so a search
+// costs the same at every patch scale.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+namespace swarmtrack {
+
+// A square patch of side `side` (frame pixels) centred at `centre`, resampled to size x size.
+// Parts outside the frame repeat the border.
+void samplePatch(const cv::Mat& frame, cv::Point2d centre, double side, int size, cv::Mat& out);
+
+struct SearchWindow {
+  cv::Mat pixels;      // (factor * template) pixels square, 8-bit BGR
+  cv::Point2d origin;  // frame position of the window's top-left corner
+  double scale = 1.0;  // frame pixels per window pixel
+  // Fills the window around `centre` for patches of `side` pixels.
+  void extract(const cv::Mat& frame, cv::Point2d centre, double side, int template_size,
+               int factor);
+};
+
+struct Match {
+  cv::Point2d at;      // frame position of the matched template's centre
+  double m1 = 0.0;     // global minimum (mean squared difference per channel value)
+  double m2 = 0.0;     // second-best local minimum (context), or the surface maximum
+};
+
+// Two best minima of an SSD surface: the global one (with its location) and the best other
+// local minimum farther than `exclusion` pixels from it.
+void twoBestMinima(const cv::Mat& surface, cv::Point* at, double* m1, double* m2,
+                   int exclusion = 2);
+
+// Matches one template in a window (TM_SQDIFF), with a sub-pixel refinement of the minimum.
+Match matchTemplate(const SearchWindow& window, const cv::Mat& view, cv::Mat& surface);
+
+// Matching quality in 0..1 from an SSD minimum (1 for a perfect match, 0.5 at an RMS
+// difference of 20 levels).
+inline double matchQuality(double m) { return 1.0 / (1.0 + m / 400.0); }
+
+}  // namespace swarmtrack

@@ -1,0 +1,80 @@
+// The sentient ragdoll of thesis chapter 5: template-matching particles held together by
+// distance constraints.
+#pragma once
+
+#include <vector>
+
+#include "swarmtrack/layout.h"
+#include "swarmtrack/patch_matcher.h"
+#include "swarmtrack/ragdoll.h"
+#include "swarmtrack/tracker.h"
+#include "swarmtrack/view_bank.h"
+
+namespace swarmtrack {
+
+// How a particle's mass follows its tracking quality (5.4.5).
+enum class MassPolicy { Matching, Utility, MatchingUtility, WorstView, LinkStress, Uniform };
+
+struct RagdollParams {
+  Layout layout = Layout::DelaunayGrid;
+  UpdatePolicy update = UpdatePolicy::Canonic;
+  MassPolicy mass = MassPolicy::WorstView;  // 6.2
+  int iterations = 5;                       // 6.2
+  int bank_capacity = 3;                    // 6.2
+  int template_size = 11;                   // 6.2
+  int search_factor = 3;                    // search window side / template side
+  bool adapt_scale = true;                  // 5.5: rest lengths follow uniform link strain
+  LayoutParams layout_params;
+};
+
+bool needsReinit(const RagdollParams& a, const RagdollParams& b);
+
+class RagdollTracker : public Tracker {
+ public:
+  explicit RagdollTracker(const RagdollParams& params = {});
+  void setParams(const RagdollParams& params);
+  const RagdollParams& params() const { return params_; }
+
+  void init(const cv::Mat& frame, const cv::Rect2d& box) override;
+  Estimate update(const cv::Mat& frame) override;
+  cv::Rect readRegion(const cv::Size& frame_size) const override;
+  void particles(std::vector<ParticleSample>& out) const override;
+  void links(std::vector<LinkSample>& out) const override;
+
+  const Body& body() const { return body_; }
+  double scale() const { return scale_; }
+  // Mean |strain| of the links: 0 when the ragdoll has its rest shape.
+  double meanStrain() const;
+
+  struct Visual {
+    ViewBank bank;
+    ContextRule rule;
+    double side = 0.0;      // patch side at scale 1, frame pixels
+    double quality = 1.0;   // matching quality of the best view, 0..1
+    double worst = 1.0;     // matching quality of the worst view
+    double usefulness = 0;  // utility of the best view
+    SearchWindow window;    // scratch, reused every frame
+    cv::Mat surface, patch;
+  };
+  const std::vector<Visual>& visuals() const { return visuals_; }
+
+ private:
+  void see(size_t i, const cv::Mat& frame);
+  void weigh();
+  void adaptScale();
+  Estimate estimate();
+
+  RagdollParams params_;
+  Body body_;
+  std::vector<Visual> visuals_;
+  std::vector<double> stress_;  // per particle, mean |strain| after the visual projection
+  cv::Size frame_size_;
+  cv::Size2d box_size_;
+  double size0_ = 1.0;
+  double scale_ = 1.0;
+  int now_ = 0;
+  bool initialised_ = false;
+  ConfidenceScale confidence_;
+};
+
+}  // namespace swarmtrack

@@ -1,0 +1,97 @@
+#include "swarmtrack/patch_matcher.h"
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace swarmtrack {
+
+namespace {
+
+// The integer square of side `side` around `centre`, read with replicated borders and
+// resampled to size x size (area averaging when shrinking, so small templates do not alias).
+void sampleSquare(const cv::Mat& frame, cv::Point2d centre, double side, int size, cv::Mat& out,
+                  cv::Point2d* origin, double* scale) {
+  const int s = std::max(1, int(std::lround(side)));
+  const cv::Rect r(int(std::lround(centre.x - s / 2.0)), int(std::lround(centre.y - s / 2.0)), s, s);
+  const cv::Rect inside = r & cv::Rect(0, 0, frame.cols, frame.rows);
+  *origin = cv::Point2d(r.x, r.y);
+  *scale = double(s) / size;
+  const int interp = s > size ? cv::INTER_AREA : cv::INTER_LINEAR;
+  if (inside == r) {
+    cv::resize(frame(r), out, cv::Size(size, size), 0, 0, interp);
+    return;
+  }
+  cv::Mat padded;
+  if (inside.empty()) {  // wholly outside: the nearest border pixel
+    const cv::Point near(std::clamp(r.x, 0, frame.cols - 1), std::clamp(r.y, 0, frame.rows - 1));
+    padded = cv::Mat(s, s, frame.type(), cv::Scalar(frame.at<cv::Vec3b>(near)));
+  } else {
+    cv::copyMakeBorder(frame(inside), padded, inside.y - r.y, r.br().y - inside.br().y,
+                       inside.x - r.x, r.br().x - inside.br().x, cv::BORDER_REPLICATE);
+  }
+  cv::resize(padded, out, cv::Size(size, size), 0, 0, interp);
+}
+
+// Vertex offset of a parabola through (-1, l), (0, c), (1, r).
+double parabola(double l, double c, double r) {
+  const double d = l - 2 * c + r;
+  return d > 1e-12 ? std::clamp(0.5 * (l - r) / d, -0.5, 0.5) : 0.0;
+}
+
+}  // namespace
+
+void samplePatch(const cv::Mat& frame, cv::Point2d centre, double side, int size, cv::Mat& out) {
+  cv::Point2d origin;
+  double scale;
+  sampleSquare(frame, centre, side, size, out, &origin, &scale);
+}
+
+void SearchWindow::extract(const cv::Mat& frame, cv::Point2d centre, double side,
+                           int template_size, int factor) {
+  sampleSquare(frame, centre, side * factor, template_size * factor, pixels, &origin, &scale);
+}
+
+void twoBestMinima(const cv::Mat& surface, cv::Point* at, double* m1, double* m2, int exclusion) {
+  double lo, hi;
+  cv::minMaxLoc(surface, &lo, &hi, at, nullptr);
+  *m1 = lo;
+  double second = hi;
+  for (int y = 0; y < surface.rows; ++y)
+    for (int x = 0; x < surface.cols; ++x) {
+      if (std::abs(x - at->x) <= exclusion && std::abs(y - at->y) <= exclusion) continue;
+      const float v = surface.at<float>(y, x);
+      if (v >= second) continue;
+      bool local = true;  // no smaller neighbour in its 3x3 neighbourhood
+      for (int j = -1; j <= 1 && local; ++j)
+        for (int i = -1; i <= 1; ++i) {
+          const int nx = x + i, ny = y + j;
+          if ((i || j) && nx >= 0 && ny >= 0 && nx < surface.cols && ny < surface.rows &&
+              surface.at<float>(ny, nx) < v) {
+            local = false;
+            break;
+          }
+        }
+      if (local) second = v;
+    }
+  *m2 = second;
+}
+
+Match matchTemplate(const SearchWindow& window, const cv::Mat& view, cv::Mat& surface) {
+  cv::matchTemplate(window.pixels, view, surface, cv::TM_SQDIFF);
+  surface *= 1.0 / double(view.total() * view.channels());
+  Match m;
+  cv::Point at;
+  twoBestMinima(surface, &at, &m.m1, &m.m2);
+  double dx = 0, dy = 0;
+  if (at.x > 0 && at.x + 1 < surface.cols)
+    dx = parabola(surface.at<float>(at.y, at.x - 1), m.m1, surface.at<float>(at.y, at.x + 1));
+  if (at.y > 0 && at.y + 1 < surface.rows)
+    dy = parabola(surface.at<float>(at.y - 1, at.x), m.m1, surface.at<float>(at.y + 1, at.x));
+  // The template's centre, in window pixels, mapped back to the frame.
+  m.at = window.origin + window.scale * cv::Point2d(at.x + dx + view.cols / 2.0,
+                                                    at.y + dy + view.rows / 2.0);
+  m.m1 = std::max(0.0, m.m1);
+  return m;
+}
+
+}  // namespace swarmtrack

@@ -1,0 +1,55 @@
+#include "swarmtrack/ragdoll.h"
+
+#include <cmath>
+
+namespace swarmtrack {
+
+void satisfy(BodyParticle& p, BodyParticle& q, double rest) {
+  const Vec2 delta = q.x - p.x;
+  const double length = delta.norm();
+  if (length < 1e-12) return;  // coincident: no direction to push along
+  const Vec2 correction = delta * ((length - rest) / length);
+  const bool pf = std::isinf(p.inv_mass), qf = std::isinf(q.inv_mass);
+  double share_p, share_q;
+  if (pf || qf) {  // followers take it all (half each when both follow)
+    share_p = pf ? (qf ? 0.5 : 1.0) : 0.0;
+    share_q = qf ? (pf ? 0.5 : 1.0) : 0.0;
+  } else {
+    const double total = p.inv_mass + q.inv_mass;
+    if (total <= 0.0) return;  // both immovable
+    share_p = p.inv_mass / total;
+    share_q = q.inv_mass / total;
+  }
+  p.x += share_p * correction;
+  q.x -= share_q * correction;
+}
+
+void Body::integrate(double dt) {
+  for (BodyParticle& p : particles) {
+    const Vec2 next = 2.0 * p.x - p.x_prev + p.a * dt * dt;
+    p.x_prev = p.x;
+    p.x = next;
+    p.a.setZero();
+  }
+}
+
+void Body::relax(int iterations) {
+  for (int it = 0; it < iterations; ++it)
+    for (const DistanceConstraint& c : links) satisfy(particles[c.p], particles[c.q], c.rest);
+}
+
+double Body::strain(size_t i) const {
+  const DistanceConstraint& c = links[i];
+  const double length = (particles[c.q].x - particles[c.p].x).norm();
+  return c.rest > 0.0 ? (length - c.rest) / c.rest : 0.0;
+}
+
+void Body::index() {
+  links_of_.assign(particles.size(), {});
+  for (size_t i = 0; i < links.size(); ++i) {
+    links_of_[links[i].p].push_back(int(i));
+    links_of_[links[i].q].push_back(int(i));
+  }
+}
+
+}  // namespace swarmtrack

@@ -1,0 +1,235 @@
+#include "swarmtrack/ragdoll_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/core/utility.hpp>
+
+namespace swarmtrack {
+
+namespace {
+constexpr double kScaleAgreement = 0.8;  // share of links that must strain the same way
+constexpr double kScaleDeadZone = 0.02;  // strain below this is noise
+constexpr double kScaleRate = 0.5;       // fraction of the common strain adopted per frame
+
+cv::Point2d toCv(const Vec2& v) { return {v.x(), v.y()}; }
+}  // namespace
+
+bool needsReinit(const RagdollParams& a, const RagdollParams& b) {
+  return a.layout != b.layout || a.update != b.update || a.bank_capacity != b.bank_capacity ||
+         a.template_size != b.template_size || a.search_factor != b.search_factor ||
+         a.layout_params.particle_fraction != b.layout_params.particle_fraction ||
+         a.layout_params.min_variance != b.layout_params.min_variance ||
+         a.layout_params.max_particles != b.layout_params.max_particles;
+}
+
+RagdollTracker::RagdollTracker(const RagdollParams& params) { setParams(params); }
+
+void RagdollTracker::setParams(const RagdollParams& params) {
+  params_ = params;
+  params_.template_size = std::max(3, params_.template_size | 1);
+  params_.search_factor = std::max(1, params_.search_factor);
+  params_.iterations = std::max(0, params_.iterations);
+}
+
+void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
+  CV_Assert(frame.type() == CV_8UC3);
+  const cv::Rect2d box = box_in & cv::Rect2d(0, 0, frame.cols, frame.rows);
+  CV_Assert(box.width > 0 && box.height > 0);
+  frame_size_ = frame.size();
+  box_size_ = box.size();
+  scale_ = 1.0;
+  now_ = 0;
+  confidence_.reset();
+  loss_.reset();
+
+  const LayoutResult layout = makeLayout(frame, box, params_.layout, params_.layout_params);
+  body_ = Body();
+  visuals_.assign(layout.points.size(), Visual{});
+  for (size_t i = 0; i < layout.points.size(); ++i) {
+    BodyParticle p;
+    p.x = p.x_prev = Vec2(layout.points[i].at.x, layout.points[i].at.y);
+    body_.particles.push_back(p);
+    Visual& v = visuals_[i];
+    v.bank = ViewBank(params_.bank_capacity, params_.update);
+    v.side = layout.points[i].side;
+    samplePatch(frame, layout.points[i].at, v.side, params_.template_size, v.patch);
+    v.bank.start(v.patch, now_);
+    // The first threshold comes from the view's own context on the first frame.
+    v.window.extract(frame, layout.points[i].at, v.side, params_.template_size,
+                     params_.search_factor);
+    const Match m = matchTemplate(v.window, v.bank.views()[0].pixels, v.surface);
+    v.rule.reset(m.m1, m.m2);
+  }
+  for (const auto& [a, b] : layout.links)
+    body_.links.push_back({a, b, (body_.particles[b].x - body_.particles[a].x).norm()});
+  body_.index();
+  stress_.assign(body_.particles.size(), 0.0);
+
+  Vec2 centre = Vec2::Zero();
+  for (const auto& p : body_.particles) centre += p.x;
+  centre /= double(body_.particles.size());
+  size0_ = 1e-6;
+  for (const auto& p : body_.particles) size0_ = std::max(size0_, (p.x - centre).norm());
+  initialised_ = true;
+}
+
+cv::Rect RagdollTracker::readRegion(const cv::Size& frame_size) const {
+  const cv::Rect frame(0, 0, frame_size.width, frame_size.height);
+  if (!initialised_) return frame;
+  cv::Rect region;
+  for (size_t i = 0; i < body_.particles.size(); ++i) {
+    const BodyParticle& p = body_.particles[i];
+    const Vec2 next = 2.0 * p.x - p.x_prev;  // where the Verlet step will put it
+    const int half = int(std::ceil(0.5 * visuals_[i].side * scale_ * params_.search_factor)) + 2;
+    const cv::Rect r(int(next.x()) - half, int(next.y()) - half, 2 * half, 2 * half);
+    region = region.empty() ? r : (region | r);
+  }
+  return region & frame;
+}
+
+// The particle's visual process: best view in the window around its predicted position,
+// context-based bank update, and the quality measures the masses use.
+void RagdollTracker::see(size_t i, const cv::Mat& frame) {
+  Visual& v = visuals_[i];
+  BodyParticle& p = body_.particles[i];
+  const double side = v.side * scale_;
+  v.window.extract(frame, toCv(p.x), side, params_.template_size, params_.search_factor);
+  const auto& views = v.bank.views();
+  Match best;
+  size_t best_index = 0;
+  double worst_m1 = -1.0;
+  for (size_t k = 0; k < views.size(); ++k) {
+    const Match m = matchTemplate(v.window, views[k].pixels, v.surface);
+    if (k == 0 || m.m1 < best.m1) {
+      best = m;
+      best_index = k;
+    }
+    worst_m1 = std::max(worst_m1, m.m1);
+  }
+  v.bank.use(best_index, now_);
+  v.quality = matchQuality(best.m1);
+  v.worst = matchQuality(worst_m1);
+  v.usefulness = utility(views[best_index], now_);
+  if (v.bank.policy() != UpdatePolicy::None && v.rule.shouldUpdate(best.m1, best.m2)) {
+    samplePatch(frame, best.at, side, params_.template_size, v.patch);
+    v.bank.add(v.patch, now_);
+    v.rule.reset(best.m1, best.m2);
+  }
+  p.x = Vec2(best.at.x, best.at.y);  // the external constraint: projected onto its match
+}
+
+void RagdollTracker::weigh() {
+  for (size_t i = 0; i < body_.particles.size(); ++i) {
+    double stress = 0.0;
+    const auto& mine = body_.linksOf(i);
+    for (int l : mine) stress += std::abs(body_.strain(size_t(l)));
+    stress_[i] = mine.empty() ? 0.0 : stress / mine.size();
+  }
+  for (size_t i = 0; i < body_.particles.size(); ++i) {
+    const Visual& v = visuals_[i];
+    const double u = v.usefulness / (1.0 + v.usefulness);  // utility, squashed to 0..1
+    double mass = 1.0;
+    switch (params_.mass) {
+      case MassPolicy::Matching: mass = v.quality; break;
+      case MassPolicy::Utility: mass = u; break;
+      case MassPolicy::MatchingUtility: mass = v.quality * u; break;
+      case MassPolicy::WorstView: mass = v.worst; break;
+      case MassPolicy::LinkStress: mass = 1.0 / (1.0 + 10.0 * stress_[i]); break;
+      case MassPolicy::Uniform: mass = 1.0; break;
+    }
+    body_.particles[i].inv_mass = 1.0 / std::max(1e-3, mass);
+  }
+}
+
+void RagdollTracker::adaptScale() {
+  if (!params_.adapt_scale || body_.links.size() < 3) return;
+  std::vector<double> strains(body_.links.size());
+  for (size_t i = 0; i < strains.size(); ++i) strains[i] = body_.strain(i);
+  std::vector<double> sorted = strains;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  if (std::abs(median) < kScaleDeadZone) return;
+  size_t agree = 0;
+  for (double s : strains) agree += (s > kScaleDeadZone && median > 0) ||
+                                    (s < -kScaleDeadZone && median < 0);
+  if (agree < kScaleAgreement * strains.size()) return;
+  const double factor = std::clamp(1.0 + kScaleRate * median, 0.9, 1.1);
+  if (scale_ * factor < 0.25 || scale_ * factor > 4.0) return;
+  scale_ *= factor;
+  for (auto& l : body_.links) l.rest *= factor;
+}
+
+Estimate RagdollTracker::update(const cv::Mat& frame) {
+  CV_Assert(initialised_ && frame.size() == frame_size_ && frame.type() == CV_8UC3);
+  ++now_;
+  body_.integrate();  // forces: none; Verlet carries each particle's velocity on
+  // The visual processes are independent: one per particle, in parallel.
+  cv::parallel_for_(cv::Range(0, int(body_.particles.size())), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) see(size_t(i), frame);
+  });
+  weigh();
+  adaptScale();
+  body_.relax(params_.iterations);
+  for (auto& p : body_.particles) {
+    p.x.x() = std::clamp(p.x.x(), 0.0, frame_size_.width - 1.0);
+    p.x.y() = std::clamp(p.x.y(), 0.0, frame_size_.height - 1.0);
+  }
+  return estimate();
+}
+
+Estimate RagdollTracker::estimate() {
+  Estimate e;
+  Vec2 centre = Vec2::Zero(), velocity = Vec2::Zero();
+  double quality = 0.0;
+  for (size_t i = 0; i < body_.particles.size(); ++i) {
+    centre += body_.particles[i].x;
+    velocity += body_.particles[i].x - body_.particles[i].x_prev;
+    quality += visuals_[i].quality;
+  }
+  const double n = double(body_.particles.size());
+  centre /= n;
+  velocity /= n;
+  double size = 0.0, spread = 0.0;
+  for (const auto& p : body_.particles) {
+    const double d = (p.x - centre).norm();
+    size = std::max(size, d);
+    spread += d * d;
+  }
+  // 6.2: centre = mean position, size = distance to the furthest particle. The box keeps the
+  // first box's proportions, scaled by how the size changed.
+  const double s = std::clamp(size / size0_, 0.25, 4.0);
+  e.centre = toCv(centre);
+  e.velocity = toCv(velocity);
+  e.dispersion = std::sqrt(spread / n);
+  e.box = cv::Rect2d(centre.x() - box_size_.width * s / 2, centre.y() - box_size_.height * s / 2,
+                     box_size_.width * s, box_size_.height * s) &
+          cv::Rect2d(0, 0, frame_size_.width, frame_size_.height);
+  e.confidence = confidence_(quality / n);
+  e.lost = loss_.update(e.confidence);
+  return e;
+}
+
+double RagdollTracker::meanStrain() const {
+  if (body_.links.empty()) return 0.0;
+  double sum = 0.0;
+  for (size_t i = 0; i < body_.links.size(); ++i) sum += std::abs(body_.strain(i));
+  return sum / body_.links.size();
+}
+
+void RagdollTracker::particles(std::vector<ParticleSample>& out) const {
+  out.resize(body_.particles.size());
+  for (size_t i = 0; i < out.size(); ++i) {
+    const BodyParticle& p = body_.particles[i];
+    out[i] = {float(p.x.x()), float(p.x.y()), float(visuals_[i].quality),
+              float(p.inv_mass > 0 && std::isfinite(p.inv_mass) ? 1.0 / p.inv_mass : 0.0)};
+  }
+}
+
+void RagdollTracker::links(std::vector<LinkSample>& out) const {
+  out.resize(body_.links.size());
+  for (size_t i = 0; i < out.size(); ++i)
+    out[i] = {unsigned(body_.links[i].p), unsigned(body_.links[i].q), float(body_.links[i].rest),
+              float(body_.strain(i))};
+}
+
+}  // namespace swarmtrack

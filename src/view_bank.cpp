@@ -1,0 +1,37 @@
+#include "swarmtrack/view_bank.h"
+
+namespace swarmtrack {
+
+void ViewBank::start(const cv::Mat& pixels, int now) {
+  views_.clear();
+  View v;
+  pixels.copyTo(v.pixels);
+  v.tp = 1;
+  v.to = now;
+  v.canonic = policy_ == UpdatePolicy::Canonic;
+  views_.push_back(std::move(v));
+}
+
+void ViewBank::add(const cv::Mat& pixels, int now) {
+  if (int(views_.size()) >= capacity_) {
+    int worst = -1;
+    for (size_t i = 0; i < views_.size(); ++i) {
+      if (views_[i].canonic) continue;
+      if (worst < 0 || utility(views_[i], now) < utility(views_[worst], now)) worst = int(i);
+    }
+    if (worst < 0) return;  // only the canonic view, and no room: keep it
+    views_.erase(views_.begin() + worst);
+  }
+  View v;
+  pixels.copyTo(v.pixels);
+  v.tp = 0;
+  v.to = now;
+  views_.push_back(std::move(v));
+}
+
+void ViewBank::use(size_t i, int now) {
+  views_[i].tp++;
+  views_[i].to = now;
+}
+
+}  // namespace swarmtrack
