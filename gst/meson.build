@@ -17,6 +17,7 @@ gst_shell_sources = files(
   'roi_parse.cpp',
   'gsttrackerbase.cpp',
   'gstswarmtrack.cpp',
+  'gstragdolltrack.cpp',
 )
 
 # Everything but plugin registration, so tests can link the same code.

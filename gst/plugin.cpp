@@ -1,11 +1,14 @@
 #include <gst/gst.h>
 
+#include "gstragdolltrack.h"
 #include "gstswarmtrack.h"
 
 static gboolean
 plugin_init (GstPlugin * plugin)
 {
-  return GST_ELEMENT_REGISTER (swarmtrack, plugin);
+  gboolean ok = GST_ELEMENT_REGISTER (swarmtrack, plugin);
+  ok &= GST_ELEMENT_REGISTER (ragdolltrack, plugin);
+  return ok;
 }
 
 #define PACKAGE "swarmtrack"

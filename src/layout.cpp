@@ -137,9 +137,10 @@ LayoutResult makeLayout(const cv::Mat& frame, const cv::Rect2d& box, Layout layo
     std::sort(keys.begin(), keys.end(),
               [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
     const float largest = float(std::min(box.width, box.height) * 0.5);
-    for (const auto& k : keys)  // the keypoint's scale gives its patch
-      candidates.push_back({k.pt + cv::Point2f(roi.tl()),
-                            std::clamp(k.size, std::min(side / 2, largest), largest)});
+    // The keypoint's scale gives its patch: twice its diameter, so the blob has context.
+    const float smallest = std::min(float(p.min_side), largest);
+    for (const auto& k : keys)
+      candidates.push_back({k.pt + cv::Point2f(roi.tl()), std::clamp(2 * k.size, smallest, largest)});
   }
   std::vector<LayoutPoint> usable;
   for (const auto& c : candidates)

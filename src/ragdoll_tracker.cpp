@@ -104,6 +104,7 @@ void RagdollTracker::see(size_t i, const cv::Mat& frame) {
       best = m;
       best_index = k;
     }
+    if (k == 0) v.first = matchQuality(m.m1);
     worst_m1 = std::max(worst_m1, m.m1);
   }
   v.bank.use(best_index, now_);
@@ -184,7 +185,7 @@ Estimate RagdollTracker::estimate() {
   for (size_t i = 0; i < body_.particles.size(); ++i) {
     centre += body_.particles[i].x;
     velocity += body_.particles[i].x - body_.particles[i].x_prev;
-    quality += visuals_[i].quality;
+    quality += visuals_[i].first;
   }
   const double n = double(body_.particles.size());
   centre /= n;
@@ -204,6 +205,8 @@ Estimate RagdollTracker::estimate() {
   e.box = cv::Rect2d(centre.x() - box_size_.width * s / 2, centre.y() - box_size_.height * s / 2,
                      box_size_.width * s, box_size_.height * s) &
           cv::Rect2d(0, 0, frame_size_.width, frame_size_.height);
+  // Confidence from the oldest views (canonic ones by default): an updated view can match
+  // a piece of background perfectly, the first frame's view only matches the object.
   e.confidence = confidence_(quality / n);
   e.lost = loss_.update(e.confidence);
   return e;

@@ -1,5 +1,6 @@
 #include "gst_test_support.h"
 
+#include "gstragdolltrack.h"
 #include "gstswarmtrack.h"
 
 namespace swarmtrack::test {
@@ -9,6 +10,7 @@ void registerElements() {
   if (done) return;
   gst_init(nullptr, nullptr);
   gst_element_register(nullptr, "swarmtrack", GST_RANK_NONE, GST_TYPE_SWARMTRACK);
+  gst_element_register(nullptr, "ragdolltrack", GST_RANK_NONE, GST_TYPE_RAGDOLLTRACK);
   done = true;
 }
 

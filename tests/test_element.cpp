@@ -1,4 +1,5 @@
-// GstHarness tests of the swarmtrack element (and so of the shared tracker base).
+// GstHarness tests of both elements (and so of the shared tracker base), and of what is
+// particular to each.
 #include "gst_test_support.h"
 #include "synthetic_scene.h"
 
@@ -7,11 +8,13 @@ using namespace swarmtrack::test;
 
 namespace {
 
-class Element : public ::testing::Test {
+class ElementTest : public ::testing::Test {
  protected:
+  virtual std::string factory() const = 0;
   void SetUp() override {
     registerElements();
-    h_ = gst_harness_new("swarmtrack");
+    name_ = factory();
+    h_ = gst_harness_new(name_.c_str());
     bus_ = gst_bus_new();
     gst_element_set_bus(h_->element, bus_);
     setFormat(GST_VIDEO_FORMAT_BGRx, 320, 240);
@@ -59,10 +62,30 @@ class Element : public ::testing::Test {
     return true;
   }
 
+  std::string message(const char* suffix = "") const { return name_ + suffix; }
+  bool isSwarm() const { return name_ == "swarmtrack"; }
+
+  std::string name_;
   GstHarness* h_ = nullptr;
   GstBus* bus_ = nullptr;
   GstVideoInfo info_;
   SyntheticScene scene_;
+};
+
+// Tests every element must pass, run for each.
+class Element : public ElementTest, public ::testing::WithParamInterface<const char*> {
+ protected:
+  std::string factory() const override { return GetParam(); }
+};
+
+class SwarmElement : public ElementTest {
+ protected:
+  std::string factory() const override { return "swarmtrack"; }
+};
+
+class RagdollElement : public ElementTest {
+ protected:
+  std::string factory() const override { return "ragdolltrack"; }
 };
 
 bool centreInside(GstVideoRegionOfInterestMeta* m, const cv::Rect2d& truth) {
@@ -71,20 +94,20 @@ bool centreInside(GstVideoRegionOfInterestMeta* m, const cv::Rect2d& truth) {
 
 }  // namespace
 
-TEST_F(Element, PassesBuffersUntouchedWithoutATarget) {
+TEST_P(Element, PassesBuffersUntouchedWithoutATarget) {
   GstBuffer* out = push(0);
   EXPECT_EQ(roiMeta(out), nullptr);
   EXPECT_EQ(gst_buffer_get_swarmtrack_particle_meta(out), nullptr);
   gst_buffer_unref(out);
 }
 
-TEST_F(Element, MetadataOnEveryBuffer) {
+TEST_P(Element, MetadataOnEveryBuffer) {
   set("roi", roiOf(0).c_str());
   for (int t = 0; t < 60; ++t) {
     GstBuffer* out = push(t);
     GstVideoRegionOfInterestMeta* m = roiMeta(out);
     ASSERT_NE(m, nullptr) << "frame " << t;
-    EXPECT_STREQ(g_quark_to_string(m->roi_type), "swarmtrack");
+    EXPECT_EQ(g_quark_to_string(m->roi_type), name_);
     EXPECT_EQ(m->id, 1);
     const double conf = roiParam(m, "confidence");
     EXPECT_GE(conf, 0.0);
@@ -95,7 +118,19 @@ TEST_F(Element, MetadataOnEveryBuffer) {
     GstSwarmtrackParticleMeta* pm = gst_buffer_get_swarmtrack_particle_meta(out);
     ASSERT_NE(pm, nullptr);
     EXPECT_EQ(pm->track_id, 1u);
-    EXPECT_NEAR(pm->n_particles, 150, 15);
+    if (isSwarm()) {
+      EXPECT_NEAR(pm->n_particles, 150, 15);
+      EXPECT_EQ(pm->n_links, 0u);
+    } else {  // a ragdoll: particles with masses, and links between them
+      EXPECT_GE(pm->n_particles, 9u);
+      EXPECT_GE(pm->n_links, pm->n_particles);
+      for (guint i = 0; i < pm->n_links; ++i) {
+        ASSERT_LT(pm->links[i].a, pm->n_particles);
+        ASSERT_LT(pm->links[i].b, pm->n_particles);
+        ASSERT_GT(pm->links[i].rest, 0.f);
+      }
+      for (guint i = 0; i < pm->n_particles; ++i) ASSERT_GT(pm->particles[i].mass, 0.f);
+    }
     for (guint i = 0; i < pm->n_particles; ++i) {
       ASSERT_GE(pm->particles[i].weight, 0.f);
       ASSERT_LE(pm->particles[i].weight, 1.f);
@@ -107,12 +142,14 @@ TEST_F(Element, MetadataOnEveryBuffer) {
     ASSERT_EQ(cm->n_particles, pm->n_particles);
     EXPECT_EQ(cm->particles[3].x, pm->particles[3].x);
     EXPECT_NE(cm->particles, pm->particles);
+    ASSERT_EQ(cm->n_links, pm->n_links);
+    if (pm->n_links) EXPECT_EQ(cm->links[pm->n_links - 1].b, pm->links[pm->n_links - 1].b);
     gst_buffer_unref(copy);
     gst_buffer_unref(out);
   }
 }
 
-TEST_F(Element, RetargetByPropertyWhilePlaying) {
+TEST_P(Element, RetargetByPropertyWhilePlaying) {
   set("roi", roiOf(0).c_str());
   for (int t = 0; t < 5; ++t) gst_buffer_unref(push(t));
   set("roi", "10,20,30,40");
@@ -131,7 +168,7 @@ TEST_F(Element, RetargetByPropertyWhilePlaying) {
   g_free(roi);
 }
 
-TEST_F(Element, RetargetBySignalAndReset) {
+TEST_P(Element, RetargetBySignalAndReset) {
   gst_buffer_unref(push(0));
   g_signal_emit_by_name(h_->element, "set-target", 50.0, 60.0, 20.0, 10.0);
   GstBuffer* out = push(1);
@@ -149,7 +186,7 @@ TEST_F(Element, RetargetBySignalAndReset) {
   gst_buffer_unref(out);
 }
 
-TEST_F(Element, FlushStartsTheTrackAgain) {
+TEST_P(Element, FlushStartsTheTrackAgain) {
   set("roi", roiOf(0).c_str());
   set("draw", "trails");
   for (int t = 0; t < 20; ++t) gst_buffer_unref(push(t));
@@ -172,7 +209,7 @@ TEST_F(Element, FlushStartsTheTrackAgain) {
   gst_buffer_unref(after);
 }
 
-TEST_F(Element, MalformedRoiWarnsAndKeepsTheTarget) {
+TEST_P(Element, MalformedRoiWarnsAndKeepsTheTarget) {
   set("roi", "10,20,30,40");
   gst_buffer_unref(push(0));
   for (const char* bad : {"1,2,3", "a,b,c,d", "10,20,0,40", "10,20,30,-4", "1,2,3,4,5",
@@ -192,7 +229,7 @@ TEST_F(Element, MalformedRoiWarnsAndKeepsTheTarget) {
   gst_buffer_unref(out);
 }
 
-TEST_F(Element, BoxPartlyOutsideIsClipped) {
+TEST_P(Element, BoxPartlyOutsideIsClipped) {
   set("roi", "-10,-20,40,50");
   GstBuffer* out = push(0);
   GstVideoRegionOfInterestMeta* m = roiMeta(out);
@@ -209,7 +246,7 @@ TEST_F(Element, BoxPartlyOutsideIsClipped) {
   gst_buffer_unref(out);
 }
 
-TEST_F(Element, BoxWhollyOutsideWarnsAndBuffersFlow) {
+TEST_P(Element, BoxWhollyOutsideWarnsAndBuffersFlow) {
   set("roi", "1000,1000,20,20");
   GstBuffer* out = push(0);
   ASSERT_NE(out, nullptr);
@@ -223,7 +260,7 @@ TEST_F(Element, BoxWhollyOutsideWarnsAndBuffersFlow) {
   gst_buffer_unref(out);
 }
 
-TEST_F(Element, ResolutionChangeScalesTheBox) {
+TEST_P(Element, ResolutionChangeScalesTheBox) {
   set("roi", roiOf(0).c_str());
   for (int t = 0; t < 10; ++t) gst_buffer_unref(push(t));
   GstBuffer* last = push(10);
@@ -250,7 +287,7 @@ TEST_F(Element, ResolutionChangeScalesTheBox) {
   }
 }
 
-TEST_F(Element, NoCopyWhenNothingIsDrawn) {
+TEST_P(Element, NoCopyWhenNothingIsDrawn) {
   set("roi", roiOf(0).c_str());
   // A twin buffer shares the memory, so any write mapping would have to copy it.
   auto pushShared = [&](int t, GstMemory** shared) {
@@ -275,12 +312,12 @@ TEST_F(Element, NoCopyWhenNothingIsDrawn) {
   EXPECT_FALSE(pushShared(3, &mem));
 }
 
-TEST_F(Element, PostsTrackLostAndFoundMessages) {
+TEST_P(Element, PostsTrackLostAndFoundMessages) {
   scene_.setSpeed(0.2);  // slow, so that it comes back within the swarm's reach
   set("roi", roiOf(0).c_str());
   set("post-messages", "true");
   for (int t = 0; t < 10; ++t) gst_buffer_unref(push(t));
-  EXPECT_EQ(countMessages("swarmtrack"), 10);
+  EXPECT_EQ(countMessages(message().c_str()), 10);
   set("post-messages", "false");
   scene_.hide(10, 20);
   for (int t = 10; t < 20; ++t) gst_buffer_unref(push(t));
@@ -288,10 +325,10 @@ TEST_F(Element, PostsTrackLostAndFoundMessages) {
   int lost = 0, found = 0, track = 0;
   while (GstMessage* m = gst_bus_pop_filtered(bus_, GST_MESSAGE_ELEMENT)) {
     const GstStructure* s = gst_message_get_structure(m);
-    lost += gst_structure_has_name(s, "swarmtrack-lost");
-    found += gst_structure_has_name(s, "swarmtrack-found");
-    track += gst_structure_has_name(s, "swarmtrack");
-    if (gst_structure_has_name(s, "swarmtrack-lost")) {
+    lost += gst_structure_has_name(s, message("-lost").c_str());
+    found += gst_structure_has_name(s, message("-found").c_str());
+    track += gst_structure_has_name(s, message().c_str());
+    if (gst_structure_has_name(s, message("-lost").c_str())) {
       guint64 rt;
       EXPECT_TRUE(gst_structure_get_uint64(s, "running-time", &rt));
       EXPECT_TRUE(gst_structure_has_field(s, "confidence"));
@@ -302,12 +339,12 @@ TEST_F(Element, PostsTrackLostAndFoundMessages) {
   EXPECT_EQ(track, 0);
   for (int t = 20; t < 30 && !found; ++t) {
     gst_buffer_unref(push(t));
-    found += countMessages("swarmtrack-found");
+    found += countMessages(message("-found").c_str());
   }
   EXPECT_EQ(found, 1);
 }
 
-TEST_F(Element, TracksInEveryFormat) {
+TEST_P(Element, TracksInEveryFormat) {
   const GstVideoFormat formats[] = {GST_VIDEO_FORMAT_RGB,  GST_VIDEO_FORMAT_BGR,
                                     GST_VIDEO_FORMAT_RGBx, GST_VIDEO_FORMAT_BGRx,
                                     GST_VIDEO_FORMAT_xRGB, GST_VIDEO_FORMAT_xBGR,
@@ -331,7 +368,7 @@ TEST_F(Element, TracksInEveryFormat) {
   }
 }
 
-TEST_F(Element, PropertiesChangeWhilePlaying) {
+TEST_F(SwarmElement, PropertiesChangeWhilePlaying) {
   set("roi", roiOf(0).c_str());
   for (int t = 0; t < 5; ++t) gst_buffer_unref(push(t));
   // A weight applies in place: same particles, same track.
@@ -353,3 +390,43 @@ TEST_F(Element, PropertiesChangeWhilePlaying) {
     gst_buffer_unref(out);
   }
 }
+
+TEST_F(RagdollElement, PropertiesChangeWhilePlaying) {
+  set("roi", roiOf(0).c_str());
+  for (int t = 0; t < 5; ++t) gst_buffer_unref(push(t));
+  set("iterations", "10");  // applies in place
+  GstBuffer* out = push(5);
+  const guint particles = gst_buffer_get_swarmtrack_particle_meta(out)->n_particles;
+  EXPECT_NE(roiParam(roiMeta(out), "velocity-x"), 0.0);
+  gst_buffer_unref(out);
+  set("layout", "rigid-grid");  // rebuilds the ragdoll from the current box
+  out = push(6);
+  GstSwarmtrackParticleMeta* pm = gst_buffer_get_swarmtrack_particle_meta(out);
+  EXPECT_EQ(roiMeta(out)->id, 1);
+  EXPECT_EQ(roiParam(roiMeta(out), "velocity-x"), 0.0);
+  EXPECT_GT(pm->n_links, 2 * pm->n_particles);  // eight neighbours
+  EXPECT_NEAR(pm->n_particles, particles, 6);   // about the same grid
+  gst_buffer_unref(out);
+  for (int t = 7; t < 30; ++t) {
+    out = push(t);
+    EXPECT_TRUE(centreInside(roiMeta(out), scene_.box(t))) << t;
+    gst_buffer_unref(out);
+  }
+}
+
+TEST_F(RagdollElement, DrawsLinksAndMasses) {
+  set("roi", roiOf(0).c_str());
+  set("draw", "links+masses");
+  cv::Mat bgr;
+  scene_.render(0, bgr);
+  GstBuffer* out = gst_harness_push_and_pull(h_, makeBuffer(bgr, info_, 0));
+  const cv::Mat drawn = toBgr(out, info_);
+  cv::Mat diff;
+  cv::absdiff(drawn, bgr, diff);
+  const cv::Rect box = cv::Rect(scene_.box(0));
+  EXPECT_GT(cv::countNonZero(diff(box).reshape(1) > 60), 100) << "links drawn on the object";
+  EXPECT_EQ(cv::countNonZero(diff(cv::Rect(0, 0, 40, 40)).reshape(1) > 60), 0) << "nothing away";
+  gst_buffer_unref(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Both, Element, ::testing::Values("swarmtrack", "ragdolltrack"));

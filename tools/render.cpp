@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "gstragdolltrack.h"
 #include "gstswarmtrack.h"
 #include "synthetic_scene.h"
 
@@ -227,8 +228,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   g_option_context_free(ctx);
-  if (!gst_element_factory_find("swarmtrack"))  // not installed: use the linked-in element
+  // Not installed nor on GST_PLUGIN_PATH: use the linked-in elements.
+  if (!gst_element_factory_find("swarmtrack"))
     gst_element_register(nullptr, "swarmtrack", GST_RANK_NONE, GST_TYPE_SWARMTRACK);
+  if (!gst_element_factory_find("ragdolltrack"))
+    gst_element_register(nullptr, "ragdolltrack", GST_RANK_NONE, GST_TYPE_RAGDOLLTRACK);
 
   const std::string output = o.output ? o.output : "out/render.webm";
   const std::string track = o.track ? o.track : "out/track.csv";

@@ -52,6 +52,7 @@ class RagdollTracker : public Tracker {
     double side = 0.0;      // patch side at scale 1, frame pixels
     double quality = 1.0;   // matching quality of the best view, 0..1
     double worst = 1.0;     // matching quality of the worst view
+    double first = 1.0;     // matching quality of the oldest view (the canonic one)
     double usefulness = 0;  // utility of the best view
     SearchWindow window;    // scratch, reused every frame
     cv::Mat surface, patch;

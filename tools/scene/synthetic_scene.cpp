@@ -29,22 +29,40 @@ SyntheticScene::SyntheticScene(cv::Size frame, cv::Size object, unsigned seed) :
   object_ = texture(object, {40, 120, 220}, {30, 70, 30}, object.area() / 40, rng);
 }
 
+cv::Size2d SyntheticScene::objectSize(int frame) const {
+  // Deformation: the object breathes, wider while shorter, keeping its texture.
+  const double k = deformation_ * std::sin(frame * 0.05);
+  return {object_.cols * (1.0 + k), object_.rows * (1.0 - k)};
+}
+
 cv::Rect2d SyntheticScene::box(int frame) const {
   const double t = frame * speed_;
   const cv::Size f = background_.size(), o = object_.size();
   // A Lissajous path over most of the frame, at up to about 3 pixels per frame.
-  const double ax = (f.width - o.width) * 0.4, ay = (f.height - o.height) * 0.4;
+  const double ax = (f.width - o.width * (1 + deformation_)) * 0.4;
+  const double ay = (f.height - o.height * (1 + deformation_)) * 0.4;
   const double cx = f.width / 2.0 + ax * std::sin(t * 0.021);
   const double cy = f.height / 2.0 + ay * std::sin(t * 0.033 + 0.7);
-  return {cx - o.width / 2.0, cy - o.height / 2.0, double(o.width), double(o.height)};
+  const cv::Size2d size = objectSize(frame);
+  return {cx - size.width / 2.0, cy - size.height / 2.0, size.width, size.height};
 }
 
 void SyntheticScene::render(int t, cv::Mat& frame) const {
   background_.copyTo(frame);
   if (visible(t)) {
     const cv::Rect2d b = box(t);
-    const cv::Rect r(int(std::lround(b.x)), int(std::lround(b.y)), object_.cols, object_.rows);
-    object_.copyTo(frame(r));
+    const cv::Rect r = cv::Rect(int(std::lround(b.x)), int(std::lround(b.y)),
+                                int(std::lround(b.width)), int(std::lround(b.height))) &
+                       cv::Rect(0, 0, frame.cols, frame.rows);
+    if (r.size() == object_.size())
+      object_.copyTo(frame(r));
+    else if (!r.empty())
+      cv::resize(object_, frame(r), r.size(), 0, 0, cv::INTER_LINEAR);
+    if (t >= occlude_from_ && t < occlude_to_) {  // a bar of background over its left part
+      const cv::Rect bar = cv::Rect(r.x, r.y, int(r.width * occlude_fraction_), r.height) &
+                           cv::Rect(0, 0, frame.cols, frame.rows);
+      background_(cv::Rect(0, 0, bar.width, bar.height)).copyTo(frame(bar));
+    }
   }
   // Sensor noise, different on every frame but reproducible.
   cv::RNG rng(seed_ * 7919u + unsigned(t));

@@ -18,12 +18,24 @@ class SyntheticScene {
   bool visible(int t) const { return t < hide_from_ || t >= hide_to_; }
   // Scales the object's speed along its path (1 = up to about 3 pixels per frame).
   void setSpeed(double speed) { speed_ = speed; }
+  // The object stretches and squashes by up to this fraction (0 = rigid).
+  void setDeformation(double amplitude) { deformation_ = amplitude; }
+  // Frames in [from, to) hide `fraction` of the object's width (its left part) behind a bar.
+  void occlude(int from, int to, double fraction) {
+    occlude_from_ = from;
+    occlude_to_ = to;
+    occlude_fraction_ = fraction;
+  }
 
  private:
   cv::Mat background_, object_;
   unsigned seed_;
   int hide_from_ = -1, hide_to_ = -1;
   double speed_ = 1.0;
+  double deformation_ = 0.0;
+  int occlude_from_ = -1, occlude_to_ = -1;
+  double occlude_fraction_ = 0.0;
+  cv::Size2d objectSize(int frame) const;
 };
 
 }  // namespace swarmtrack

@@ -1,0 +1,281 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "swarmtrack/layout.h"
+#include "swarmtrack/patch_matcher.h"
+#include "swarmtrack/ragdoll.h"
+#include "swarmtrack/ragdoll_tracker.h"
+#include "swarmtrack/view_bank.h"
+#include "synthetic_scene.h"
+
+using namespace swarmtrack;
+
+namespace {
+BodyParticle at(double x, double y, double inv_mass = 1.0) {
+  BodyParticle p;
+  p.x = p.x_prev = Vec2(x, y);
+  p.inv_mass = inv_mass;
+  return p;
+}
+cv::Mat texture(cv::Size size, unsigned seed) {
+  cv::Mat img(size, CV_8UC3);
+  cv::RNG rng(seed);
+  rng.fill(img, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(img, img, {5, 5}, 0);
+  return img;
+}
+}  // namespace
+
+TEST(Verlet, Equation51) {
+  Body body;
+  BodyParticle p = at(1, 0);
+  p.x_prev = Vec2(0, 0);  // moving right at 1 px per step
+  p.a = Vec2(0, 2);
+  body.particles = {p};
+  body.integrate(1.0);
+  EXPECT_NEAR(body.particles[0].x.x(), 2.0, 1e-12);
+  EXPECT_NEAR(body.particles[0].x.y(), 2.0, 1e-12);
+  EXPECT_NEAR(body.particles[0].x_prev.x(), 1.0, 1e-12);
+  EXPECT_TRUE(body.particles[0].a.isZero());
+  body.integrate(0.5);  // no force now: it keeps its velocity (1, 2)
+  EXPECT_NEAR(body.particles[0].x.x(), 3.0, 1e-12);
+  EXPECT_NEAR(body.particles[0].x.y(), 4.0, 1e-12);
+}
+
+TEST(Constraint, EqualMassesMoveEqually) {
+  BodyParticle p = at(0, 0), q = at(4, 0);
+  satisfy(p, q, 2.0);
+  EXPECT_NEAR(p.x.x(), 1.0, 1e-12);
+  EXPECT_NEAR(q.x.x(), 3.0, 1e-12);
+  BodyParticle a = at(0, 0), b = at(1, 0);  // too close: pushed apart
+  satisfy(a, b, 3.0);
+  EXPECT_NEAR(a.x.x(), -1.0, 1e-12);
+  EXPECT_NEAR(b.x.x(), 2.0, 1e-12);
+}
+
+TEST(Constraint, HeavierMovesLess) {
+  BodyParticle p = at(0, 0, 1.0), q = at(4, 0, 3.0);  // p three times heavier
+  satisfy(p, q, 2.0);
+  EXPECT_NEAR(p.x.x(), 0.5, 1e-12);
+  EXPECT_NEAR(q.x.x(), 2.5, 1e-12);
+  EXPECT_NEAR((q.x - p.x).norm(), 2.0, 1e-12);
+}
+
+TEST(Constraint, InfiniteMassNeverMoves) {
+  BodyParticle nail = at(0, 0, 0.0), q = at(0, 5, 1.0);
+  satisfy(nail, q, 2.0);
+  EXPECT_TRUE(nail.x.isZero());
+  EXPECT_NEAR(q.x.y(), 2.0, 1e-12);
+  BodyParticle n2 = at(3, 0, 0.0);
+  satisfy(nail, n2, 1.0);  // two nails: nothing moves
+  EXPECT_NEAR(n2.x.x(), 3.0, 1e-12);
+}
+
+TEST(Constraint, FollowerMovesFullyAndPullsNobody) {
+  BodyParticle follower = at(0, 0, BodyParticle::kFollower), q = at(4, 0, 1.0);
+  satisfy(follower, q, 1.0);
+  EXPECT_NEAR(follower.x.x(), 3.0, 1e-12);
+  EXPECT_NEAR(q.x.x(), 4.0, 1e-12);
+  BodyParticle f1 = at(0, 0, BodyParticle::kFollower), f2 = at(4, 0, BodyParticle::kFollower);
+  satisfy(f1, f2, 2.0);
+  EXPECT_NEAR(f1.x.x(), 1.0, 1e-12);
+  EXPECT_NEAR(f2.x.x(), 3.0, 1e-12);
+  BodyParticle nail = at(0, 0, 0.0), f3 = at(5, 0, BodyParticle::kFollower);
+  satisfy(nail, f3, 2.0);
+  EXPECT_NEAR(f3.x.x(), 2.0, 1e-12);
+}
+
+TEST(Relaxation, MoreIterationsAreStiffer) {
+  auto residual = [](int iterations) {
+    Body body;  // a chain of 10 links of rest 1, stretched to twice its length
+    for (int i = 0; i <= 10; ++i) body.particles.push_back(at(2.0 * i, 0));
+    for (int i = 0; i < 10; ++i) body.links.push_back({i, i + 1, 1.0});
+    body.relax(iterations);
+    double sum = 0;
+    for (size_t i = 0; i < body.links.size(); ++i) sum += std::abs(body.strain(i));
+    return sum / body.links.size();
+  };
+  const double r1 = residual(1), r5 = residual(5), r50 = residual(50);
+  EXPECT_LT(r5, r1);
+  EXPECT_LT(r50, r5);
+  EXPECT_LT(r50, 0.05);
+}
+
+TEST(ViewBank, EvictsTheLeastUsefulAndKeepsTheCanonicView) {
+  const cv::Mat a(3, 3, CV_8UC3, cv::Scalar(1)), b(3, 3, CV_8UC3, cv::Scalar(2)),
+      c(3, 3, CV_8UC3, cv::Scalar(3)), d(3, 3, CV_8UC3, cv::Scalar(4));
+  ViewBank bank(3, UpdatePolicy::Canonic);
+  bank.start(a, 0);  // canonic, used once at frame 0: its utility decays to ~0
+  bank.add(b, 1);
+  bank.add(c, 2);
+  for (int t = 3; t < 10; ++t) bank.use(1, t);  // b used a lot, recently
+  bank.use(2, 4);                               // c used once, a while ago
+  ASSERT_LT(utility(bank.views()[0], 20), utility(bank.views()[2], 20));
+  bank.add(d, 20);  // full: c goes (a is least useful but canonic)
+  ASSERT_EQ(bank.views().size(), 3u);
+  EXPECT_TRUE(bank.views()[0].canonic);
+  EXPECT_EQ(bank.views()[0].pixels.at<cv::Vec3b>(0, 0)[0], 1);
+  EXPECT_EQ(bank.views()[1].pixels.at<cv::Vec3b>(0, 0)[0], 2);
+  EXPECT_EQ(bank.views()[2].pixels.at<cv::Vec3b>(0, 0)[0], 4);
+  EXPECT_DOUBLE_EQ(utility(bank.views()[1], 9), 7.0);       // used 7 times, last at 9
+  EXPECT_DOUBLE_EQ(utility(bank.views()[1], 13), 7.0 / 5.0);
+}
+
+TEST(ViewBank, FullUpdatingMayForgetTheFirstView) {
+  const cv::Mat a(3, 3, CV_8UC3, cv::Scalar(1)), b(3, 3, CV_8UC3, cv::Scalar(2)),
+      c(3, 3, CV_8UC3, cv::Scalar(3));
+  ViewBank bank(2, UpdatePolicy::Full);
+  bank.start(a, 0);
+  bank.add(b, 5);
+  bank.use(1, 6);
+  bank.add(c, 10);
+  EXPECT_EQ(bank.views()[0].pixels.at<cv::Vec3b>(0, 0)[0], 2);
+  EXPECT_EQ(bank.views()[1].pixels.at<cv::Vec3b>(0, 0)[0], 3);
+  ViewBank none(2, UpdatePolicy::None);
+  none.start(a, 0);
+  EXPECT_FALSE(none.views()[0].canonic);
+}
+
+TEST(ContextRule, TwoMinimaAndTheUpdateDecision) {
+  // A surface with a deep well (0 at (5, 5)) and a shallower one (30 at (15, 12)).
+  cv::Mat surface(20, 20, CV_32F);
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 20; ++x) {
+      const float w1 = 0.5f * float((x - 5) * (x - 5) + (y - 5) * (y - 5));
+      const float w2 = 30.f + 0.5f * float((x - 15) * (x - 15) + (y - 12) * (y - 12));
+      surface.at<float>(y, x) = std::min(w1, w2);
+    }
+  cv::Point at;
+  double m1, m2;
+  twoBestMinima(surface, &at, &m1, &m2);
+  EXPECT_EQ(at, cv::Point(5, 5));
+  EXPECT_FLOAT_EQ(m1, 0.0);
+  EXPECT_FLOAT_EQ(m2, 30.0);
+  ContextRule rule;
+  rule.reset(m1, m2);
+  EXPECT_DOUBLE_EQ(rule.tau(), 15.0);
+  EXPECT_FALSE(rule.shouldUpdate(2.0, 40.0));   // a good match, no look-alike
+  EXPECT_TRUE(rule.shouldUpdate(16.0, 40.0));   // the view changed: m1 above tau
+  EXPECT_TRUE(rule.shouldUpdate(2.0, 14.0));    // a look-alike came close: m2 below tau
+  // Without a second well, m2 is the surface maximum.
+  cv::Mat bowl(9, 9, CV_32F);
+  for (int y = 0; y < 9; ++y)
+    for (int x = 0; x < 9; ++x) bowl.at<float>(y, x) = float((x - 4) * (x - 4) + (y - 4) * (y - 4));
+  twoBestMinima(bowl, &at, &m1, &m2);
+  EXPECT_FLOAT_EQ(m2, 32.0);
+}
+
+TEST(Matcher, FindsAPatchAtItsPlaceAndAtAnotherScale) {
+  const cv::Mat img = texture({120, 120}, 3);
+  cv::Mat view;
+  samplePatch(img, {60.0, 50.0}, 11, 11, view);
+  SearchWindow w;
+  cv::Mat surface;
+  w.extract(img, {55.0, 54.0}, 11, 11, 3);  // searched from 4-5 px away
+  Match m = matchTemplate(w, view, surface);
+  EXPECT_NEAR(m.at.x, 60.0, 0.6);
+  EXPECT_NEAR(m.at.y, 50.0, 0.6);
+  EXPECT_LT(m.m1, 1.0);
+  EXPECT_GT(m.m2, m.m1);
+  // A 33-pixel patch resampled to 11: found the same way, in frame coordinates.
+  samplePatch(img, {60.0, 60.0}, 33, 11, view);
+  w.extract(img, {50.0, 66.0}, 33, 11, 3);
+  m = matchTemplate(w, view, surface);
+  EXPECT_NEAR(m.at.x, 60.0, 1.5);
+  EXPECT_NEAR(m.at.y, 60.0, 1.5);
+}
+
+TEST(Delaunay, LinksOfKnownPointSets) {
+  // A square and its centre: 4 sides and 4 spokes, no diagonal.
+  auto links = delaunayLinks({{0, 0}, {10, 0}, {10, 10}, {0, 10}, {5, 5}});
+  EXPECT_EQ(links.size(), 8u);
+  for (int corner = 0; corner < 4; ++corner)
+    EXPECT_NE(std::find(links.begin(), links.end(), std::make_pair(corner, 4)), links.end());
+  // A rectangle alone: 4 sides and one diagonal.
+  EXPECT_EQ(delaunayLinks({{0, 0}, {20, 0}, {20, 10}, {0, 10}}).size(), 5u);
+  EXPECT_EQ(delaunayLinks({{0, 0}, {3, 4}}).size(), 1u);
+  EXPECT_TRUE(delaunayLinks({{1, 1}}).empty());
+}
+
+class Layouts : public ::testing::TestWithParam<Layout> {};
+
+TEST_P(Layouts, OnATexturedPatch) {
+  cv::Mat frame(200, 200, CV_8UC3, cv::Scalar(90, 90, 90));
+  texture({100, 80}, 7).copyTo(frame(cv::Rect(50, 60, 100, 80)));
+  // Blobs of several sizes, for the scale-space detector.
+  cv::circle(frame, {75, 85}, 12, cv::Scalar(250, 250, 250), cv::FILLED);
+  cv::circle(frame, {120, 110}, 5, cv::Scalar(10, 10, 10), cv::FILLED);
+  cv::circle(frame, {130, 80}, 3, cv::Scalar(250, 20, 20), cv::FILLED);
+  const cv::Rect2d box(50, 60, 100, 80);
+  const LayoutResult r = makeLayout(frame, box, GetParam(), LayoutParams());
+  ASSERT_GE(r.points.size(), 3u);
+  for (const auto& p : r.points) {
+    EXPECT_TRUE(box.contains(p.at));
+    EXPECT_GT(p.side, 0.f);
+  }
+  EXPECT_FALSE(r.links.empty());
+  for (const auto& [a, b] : r.links) {
+    EXPECT_LT(a, int(r.points.size()));
+    EXPECT_LT(b, int(r.points.size()));
+    EXPECT_NE(a, b);
+  }
+  if (GetParam() == Layout::SimpleGrid || GetParam() == Layout::RigidGrid) {
+    // Side 16 (20% of 80), cell 8: 11 x 9 grid.
+    ASSERT_EQ(r.points.size(), 99u);
+    const size_t four = 10 * 9 + 11 * 8, diagonals = 2 * 10 * 8;
+    EXPECT_EQ(r.links.size(), GetParam() == Layout::SimpleGrid ? four : four + diagonals);
+  }
+  if (GetParam() == Layout::Salient) {  // sized by scale: not all the same
+    float lo = 1e9f, hi = 0.f;
+    for (const auto& p : r.points) {
+      lo = std::min(lo, p.side);
+      hi = std::max(hi, p.side);
+    }
+    EXPECT_LT(lo, hi);
+  }
+}
+
+TEST_P(Layouts, FlatPatchesAreRejected) {
+  cv::Mat frame(200, 200, CV_8UC3, cv::Scalar(90, 90, 90));
+  texture({50, 80}, 7).copyTo(frame(cv::Rect(50, 60, 50, 80)));  // left half textured
+  const LayoutResult r = makeLayout(frame, cv::Rect2d(50, 60, 100, 80), GetParam(),
+                                    LayoutParams());
+  ASSERT_FALSE(r.points.empty());
+  for (const auto& p : r.points) EXPECT_LT(p.at.x, 100 + p.side / 2) << "on the flat half";
+}
+
+INSTANTIATE_TEST_SUITE_P(All, Layouts,
+                         ::testing::Values(Layout::SimpleGrid, Layout::RigidGrid,
+                                           Layout::DelaunayGrid, Layout::Klt, Layout::Salient));
+
+// The end-to-end criterion: a deforming object, partly occluded for a while; the centre stays
+// inside it and the ragdoll gets its shape back afterwards.
+class RagdollEndToEnd : public ::testing::TestWithParam<Layout> {};
+
+TEST_P(RagdollEndToEnd, DeformationAndOcclusion) {
+  SyntheticScene scene({320, 240}, {60, 60}, 4);
+  scene.setDeformation(0.15);
+  scene.occlude(100, 140, 0.4);
+  RagdollParams p;
+  p.layout = GetParam();
+  RagdollTracker t(p);
+  cv::Mat f;
+  scene.render(0, f);
+  t.init(f, scene.box(0));
+  int inside = 0;
+  const int frames = 240;
+  double strain_during = 0.0;
+  for (int i = 1; i < frames; ++i) {
+    scene.render(i, f);
+    const Estimate e = t.update(f);
+    inside += scene.box(i).contains(e.centre);
+    if (i >= 100 && i < 140) strain_during = std::max(strain_during, t.meanStrain());
+  }
+  EXPECT_GE(inside, 0.95 * (frames - 1));
+  EXPECT_LT(t.meanStrain(), 0.1) << "shape recovered (worst during occlusion: "
+                                 << strain_during << ")";
+}
+
+INSTANTIATE_TEST_SUITE_P(Layouts, RagdollEndToEnd,
+                         ::testing::Values(Layout::DelaunayGrid, Layout::Klt, Layout::Salient));
