@@ -17,6 +17,7 @@ subdir('src')
 subdir('tools/scene')
 subdir('gst')
 subdir('tools')
+subdir('bench')
 if get_option('tests')
   subdir('tests')
 endif

@@ -6,3 +6,5 @@ run_pipeline() {
   if [ "${PRINT_ONLY:-0}" = 1 ]; then echo "$*"; else exec gst-launch-1.0 -e "$@"; fi
 }
 if [ "${1:-}" = "--print" ]; then PRINT_ONLY=1; shift; fi
+# TRACKER=ragdolltrack (or any element line) picks the tracker.
+tracker="${TRACKER:-swarmtrack}"

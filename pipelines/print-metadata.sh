@@ -4,8 +4,8 @@
 source "$(dirname "$0")/common.sh"
 in="${1:?input video}"; roi="${2:?x,y,w,h of the target}"
 if [ "${PRINT_ONLY:-0}" = 1 ]; then
-  run_pipeline filesrc location="$in" ! decodebin ! swarmtrack roi="$roi" draw=0 post-messages=true ! fakesink
+  run_pipeline filesrc location="$in" ! decodebin ! $tracker roi="$roi" draw=0 post-messages=true ! fakesink
 else
   gst-launch-1.0 -m filesrc location="$in" ! decodebin ! \
-    swarmtrack roi="$roi" draw=0 post-messages=true ! fakesink | grep --line-buffered 'swarmtrack'
+    $tracker roi="$roi" draw=0 post-messages=true ! fakesink | grep --line-buffered 'track, timestamp'
 fi

@@ -96,7 +96,20 @@ TEST_F(Pipelines, PrintMetadataPrintsTheTrack) {
                   &log, &status));
   EXPECT_EQ(status, 0) << log;
   int lines = 0;
-  for (size_t pos = 0; (pos = log.find("swarmtrack, timestamp", pos)) != std::string::npos; ++pos)
+  for (size_t pos = 0; (pos = log.find("track, timestamp", pos)) != std::string::npos; ++pos)
+    ++lines;
+  EXPECT_EQ(lines, 30) << log.substr(0, 2000);
+}
+
+TEST_F(Pipelines, PrintMetadataWithTheRagdoll) {
+  std::string log;
+  int status = -1;
+  ASSERT_TRUE(run({"env", "TRACKER=ragdolltrack", "bash",
+                   sourceDir() + "/pipelines/print-metadata.sh", clip_, "60,40,30,30"},
+                  &log, &status));
+  EXPECT_EQ(status, 0) << log;
+  int lines = 0;
+  for (size_t pos = 0; (pos = log.find("ragdolltrack, timestamp", pos)) != std::string::npos; ++pos)
     ++lines;
   EXPECT_EQ(lines, 30) << log.substr(0, 2000);
 }
