@@ -17,6 +17,7 @@ using namespace swarmtrack;
 static double run(const std::vector<cv::Mat>& frames, const cv::Rect2d& box, int particles,
                   size_t* count) {
   RagdollParams p;
+  p.layout = Layout::DelaunayGrid;  // a grid reaches any particle count
   p.layout_params.max_particles = particles;
   p.layout_params.particle_fraction = 0.1;  // a denser grid, to reach the count
   RagdollTracker t(p);

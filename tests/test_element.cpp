@@ -122,8 +122,8 @@ TEST_P(Element, MetadataOnEveryBuffer) {
       EXPECT_NEAR(pm->n_particles, 150, 15);
       EXPECT_EQ(pm->n_links, 0u);
     } else {  // a ragdoll: particles with masses, and links between them
-      EXPECT_GE(pm->n_particles, 9u);
-      EXPECT_GE(pm->n_links, pm->n_particles);
+      EXPECT_GE(pm->n_particles, 3u);
+      EXPECT_GE(pm->n_links, pm->n_particles - 1);
       for (guint i = 0; i < pm->n_links; ++i) {
         ASSERT_LT(pm->links[i].a, pm->n_particles);
         ASSERT_LT(pm->links[i].b, pm->n_particles);
@@ -392,6 +392,7 @@ TEST_F(SwarmElement, PropertiesChangeWhilePlaying) {
 }
 
 TEST_F(RagdollElement, PropertiesChangeWhilePlaying) {
+  set("layout", "delaunay-grid");
   set("roi", roiOf(0).c_str());
   for (int t = 0; t < 5; ++t) gst_buffer_unref(push(t));
   set("iterations", "10");  // applies in place

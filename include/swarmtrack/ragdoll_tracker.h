@@ -16,7 +16,7 @@ namespace swarmtrack {
 enum class MassPolicy { Matching, Utility, MatchingUtility, WorstView, LinkStress, Uniform };
 
 struct RagdollParams {
-  Layout layout = Layout::DelaunayGrid;
+  Layout layout = Layout::Salient;  // best and cheapest layout over the development sequences
   UpdatePolicy update = UpdatePolicy::Canonic;
   MassPolicy mass = MassPolicy::WorstView;  // 6.2
   int iterations = 5;                       // 6.2
