@@ -62,6 +62,7 @@ LayoutResult grid(const cv::Mat& frame, const cv::Rect2d& box, Layout layout,
     cols = std::max(1, int((box.width - side) / spacing) + 1);
     rows = std::max(1, int((box.height - side) / spacing) + 1);
   }
+  while (cols * rows > p.max_particles) (cols >= rows ? cols : rows)--;  // keep the centre
   const float x0 = float(box.x + box.width / 2 - (cols - 1) * spacing / 2);
   const float y0 = float(box.y + box.height / 2 - (rows - 1) * spacing / 2);
   std::vector<int> id(size_t(cols) * rows, -1);

@@ -1,4 +1,5 @@
 core_sources = files(
+  'camshift_tracker.cpp',
   'feature_maps.cpp',
   'layout.cpp',
   'noise_wave.cpp',

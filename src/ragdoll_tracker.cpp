@@ -198,7 +198,8 @@ Estimate RagdollTracker::estimate() {
   }
   // 6.2: centre = mean position, size = distance to the furthest particle. The box keeps the
   // first box's proportions, scaled by how the size changed.
-  const double s = std::clamp(size / size0_, 0.25, 4.0);
+  // A single particle has no size of its own: its box follows the scale of its patch.
+  const double s = size0_ > 1.0 ? std::clamp(size / size0_, 0.25, 4.0) : scale_;
   e.centre = toCv(centre);
   e.velocity = toCv(velocity);
   e.dispersion = std::sqrt(spread / n);

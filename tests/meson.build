@@ -33,3 +33,11 @@ render_test = find_program('test_render.sh')
 test('main_job', render_test, suite : 'user', timeout : 300,
   args : [swarmtrack_render.full_path()], depends : [gstswarmtrack, swarmtrack_render],
   env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])
+
+metrics_test = executable('test_metrics', 'test_metrics.cpp', dependencies : [eval_dep, gtest_dep])
+test('metrics', metrics_test, suite : 'evaluation')
+make_sequence = executable('make_sequence', 'make_sequence.cpp', dependencies : [scene_dep])
+test('evaluate', find_program('test_evaluate.sh'), suite : 'evaluation', timeout : 300,
+  args : [swarmtrack_evaluate.full_path(), make_sequence.full_path()],
+  depends : [gstswarmtrack, swarmtrack_evaluate, make_sequence],
+  env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])

@@ -3,6 +3,12 @@ swarmtrack_render = executable('swarmtrack-render', 'render.cpp',
   dependencies : [shell_dep, scene_dep, gstapp_dep],
   install : true)
 
-swarmtrack_evaluate = executable('swarmtrack-evaluate', 'evaluate.cpp',
-  dependencies : [gst_dep, gstvideo_dep, opencv_dep],
+eval_lib = static_library('swarmtrack-eval',
+  'evaluate/metrics.cpp', 'evaluate/dataset.cpp', 'evaluate/runner.cpp',
+  dependencies : [core_dep, meta_dep, gstvideo_dep, gstapp_dep])
+eval_dep = declare_dependency(link_with : eval_lib,
+  include_directories : include_directories('evaluate'),
+  dependencies : [core_dep, meta_dep, gstvideo_dep, gstapp_dep])
+swarmtrack_evaluate = executable('swarmtrack-evaluate', 'evaluate/main.cpp',
+  dependencies : [eval_dep],
   install : true)

@@ -1,0 +1,71 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dataset.h"
+#include "metrics.h"
+
+using namespace swarmtrack::eval;
+
+TEST(Metrics, IouOfKnownBoxes) {
+  EXPECT_DOUBLE_EQ(iou({0, 0, 10, 10}, {0, 0, 10, 10}), 1.0);
+  EXPECT_DOUBLE_EQ(iou({0, 0, 10, 10}, {5, 0, 10, 10}), 50.0 / 150.0);
+  EXPECT_DOUBLE_EQ(iou({0, 0, 10, 10}, {20, 20, 5, 5}), 0.0);
+  EXPECT_DOUBLE_EQ(iou({0, 0, 10, 10}, {2, 2, 5, 5}), 25.0 / 100.0);
+}
+
+TEST(Metrics, CentreErrorAndEpsilons) {
+  const cv::Rect2d t(0, 0, 6, 8);  // centre (3, 4), enclosing radius 5
+  EXPECT_DOUBLE_EQ(enclosingRadius(t), 5.0);
+  EXPECT_DOUBLE_EQ(centreError(t, {6, 8}), 5.0);
+  EXPECT_DOUBLE_EQ(epsilonS(t, {6, 8}), 1.0);  // on the enclosing circle
+  EXPECT_DOUBLE_EQ(epsilonS(t, {3, 4}), 0.0);
+  // eps(A): position 3 px off, size 4 px short of 5: sqrt(9 + 16) / 5.
+  EXPECT_DOUBLE_EQ(epsilonA(t, {6, 4}, 1.0), 1.0);
+  EXPECT_DOUBLE_EQ(epsilonA(t, {3, 4}, 5.0), 0.0);
+}
+
+TEST(Metrics, SuccessAucPrecisionMedian) {
+  EXPECT_DOUBLE_EQ(successAuc({1.0, 1.0}), 20.0 / 21.0);  // IoU > 1 never holds
+  EXPECT_DOUBLE_EQ(successAuc({0.0, 0.0}), 0.0);
+  // IoU 0.5: above thresholds 0, 0.05, ..., 0.45 (10 of 21).
+  EXPECT_NEAR(successAuc({0.5}), 10.0 / 21.0, 1e-12);
+  EXPECT_NEAR(successAuc({0.5, 1.0}), (10.0 / 21.0 + 20.0 / 21.0) / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(precisionAt({1, 19.9, 20, 20.1}, 20), 0.75);
+  EXPECT_DOUBLE_EQ(median({3, 1, 2}), 2.0);
+  EXPECT_DOUBLE_EQ(median({4, 1, 3, 2}), 2.5);
+}
+
+TEST(Metrics, OnePassScoringSkipsNanAndKeepsTheLastBox) {
+  const std::vector<cv::Rect2d> truth = {
+      {0, 0, 10, 10}, {1, 0, 10, 10}, {NAN, NAN, NAN, NAN}, {3, 0, 10, 10}, {4, 0, 10, 10}};
+  std::vector<Report> reports(5);
+  for (int i = 0; i < 5; ++i) {
+    reports[i].reported = i != 3;  // nothing on frame 3: it keeps frame 2's box
+    reports[i].box = cv::Rect2d(i, 0, 10, 10);
+    reports[i].centre = cv::Point2d(i + 5, 5);
+    reports[i].size = enclosingRadius(reports[i].box);
+  }
+  reports[4].lost = true;
+  const FrameScores f = scoreFrames(truth, reports);
+  ASSERT_EQ(f.iou.size(), 3u);  // frames 1, 3, 4 (frame 0 initialises, frame 2 is NaN)
+  EXPECT_DOUBLE_EQ(f.iou[0], 1.0);
+  EXPECT_DOUBLE_EQ(f.error[1], 1.0);  // frame 3 scored with frame 2's box, 1 px behind
+  EXPECT_DOUBLE_EQ(f.iou[2], 1.0);
+  EXPECT_EQ(f.lost, 2);               // frame 3 (no report) and frame 4 (lost)
+  const SequenceScore s = summarise(f);
+  EXPECT_EQ(s.frames, 3);
+  EXPECT_NEAR(s.lost_fraction, 2.0 / 3.0, 1e-12);
+  EXPECT_DOUBLE_EQ(s.precision20, 1.0);
+}
+
+TEST(Dataset, GroundTruthFormats) {
+  std::vector<cv::Rect2d> t;
+  ASSERT_TRUE(parseGroundTruth("1,2,3,4\n5\t6\t7\t8\nNaN,NaN,NaN,NaN\n292.83,125.71,150.35,139.58\n", &t));
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_EQ(t[0], cv::Rect2d(0, 1, 3, 4));  // 1-based corners become 0-based
+  EXPECT_EQ(t[1], cv::Rect2d(4, 5, 7, 8));
+  EXPECT_TRUE(std::isnan(t[2].x));
+  EXPECT_NEAR(t[3].x, 291.83, 1e-9);
+  EXPECT_FALSE(parseGroundTruth("", &t));
+}

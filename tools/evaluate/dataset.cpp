@@ -1,0 +1,58 @@
+#include "dataset.h"
+
+#include <glib.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace swarmtrack::eval {
+
+bool parseGroundTruth(const std::string& text, std::vector<cv::Rect2d>* truth) {
+  truth->clear();
+  gchar** lines = g_strsplit(text.c_str(), "\n", -1);
+  for (gchar** l = lines; *l; ++l) {
+    gchar* line = g_strstrip(*l);
+    if (!*line) continue;
+    gchar** fields = g_strsplit_set(line, ", \t", -1);
+    double v[4] = {NAN, NAN, NAN, NAN};
+    int k = 0;
+    for (gchar** f = fields; *f && k < 4; ++f) {
+      if (!**f) continue;
+      gchar* end = nullptr;
+      v[k] = g_ascii_strtod(*f, &end);
+      if (end == *f) v[k] = NAN;  // "NaN" parses; anything else unreadable is NaN too
+      ++k;
+    }
+    g_strfreev(fields);
+    truth->emplace_back(v[0] - 1, v[1] - 1, v[2], v[3]);
+  }
+  g_strfreev(lines);
+  return !truth->empty();
+}
+
+bool loadSequence(const std::string& root, const std::string& name, Sequence* seq) {
+  seq->name = name;
+  seq->dir = root + "/" + name;
+  gchar* text = nullptr;
+  if (!g_file_get_contents((seq->dir + "/groundtruth_rect.txt").c_str(), &text, nullptr, nullptr))
+    return false;
+  const bool ok = parseGroundTruth(text, &seq->truth);
+  g_free(text);
+  return ok && !std::isnan(seq->truth[0].x);
+}
+
+std::vector<std::string> listSequences(const std::string& root) {
+  std::vector<std::string> names;
+  GDir* dir = g_dir_open(root.c_str(), 0, nullptr);
+  if (!dir) return names;
+  while (const gchar* n = g_dir_read_name(dir)) {
+    gchar* gt = g_build_filename(root.c_str(), n, "groundtruth_rect.txt", nullptr);
+    if (g_file_test(gt, G_FILE_TEST_EXISTS)) names.push_back(n);
+    g_free(gt);
+  }
+  g_dir_close(dir);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+}  // namespace swarmtrack::eval

@@ -1,0 +1,21 @@
+// OTB-style sequences: NAME/img/0001.jpg..., NAME/groundtruth_rect.txt (1-based x,y,w,h).
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace swarmtrack::eval {
+
+struct Sequence {
+  std::string name, dir;
+  std::vector<cv::Rect2d> truth;  // 0-based; NaN where the target is not visible
+};
+
+// Reads a ground-truth file's text (comma, tab or space separated). False when empty.
+bool parseGroundTruth(const std::string& text, std::vector<cv::Rect2d>* truth);
+bool loadSequence(const std::string& root, const std::string& name, Sequence* seq);
+// Every folder of `root` with a groundtruth_rect.txt, sorted.
+std::vector<std::string> listSequences(const std::string& root);
+
+}  // namespace swarmtrack::eval

@@ -1,0 +1,224 @@
+// swarmtrack-evaluate: runs trackers over OTB-style sequences (one-pass protocol) and scores
+// them. Prints a table as it goes; --json writes everything, per frame, for the report.
+#include <gst/gst.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "dataset.h"
+#include "metrics.h"
+#include "runner.h"
+
+using namespace swarmtrack::eval;
+
+namespace {
+
+struct Config {
+  std::string group, label, tracker;
+};
+
+// Lines "group | label | tracker"; '#' starts a comment.
+bool readExperiments(const char* path, std::vector<Config>* out) {
+  gchar* text = nullptr;
+  if (!g_file_get_contents(path, &text, nullptr, nullptr)) return false;
+  gchar** lines = g_strsplit(text, "\n", -1);
+  for (gchar** l = lines; *l; ++l) {
+    gchar* line = g_strstrip(*l);
+    if (!*line || *line == '#') continue;
+    gchar** f = g_strsplit(line, "|", 3);
+    if (g_strv_length(f) == 3)
+      out->push_back({g_strstrip(f[0]), g_strstrip(f[1]), g_strstrip(f[2])});
+    else
+      g_printerr("%s: ignored \"%s\" (want group | label | tracker)\n", path, line);
+    g_strfreev(f);
+  }
+  g_strfreev(lines);
+  g_free(text);
+  return true;
+}
+
+void jsonArray(FILE* f, const char* name, const std::vector<double>& v) {
+  fprintf(f, "\"%s\": [", name);
+  for (size_t i = 0; i < v.size(); ++i) fprintf(f, "%s%.4g", i ? "," : "", v[i]);
+  fprintf(f, "]");
+}
+
+std::string jsonString(const std::string& s) {
+  gchar* e = g_strescape(s.c_str(), nullptr);
+  std::string out = std::string("\"") + e + "\"";
+  g_free(e);
+  return out;
+}
+
+struct Result {
+  size_t sequence, config;
+  SequenceScore score;
+  FrameScores frames;
+  std::vector<double> costs;  // ms per frame of each repeat
+};
+
+void printRow(const std::string& seq, const std::string& label, const SequenceScore& s) {
+  printf("%-13s %-34.34s %6d %7.1f %6.2f %6.2f %6.3f %6.3f %5.2f %9.3f\n", seq.c_str(),
+         label.c_str(), s.frames, s.mean_error, s.median_eps_s, s.median_eps_a, s.auc,
+         s.precision20, s.lost_fraction, s.ms_per_frame);
+  fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gchar *datasets = nullptr, *sequences = nullptr, *experiments = nullptr, *json = nullptr;
+  gchar** trackers = nullptr;
+  gint repeat = 1;
+  GOptionEntry entries[] = {
+      {"datasets", 'd', 0, G_OPTION_ARG_STRING, &datasets, "Folder of OTB-style sequences", "DIR"},
+      {"sequences", 's', 0, G_OPTION_ARG_STRING, &sequences,
+       "Comma-separated sequence names, in this order (default: all)", "LIST"},
+      {"tracker", 't', 0, G_OPTION_ARG_STRING_ARRAY, &trackers,
+       "A tracker: an element line or \"camshift\" (repeatable)", "TRACKER"},
+      {"experiments", 'x', 0, G_OPTION_ARG_FILENAME, &experiments,
+       "File of \"group | label | tracker\" lines", "FILE"},
+      {"repeat", 'r', 0, G_OPTION_ARG_INT, &repeat, "Runs per tracker and sequence (cost median)",
+       "N"},
+      {"json", 'j', 0, G_OPTION_ARG_FILENAME, &json, "Write every score, per frame, here", "FILE"},
+      {nullptr, 0, 0, G_OPTION_ARG_NONE, nullptr, nullptr, nullptr}};
+  GOptionContext* ctx = g_option_context_new("- score trackers on annotated sequences");
+  g_option_context_add_main_entries(ctx, entries, nullptr);
+  g_option_context_add_group(ctx, gst_init_get_option_group());
+  GError* err = nullptr;
+  if (!g_option_context_parse(ctx, &argc, &argv, &err) || !datasets) {
+    g_printerr("%s\n", err ? err->message : "--datasets DIR is needed");
+    return 2;
+  }
+  g_option_context_free(ctx);
+
+  std::vector<Config> configs;
+  if (experiments && !readExperiments(experiments, &configs)) {
+    g_printerr("cannot read %s\n", experiments);
+    return 2;
+  }
+  if (trackers)
+    for (gchar** t = trackers; *t; ++t) configs.push_back({"command line", *t, *t});
+  if (configs.empty())
+    configs = {{"default", "swarmtrack", "swarmtrack"},
+               {"default", "ragdolltrack", "ragdolltrack"},
+               {"cvtracker", "cvtracker algorithm=MOSSE", "cvtracker algorithm=MOSSE"},
+               {"cvtracker", "cvtracker algorithm=KCF", "cvtracker algorithm=KCF"}};
+
+  std::vector<std::string> names;
+  if (sequences) {
+    gchar** v = g_strsplit(sequences, ",", -1);
+    for (gchar** p = v; *p; ++p) names.push_back(g_strstrip(*p));
+    g_strfreev(v);
+  } else {
+    names = listSequences(datasets);
+  }
+  std::vector<Sequence> seqs;
+  for (const auto& n : names) {
+    Sequence s;
+    if (loadSequence(datasets, n, &s)) seqs.push_back(s);
+    else g_printerr("skipping %s: no usable ground truth\n", n.c_str());
+  }
+  if (seqs.empty()) {
+    g_printerr("no sequences in %s\n", datasets);
+    return 2;
+  }
+
+  printf("%-13s %-34s %6s %7s %6s %6s %6s %6s %5s %9s\n", "sequence", "tracker", "frames",
+         "err_px", "eps_S", "eps_A", "AUC", "P@20", "lost", "ms/frame");
+  std::vector<Result> results;
+  const size_t total = seqs.size() * configs.size();
+  bool failed = false;
+  for (size_t s = 0; s < seqs.size(); ++s)
+    for (size_t c = 0; c < configs.size(); ++c) {
+      g_printerr("[%zu/%zu] %s: %s\n", results.size() + 1, total, seqs[s].name.c_str(),
+                 configs[c].label.c_str());
+      Result r{s, c, {}, {}, {}};
+      for (int k = 0; k < std::max(1, repeat); ++k) {
+        const Run run = runTracker(seqs[s], configs[c].tracker);
+        if (!run.ok) {
+          g_printerr("  failed: %s\n", run.error.c_str());
+          failed = true;
+          break;
+        }
+        r.frames = scoreFrames(seqs[s].truth, run.reports);
+        r.costs.push_back(run.ms_per_frame);
+      }
+      if (r.costs.empty()) continue;
+      r.score = summarise(r.frames);
+      r.score.ms_per_frame = median(r.costs);
+      printRow(seqs[s].name, configs[c].label, r.score);
+      results.push_back(std::move(r));
+    }
+
+  printf("\nmeans over sequences\n");
+  for (size_t c = 0; c < configs.size(); ++c) {
+    SequenceScore m;
+    int n = 0;
+    for (const Result& r : results) {
+      if (r.config != c) continue;
+      ++n;
+      m.frames += r.score.frames;
+      m.mean_error += r.score.mean_error;
+      m.median_eps_s += r.score.median_eps_s;
+      m.median_eps_a += r.score.median_eps_a;
+      m.auc += r.score.auc;
+      m.precision20 += r.score.precision20;
+      m.lost_fraction += r.score.lost_fraction;
+      m.ms_per_frame += r.score.ms_per_frame;
+    }
+    if (!n) continue;
+    m.mean_error /= n;
+    m.median_eps_s /= n;
+    m.median_eps_a /= n;
+    m.auc /= n;
+    m.precision20 /= n;
+    m.lost_fraction /= n;
+    m.ms_per_frame /= n;
+    printRow("MEAN", configs[c].label, m);
+  }
+
+  if (json) {
+    FILE* f = fopen(json, "w");
+    if (!f) {
+      g_printerr("cannot write %s\n", json);
+      return 1;
+    }
+    fprintf(f, "{\n\"datasets\": %s,\n\"repeat\": %d,\n\"sequences\": [", jsonString(datasets).c_str(),
+            repeat);
+    for (size_t s = 0; s < seqs.size(); ++s)
+      fprintf(f, "%s{\"name\": %s, \"frames\": %zu}", s ? ", " : "", jsonString(seqs[s].name).c_str(),
+              seqs[s].truth.size());
+    fprintf(f, "],\n\"configs\": [\n");
+    for (size_t c = 0; c < configs.size(); ++c)
+      fprintf(f, "%s  {\"group\": %s, \"label\": %s, \"tracker\": %s}", c ? ",\n" : "",
+              jsonString(configs[c].group).c_str(), jsonString(configs[c].label).c_str(),
+              jsonString(configs[c].tracker).c_str());
+    fprintf(f, "\n],\n\"results\": [\n");
+    for (size_t i = 0; i < results.size(); ++i) {
+      const Result& r = results[i];
+      const SequenceScore& s = r.score;
+      fprintf(f, "%s  {\"sequence\": %zu, \"config\": %zu, \"frames\": %d, \"auc\": %.4f, "
+              "\"precision20\": %.4f, \"mean_iou\": %.4f, \"mean_error\": %.3f, "
+              "\"median_eps_s\": %.4f, \"median_eps_a\": %.4f, \"lost_fraction\": %.4f, "
+              "\"ms_per_frame\": %.4f, ", i ? ",\n" : "", r.sequence, r.config, s.frames, s.auc,
+              s.precision20, s.mean_iou, s.mean_error, s.median_eps_s, s.median_eps_a,
+              s.lost_fraction, s.ms_per_frame);
+      jsonArray(f, "costs", r.costs);
+      fprintf(f, ", ");
+      jsonArray(f, "iou", r.frames.iou);
+      fprintf(f, ", ");
+      jsonArray(f, "error", r.frames.error);
+      fprintf(f, ", ");
+      jsonArray(f, "eps_s", r.frames.eps_s);
+      fprintf(f, ", ");
+      jsonArray(f, "eps_a", r.frames.eps_a);
+      fprintf(f, "}");
+    }
+    fprintf(f, "\n]\n}\n");
+    fclose(f);
+  }
+  return failed ? 1 : 0;
+}

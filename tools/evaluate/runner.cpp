@@ -1,0 +1,174 @@
+#include "runner.h"
+
+#include <gst/app/gstappsink.h>
+#include <gst/gst.h>
+#include <gst/video/video.h>
+
+#include <cmath>
+
+#include "gst/swarmtrack/particlemeta.h"
+#include "swarmtrack/camshift_tracker.h"
+
+namespace swarmtrack::eval {
+
+namespace {
+
+std::string source(const Sequence& seq) {
+  return "multifilesrc location=\"" + seq.dir + "/img/%04d.jpg\" index=1 "
+         "caps=image/jpeg,framerate=30/1 ! jpegdec ! videoconvert ! queue";
+}
+
+std::string withBox(const std::string& tracker, const cv::Rect2d& b) {
+  gchar* s;
+  if (tracker.rfind("cvtracker", 0) == 0)
+    s = g_strdup_printf("%s object-initial-x=%d object-initial-y=%d object-initial-width=%d "
+                        "object-initial-height=%d draw-rect=false", tracker.c_str(),
+                        int(std::lround(b.x)), int(std::lround(b.y)), int(std::lround(b.width)),
+                        int(std::lround(b.height)));
+  else
+    s = g_strdup_printf("%s roi=\"%.2f,%.2f,%.2f,%.2f\" draw=0", tracker.c_str(), b.x, b.y,
+                        b.width, b.height);
+  std::string out(s);
+  g_free(s);
+  return out;
+}
+
+Report reportOf(GstBuffer* buf) {
+  Report r;
+  GstVideoRegionOfInterestMeta* roi = gst_buffer_get_video_region_of_interest_meta(buf);
+  if (!roi) return r;
+  r.reported = true;
+  r.box = cv::Rect2d(roi->x, roi->y, roi->w, roi->h);
+  r.centre = (r.box.tl() + r.box.br()) * 0.5;
+  if (GstStructure* s = gst_video_region_of_interest_meta_get_param(roi, "tracking")) {
+    gboolean lost = FALSE;
+    gst_structure_get_double(s, "centre-x", &r.centre.x);
+    gst_structure_get_double(s, "centre-y", &r.centre.y);
+    gst_structure_get_boolean(s, "lost", &lost);
+    r.lost = lost;
+  }
+  r.size = enclosingRadius(r.box);
+  GstSwarmtrackParticleMeta* pm = gst_buffer_get_swarmtrack_particle_meta(buf);
+  if (pm && pm->n_links > 0) {  // a ragdoll: its size is the furthest particle (6.2)
+    r.size = 0.0;
+    for (guint i = 0; i < pm->n_particles; ++i)
+      r.size = std::max(r.size, std::hypot(pm->particles[i].x - r.centre.x,
+                                           pm->particles[i].y - r.centre.y));
+  }
+  return r;
+}
+
+struct Probe {
+  gint64 entered = 0;
+  double busy_us = 0.0;
+  std::vector<Report>* reports;
+};
+
+GstPadProbeReturn enter(GstPad*, GstPadProbeInfo*, gpointer data) {
+  static_cast<Probe*>(data)->entered = g_get_monotonic_time();
+  return GST_PAD_PROBE_OK;
+}
+
+GstPadProbeReturn leave(GstPad*, GstPadProbeInfo* info, gpointer data) {
+  Probe* p = static_cast<Probe*>(data);
+  p->busy_us += double(g_get_monotonic_time() - p->entered);
+  p->reports->push_back(reportOf(GST_PAD_PROBE_INFO_BUFFER(info)));
+  return GST_PAD_PROBE_OK;
+}
+
+bool play(GstElement* pipeline, Run* run) {
+  gst_element_set_state(pipeline, GST_STATE_PLAYING);
+  GstBus* bus = gst_element_get_bus(pipeline);
+  GstMessage* msg = gst_bus_timed_pop_filtered(
+      bus, GST_CLOCK_TIME_NONE, GstMessageType(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
+  const bool ok = GST_MESSAGE_TYPE(msg) == GST_MESSAGE_EOS;
+  if (!ok) {
+    GError* e;
+    gst_message_parse_error(msg, &e, nullptr);
+    run->error = e->message;
+    g_error_free(e);
+  }
+  gst_message_unref(msg);
+  gst_object_unref(bus);
+  gst_element_set_state(pipeline, GST_STATE_NULL);
+  return ok;
+}
+
+Run runElement(const Sequence& seq, const std::string& tracker) {
+  Run run;
+  const std::string launch =
+      source(seq) + " ! " + withBox(tracker, seq.truth[0]) + " name=tracker ! fakesink sync=false";
+  GError* err = nullptr;
+  GstElement* pipeline = gst_parse_launch(launch.c_str(), &err);
+  if (!pipeline || err) {
+    run.error = err ? err->message : "cannot build the pipeline";
+    if (err) g_error_free(err);
+    if (pipeline) gst_object_unref(pipeline);
+    return run;
+  }
+  Probe probe{0, 0.0, &run.reports};
+  GstElement* el = gst_bin_get_by_name(GST_BIN(pipeline), "tracker");
+  GstPad* sink = gst_element_get_static_pad(el, "sink");
+  GstPad* src = gst_element_get_static_pad(el, "src");
+  gst_pad_add_probe(sink, GST_PAD_PROBE_TYPE_BUFFER, enter, &probe, nullptr);
+  gst_pad_add_probe(src, GST_PAD_PROBE_TYPE_BUFFER, leave, &probe, nullptr);
+  gst_object_unref(sink);
+  gst_object_unref(src);
+  gst_object_unref(el);
+  run.ok = play(pipeline, &run);
+  gst_object_unref(pipeline);
+  run.ms_per_frame = run.reports.empty() ? 0.0 : probe.busy_us / run.reports.size() / 1000.0;
+  return run;
+}
+
+Run runCamShift(const Sequence& seq) {
+  Run run;
+  const std::string launch =
+      source(seq) + " ! video/x-raw,format=BGR ! appsink name=sink sync=false";
+  GstElement* pipeline = gst_parse_launch(launch.c_str(), nullptr);
+  GstElement* sink = gst_bin_get_by_name(GST_BIN(pipeline), "sink");
+  CamShiftTracker tracker;
+  gst_element_set_state(pipeline, GST_STATE_PLAYING);
+  double busy_us = 0.0;
+  cv::Mat bgr;
+  while (GstSample* sample = gst_app_sink_pull_sample(GST_APP_SINK(sink))) {
+    GstVideoInfo info;
+    gst_video_info_from_caps(&info, gst_sample_get_caps(sample));
+    GstVideoFrame frame;
+    gst_video_frame_map(&frame, &info, gst_sample_get_buffer(sample), GST_MAP_READ);
+    const cv::Mat view(info.height, info.width, CV_8UC3, GST_VIDEO_FRAME_PLANE_DATA(&frame, 0),
+                       GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0));
+    const gint64 start = g_get_monotonic_time();
+    Report r;
+    r.reported = true;
+    if (run.reports.empty()) {
+      tracker.init(view, seq.truth[0]);
+      r.box = seq.truth[0];
+      r.centre = (r.box.tl() + r.box.br()) * 0.5;
+    } else {
+      const Estimate e = tracker.update(view);
+      r.box = e.box;
+      r.centre = e.centre;
+      r.lost = e.lost;
+    }
+    busy_us += double(g_get_monotonic_time() - start);
+    r.size = enclosingRadius(r.box);
+    run.reports.push_back(r);
+    gst_video_frame_unmap(&frame);
+    gst_sample_unref(sample);
+  }
+  gst_element_set_state(pipeline, GST_STATE_NULL);
+  gst_object_unref(sink);
+  gst_object_unref(pipeline);
+  run.ok = !run.reports.empty();
+  run.ms_per_frame = run.ok ? busy_us / run.reports.size() / 1000.0 : 0.0;
+  return run;
+}
+
+}  // namespace
+
+Run runTracker(const Sequence& seq, const std::string& tracker) {
+  return tracker == "camshift" ? runCamShift(seq) : runElement(seq, tracker);
+}
+
+}  // namespace swarmtrack::eval

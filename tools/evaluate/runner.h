@@ -1,0 +1,25 @@
+// Runs one tracker over one sequence and collects what it reported on every frame, with the
+// time it spent (inside the element, so decoding is left out).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dataset.h"
+#include "metrics.h"
+
+namespace swarmtrack::eval {
+
+struct Run {
+  std::vector<Report> reports;  // one per frame
+  double ms_per_frame = 0.0;
+  bool ok = false;
+  std::string error;
+};
+
+// `tracker` is a GStreamer element line (its initial box is filled in: `roi` for the swarmtrack
+// elements, `object-initial-*` for cvtracker) or `camshift` (the OpenCV baseline, run on the
+// decoded frames).
+Run runTracker(const Sequence& seq, const std::string& tracker);
+
+}  // namespace swarmtrack::eval

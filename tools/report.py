@@ -1,0 +1,243 @@
+#!/usr/bin/python3
+"""Writes docs/RESULTS.md and its plots from the JSON of swarmtrack-evaluate.
+
+Usage: tools/report.py RESULTS.json [OUT_DIR=docs]. Every number in the report comes from the
+JSON, so `scripts/report` (evaluation + this) reproduces all of it.
+"""
+import json
+import os
+import platform
+import statistics
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+THESIS_LIKE = ["Coke", "hand", "Crossing", "Skiing", "Girl"]  # stand-ins for the thesis' five
+
+
+def load(path):
+    r = json.load(open(path))
+    seqs = [s["name"] for s in r["sequences"]]
+    order = [s for s in THESIS_LIKE if s in seqs] + [s for s in seqs if s not in THESIS_LIKE]
+    cell = {(r["sequences"][x["sequence"]]["name"], x["config"]): x for x in r["results"]}
+    return r, order, cell
+
+
+def mean(values):
+    values = list(values)
+    return sum(values) / len(values) if values else float("nan")
+
+
+def summary(r, order, cell):
+    rows = []
+    for c, cfg in enumerate(r["configs"]):
+        xs = [cell[(s, c)] for s in order if (s, c) in cell]
+        if not xs:
+            continue
+        rows.append({
+            "config": c, "group": cfg["group"], "label": cfg["label"], "tracker": cfg["tracker"],
+            "auc": mean(x["auc"] for x in xs), "p20": mean(x["precision20"] for x in xs),
+            "iou": mean(x["mean_iou"] for x in xs), "eps_s": mean(x["median_eps_s"] for x in xs),
+            "eps_a": mean(x["median_eps_a"] for x in xs), "lost": mean(x["lost_fraction"] for x in xs),
+            "ms": mean(x["ms_per_frame"] for x in xs), "n": len(xs)})
+    return rows
+
+
+def by_label(rows, label):
+    return next((x for x in rows if x["label"] == label), None)
+
+
+def success_curve(ious):
+    return [sum(v > t / 20 for v in ious) / len(ious) for t in range(21)] if ious else [0] * 21
+
+
+def precision_curve(errors):
+    return [sum(e <= p for e in errors) / len(errors) for p in range(51)] if errors else [0] * 51
+
+
+def plot_curves(r, order, cell, rows, path_success, path_precision):
+    best = {}
+    for x in rows:  # the best of each group, by mean AUC
+        if x["group"] not in best or x["auc"] > best[x["group"]]["auc"]:
+            best[x["group"]] = x
+    shown = sorted(best.values(), key=lambda x: -x["auc"])
+    for kind, path in (("success", path_success), ("precision", path_precision)):
+        plt.figure(figsize=(7, 5))
+        for x in shown:
+            curves = []
+            for s in order:
+                if (s, x["config"]) not in cell:
+                    continue
+                v = cell[(s, x["config"])]
+                curves.append(success_curve(v["iou"]) if kind == "success" else precision_curve(v["error"]))
+            m = [mean(col) for col in zip(*curves)]
+            xs = [t / 20 for t in range(21)] if kind == "success" else list(range(51))
+            score = x["auc"] if kind == "success" else x["p20"]
+            plt.plot(xs, m, label=f'{x["label"]} [{score:.3f}] ({x["group"]})')
+        if kind == "success":
+            plt.xlabel("IoU threshold"), plt.ylabel("success rate"), plt.title("Success plot (mean over sequences), AUC in brackets")
+        else:
+            plt.xlabel("centre error threshold (px)"), plt.ylabel("precision"), plt.title("Precision plot (mean over sequences), P@20 in brackets")
+            plt.axvline(20, color="grey", lw=0.5)
+        plt.grid(alpha=0.3), plt.legend(fontsize=7), plt.tight_layout()
+        plt.savefig(path, dpi=90), plt.close()
+
+
+def boxplot(cell, seq, configs, field, title, path):
+    data, labels = [], []
+    for c, label in configs:
+        if (seq, c) in cell:
+            data.append([min(v, 10.0) for v in cell[(seq, c)][field]])  # cut at 10 to stay readable
+            labels.append(label)
+    if not data:
+        return False
+    plt.figure(figsize=(max(5, 0.8 * len(data)), 4))
+    plt.boxplot(data, labels=labels, showfliers=True, flierprops={"markersize": 2})
+    plt.axhline(1.0, color="grey", lw=0.5)
+    plt.ylabel(("ε(S)" if field == "eps_s" else "ε(A)") + " (cut at 10)")
+    plt.title(title, fontsize=9)
+    plt.xticks(rotation=30, ha="right", fontsize=7)
+    plt.tight_layout()
+    plt.savefig(path, dpi=80)
+    plt.close()
+    return True
+
+
+def verdicts(rows):
+    """The thesis' conclusions, each checked against the mean AUC measured here."""
+    g = lambda label: by_label(rows, label)
+    out = []
+
+    def claim(text, labels, holds):
+        if all(g(x) for x in labels):
+            vals = ", ".join(f'{x} {g(x)["auc"]:.3f}' for x in labels)
+            out.append((text, vals, "holds" if holds() else "does not hold"))
+
+    claim("6.1.1: gradient intensities pull the swarm off the object (S2 below S1)",
+          ["S1 colour", "S2 colour, gradient"], lambda: g("S2 colour, gradient")["auc"] < g("S1 colour")["auc"])
+    claim("6.1.1: inverted gradients keep it on (S3 at least S1)",
+          ["S1 colour", "S3 colour, inverted gradient"], lambda: g("S3 colour, inverted gradient")["auc"] >= g("S1 colour")["auc"])
+    claim("6.1.1: KLT points as intensity hurt (S4 below S1)",
+          ["S1 colour", "S4 colour, KLT points"], lambda: g("S4 colour, KLT points")["auc"] < g("S1 colour")["auc"])
+    claim("6.1.1: flocking matters (S6, no flocking, below S5)",
+          ["S5 colour, inv. gradient+motion+KLT", "S6 as S5, no flocking"],
+          lambda: g("S6 as S5, no flocking")["auc"] < g("S5 colour, inv. gradient+motion+KLT")["auc"])
+    for w in ["W2 colour+LBP", "W3 colour+gradient", "W4 colour+Laplacian", "W5 colour+LBP+gradient"]:
+        claim(f"6.1.2: richer scents track better ({w.split()[0]} above W1)", ["W1 colour", w],
+              lambda w=w: g(w)["auc"] > g("W1 colour")["auc"])
+    claim("6.6: noise-wave weights beat static ones (W1 above S1)", ["S1 colour", "W1 colour"],
+          lambda: g("W1 colour")["auc"] > g("S1 colour")["auc"])
+    for layout in ["SGRID", "RGRID"]:
+        claim(f"6.4: grids with full updating fold ({layout} full below {layout} canonic)",
+              [f"{layout} full", f"{layout} canonic"], lambda l=layout: g(f"{l} full")["auc"] < g(f"{l} canonic")["auc"])
+    for layout in ["SGRID", "RGRID", "KLT", "SALIENT"]:
+        claim(f"6.6: updating is needed ({layout} none below {layout} canonic)",
+              [f"{layout} none", f"{layout} canonic"], lambda l=layout: g(f"{l} none")["auc"] < g(f"{l} canonic")["auc"])
+    claim("6.6: scale salient layouts strengthen tracking (SALIENT canonic best layout)",
+          ["SGRID canonic", "RGRID canonic", "KLT canonic", "SALIENT canonic"],
+          lambda: g("SALIENT canonic")["auc"] >= max(g(f"{l} canonic")["auc"] for l in ["SGRID", "RGRID", "KLT"]))
+    claim("6.5: the ragdoll beats its own particle alone (SALIENT canonic above OpenTracking)",
+          ["SALIENT canonic", "OpenTracking"], lambda: g("SALIENT canonic")["auc"] > g("OpenTracking")["auc"])
+    claim("6.5: the swarm beats CamShift, the other colour tracker (W1 above CamShift)",
+          ["W1 colour", "CamShift"], lambda: g("W1 colour")["auc"] > g("CamShift")["auc"])
+    return out
+
+
+def main():
+    path = sys.argv[1]
+    out = sys.argv[2] if len(sys.argv) > 2 else "docs"
+    plots = os.path.join(out, "results")
+    os.makedirs(plots, exist_ok=True)
+    r, order, cell = load(path)
+    rows = summary(r, order, cell)
+    mosse = by_label(rows, "MOSSE")
+    md = []
+    w = md.append
+    w("# Results: chapter 6 reproduced on the development sequences\n")
+    w("Regenerate everything here with `scripts/report` (it runs `swarmtrack-evaluate -x "
+      "tools/experiments/chapter6.txt` over `../shared/datasets` and then `tools/report.py`). "
+      "One-pass protocol: initialised on frame 1 with its ground-truth box, scored on frames "
+      "2..N, frames with NaN ground truth skipped, a frame without output keeps the last box. "
+      f"Cost is the time spent inside the tracker element per frame (decoding left out), median of "
+      f"{r['repeat']} run(s), measured in the same run as every other tracker on this machine "
+      f"({platform.machine()}, {os.cpu_count()} cores); the ratio to MOSSE is what carries over "
+      "to other machines.\n")
+    w("ε(S) (eq. 6.1) is the centre error over the radius of the circle enclosing the target; "
+      "ε(A) (eq. 6.2) adds the size error, with a ragdoll's size the distance from its centre to "
+      "its furthest particle and a box tracker's size its box's enclosing radius. Below 1: on "
+      "the object.\n")
+    w("## All configurations, means over the sequences\n")
+    w("| group | configuration | AUC | P@20 | mean IoU | median ε(S) | median ε(A) | lost | ms/frame | cost / MOSSE |")
+    w("|---|---|---|---|---|---|---|---|---|---|")
+    for x in rows:
+        ratio = f'{x["ms"] / mosse["ms"]:.1f}' if mosse and mosse["ms"] > 0 else "–"
+        w(f'| {x["group"]} | {x["label"]} | {x["auc"]:.3f} | {x["p20"]:.3f} | {x["iou"]:.3f} | '
+          f'{x["eps_s"]:.2f} | {x["eps_a"]:.2f} | {x["lost"]:.2f} | {x["ms"]:.2f} | {ratio} |')
+    w("\nThe element lines behind each label are in `tools/experiments/chapter6.txt`.\n")
+
+    elements = [x for x in rows if x["tracker"].startswith(("swarmtrack", "ragdolltrack"))
+                and x["label"] != "OpenTracking"]
+    cv = [x for x in rows if x["group"] == "cvtracker"]
+    if elements and cv:
+        w("## Best of each\n")
+        for name in ("swarmtrack", "ragdolltrack"):
+            mine = [x for x in elements if x["tracker"].startswith(name)]
+            if mine:
+                b = max(mine, key=lambda x: x["auc"])
+                w(f'- best `{name}` by mean AUC: {b["label"]} (`{b["tracker"]}`): AUC {b["auc"]:.3f}, '
+                  f'{b["ms"]:.2f} ms/frame')
+        b = max(cv, key=lambda x: x["auc"])
+        f = min(cv, key=lambda x: x["ms"])
+        w(f'- best `cvtracker` by mean AUC: {b["label"]}: AUC {b["auc"]:.3f}, {b["ms"]:.2f} ms/frame')
+        w(f'- cheapest `cvtracker`: {f["label"]}: AUC {f["auc"]:.3f}, {f["ms"]:.2f} ms/frame\n')
+
+    plot_curves(r, order, cell, rows, os.path.join(plots, "success.png"), os.path.join(plots, "precision.png"))
+    w("## Success and precision (the best configuration of each group)\n")
+    w("![success](results/success.png)\n")
+    w("![precision](results/precision.png)\n")
+
+    w("## Per sequence: success AUC\n")
+    w("The five stand-ins for the thesis' own sequences come first (Coke for the box, hand, "
+      "Crossing for the pedestrian, Skiing, Girl).\n")
+    w("| configuration | " + " | ".join(order) + " |")
+    w("|---|" + "---|" * len(order))
+    for x in rows:
+        vals = [f'{cell[(s, x["config"])]["auc"]:.3f}' if (s, x["config"]) in cell else "–" for s in order]
+        w(f'| {x["label"]} | ' + " | ".join(vals) + " |")
+    w("")
+
+    w("## Boxplots of ε per configuration and sequence (as figures 6.3–6.32)\n")
+    groups = [("swarm 6.1.1", "eps_s", "swarmtrack, first test (6.1.1)"),
+              ("swarm 6.1.2", "eps_s", "swarmtrack, second test (6.1.2)"),
+              ("ragdoll 6.2", "eps_a", "ragdolltrack (6.2)")]
+    best_swarm = max((x for x in rows if x["group"].startswith("swarm")), key=lambda x: x["auc"], default=None)
+    best_rag = max((x for x in rows if x["group"].startswith("ragdoll")), key=lambda x: x["auc"], default=None)
+    for seq in order:
+        w(f"### {seq}\n")
+        for group, field, title in groups:
+            configs = [(x["config"], x["label"]) for x in rows if x["group"] == group]
+            name = f"box_{seq}_{group.replace(' ', '_').replace('.', '')}.png"
+            if boxplot(cell, seq, configs, field, f"{seq}: {title}", os.path.join(plots, name)):
+                w(f"![{seq} {group}](results/{name})")
+        cmp = [(x["config"], x["label"]) for x in [best_swarm, best_rag, by_label(rows, "OpenTracking"), by_label(rows, "CamShift")] if x]
+        name = f"box_{seq}_comparison.png"
+        if boxplot(cell, seq, cmp, "eps_s", f"{seq}: best swarm and ragdoll against OpenTracking and CamShift (6.5)", os.path.join(plots, name)):
+            w(f"![{seq} comparison](results/{name})")
+        w("")
+
+    w("## Do the thesis' conclusions hold here?\n")
+    w("Each claim checked on the mean AUC over all the sequences measured here.\n")
+    w("| thesis | measured (mean AUC) | here |")
+    w("|---|---|---|")
+    for text, vals, verdict in verdicts(rows):
+        w(f"| {text} | {vals} | **{verdict}** |")
+    w("")
+    open(os.path.join(out, "RESULTS.md"), "w").write("\n".join(md) + "\n")
+    print(f"wrote {os.path.join(out, 'RESULTS.md')} and {len(os.listdir(plots))} plots in {plots}")
+
+
+if __name__ == "__main__":
+    main()
