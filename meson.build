@@ -2,7 +2,7 @@ project('swarmtrack', 'cpp', 'c',
   version : '0.1.0',
   license : 'LGPL-2.1-or-later',
   meson_version : '>= 1.0',
-  default_options : ['cpp_std=c++17', 'warning_level=2', 'buildtype=debugoptimized'])
+  default_options : ['cpp_std=c++17', 'warning_level=2', 'optimization=3', 'debug=true'])
 
 opencv_dep = dependency('opencv4', version : '>= 4.5')
 eigen_dep = dependency('eigen3', version : '>= 3.3')

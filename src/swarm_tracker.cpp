@@ -1,7 +1,6 @@
 #include "swarmtrack/swarm_tracker.h"
 
 #include <algorithm>
-#include <bitset>
 #include <cmath>
 
 namespace swarmtrack {
@@ -11,6 +10,14 @@ constexpr int kRules = 4;              // hunt, cohesion, alignment, separation
 constexpr double kTiringJump = 0.5;    // a jump longer than n * this tires the particle
 constexpr double kTiring = 0.25, kRecovery = 0.1;
 }  // namespace
+
+void AttractionTable::setBandwidth(double delta) {
+  if (delta == delta_) return;
+  delta_ = delta;
+  limit_ = 12.0 * delta;  // exp(-12) < 1e-5: no attraction worth a table entry
+  table_.resize(size_t(limit_ * 4.0) + 1);
+  for (size_t i = 0; i < table_.size(); ++i) table_[i] = std::exp(-(i / 4.0) / delta);
+}
 
 bool needsReinit(const SwarmParams& a, const SwarmParams& b) {
   return a.particles != b.particles || a.scent != b.scent ||
@@ -24,6 +31,7 @@ SwarmTracker::SwarmTracker(const SwarmParams& params) : params_(params), rng_(pa
 void SwarmTracker::setParams(const SwarmParams& params) {
   params_ = params;
   params_.window = std::max(3, params_.window | 1);
+  attraction_.setBandwidth(params_.delta);
   pheromones_.setEvaporation(params_.evaporation);
   const int n = params_.window, half = n / 2;
   window_weights_.assign(size_t(n) * n, 1.0f);
@@ -79,18 +87,23 @@ SwarmTracker::Scent SwarmTracker::scentAt(int x, int y) const {
 
 double SwarmTracker::attraction(const Particle& p, int x, int y) const {
   const unsigned flags = params_.scent;
-  const Scent q = scentAt(x, y);
+  const cv::Vec3b& c = maps_.colour(x, y);
+  // The other features of this prey, read once for the whole scent list.
+  const float g = (flags & kScentGradient) ? maps_.gradient(x, y) : 0.f;
+  const int z = (flags & kScentLaplacian) ? maps_.zeroCrossing(x, y) : 0;
+  const unsigned l = (flags & kScentLbp) ? maps_.lbp(x, y) : 0u;
   double best = 0.0;
   for (const Scent& s : p.scents) {
     // L1 distance in RGB units: every feature is scaled to 0..255 before summing.
     double d = 0.0;
     if (flags & kScentColour)
-      d += std::abs(int(q.colour[0]) - s.colour[0]) + std::abs(int(q.colour[1]) - s.colour[1]) +
-           std::abs(int(q.colour[2]) - s.colour[2]);
-    if (flags & kScentGradient) d += 255.0 * std::abs(q.gradient - s.gradient);
-    if (flags & kScentLaplacian) d += 255.0 * std::abs(int(q.zero_crossing) - s.zero_crossing);
-    if (flags & kScentLbp) d += 255.0 / 8.0 * std::bitset<8>(q.lbp ^ s.lbp).count();
-    best = std::max(best, std::exp(-d / params_.delta));
+      d = std::abs(int(c[0]) - s.colour[0]) + std::abs(int(c[1]) - s.colour[1]) +
+          std::abs(int(c[2]) - s.colour[2]);
+    if (d >= attraction_.limit()) continue;  // already too far to attract
+    if (flags & kScentGradient) d += 255.0 * std::abs(g - s.gradient);
+    if (flags & kScentLaplacian) d += 255.0 * std::abs(z - s.zero_crossing);
+    if (flags & kScentLbp) d += 255.0 / 8.0 * __builtin_popcount(l ^ s.lbp);
+    best = std::max(best, attraction_(d));
   }
   return best;
 }

@@ -140,10 +140,12 @@ TEST_P(Element, MetadataOnEveryBuffer) {
     GstSwarmtrackParticleMeta* cm = gst_buffer_get_swarmtrack_particle_meta(copy);
     ASSERT_NE(cm, nullptr);
     ASSERT_EQ(cm->n_particles, pm->n_particles);
-    EXPECT_EQ(cm->particles[3].x, pm->particles[3].x);
+    EXPECT_EQ(cm->particles[2].x, pm->particles[2].x);
     EXPECT_NE(cm->particles, pm->particles);
     ASSERT_EQ(cm->n_links, pm->n_links);
-    if (pm->n_links) EXPECT_EQ(cm->links[pm->n_links - 1].b, pm->links[pm->n_links - 1].b);
+    if (pm->n_links) {
+      EXPECT_EQ(cm->links[pm->n_links - 1].b, pm->links[pm->n_links - 1].b);
+    }
     gst_buffer_unref(copy);
     gst_buffer_unref(out);
   }

@@ -186,6 +186,21 @@ TEST(Matcher, FindsAPatchAtItsPlaceAndAtAnotherScale) {
   EXPECT_NEAR(m.at.y, 60.0, 1.5);
 }
 
+TEST(Matcher, DirectSsdEqualsOpenCvMatchTemplate) {
+  for (int cn : {1, 3}) {
+    cv::Mat window(33, 33, CV_8UC(cn)), templ(11, 11, CV_8UC(cn)), ours, theirs;
+    cv::randu(window, 0, 255);
+    cv::randu(templ, 0, 255);
+    ssdSurface(window, templ, ours);
+    cv::matchTemplate(window, templ, theirs, cv::TM_SQDIFF);
+    theirs /= double(templ.total() * cn);
+    ASSERT_EQ(ours.size(), theirs.size());
+    double worst;
+    cv::minMaxLoc(cv::abs(ours - theirs), nullptr, &worst);
+    EXPECT_LT(worst, 0.05) << cn;  // OpenCV's float sums round; ours are exact integers
+  }
+}
+
 TEST(Delaunay, LinksOfKnownPointSets) {
   // A square and its centre: 4 sides and 4 spokes, no diagonal.
   auto links = delaunayLinks({{0, 0}, {10, 0}, {10, 10}, {0, 10}, {5, 5}});

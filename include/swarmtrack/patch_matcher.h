@@ -31,7 +31,13 @@ struct Match {
 void twoBestMinima(const cv::Mat& surface, cv::Point* at, double* m1, double* m2,
                    int exclusion = 2);
 
-// Matches one template in a window (TM_SQDIFF), with a sub-pixel refinement of the minimum.
+// The SSD of `templ` at every position of `image` (both 8-bit, continuous, same channels),
+// divided by the template's values: what cv::matchTemplate(TM_SQDIFF) gives, computed
+// directly because at these sizes (33x33 against 11x11) it costs a third as much
+// (20 against 67 microseconds on this project's machines; bench/ measures it).
+void ssdSurface(const cv::Mat& image, const cv::Mat& templ, cv::Mat& surface);
+
+// Matches one template in a window by SSD, with a sub-pixel refinement of the minimum.
 Match matchTemplate(const SearchWindow& window, const cv::Mat& view, cv::Mat& surface);
 
 // Matching quality in 0..1 from an SSD minimum (1 for a perfect match, 0.5 at an RMS

@@ -61,6 +61,22 @@ struct SwarmParams {
 // Changes to these need a new init(): the particles and their scents are built from them.
 bool needsReinit(const SwarmParams& a, const SwarmParams& b);
 
+// exp(-d / delta) for scent distances d >= 0 in RGB units, from a table at a quarter of a unit
+// (exact for colour-only scents, whose distances are whole numbers); 0 beyond 12 delta.
+class AttractionTable {
+ public:
+  void setBandwidth(double delta);
+  double limit() const { return limit_; }
+  double operator()(double d) const {
+    const size_t i = size_t(d * 4.0 + 0.5);
+    return i < table_.size() ? table_[i] : 0.0;
+  }
+
+ private:
+  double delta_ = 0.0, limit_ = 0.0;
+  std::vector<double> table_;
+};
+
 class SwarmTracker : public Tracker {
  public:
   explicit SwarmTracker(const SwarmParams& params = {});
@@ -106,6 +122,7 @@ class SwarmTracker : public Tracker {
   Estimate estimate();
 
   SwarmParams params_;
+  AttractionTable attraction_;
   std::mt19937 rng_;
   std::vector<Particle> swarm_;
   FeatureMaps maps_;
