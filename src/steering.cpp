@@ -49,18 +49,15 @@ SwarmCentre weightedCentre(const std::vector<Vec2>& x, const std::vector<Vec2>& 
   return c;
 }
 
-int NeighbourGrid::cellIndex(const Vec2& p, int* cx, int* cy) const {
+void NeighbourGrid::cellOf(const Vec2& p, int* cx, int* cy) const {
   *cx = std::clamp(int((p.x() - x0_) / cell_), 0, cols_ - 1);
   *cy = std::clamp(int((p.y() - y0_) / cell_), 0, rows_ - 1);
-  return *cy * cols_ + *cx;
 }
 
 void NeighbourGrid::build(const std::vector<Vec2>& positions, double cell) {
   cell_ = std::max(1.0, cell);
-  if (positions.empty()) {
-    cols_ = rows_ = 0;
-    return;
-  }
+  cols_ = rows_ = 0;
+  if (positions.empty()) return;
   Vec2 lo = positions[0], hi = positions[0];
   for (const Vec2& p : positions) {
     lo = lo.cwiseMin(p);
@@ -71,26 +68,60 @@ void NeighbourGrid::build(const std::vector<Vec2>& positions, double cell) {
   // Bound the grid so a scattered swarm cannot ask for a huge table.
   cols_ = std::clamp(int((hi.x() - lo.x()) / cell_) + 1, 1, 1024);
   rows_ = std::clamp(int((hi.y() - lo.y()) / cell_) + 1, 1, 1024);
-  head_.assign(size_t(cols_) * rows_, -1);
-  next_.resize(positions.size());
+  // Counting sort by cell.
+  start_.assign(size_t(cols_) * rows_ + 1, 0);
+  cell_index_.resize(positions.size());
   for (size_t i = 0; i < positions.size(); ++i) {
     int cx, cy;
-    const int c = cellIndex(positions[i], &cx, &cy);
-    next_[i] = head_[c];
-    head_[c] = int(i);
+    cellOf(positions[i], &cx, &cy);
+    cell_index_[i] = cy * cols_ + cx;
+    ++start_[size_t(cell_index_[i]) + 1];
   }
+  for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+  order_.resize(positions.size());
+  xs_.resize(positions.size());
+  ys_.resize(positions.size());
+  slot_.assign(start_.begin(), start_.end() - 1);
+  for (size_t i = 0; i < positions.size(); ++i) {
+    const int slot = slot_[size_t(cell_index_[i])]++;
+    order_[size_t(slot)] = int(i);
+    xs_[size_t(slot)] = positions[i].x();
+    ys_[size_t(slot)] = positions[i].y();
+  }
+}
+
+template <class F>
+void NeighbourGrid::forRuns(const Vec2& p, F&& f) const {
+  int cx, cy;
+  cellOf(p, &cx, &cy);
+  const int c0 = std::max(0, cx - 1), c1 = std::min(cols_ - 1, cx + 1);
+  for (int y = std::max(0, cy - 1); y <= std::min(rows_ - 1, cy + 1); ++y)
+    f(start_[size_t(y) * cols_ + c0], start_[size_t(y) * cols_ + c1 + 1]);
+}
+
+Vec2 NeighbourGrid::separation(const std::vector<Vec2>& positions, size_t self, int n) const {
+  if (cols_ == 0) return Vec2::Zero();
+  const double px = positions[self].x(), py = positions[self].y(), limit = n * 0.5;
+  double ax = 0.0, ay = 0.0;
+  forRuns(positions[self], [&](int begin, int end) {
+    for (int k = begin; k < end; ++k) {  // branch-free, so it vectorises
+      const double dx = px - xs_[size_t(k)], dy = py - ys_[size_t(k)];
+      const double in = (std::abs(dx) + std::abs(dy) < limit) ? 1.0 : 0.0;
+      ax += in * dx;
+      ay += in * dy;
+    }
+  });
+  return Vec2(ax, ay);  // the particle itself adds a zero vector
 }
 
 void NeighbourGrid::near(const std::vector<Vec2>& positions, size_t self,
                          std::vector<Vec2>& out) const {
   out.clear();
   if (cols_ == 0) return;
-  int cx, cy;
-  cellIndex(positions[self], &cx, &cy);
-  for (int y = std::max(0, cy - 1); y <= std::min(rows_ - 1, cy + 1); ++y)
-    for (int x = std::max(0, cx - 1); x <= std::min(cols_ - 1, cx + 1); ++x)
-      for (int i = head_[size_t(y) * cols_ + x]; i >= 0; i = next_[i])
-        if (size_t(i) != self) out.push_back(positions[i]);
+  forRuns(positions[self], [&](int begin, int end) {
+    for (int k = begin; k < end; ++k)
+      if (size_t(order_[size_t(k)]) != self) out.emplace_back(xs_[size_t(k)], ys_[size_t(k)]);
+  });
 }
 
 }  // namespace swarmtrack

@@ -140,6 +140,48 @@ double SwarmTracker::interest(const Particle& p, int qx, int qy, int stride) con
   return beta;
 }
 
+HuntResult SwarmTracker::huntAt(const Particle& p, int stride, bool allow_fast) const {
+  const bool plain = params_.scent == kScentColour && !params_.intensity &&
+                     !params_.weighted_windows;
+  if (!(plain && allow_fast))
+    return hunt(p.x, params_.window, stride, [&](int qx, int qy) {
+      return interest(p, qx, qy, stride);
+    });
+  // The default case (colour scents, no intensities, plain windows): the same sums as the
+  // generic rule, reading the colour map row by row, with whole distances looked up.
+  HuntResult r;
+  const int half = params_.window / 2;
+  const int cx = int(std::lround(p.x.x())), cy = int(std::lround(p.x.y()));
+  const cv::Rect& region = maps_.region();
+  const int limit = int(attraction_.limit());
+  double sum = 0.0, sx = 0.0, sy = 0.0;
+  for (int j = -half; j <= half; ++j) {
+    const int qy = cy + j * stride;
+    if (qy < region.y || qy >= region.y + region.height) continue;
+    const cv::Vec3b* row = &maps_.colour(0, qy);
+    double row_sum = 0.0, row_sx = 0.0;
+    for (int i = -half; i <= half; ++i) {
+      const int qx = cx + i * stride;
+      if (qx < region.x || qx >= region.x + region.width) continue;
+      const cv::Vec3b c = row[qx];
+      int d = limit;
+      for (const Scent& s : p.scents)
+        d = std::min(d, std::abs(int(c[0]) - s.colour[0]) + std::abs(int(c[1]) - s.colour[1]) +
+                            std::abs(int(c[2]) - s.colour[2]));
+      if (d >= limit) continue;
+      const double beta = attraction_.whole(d);
+      row_sum += beta;
+      row_sx += (qx - p.x.x()) * beta;
+      if (beta > r.comfort) r.comfort = beta;
+    }
+    sum += row_sum;
+    sx += row_sx;
+    sy += (qy - p.x.y()) * row_sum;
+  }
+  if (sum > 0.0) r.vector = Vec2(sx / sum, sy / sum);
+  return r;
+}
+
 double SwarmTracker::leadership(const Particle& p) const {
   return params_.tiredness ? p.comfort * (1.0 - p.tiredness) : p.comfort;
 }
@@ -217,9 +259,7 @@ Estimate SwarmTracker::update(const cv::Mat& frame) {
     // Lower comfort searches a coarser, wider window (4.7.3).
     const int level = std::min(levels, int((1.0 - std::min(1.0, p.comfort)) * (levels + 1)));
     const int stride = 1 << level;
-    const HuntResult h = hunt(p.x, n, stride, [&](int qx, int qy) {
-      return interest(p, qx, qy, stride);
-    });
+    const HuntResult h = huntAt(p, stride, true);
     hunt_vectors_[i] = h.vector;
     p.comfort = h.comfort;
   }
@@ -244,10 +284,9 @@ Estimate SwarmTracker::update(const cv::Mat& frame) {
     if (params_.weighting == Weighting::NoiseWave)
       for (int k = 0; k < kRules; ++k) w[k] *= 2.0 * p.waves[k].next(rng_);  // mean w_k
     const double c = leadership(p);
-    grid_.near(positions_, i, near_);
     Vec2 v = params_.momentum * p.v + w[0] * hunt_vectors_[i] +
              w[1] * cohesion(p.x, p.v, c, sums) + w[2] * alignment(p.x, p.v, c, sums) +
-             w[3] * separation(p.x, near_, n);
+             w[3] * grid_.separation(positions_, i, n);
     if (params_.exploration > 0.0) {
       const double a = angle(rng_);
       v += params_.exploration * (1.0 - std::min(1.0, p.comfort)) * (n * 0.5) *

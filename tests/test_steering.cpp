@@ -101,6 +101,7 @@ TEST(NeighbourGrid, FindsTheSameNeighboursAsBruteForce) {
     all.erase(all.begin() + i);
     const Vec2 a = separation(pts[i], near, 11), b = separation(pts[i], all, 11);
     ASSERT_NEAR((a - b).norm(), 0.0, 1e-9) << i;
+    ASSERT_NEAR((grid.separation(pts, i, 11) - b).norm(), 0.0, 1e-9) << i;
   }
 }
 

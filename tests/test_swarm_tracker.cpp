@@ -133,6 +133,27 @@ TEST(SwarmTracker, SameSeedSameTrack) {
   }
 }
 
+TEST(SwarmTracker, FastColourHuntEqualsTheGenericRule) {
+  SyntheticScene scene({200, 150}, {40, 40}, 8);
+  cv::Mat f;
+  scene.render(0, f);
+  for (int list : {1, 3}) {
+    SwarmParams p;
+    p.scent_list_size = list;
+    p.delta = 9.0;
+    SwarmTracker t(p);
+    t.init(f, scene.box(0));
+    scene.render(3, f);
+    t.update(f);  // maps of a later frame, particles off their preys
+    for (const auto& q : t.swarm())
+      for (int stride : {1, 2}) {
+        const HuntResult a = t.huntAt(q, stride, true), b = t.huntAt(q, stride, false);
+        ASSERT_NEAR(a.comfort, b.comfort, 1e-12);
+        ASSERT_NEAR((a.vector - b.vector).norm(), 0.0, 1e-9);
+      }
+  }
+}
+
 // The end-to-end criterion: the centre stays on the object on at least 95% of the frames of a
 // textured object moving over a textured background.
 class EndToEnd : public ::testing::TestWithParam<Weighting> {};

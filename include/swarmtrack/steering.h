@@ -65,19 +65,30 @@ struct SwarmCentre {
 SwarmCentre weightedCentre(const std::vector<Vec2>& x, const std::vector<Vec2>& v,
                            const std::vector<double>& weight);
 
-// Buckets positions on a grid of cell side n/2 so separation looks only at adjacent cells.
+// Buckets positions on a grid of cell side n/2, sorted by cell (row-major), so that rule 4 reads
+// each of its three rows of neighbouring cells as one contiguous run.
 class NeighbourGrid {
  public:
   void build(const std::vector<Vec2>& positions, double cell);
   // Every position (other than index `self`) in the 3x3 cells around positions[self].
   void near(const std::vector<Vec2>& positions, size_t self, std::vector<Vec2>& out) const;
+  // Rule 4 for positions[self] over the grid (cell side at least n/2), without gathering the
+  // neighbours first: the same vector as separation(x, near(...), n).
+  Vec2 separation(const std::vector<Vec2>& positions, size_t self, int n) const;
 
  private:
-  int cellIndex(const Vec2& p, int* cx, int* cy) const;
+  void cellOf(const Vec2& p, int* cx, int* cy) const;
+  // Calls f(begin, end) for the sorted runs covering the 3x3 cells around p.
+  template <class F>
+  void forRuns(const Vec2& p, F&& f) const;
   double cell_ = 1.0;
   double x0_ = 0.0, y0_ = 0.0;
   int cols_ = 0, rows_ = 0;
-  std::vector<int> head_, next_;
+  std::vector<int> start_;       // first sorted index of each cell, plus the end
+  std::vector<int> cell_index_;  // per position
+  std::vector<int> slot_;        // next free sorted index of each cell, while building
+  std::vector<int> order_;       // sorted index -> position index
+  std::vector<double> xs_, ys_;  // positions in sorted order
 };
 
 }  // namespace swarmtrack

@@ -71,6 +71,9 @@ class AttractionTable {
     const size_t i = size_t(d * 4.0 + 0.5);
     return i < table_.size() ? table_[i] : 0.0;
   }
+  double whole(int d) const {  // d in [0, limit)
+    return table_[size_t(d) * 4];
+  }
 
  private:
   double delta_ = 0.0, limit_ = 0.0;
@@ -110,6 +113,9 @@ class SwarmTracker : public Tracker {
   double attraction(const Particle& p, int x, int y) const;
   // Product (4.11) or mean (4.12) of the active intensities at (x, y).
   double intensity(int x, int y) const;
+  // Rule 1 for particle p at the given stride; `allow_fast` takes the specialised colour-only
+  // path when the settings allow it (both give the same result).
+  HuntResult huntAt(const Particle& p, int stride, bool allow_fast) const;
 
  private:
   FeatureSet requiredFeatures() const;
@@ -128,7 +134,7 @@ class SwarmTracker : public Tracker {
   FeatureMaps maps_;
   PheromoneMap pheromones_;
   NeighbourGrid grid_;
-  std::vector<Vec2> positions_, velocities_, near_, hunt_vectors_;
+  std::vector<Vec2> positions_, velocities_, hunt_vectors_;
   std::vector<double> weights_;
   std::vector<float> window_weights_;
   cv::Size frame_size_;
