@@ -1,1 +1,6 @@
-executable('ragdoll-threads', 'ragdoll_threads.cpp', dependencies : [core_dep, scene_dep])
+swarmtrack_bench = executable('swarmtrack-bench', 'element_cost.cpp',
+  dependencies : [scene_dep, gst_dep, gstvideo_dep, gstapp_dep, opencv_dep])
+benchmark_dep = dependency('benchmark', required : false)
+if benchmark_dep.found()
+  executable('swarmtrack-micro', 'micro.cpp', dependencies : [core_dep, scene_dep, benchmark_dep])
+endif

@@ -144,11 +144,12 @@ void RagdollTracker::weigh() {
 
 void RagdollTracker::adaptScale() {
   if (!params_.adapt_scale || body_.links.size() < 3) return;
-  std::vector<double> strains(body_.links.size());
+  std::vector<double>& strains = strains_;
+  strains.resize(body_.links.size());
   for (size_t i = 0; i < strains.size(); ++i) strains[i] = body_.strain(i);
-  std::vector<double> sorted = strains;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const double median = sorted[sorted.size() / 2];
+  sorted_ = strains;
+  std::nth_element(sorted_.begin(), sorted_.begin() + sorted_.size() / 2, sorted_.end());
+  const double median = sorted_[sorted_.size() / 2];
   if (std::abs(median) < kScaleDeadZone) return;
   size_t agree = 0;
   for (double s : strains) agree += (s > kScaleDeadZone && median > 0) ||

@@ -13,20 +13,25 @@ void ViewBank::start(const cv::Mat& pixels, int now) {
 }
 
 void ViewBank::add(const cv::Mat& pixels, int now) {
-  if (int(views_.size()) >= capacity_) {
-    int worst = -1;
-    for (size_t i = 0; i < views_.size(); ++i) {
-      if (views_[i].canonic) continue;
-      if (worst < 0 || utility(views_[i], now) < utility(views_[worst], now)) worst = int(i);
-    }
-    if (worst < 0) return;  // only the canonic view, and no room: keep it
-    views_.erase(views_.begin() + worst);
+  if (int(views_.size()) < capacity_) {
+    views_.reserve(size_t(capacity_));  // once: later views reuse the slots
+    View v;
+    pixels.copyTo(v.pixels);
+    v.to = now;
+    views_.push_back(std::move(v));
+    return;
   }
-  View v;
+  int worst = -1;
+  for (size_t i = 0; i < views_.size(); ++i) {
+    if (views_[i].canonic) continue;
+    if (worst < 0 || utility(views_[i], now) < utility(views_[worst], now)) worst = int(i);
+  }
+  if (worst < 0) return;  // only the canonic view, and no room: keep it
+  // The new view takes the evicted one's slot (and its memory).
+  View& v = views_[size_t(worst)];
   pixels.copyTo(v.pixels);
   v.tp = 0;
   v.to = now;
-  views_.push_back(std::move(v));
 }
 
 void ViewBank::use(size_t i, int now) {

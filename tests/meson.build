@@ -7,6 +7,7 @@ core_tests = {
   'feature_maps' : 'test_feature_maps.cpp',
   'swarm_tracker' : 'test_swarm_tracker.cpp',
   'ragdoll' : 'test_ragdoll.cpp',
+  'allocations' : 'test_allocations.cpp',
 }
 foreach name, src : core_tests
   exe = executable('test_' + name, src, dependencies : [core_dep, scene_dep, gtest_dep])

@@ -69,6 +69,7 @@ class RagdollTracker : public Tracker {
   Body body_;
   std::vector<Visual> visuals_;
   std::vector<double> stress_;  // per particle, mean |strain| after the visual projection
+  std::vector<double> strains_, sorted_;  // scratch of adaptScale()
   cv::Size frame_size_;
   cv::Size2d box_size_;
   double size0_ = 1.0;

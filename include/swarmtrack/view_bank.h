@@ -25,7 +25,7 @@ class ViewBank {
       : capacity_(std::max(1, capacity)), policy_(policy) {}
   // The first view (from the first frame): canonic under the canonic policy.
   void start(const cv::Mat& pixels, int now);
-  // Adds a view, evicting the least useful one when full (never the canonic view).
+  // Adds a view; when full it takes the slot of the least useful one (never the canonic view).
   void add(const cv::Mat& pixels, int now);
   // The view was the best match on frame `now`.
   void use(size_t i, int now);

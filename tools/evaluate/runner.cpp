@@ -18,9 +18,23 @@ std::string source(const Sequence& seq) {
          "caps=image/jpeg,framerate=30/1 ! jpegdec ! videoconvert ! queue";
 }
 
+// Whether the element named first in `line` has property `name`.
+bool hasProperty(const std::string& line, const char* name) {
+  const std::string factory = line.substr(0, line.find(' '));
+  GstElementFactory* f = gst_element_factory_find(factory.c_str());
+  if (!f) return false;
+  GstElement* e = gst_element_factory_create(f, nullptr);
+  const bool has = e && g_object_class_find_property(G_OBJECT_GET_CLASS(e), name);
+  if (e) gst_object_unref(e);
+  gst_object_unref(f);
+  return has;
+}
+
 std::string withBox(const std::string& tracker, const cv::Rect2d& b) {
   gchar* s;
-  if (tracker.rfind("cvtracker", 0) == 0)
+  if (!hasProperty(tracker, "roi") && !hasProperty(tracker, "object-initial-x"))
+    return tracker;  // not a tracker (identity, as the cost floor)
+  if (hasProperty(tracker, "object-initial-x"))
     s = g_strdup_printf("%s object-initial-x=%d object-initial-y=%d object-initial-width=%d "
                         "object-initial-height=%d draw-rect=false", tracker.c_str(),
                         int(std::lround(b.x)), int(std::lround(b.y)), int(std::lround(b.width)),

@@ -65,9 +65,10 @@ void SyntheticScene::render(int t, cv::Mat& frame) const {
     }
   }
   // Sensor noise, different on every frame but reproducible.
+  if (noise_ <= 0.0) return;
   cv::RNG rng(seed_ * 7919u + unsigned(t));
   cv::Mat noise(frame.size(), CV_16SC3);
-  rng.fill(noise, cv::RNG::NORMAL, 0, 1.5);
+  rng.fill(noise, cv::RNG::NORMAL, 0, noise_);
   cv::Mat sum;
   frame.convertTo(sum, CV_16SC3);
   sum += noise;

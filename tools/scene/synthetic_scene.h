@@ -18,6 +18,8 @@ class SyntheticScene {
   bool visible(int t) const { return t < hide_from_ || t >= hide_to_; }
   // Scales the object's speed along its path (1 = up to about 3 pixels per frame).
   void setSpeed(double speed) { speed_ = speed; }
+  // Standard deviation of the per-frame sensor noise (1.5 by default; 0 renders faster).
+  void setNoise(double sigma) { noise_ = sigma; }
   // The object stretches and squashes by up to this fraction (0 = rigid).
   void setDeformation(double amplitude) { deformation_ = amplitude; }
   // Frames in [from, to) hide `fraction` of the object's width (its left part) behind a bar.
@@ -32,6 +34,7 @@ class SyntheticScene {
   unsigned seed_;
   int hide_from_ = -1, hide_to_ = -1;
   double speed_ = 1.0;
+  double noise_ = 1.5;
   double deformation_ = 0.0;
   int occlude_from_ = -1, occlude_to_ = -1;
   double occlude_fraction_ = 0.0;

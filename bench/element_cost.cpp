@@ -1,0 +1,132 @@
+// swarmtrack-bench: the cost per frame of one tracker element on generated I420 frames, timed
+// inside the element (pad probes), so producing the frames is left out. One configuration per
+// run; bench/run.py runs them all, each in its own process (peak memory per configuration).
+// Prints one JSON line.
+#include <gst/app/gstappsrc.h>
+#include <gst/gst.h>
+#include <gst/video/video.h>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "synthetic_scene.h"
+
+namespace {
+
+struct Bench {
+  swarmtrack::SyntheticScene* scene = nullptr;
+  int frames = 0, pushed = 0;
+  cv::Mat bgr, yuv;
+  gint64 entered = 0;
+  std::vector<double> costs_us;
+};
+
+void needData(GstAppSrc* src, guint, gpointer data) {
+  Bench* b = static_cast<Bench*>(data);
+  if (b->pushed >= b->frames) {
+    gst_app_src_end_of_stream(src);
+    return;
+  }
+  b->scene->render(b->pushed, b->bgr);
+  cv::cvtColor(b->bgr, b->yuv, cv::COLOR_BGR2YUV_I420);
+  GstBuffer* buf = gst_buffer_new_memdup(b->yuv.data, b->yuv.total());
+  GST_BUFFER_PTS(buf) = gst_util_uint64_scale(b->pushed, GST_SECOND, 30);
+  GST_BUFFER_DURATION(buf) = GST_SECOND / 30;
+  b->pushed++;
+  gst_app_src_push_buffer(src, buf);
+}
+
+GstPadProbeReturn enter(GstPad*, GstPadProbeInfo*, gpointer data) {
+  static_cast<Bench*>(data)->entered = g_get_monotonic_time();
+  return GST_PAD_PROBE_OK;
+}
+
+GstPadProbeReturn leave(GstPad*, GstPadProbeInfo*, gpointer data) {
+  Bench* b = static_cast<Bench*>(data);
+  b->costs_us.push_back(double(g_get_monotonic_time() - b->entered));
+  return GST_PAD_PROBE_OK;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gchar* tracker = nullptr;
+  gint width = 640, height = 480, target = 64, frames = 150, threads = 0;
+  GOptionEntry entries[] = {
+      {"tracker", 't', 0, G_OPTION_ARG_STRING, &tracker, "Element line (default swarmtrack)", "E"},
+      {"width", 'w', 0, G_OPTION_ARG_INT, &width, "Frame width (640)", "W"},
+      {"height", 'h', 0, G_OPTION_ARG_INT, &height, "Frame height (480)", "H"},
+      {"target", 's', 0, G_OPTION_ARG_INT, &target, "Target side in pixels (64)", "S"},
+      {"frames", 'n', 0, G_OPTION_ARG_INT, &frames, "Frames (150; the first 10 are not timed)", "N"},
+      {"threads", 'j', 0, G_OPTION_ARG_INT, &threads, "OpenCV threads (0: all cores)", "J"},
+      {nullptr, 0, 0, G_OPTION_ARG_NONE, nullptr, nullptr, nullptr}};
+  GOptionContext* ctx = g_option_context_new("- cost per frame of a tracker element");
+  g_option_context_add_main_entries(ctx, entries, nullptr);
+  g_option_context_add_group(ctx, gst_init_get_option_group());
+  GError* err = nullptr;
+  if (!g_option_context_parse(ctx, &argc, &argv, &err)) {
+    g_printerr("%s\n", err->message);
+    return 2;
+  }
+  const std::string line = tracker ? tracker : "swarmtrack";
+  if (threads > 0) cv::setNumThreads(threads);
+
+  swarmtrack::SyntheticScene scene({width, height}, {target, target}, 5);
+  scene.setNoise(0.0);  // rendering time is not what is measured; keep it short
+  Bench bench;
+  bench.scene = &scene;
+  bench.frames = frames;
+  const cv::Rect2d b = scene.box(0);
+  gchar* box;
+  if (line.rfind("cvtracker", 0) == 0)
+    box = g_strdup_printf("object-initial-x=%d object-initial-y=%d object-initial-width=%d "
+                          "object-initial-height=%d draw-rect=false", int(b.x), int(b.y),
+                          int(b.width), int(b.height));
+  else if (line.rfind("identity", 0) == 0)
+    box = g_strdup("");
+  else
+    box = g_strdup_printf("roi=\"%.1f,%.1f,%.1f,%.1f\" draw=0", b.x, b.y, b.width, b.height);
+  gchar* launch = g_strdup_printf(
+      "appsrc name=src format=time caps=video/x-raw,format=I420,width=%d,height=%d,framerate=30/1"
+      " ! videoconvert ! %s %s name=tracker ! fakesink sync=false",
+      width, height, line.c_str(), box);
+  GstElement* pipeline = gst_parse_launch(launch, &err);
+  if (!pipeline || err) {
+    g_printerr("cannot build \"%s\": %s\n", launch, err ? err->message : "?");
+    return 1;
+  }
+  GstElement* src = gst_bin_get_by_name(GST_BIN(pipeline), "src");
+  GstAppSrcCallbacks cb = {};
+  cb.need_data = needData;
+  gst_app_src_set_callbacks(GST_APP_SRC(src), &cb, &bench, nullptr);
+  GstElement* el = gst_bin_get_by_name(GST_BIN(pipeline), "tracker");
+  GstPad* sink = gst_element_get_static_pad(el, "sink");
+  GstPad* srcpad = gst_element_get_static_pad(el, "src");
+  gst_pad_add_probe(sink, GST_PAD_PROBE_TYPE_BUFFER, enter, &bench, nullptr);
+  gst_pad_add_probe(srcpad, GST_PAD_PROBE_TYPE_BUFFER, leave, &bench, nullptr);
+  gst_element_set_state(pipeline, GST_STATE_PLAYING);
+  GstBus* bus = gst_element_get_bus(pipeline);
+  GstMessage* msg = gst_bus_timed_pop_filtered(
+      bus, GST_CLOCK_TIME_NONE, GstMessageType(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
+  const bool ok = GST_MESSAGE_TYPE(msg) == GST_MESSAGE_EOS;
+  gst_message_unref(msg);
+  gst_element_set_state(pipeline, GST_STATE_NULL);
+  if (!ok || bench.costs_us.size() <= 10) {
+    g_printerr("\"%s\" did not run\n", line.c_str());
+    return 1;
+  }
+  std::vector<double> timed(bench.costs_us.begin() + 10, bench.costs_us.end());
+  std::sort(timed.begin(), timed.end());
+  double mean = 0;
+  for (double v : timed) mean += v / timed.size();
+  printf("{\"tracker\": \"%s\", \"width\": %d, \"height\": %d, \"target\": %d, \"threads\": %d, "
+         "\"frames\": %zu, \"median_ms\": %.4f, \"mean_ms\": %.4f, \"p90_ms\": %.4f}\n",
+         line.c_str(), width, height, target, threads ? threads : cv::getNumberOfCPUs(),
+         timed.size(), timed[timed.size() / 2] / 1000.0, mean / 1000.0,
+         timed[timed.size() * 9 / 10] / 1000.0);
+  return 0;
+}

@@ -1,0 +1,112 @@
+// Microbenchmarks of the core's hot paths (Google Benchmark).
+#include <benchmark/benchmark.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "swarmtrack/feature_maps.h"
+#include "swarmtrack/patch_matcher.h"
+#include "swarmtrack/ragdoll_tracker.h"
+#include "swarmtrack/swarm_tracker.h"
+#include "synthetic_scene.h"
+
+using namespace swarmtrack;
+
+namespace {
+
+std::vector<cv::Mat> frames(cv::Size size, cv::Size object, int n) {
+  SyntheticScene scene(size, object, 3);
+  std::vector<cv::Mat> out(n);
+  for (int i = 0; i < n; ++i) scene.render(i, out[i]);
+  return out;
+}
+
+void BM_SwarmUpdate(benchmark::State& state) {
+  static const auto f = frames({640, 480}, {64, 64}, 60);
+  SyntheticScene scene({640, 480}, {64, 64}, 3);
+  SwarmParams p;
+  p.particles = int(state.range(0));
+  SwarmTracker t(p);
+  t.init(f[0], scene.box(0));
+  size_t i = 1;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(t.update(f[i]));
+    if (++i == f.size()) {  // start again rather than jump
+      i = 1;
+      t.init(f[0], scene.box(0));
+    }
+  }
+}
+BENCHMARK(BM_SwarmUpdate)->Arg(150)->Arg(1500);
+
+void BM_Hunt(benchmark::State& state) {
+  static const auto f = frames({320, 240}, {64, 64}, 2);
+  SyntheticScene scene({320, 240}, {64, 64}, 3);
+  SwarmTracker t;
+  t.init(f[0], scene.box(0));
+  t.update(f[1]);
+  const bool fast = state.range(0);
+  for (auto _ : state)
+    for (const auto& q : t.swarm()) benchmark::DoNotOptimize(t.huntAt(q, 1, fast));
+  state.SetItemsProcessed(state.iterations() * t.swarm().size());
+  state.SetLabel(fast ? "specialised colour path, per swarm" : "generic rule, per swarm");
+}
+BENCHMARK(BM_Hunt)->Arg(1)->Arg(0);
+
+void BM_Separation(benchmark::State& state) {
+  std::vector<Vec2> pts;
+  cv::RNG rng(1);
+  for (int i = 0; i < state.range(0); ++i) pts.emplace_back(rng.gaussian(8), rng.gaussian(8));
+  NeighbourGrid grid;
+  for (auto _ : state) {
+    grid.build(pts, 5.5);
+    for (size_t i = 0; i < pts.size(); ++i) benchmark::DoNotOptimize(grid.separation(pts, i, 11));
+  }
+}
+BENCHMARK(BM_Separation)->Arg(150)->Arg(1500);
+
+void BM_SsdSurface(benchmark::State& state) {
+  cv::Mat w(33, 33, CV_8UC3), t(11, 11, CV_8UC3), r;
+  cv::randu(w, 0, 255);
+  cv::randu(t, 0, 255);
+  for (auto _ : state) {
+    if (state.range(0)) ssdSurface(w, t, r);
+    else cv::matchTemplate(w, t, r, cv::TM_SQDIFF);
+    benchmark::DoNotOptimize(r.data);
+  }
+  state.SetLabel(state.range(0) ? "direct SSD" : "cv::matchTemplate TM_SQDIFF");
+}
+BENCHMARK(BM_SsdSurface)->Arg(1)->Arg(0);
+
+void BM_RagdollUpdate(benchmark::State& state) {
+  static const auto f = frames({640, 480}, {160, 160}, 60);
+  SyntheticScene scene({640, 480}, {160, 160}, 3);
+  RagdollParams p;
+  p.layout = Layout::DelaunayGrid;
+  p.layout_params.particle_fraction = 0.1;
+  p.layout_params.max_particles = int(state.range(0));
+  RagdollTracker t(p);
+  t.init(f[0], scene.box(0));
+  size_t i = 1;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(t.update(f[i]));
+    if (++i == f.size()) {
+      i = 1;
+      t.init(f[0], scene.box(0));
+    }
+  }
+}
+BENCHMARK(BM_RagdollUpdate)->Arg(50)->Arg(200)->UseRealTime();
+
+void BM_FeatureMapsAllFeatures(benchmark::State& state) {
+  static const auto f = frames({640, 480}, {64, 64}, 1);
+  FeatureMaps maps;
+  FeatureSet set;
+  set.gradient = set.laplacian = set.lbp = set.motion = set.salient = true;
+  for (auto _ : state) maps.compute(f[0], cv::Rect(280, 200, 80, 80), set, Preprocess::None, 11, 3.0);
+  state.SetLabel("80x80 region");
+}
+BENCHMARK(BM_FeatureMapsAllFeatures);
+
+}  // namespace
+
+BENCHMARK_MAIN();

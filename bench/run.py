@@ -1,0 +1,206 @@
+#!/usr/bin/python3
+"""The performance benchmark: writes docs/PERFORMANCE.md and its plots.
+
+Usage: bench/run.py [--datasets DIR] [--repeat N] [--quick]. Every configuration runs in its own
+process (bench/swarmtrack-bench or tools/swarmtrack-evaluate), `--repeat` times, interleaved with
+the anchors (identity, cvtracker MOSSE/KCF/CSRT) so that the machine's load hits them alike;
+costs are reported as ratios to the anchors, with the spread over repeats and peak memory.
+"""
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BUILD = os.path.join(ROOT, "build")
+ENV = dict(os.environ, GST_PLUGIN_PATH=os.path.join(BUILD, "gst"))
+ANCHORS = ["identity", "cvtracker algorithm=MOSSE", "cvtracker algorithm=KCF", "cvtracker algorithm=CSRT"]
+OURS = ["swarmtrack", "ragdolltrack"]
+
+
+def run(cmd):
+    """Runs cmd, returns (stdout, peak RSS in MiB of that process)."""
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=ENV, text=True)
+    out = p.stdout.read()
+    _, status, usage = os.wait4(p.pid, 0)
+    if status != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed")
+    return out, usage.ru_maxrss / 1024.0
+
+
+def bench(tracker, width=640, height=480, target=64, frames=120, threads=0):
+    out, rss = run([os.path.join(BUILD, "bench", "swarmtrack-bench"), "-t", tracker, "-w", str(width),
+                    "-h", str(height), "-s", str(target), "-n", str(frames), "-j", str(threads)])
+    r = json.loads(out.strip().splitlines()[-1])
+    r["rss_mib"] = rss
+    return r
+
+
+def repeated(fn, n):
+    runs = [fn() for _ in range(n)]
+    ms = sorted(r["median_ms"] for r in runs)
+    return {"ms": statistics.median(ms), "min": ms[0], "max": ms[-1],
+            "rss": max(r["rss_mib"] for r in runs)}
+
+
+def spread(x):
+    return f'{x["ms"]:.3f} ({x["min"]:.3f}–{x["max"]:.3f})'
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--datasets", default=os.path.join(ROOT, "..", "shared", "datasets"))
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--quick", action="store_true", help="fewer points, for a smoke run")
+    ap.add_argument("--out", default=os.path.join(ROOT, "docs"))
+    a = ap.parse_args()
+    plots = os.path.join(a.out, "performance")
+    os.makedirs(plots, exist_ok=True)
+    md = []
+    w = md.append
+    w("# Performance\n")
+    w(f"Made by `scripts/bench` (`bench/run.py --repeat {a.repeat}`) on this machine "
+      f"({platform.machine()}, {os.cpu_count()} cores, shared). Cost is the time spent inside the "
+      "element per frame (pad probes around it), so decoding and producing frames are left out. "
+      "Each number is the median over frames of one run; runs are repeated and interleaved with the "
+      "anchors, and the table gives the median of the runs with their range. Ratios to the anchors "
+      "measured in the same run are what carries over to other machines. Peak memory is the whole "
+      "process's (GStreamer, OpenCV and the pipeline included).\n")
+
+    # 1. The dataset sequences, default settings.
+    if os.path.isdir(a.datasets):
+        cmd = [os.path.join(BUILD, "tools", "swarmtrack-evaluate"), "-d", a.datasets, "--repeat", str(a.repeat),
+               "--json", "/tmp/swarmtrack-bench-datasets.json"]
+        for t in OURS + ANCHORS:
+            cmd += ["-t", t]
+        if a.quick:
+            cmd += ["-s", "Crossing,Girl"]
+        run(cmd)
+        r = json.load(open("/tmp/swarmtrack-bench-datasets.json"))
+        labels = [c["label"] for c in r["configs"]]
+        per = {l: [x["ms_per_frame"] for x in r["results"] if labels[x["config"]] == l] for l in labels}
+        mean = {l: statistics.mean(v) for l, v in per.items() if v}
+        w("## Dataset sequences (default settings)\n")
+        w(f"Mean over {len(r['sequences'])} sequences of the per-sequence cost (median of {a.repeat} runs).\n")
+        w("| tracker | ms/frame | / MOSSE | / KCF | / CSRT |")
+        w("|---|---|---|---|---|")
+        for l in labels:
+            w(f"| {l} | {mean[l]:.3f} | {mean[l] / mean[ANCHORS[1]]:.2f} | {mean[l] / mean[ANCHORS[2]]:.2f} | "
+              f"{mean[l] / mean[ANCHORS[3]]:.3f} |")
+        w("")
+        w("| sequence | " + " | ".join(labels) + " |")
+        w("|---|" + "---|" * len(labels))
+        for s, seq in enumerate(r["sequences"]):
+            row = []
+            for l in labels:
+                v = [x["ms_per_frame"] for x in r["results"] if x["sequence"] == s and labels[x["config"]] == l]
+                row.append(f"{v[0]:.3f}" if v else "–")
+            w(f"| {seq['name']} | " + " | ".join(row) + " |")
+        w("")
+        dataset_ratio = {"swarm_mosse": mean["swarmtrack"] / mean[ANCHORS[1]],
+                         "ragdoll_kcf": mean["ragdolltrack"] / mean[ANCHORS[2]]}
+    else:
+        w(f"## Dataset sequences\n\nNot measured: {a.datasets} is not there.\n")
+        dataset_ratio = None
+
+    # 2. Frame size, same target.
+    sizes = [(320, 240), (640, 480), (1280, 720), (1920, 1080), (3840, 2160)]
+    if a.quick:
+        sizes = [(640, 480), (3840, 2160)]
+    res = {}
+    for wd, ht in sizes:
+        for t in OURS + ANCHORS:
+            res[(t, wd)] = repeated(lambda: bench(t, wd, ht, frames=80 if wd > 2000 else 120), a.repeat)
+    w("## Frame size (64×64 target, I420 frames)\n")
+    w("| tracker | " + " | ".join(f"{wd}×{ht}" for wd, ht in sizes) + " | 4K / 640×480 | peak MiB at 4K |")
+    w("|---|" + "---|" * (len(sizes) + 2))
+    for t in OURS + ANCHORS:
+        ratio = res[(t, 3840)]["ms"] / res[(t, 640)]["ms"] if res[(t, 640)]["ms"] > 0 else float("nan")
+        w(f"| {t} | " + " | ".join(spread(res[(t, wd)]) for wd, _ in sizes) +
+          f" | {ratio:.2f} | {res[(t, 3840)]['rss']:.0f} |")
+    w("")
+    plt.figure(figsize=(7, 4.5))
+    for t in OURS + ANCHORS[1:]:
+        plt.plot([wd * ht / 1e6 for wd, ht in sizes], [res[(t, wd)]["ms"] for wd, _ in sizes], "o-", label=t)
+    plt.xscale("log"), plt.yscale("log"), plt.xlabel("megapixels per frame"), plt.ylabel("ms per frame")
+    plt.title("Cost against frame size, same 64×64 target"), plt.grid(alpha=0.3), plt.legend(fontsize=8)
+    plt.tight_layout(), plt.savefig(os.path.join(plots, "resolution.png"), dpi=90), plt.close()
+    w("![cost against frame size](performance/resolution.png)\n")
+
+    # 3. Particle counts (640x480, 240x240 target so the ragdoll grids reach 400).
+    swarm_n = [50, 150, 500, 1500, 5000] if not a.quick else [50, 500]
+    rag_n = [10, 25, 50, 100, 200, 400] if not a.quick else [10, 100]
+    sw = {n: repeated(lambda: bench(f"swarmtrack particles={n}", target=240), a.repeat) for n in swarm_n}
+    rg = {n: repeated(lambda: bench(f"ragdolltrack layout=delaunay-grid particle-size=0.05 max-particles={n}",
+                                    target=240), a.repeat) for n in rag_n}
+    w("## Particle count (640×480, 240×240 target)\n")
+    w("| swarmtrack particles | " + " | ".join(map(str, swarm_n)) + " |")
+    w("|---|" + "---|" * len(swarm_n))
+    w("| ms/frame | " + " | ".join(spread(sw[n]) for n in swarm_n) + " |")
+    w("| µs per particle | " + " | ".join(f"{1000 * sw[n]['ms'] / n:.2f}" for n in swarm_n) + " |")
+    w("")
+    w("| ragdolltrack particles (delaunay grid) | " + " | ".join(map(str, rag_n)) + " |")
+    w("|---|" + "---|" * len(rag_n))
+    w("| ms/frame | " + " | ".join(spread(rg[n]) for n in rag_n) + " |")
+    w("| µs per particle | " + " | ".join(f"{1000 * rg[n]['ms'] / n:.2f}" for n in rag_n) + " |")
+    w("")
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    ax[0].plot(swarm_n, [sw[n]["ms"] for n in swarm_n], "o-"), ax[0].set_title("swarmtrack")
+    ax[1].plot(rag_n, [rg[n]["ms"] for n in rag_n], "o-"), ax[1].set_title("ragdolltrack (delaunay grid)")
+    for x in ax:
+        x.set_xscale("log"), x.set_yscale("log"), x.set_xlabel("particles"), x.set_ylabel("ms per frame"), x.grid(alpha=0.3)
+    plt.tight_layout(), plt.savefig(os.path.join(plots, "particles.png"), dpi=90), plt.close()
+    w("![cost against particles](performance/particles.png)\n")
+
+    # 4. Threads.
+    line = "ragdolltrack layout=delaunay-grid particle-size=0.05 max-particles=200"
+    one = repeated(lambda: bench(line, target=240, threads=1), a.repeat)
+    two = repeated(lambda: bench(line, target=240, threads=2), a.repeat)
+    w("## Parallel matching (ragdolltrack, 200 particles)\n")
+    w(f"1 thread {spread(one)} ms/frame, 2 threads {spread(two)} ms/frame: "
+      f"**{one['ms'] / two['ms']:.2f}×** faster on two cores.\n")
+
+    # 5. Targets.
+    w("## Targets of the performance issue\n")
+    w("| target | measured | met |")
+    w("|---|---|---|")
+    if dataset_ratio:
+        w(f"| swarmtrack ≤ MOSSE on the dataset sequences | {dataset_ratio['swarm_mosse']:.2f} × MOSSE | "
+          f"{'yes' if dataset_ratio['swarm_mosse'] <= 1 else 'no'} |")
+        w(f"| ragdolltrack ≤ ½ KCF on the dataset sequences | {dataset_ratio['ragdoll_kcf']:.2f} × KCF | "
+          f"{'yes' if dataset_ratio['ragdoll_kcf'] <= 0.5 else 'no'} |")
+    for t in OURS:
+        ratio = res[(t, 3840)]["ms"] / res[(t, 640)]["ms"]
+        w(f"| {t}: 3840×2160 ≤ 1.5 × 640×480 | {ratio:.2f} | {'yes' if ratio <= 1.5 else 'no'} |")
+    for name, d in (("swarmtrack", sw), ("ragdolltrack", rg)):
+        ns = sorted(d)
+        per = [d[n]["ms"] / n for n in ns]
+        w(f"| {name}: no faster than linear in particles | cost per particle {per[0] * 1000:.2f} µs at {ns[0]}, "
+          f"{per[-1] * 1000:.2f} µs at {ns[-1]} | {'yes' if per[-1] <= per[0] * 1.2 else 'no'} |")
+    w(f"| ragdolltrack, 200 particles: ≥ 1.6× faster on two cores | {one['ms'] / two['ms']:.2f}× | "
+      f"{'yes' if one['ms'] / two['ms'] >= 1.6 else 'no'} |")
+    w("")
+    micro = os.path.join(BUILD, "bench", "swarmtrack-micro")
+    if os.path.exists(micro):
+        out, _ = run([micro, "--benchmark_format=json", "--benchmark_min_time=0.2"])
+        b = json.loads(out)
+        w("## Microbenchmarks of the core's hot paths (Google Benchmark)\n")
+        w("| benchmark | time | CPU |")
+        w("|---|---|---|")
+        for x in b["benchmarks"]:
+            w(f"| {x['name']} | {x['real_time']:.1f} {x['time_unit']} | {x['cpu_time']:.1f} {x['time_unit']} |")
+        w("")
+    open(os.path.join(a.out, "PERFORMANCE.md"), "w").write("\n".join(md) + "\n")
+    print(f"wrote {os.path.join(a.out, 'PERFORMANCE.md')}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,103 @@
+// Once tracking has started the cores allocate nothing per frame: checked by counting every
+// malloc-family call made from this process while frames are tracked.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+
+#include "swarmtrack/ragdoll_tracker.h"
+#include "swarmtrack/swarm_tracker.h"
+#include "synthetic_scene.h"
+
+extern "C" {
+void* __libc_malloc(size_t);
+void* __libc_calloc(size_t, size_t);
+void* __libc_realloc(void*, size_t);
+void* __libc_memalign(size_t, size_t);
+}
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+void note() {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
+}
+}  // namespace
+
+// Interposed for the whole test binary (and the libraries it loads).
+extern "C" void* malloc(size_t n) {
+  note();
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(size_t n, size_t m) {
+  note();
+  return __libc_calloc(n, m);
+}
+extern "C" void* realloc(void* p, size_t n) {
+  note();
+  return __libc_realloc(p, n);
+}
+extern "C" int posix_memalign(void** p, size_t align, size_t n) {
+  note();
+  *p = __libc_memalign(align, n);
+  return *p ? 0 : ENOMEM;
+}
+extern "C" void* aligned_alloc(size_t align, size_t n) {
+  note();
+  return __libc_memalign(align, n);
+}
+extern "C" void* memalign(size_t align, size_t n) {
+  note();
+  return __libc_memalign(align, n);
+}
+
+using namespace swarmtrack;
+
+namespace {
+
+template <class T>
+long allocationsWhileTracking(T& tracker, const SyntheticScene& scene, int warm, int frames) {
+  std::vector<cv::Mat> f(size_t(warm + frames));
+  for (size_t i = 0; i < f.size(); ++i) scene.render(int(i), f[i]);
+  tracker.init(f[0], scene.box(0));
+  for (int i = 1; i < warm; ++i) tracker.update(f[size_t(i)]);
+  allocations = 0;
+  counting = true;
+  for (int i = warm; i < warm + frames; ++i) tracker.update(f[size_t(i)]);
+  counting = false;
+  return allocations.load();
+}
+
+}  // namespace
+
+TEST(Allocations, CountingWorks) {
+  counting = true;
+  void* p = std::malloc(10);
+  counting = false;
+  std::free(p);
+  EXPECT_EQ(allocations.load(), 1);
+}
+
+TEST(Allocations, SwarmTrackerDefaultsAllocateNothingPerFrame) {
+  SyntheticScene scene({320, 240}, {40, 40}, 2);
+  SwarmTracker t;
+  EXPECT_EQ(allocationsWhileTracking(t, scene, 20, 100), 0);
+}
+
+// The ragdoll's only per-frame allocations are cv::resize's coefficient tables, one per
+// resampled search window or new view (OpenCV allocates them for non-integer scales).
+TEST(Allocations, RagdollTrackerAllocatesOnlyInsideResize) {
+  SyntheticScene scene({320, 240}, {60, 60}, 2);
+  cv::setNumThreads(1);  // the thread pool's own bookkeeping is not the tracker's
+  RagdollParams p;
+  p.layout = Layout::DelaunayGrid;
+  RagdollTracker t(p);
+  const int frames = 100;
+  const long n = allocationsWhileTracking(t, scene, 20, frames);
+  const double per_frame = double(n) / frames, particles = double(t.body().particles.size());
+  EXPECT_LE(per_frame, 1.5 * particles) << particles << " particles";
+  p.update = UpdatePolicy::None;  // no new views: exactly one resize per particle and frame
+  RagdollTracker still(p);
+  EXPECT_EQ(allocationsWhileTracking(still, scene, 20, frames), long(particles) * frames);
+  cv::setNumThreads(-1);
+}
