@@ -14,9 +14,10 @@ constexpr double kTiring = 0.25, kRecovery = 0.1;
 void AttractionTable::setBandwidth(double delta) {
   if (delta == delta_) return;
   delta_ = delta;
-  limit_ = 12.0 * delta;  // exp(-12) < 1e-5: no attraction worth a table entry
-  table_.resize(size_t(limit_ * 4.0) + 1);
-  for (size_t i = 0; i < table_.size(); ++i) table_[i] = std::exp(-(i / 4.0) / delta);
+  // Even the faintest attraction counts: rule 1 normalises by the sum of interests, so a
+  // particle far from any good prey still heads for the least bad ones.
+  table_.resize(kMaxDistance + 1);
+  for (size_t i = 0; i < table_.size(); ++i) table_[i] = std::exp(-double(i) / delta);
 }
 
 bool needsReinit(const SwarmParams& a, const SwarmParams& b) {
@@ -99,11 +100,10 @@ double SwarmTracker::attraction(const Particle& p, int x, int y) const {
     if (flags & kScentColour)
       d = std::abs(int(c[0]) - s.colour[0]) + std::abs(int(c[1]) - s.colour[1]) +
           std::abs(int(c[2]) - s.colour[2]);
-    if (d >= attraction_.limit()) continue;  // already too far to attract
     if (flags & kScentGradient) d += 255.0 * std::abs(g - s.gradient);
     if (flags & kScentLaplacian) d += 255.0 * std::abs(z - s.zero_crossing);
     if (flags & kScentLbp) d += 255.0 / 8.0 * __builtin_popcount(l ^ s.lbp);
-    best = std::max(best, attraction_(d));
+    best = std::max(best, std::exp(-d / params_.delta));
   }
   return best;
 }
@@ -153,7 +153,6 @@ HuntResult SwarmTracker::huntAt(const Particle& p, int stride, bool allow_fast) 
   const int half = params_.window / 2;
   const int cx = int(std::lround(p.x.x())), cy = int(std::lround(p.x.y()));
   const cv::Rect& region = maps_.region();
-  const int limit = int(attraction_.limit());
   double sum = 0.0, sx = 0.0, sy = 0.0;
   for (int j = -half; j <= half; ++j) {
     const int qy = cy + j * stride;
@@ -164,12 +163,12 @@ HuntResult SwarmTracker::huntAt(const Particle& p, int stride, bool allow_fast) 
       const int qx = cx + i * stride;
       if (qx < region.x || qx >= region.x + region.width) continue;
       const cv::Vec3b c = row[qx];
-      int d = limit;
+      int d = AttractionTable::kMaxDistance;
       for (const Scent& s : p.scents)
         d = std::min(d, std::abs(int(c[0]) - s.colour[0]) + std::abs(int(c[1]) - s.colour[1]) +
                             std::abs(int(c[2]) - s.colour[2]));
-      if (d >= limit) continue;
       const double beta = attraction_.whole(d);
+      if (beta <= 0.0) continue;  // underflow, for a tiny delta
       row_sum += beta;
       row_sx += (qx - p.x.x()) * beta;
       if (beta > r.comfort) r.comfort = beta;

@@ -154,6 +154,27 @@ TEST(SwarmTracker, FastColourHuntEqualsTheGenericRule) {
   }
 }
 
+TEST(SwarmTracker, ALostParticleStillHeadsForTheLeastBadPrey) {
+  // Rule 1 normalises by the sum of interests: even when every prey is far from the scent
+  // (attractions around 1e-9 and below), the hunt vector points at the most similar ones.
+  cv::Mat first(60, 60, CV_8UC3, cv::Scalar(0, 0, 200));  // the particles' scent: red
+  cv::Mat later(60, 60, CV_8UC3, cv::Scalar(0, 200, 0));  // green all over (distance 400)...
+  later(cv::Rect(33, 0, 27, 60)).setTo(cv::Scalar(0, 100, 100));  // ...but 200 on the right
+  for (unsigned scent : {unsigned(kScentColour), unsigned(kScentColour | kScentGradient)}) {
+    SwarmParams p;
+    p.particles = 1;
+    p.scent = scent;  // the specialised path, then the generic one
+    p.weighting = Weighting::Static;
+    SwarmTracker t(p);
+    t.init(first, cv::Rect2d(20, 20, 20, 20));  // one particle at (30, 30)
+    t.update(later);
+    const auto& q = t.swarm()[0];
+    EXPECT_GT(q.comfort, 0.0) << scent;
+    EXPECT_GT(q.x.x(), 33.0) << scent;  // hunted right (the window's preys at x >= 33)
+    EXPECT_NEAR(q.x.y(), 30.0, 1e-9) << scent;
+  }
+}
+
 // The end-to-end criterion: the centre stays on the object on at least 95% of the frames of a
 // textured object moving over a textured background.
 class EndToEnd : public ::testing::TestWithParam<Weighting> {};

@@ -61,22 +61,16 @@ struct SwarmParams {
 // Changes to these need a new init(): the particles and their scents are built from them.
 bool needsReinit(const SwarmParams& a, const SwarmParams& b);
 
-// exp(-d / delta) for scent distances d >= 0 in RGB units, from a table at a quarter of a unit
-// (exact for colour-only scents, whose distances are whole numbers); 0 beyond 12 delta.
+// exp(-d / delta) for the whole scent distances of colour-only scents (0..765 in RGB units),
+// from a table: equation 4.10 exactly, without an exp() per prey.
 class AttractionTable {
  public:
+  static constexpr int kMaxDistance = 3 * 255;
   void setBandwidth(double delta);
-  double limit() const { return limit_; }
-  double operator()(double d) const {
-    const size_t i = size_t(d * 4.0 + 0.5);
-    return i < table_.size() ? table_[i] : 0.0;
-  }
-  double whole(int d) const {  // d in [0, limit)
-    return table_[size_t(d) * 4];
-  }
+  double whole(int d) const { return table_[size_t(d)]; }
 
  private:
-  double delta_ = 0.0, limit_ = 0.0;
+  double delta_ = 0.0;
   std::vector<double> table_;
 };
 
