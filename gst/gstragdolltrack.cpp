@@ -64,17 +64,11 @@ static const NumericProperty numeric[] = {
   {"max-particles", "Maximum particles", "At most this many particles", 1, 5000, true,
       SWARMTRACK_FIELD (RagdollParams, layout_params.max_particles)},
 };
-static constexpr guint kNumeric = G_N_ELEMENTS (numeric);
 
 static gboolean
 configure (GstTrackerBase * base, swarmtrack::Tracker * tracker)
 {
-  auto *ragdoll = static_cast < swarmtrack::RagdollTracker * >(tracker);
-  const RagdollParams & wanted = GST_RAGDOLLTRACK (base)->params;
-  if (swarmtrack::needsReinit (ragdoll->params (), wanted))
-    return FALSE;
-  ragdoll->setParams (wanted);
-  return TRUE;
+  return swarmtrack::configure_core < swarmtrack::RagdollTracker > (tracker, GST_RAGDOLLTRACK (base)->params);
 }
 
 static swarmtrack::Tracker *
@@ -91,9 +85,7 @@ gst_ragdolltrack_set_property (GObject * object, guint id, const GValue * value,
   RagdollParams & p = self->params;
 
   GST_OBJECT_LOCK (self);
-  if (id >= PROP_FIRST_NUMERIC && id < PROP_FIRST_NUMERIC + kNumeric) {
-    swarmtrack::numeric_set (numeric[id - PROP_FIRST_NUMERIC], p, value);
-  } else {
+  if (!swarmtrack::set_numeric (numeric, PROP_FIRST_NUMERIC, id, p, value)) {
     switch (id) {
       case PROP_LAYOUT: p.layout = swarmtrack::Layout (g_value_get_enum (value)); break;
       case PROP_UPDATE: p.update = swarmtrack::UpdatePolicy (g_value_get_enum (value)); break;
@@ -114,9 +106,7 @@ gst_ragdolltrack_get_property (GObject * object, guint id, GValue * value,
   const RagdollParams & p = self->params;
 
   GST_OBJECT_LOCK (self);
-  if (id >= PROP_FIRST_NUMERIC && id < PROP_FIRST_NUMERIC + kNumeric) {
-    swarmtrack::numeric_get (numeric[id - PROP_FIRST_NUMERIC], p, value);
-  } else {
+  if (!swarmtrack::get_numeric (numeric, PROP_FIRST_NUMERIC, id, p, value)) {
     switch (id) {
       case PROP_LAYOUT: g_value_set_enum (value, int (p.layout)); break;
       case PROP_UPDATE: g_value_set_enum (value, int (p.update)); break;
@@ -157,9 +147,7 @@ gst_ragdolltrack_class_init (GstRagdolltrackClass * klass)
   base_class->create_tracker = create;
   base_class->configure_tracker = configure;
 
-  for (guint i = 0; i < kNumeric; ++i)
-    g_object_class_install_property (gobject_class, PROP_FIRST_NUMERIC + i,
-        swarmtrack::numeric_spec (numeric[i], d, rw));
+  swarmtrack::install_numeric (gobject_class, numeric, PROP_FIRST_NUMERIC, d, rw);
   g_object_class_install_property (gobject_class, PROP_LAYOUT,
       g_param_spec_enum ("layout", "Layout", "Where particles go and how they are linked",
           layout_get_type (), int (d.layout), rw));

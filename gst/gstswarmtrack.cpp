@@ -88,17 +88,11 @@ static const NumericProperty numeric[] = {
       "Noise-wave weights: the fastest change per frame (1/shortest section)", 0.001, 1, false,
       SWARMTRACK_FIELD (SwarmParams, wave_max_step)},
 };
-static constexpr guint kNumeric = G_N_ELEMENTS (numeric);
 
 static gboolean
 configure (GstTrackerBase * base, swarmtrack::Tracker * tracker)
 {
-  auto *swarm = static_cast < swarmtrack::SwarmTracker * >(tracker);
-  const SwarmParams & wanted = GST_SWARMTRACK (base)->params;
-  if (swarmtrack::needsReinit (swarm->params (), wanted))
-    return FALSE;
-  swarm->setParams (wanted);
-  return TRUE;
+  return swarmtrack::configure_core < swarmtrack::SwarmTracker > (tracker, GST_SWARMTRACK (base)->params);
 }
 
 static swarmtrack::Tracker *
@@ -115,9 +109,7 @@ gst_swarmtrack_set_property (GObject * object, guint id, const GValue * value,
   SwarmParams & p = self->params;
 
   GST_OBJECT_LOCK (self);
-  if (id >= PROP_FIRST_NUMERIC && id < PROP_FIRST_NUMERIC + kNumeric) {
-    swarmtrack::numeric_set (numeric[id - PROP_FIRST_NUMERIC], p, value);
-  } else {
+  if (!swarmtrack::set_numeric (numeric, PROP_FIRST_NUMERIC, id, p, value)) {
     switch (id) {
       case PROP_SCENT:
         p.scent = g_value_get_flags (value);
@@ -163,9 +155,7 @@ gst_swarmtrack_get_property (GObject * object, guint id, GValue * value, GParamS
   const SwarmParams & p = self->params;
 
   GST_OBJECT_LOCK (self);
-  if (id >= PROP_FIRST_NUMERIC && id < PROP_FIRST_NUMERIC + kNumeric) {
-    swarmtrack::numeric_get (numeric[id - PROP_FIRST_NUMERIC], p, value);
-  } else {
+  if (!swarmtrack::get_numeric (numeric, PROP_FIRST_NUMERIC, id, p, value)) {
     switch (id) {
       case PROP_SCENT: g_value_set_flags (value, p.scent); break;
       case PROP_INTENSITY: g_value_set_flags (value, p.intensity); break;
@@ -210,9 +200,7 @@ gst_swarmtrack_class_init (GstSwarmtrackClass * klass)
   base_class->create_tracker = create;
   base_class->configure_tracker = configure;
 
-  for (guint i = 0; i < kNumeric; ++i)
-    g_object_class_install_property (gobject_class, PROP_FIRST_NUMERIC + i,
-        swarmtrack::numeric_spec (numeric[i], d, rw));
+  swarmtrack::install_numeric (gobject_class, numeric, PROP_FIRST_NUMERIC, d, rw);
   g_object_class_install_property (gobject_class, PROP_SCENT,
       g_param_spec_flags ("scent", "Scent", "Features that make a prey's scent",
           scent_flags_get_type (), d.scent, rw));

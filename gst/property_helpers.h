@@ -4,6 +4,8 @@
 
 #include <glib-object.h>
 
+#include "swarmtrack/tracker.h"
+
 /* Defines `GType func (void)` registering a GEnum (kind = enum) or GFlags (kind = flags). */
 #define SWARMTRACK_DEFINE_GTYPE(func, kind, Kind, name, ...) \
   static GType func (void) { \
@@ -56,6 +58,53 @@ numeric_get (const NumericProperty < Params > &n, const Params & p, GValue * val
     g_value_set_int (value, int (n.get (p)));
   else
     g_value_set_double (value, n.get (p));
+}
+
+/* A table of numeric properties installed with consecutive ids from `first`. */
+template <class Params, size_t N>
+void
+install_numeric (GObjectClass * klass, const NumericProperty < Params > (&table)[N],
+    guint first, const Params & defaults, GParamFlags flags)
+{
+  for (size_t i = 0; i < N; ++i)
+    g_object_class_install_property (klass, first + guint (i),
+        numeric_spec (table[i], defaults, flags));
+}
+
+/* set_property/get_property for the table's ids; FALSE for an id outside it. */
+template <class Params, size_t N>
+bool
+set_numeric (const NumericProperty < Params > (&table)[N], guint first, guint id, Params & p,
+    const GValue * value)
+{
+  if (id < first || id >= first + N)
+    return false;
+  numeric_set (table[id - first], p, value);
+  return true;
+}
+
+template <class Params, size_t N>
+bool
+get_numeric (const NumericProperty < Params > (&table)[N], guint first, guint id,
+    const Params & p, GValue * value)
+{
+  if (id < first || id >= first + N)
+    return false;
+  numeric_get (table[id - first], p, value);
+  return true;
+}
+
+/* configure_tracker for a core tracker type with params()/setParams() and a needsReinit()
+ * for its parameters: applies `wanted` in place, or asks for a rebuild. */
+template <class Core, class Params>
+gboolean
+configure_core (Tracker * tracker, const Params & wanted)
+{
+  Core *core = static_cast < Core * >(tracker);
+  if (needsReinit (core->params (), wanted))
+    return FALSE;
+  core->setParams (wanted);
+  return TRUE;
 }
 
 }  // namespace swarmtrack
