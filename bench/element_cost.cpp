@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "runner.h"
 #include "synthetic_scene.h"
 
 namespace {
@@ -81,19 +82,11 @@ int main(int argc, char** argv) {
   bench.scene = &scene;
   bench.frames = frames;
   const cv::Rect2d b = scene.box(0);
-  gchar* box;
-  if (line.rfind("cvtracker", 0) == 0)
-    box = g_strdup_printf("object-initial-x=%d object-initial-y=%d object-initial-width=%d "
-                          "object-initial-height=%d draw-rect=false", int(b.x), int(b.y),
-                          int(b.width), int(b.height));
-  else if (line.rfind("identity", 0) == 0)
-    box = g_strdup("");
-  else
-    box = g_strdup_printf("roi=\"%.1f,%.1f,%.1f,%.1f\" draw=0", b.x, b.y, b.width, b.height);
+  const std::string element = swarmtrack::eval::withInitialBox(line, b);
   gchar* launch = g_strdup_printf(
       "appsrc name=src format=time caps=video/x-raw,format=I420,width=%d,height=%d,framerate=30/1"
-      " ! videoconvert ! %s %s name=tracker ! fakesink sync=false",
-      width, height, line.c_str(), box);
+      " ! videoconvert ! %s name=tracker ! fakesink sync=false",
+      width, height, element.c_str());
   GstElement* pipeline = gst_parse_launch(launch, &err);
   if (!pipeline || err) {
     g_printerr("cannot build \"%s\": %s\n", launch, err ? err->message : "?");

@@ -1,5 +1,5 @@
 swarmtrack_bench = executable('swarmtrack-bench', 'element_cost.cpp',
-  dependencies : [scene_dep, gst_dep, gstvideo_dep, gstapp_dep, opencv_dep])
+  dependencies : [eval_dep, scene_dep, gstapp_dep])
 benchmark_dep = dependency('benchmark', required : false)
 if benchmark_dep.found()
   executable('swarmtrack-micro', 'micro.cpp', dependencies : [core_dep, scene_dep, benchmark_dep])

@@ -30,7 +30,9 @@ bool hasProperty(const std::string& line, const char* name) {
   return has;
 }
 
-std::string withBox(const std::string& tracker, const cv::Rect2d& b) {
+}  // namespace
+
+std::string withInitialBox(const std::string& tracker, const cv::Rect2d& b) {
   gchar* s;
   if (!hasProperty(tracker, "roi") && !hasProperty(tracker, "object-initial-x"))
     return tracker;  // not a tracker (identity, as the cost floor)
@@ -46,6 +48,8 @@ std::string withBox(const std::string& tracker, const cv::Rect2d& b) {
   g_free(s);
   return out;
 }
+
+namespace {
 
 Report reportOf(GstBuffer* buf) {
   Report r;
@@ -111,7 +115,7 @@ bool play(GstElement* pipeline, Run* run) {
 Run runElement(const Sequence& seq, const std::string& tracker) {
   Run run;
   const std::string launch =
-      source(seq) + " ! " + withBox(tracker, seq.truth[0]) + " name=tracker ! fakesink sync=false";
+      source(seq) + " ! " + withInitialBox(tracker, seq.truth[0]) + " name=tracker ! fakesink sync=false";
   GError* err = nullptr;
   GstElement* pipeline = gst_parse_launch(launch.c_str(), &err);
   if (!pipeline || err) {

@@ -22,4 +22,8 @@ struct Run {
 // decoded frames).
 Run runTracker(const Sequence& seq, const std::string& tracker);
 
+// The element line with its initial box set: `roi` for the swarmtrack elements,
+// `object-initial-*` for cvtracker (drawing off), unchanged for elements that track nothing.
+std::string withInitialBox(const std::string& tracker, const cv::Rect2d& box);
+
 }  // namespace swarmtrack::eval
