@@ -18,6 +18,9 @@ subdir('tools/scene')
 subdir('gst')
 subdir('tools')
 subdir('bench')
+if get_option('fuzzing')
+  subdir('fuzz')
+endif
 if get_option('tests')
   subdir('tests')
 endif
