@@ -106,15 +106,27 @@ def boxplot(cell, seq, configs, field, title, path):
     return True
 
 
-def verdicts(rows):
-    """The thesis' conclusions, each checked against the mean AUC measured here."""
+def seed_margin(rows):
+    """The range of the default swarm's mean AUC over seeds: below it, a difference is noise."""
+    aucs = [x["auc"] for x in rows if x["label"] == "W1 colour" or x["group"] == "seeds"]
+    return (max(aucs) - min(aucs), len(aucs)) if len(aucs) > 1 else (0.0, len(aucs))
+
+
+def verdicts(rows, margin):
+    """The thesis' conclusions, each checked against the mean AUC measured here: a claim holds
+    or fails only by more than `margin` (the seed-to-seed range), otherwise it is undecided."""
     g = lambda label: by_label(rows, label)
     out = []
 
     def claim(text, labels, holds):
         if all(g(x) for x in labels):
             vals = ", ".join(f'{x} {g(x)["auc"]:.3f}' for x in labels)
-            out.append((text, vals, "holds" if holds() else "does not hold"))
+            aucs = [g(x)["auc"] for x in labels]
+            if max(aucs) - min(aucs) <= margin:
+                verdict = "within noise"
+            else:
+                verdict = "holds" if holds() else "does not hold"
+            out.append((text, vals, verdict))
 
     claim("6.1.1: gradient intensities pull the swarm off the object (S2 below S1)",
           ["S1 colour", "S2 colour, gradient"], lambda: g("S2 colour, gradient")["auc"] < g("S1 colour")["auc"])
@@ -228,11 +240,14 @@ def main():
             w(f"![{seq} comparison](results/{name})")
         w("")
 
+    margin, seeds = seed_margin(rows)
     w("## Do the thesis' conclusions hold here?\n")
-    w("Each claim checked on the mean AUC over all the sequences measured here.\n")
+    w("Each claim checked on the mean AUC over all the sequences measured here. A swarm is "
+      f"chaotic: the default swarm's mean AUC spans {margin:.3f} over {seeds} seeds (group `seeds`), "
+      "so differences up to that are called *within noise*.\n")
     w("| thesis | measured (mean AUC) | here |")
     w("|---|---|---|")
-    for text, vals, verdict in verdicts(rows):
+    for text, vals, verdict in verdicts(rows, margin):
         w(f"| {text} | {vals} | **{verdict}** |")
     w("")
     open(os.path.join(out, "RESULTS.md"), "w").write("\n".join(md) + "\n")
