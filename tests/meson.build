@@ -42,3 +42,7 @@ test('evaluate', find_program('test_evaluate.sh'), suite : 'evaluation', timeout
   args : [swarmtrack_evaluate.full_path(), make_sequence.full_path()],
   depends : [gstswarmtrack, swarmtrack_evaluate, make_sequence],
   env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])
+
+meta_test = executable('test_meta_transform', 'test_meta_transform.cpp',
+  dependencies : [meta_dep, gstcheck_dep, gtest_dep])
+test('meta_transform', meta_test, suite : 'element')
