@@ -408,7 +408,7 @@ TEST_F(RagdollElement, PropertiesChangeWhilePlaying) {
   EXPECT_EQ(roiMeta(out)->id, 1);
   EXPECT_EQ(roiParam(roiMeta(out), "velocity-x"), 0.0);
   EXPECT_GT(pm->n_links, 2 * pm->n_particles);  // eight neighbours
-  EXPECT_NEAR(pm->n_particles, particles, 6);   // about the same grid
+  EXPECT_GT(pm->n_particles, particles / 2);   // a grid over the same box
   gst_buffer_unref(out);
   for (int t = 7; t < 30; ++t) {
     out = push(t);

@@ -23,10 +23,12 @@ cv::Mat texture(cv::Size size, cv::Scalar base, cv::Scalar spread, int blobs, cv
 }  // namespace
 
 SyntheticScene::SyntheticScene(cv::Size frame, cv::Size object, unsigned seed) : seed_(seed) {
-  cv::RNG rng(seed);
-  // Greens and blues behind; warm reds and yellows on the object.
-  background_ = texture(frame, {120, 140, 60}, {60, 50, 40}, frame.area() / 150, rng);
-  object_ = texture(object, {40, 120, 220}, {30, 70, 30}, object.area() / 40, rng);
+  // Greens and blues behind; warm reds and yellows on the object, which does not depend on
+  // the frame size (so the same target can be tracked in frames of every size).
+  cv::RNG object_rng(seed);
+  object_ = texture(object, {40, 120, 220}, {30, 70, 30}, object.area() / 40, object_rng);
+  cv::RNG background_rng(seed * 2654435761u + 1u);
+  background_ = texture(frame, {120, 140, 60}, {60, 50, 40}, frame.area() / 150, background_rng);
 }
 
 cv::Size2d SyntheticScene::objectSize(int frame) const {
