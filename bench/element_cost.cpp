@@ -78,6 +78,8 @@ int main(int argc, char** argv) {
 
   swarmtrack::SyntheticScene scene({width, height}, {target, target}, 5);
   scene.setNoise(0.0);  // rendering time is not what is measured; keep it short
+  // The same motion in pixels at every frame size (the path's amplitude grows with the frame).
+  scene.setSpeed(std::max(1.0, 640.0 - target) / std::max(1.0, double(width - target)));
   Bench bench;
   bench.scene = &scene;
   bench.frames = frames;
