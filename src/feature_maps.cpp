@@ -44,6 +44,7 @@ void FeatureMaps::allocate(const cv::Size& size) {
   zero_crossing_.create(size, CV_8UC1);
   lbp_.create(size, CV_8UC1);
   motion_.create(size, CV_32FC1);
+  difference_.create(size, CV_8UC1);
   salient_.create(size, CV_8UC1);
   have_previous_ = false;
 }
@@ -103,7 +104,7 @@ void FeatureMaps::compute(const cv::Mat& frame, const cv::Rect& requested, const
   if (set.motion) {
     cv::Mat out = motion_(region_);
     if (have_previous_) {
-      cv::Mat diff;
+      cv::Mat diff = difference_(region_);
       cv::absdiff(grey_(region_), previous_grey_(region_), diff);
       diff.convertTo(out, CV_32F, 1.0 / 255.0);
     } else {

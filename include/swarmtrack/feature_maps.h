@@ -45,7 +45,7 @@ class FeatureMaps {
   cv::Size size_;
   // Full-frame buffers; only the current region is valid.
   cv::Mat colour_, grey_, previous_grey_, dx_, dy_, raw_gradient_, gradient_, laplacian_,
-      zero_crossing_, lbp_, motion_, salient_;
+      zero_crossing_, lbp_, motion_, difference_, salient_;
   std::vector<cv::Point2f> corners_;
 };
 
