@@ -24,11 +24,17 @@ foreach name : ['frame_convert', 'element']
     env : ['GST_PLUGIN_SYSTEM_PATH_1_0=', 'GST_REGISTRY_UPDATE=no'])
 endforeach
 
+# The script tests start uninstrumented programs (gst-launch-1.0, python3) that would load an
+# instrumented plugin: they run in the plain build only.
+scripts_tests = get_option('b_sanitize') == 'none'
+
 pipelines_test = executable('test_pipelines', 'test_pipelines.cpp',
   dependencies : [gst_dep, gtest_dep],
   cpp_args : ['-DSWARMTRACK_SOURCE_DIR="' + meson.project_source_root() + '"'])
+if scripts_tests
 test('pipelines', pipelines_test, suite : 'user', timeout : 300, depends : gstswarmtrack,
   env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])
+endif
 
 render_test = find_program('test_render.sh')
 test('main_job', render_test, suite : 'user', timeout : 300,
@@ -38,10 +44,12 @@ test('main_job', render_test, suite : 'user', timeout : 300,
 metrics_test = executable('test_metrics', 'test_metrics.cpp', dependencies : [eval_dep, gtest_dep])
 test('metrics', metrics_test, suite : 'evaluation')
 make_sequence = executable('make_sequence', 'make_sequence.cpp', dependencies : [scene_dep])
+if scripts_tests
 test('evaluate', find_program('test_evaluate.sh'), suite : 'evaluation', timeout : 300,
   args : [swarmtrack_evaluate.full_path(), make_sequence.full_path()],
   depends : [gstswarmtrack, swarmtrack_evaluate, make_sequence],
   env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])
+endif
 
 meta_test = executable('test_meta_transform', 'test_meta_transform.cpp',
   dependencies : [meta_dep, gstcheck_dep, gtest_dep])

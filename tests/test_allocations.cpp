@@ -9,12 +9,14 @@
 #include "swarmtrack/swarm_tracker.h"
 #include "synthetic_scene.h"
 
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void* __libc_memalign(size_t, size_t);
-}
+// AddressSanitizer owns malloc: under it this test has nothing to count and is skipped.
+#if defined(__SANITIZE_ADDRESS__)
+#define SWARMTRACK_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SWARMTRACK_UNDER_ASAN 1
+#endif
+#endif
 
 namespace {
 std::atomic<bool> counting{false};
@@ -23,6 +25,15 @@ void note() {
   if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
 }
 }  // namespace
+
+#ifndef SWARMTRACK_UNDER_ASAN
+extern "C" {
+void* __libc_malloc(size_t);
+void* __libc_calloc(size_t, size_t);
+void* __libc_realloc(void*, size_t);
+void* __libc_memalign(size_t, size_t);
+}
+
 
 // Interposed for the whole test binary (and the libraries it loads).
 extern "C" void* malloc(size_t n) {
@@ -50,10 +61,17 @@ extern "C" void* memalign(size_t align, size_t n) {
   note();
   return __libc_memalign(align, n);
 }
+#endif
 
 using namespace swarmtrack;
 
 namespace {
+
+#ifdef SWARMTRACK_UNDER_ASAN
+#define SKIP_UNDER_ASAN() GTEST_SKIP() << "AddressSanitizer replaces malloc"
+#else
+#define SKIP_UNDER_ASAN() (void)0
+#endif
 
 template <class T>
 long allocationsWhileTracking(T& tracker, const SyntheticScene& scene, int warm, int frames) {
@@ -71,6 +89,7 @@ long allocationsWhileTracking(T& tracker, const SyntheticScene& scene, int warm,
 }  // namespace
 
 TEST(Allocations, CountingWorks) {
+  SKIP_UNDER_ASAN();
   counting = true;
   void* p = std::malloc(10);
   counting = false;
@@ -79,6 +98,7 @@ TEST(Allocations, CountingWorks) {
 }
 
 TEST(Allocations, SwarmTrackerDefaultsAllocateNothingPerFrame) {
+  SKIP_UNDER_ASAN();
   SyntheticScene scene({320, 240}, {40, 40}, 2);
   SwarmTracker t;
   EXPECT_EQ(allocationsWhileTracking(t, scene, 20, 100), 0);
@@ -87,6 +107,7 @@ TEST(Allocations, SwarmTrackerDefaultsAllocateNothingPerFrame) {
 // The ragdoll's only per-frame allocations are cv::resize's coefficient tables, one per
 // resampled search window or new view (OpenCV allocates them for non-integer scales).
 TEST(Allocations, RagdollTrackerAllocatesOnlyInsideResize) {
+  SKIP_UNDER_ASAN();
   SyntheticScene scene({320, 240}, {60, 60}, 2);
   cv::setNumThreads(1);  // the thread pool's own bookkeeping is not the tracker's
   RagdollParams p;
