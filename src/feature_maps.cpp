@@ -62,9 +62,11 @@ void FeatureMaps::compute(const cv::Mat& frame, const cv::Rect& requested, const
   const cv::Rect padded =
       cv::Rect(region_.x - pad, region_.y - pad, region_.width + 2 * pad,
                region_.height + 2 * pad) & frame_rect;
-  cv::Mat src = frame(padded), colour = colour_(padded);
+  // Unfiltered colours are read from the frame itself: no copy.
+  colour_view_ = preprocess == Preprocess::None ? frame : colour_;
+  cv::Mat src = frame(padded), colour = colour_view_(padded);
   switch (preprocess) {
-    case Preprocess::None: src.copyTo(colour); break;
+    case Preprocess::None: break;
     case Preprocess::Gaussian: cv::GaussianBlur(src, colour, {aperture, aperture}, 0); break;
     case Preprocess::Median: cv::medianBlur(src, colour, 5); break;
     case Preprocess::Bilateral: cv::bilateralFilter(src, colour, 5, 64, 3); break;

@@ -78,13 +78,11 @@ void NeighbourGrid::build(const std::vector<Vec2>& positions, double cell) {
     ++start_[size_t(cell_index_[i]) + 1];
   }
   for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
-  order_.resize(positions.size());
   xs_.resize(positions.size());
   ys_.resize(positions.size());
   slot_.assign(start_.begin(), start_.end() - 1);
   for (size_t i = 0; i < positions.size(); ++i) {
     const int slot = slot_[size_t(cell_index_[i])]++;
-    order_[size_t(slot)] = int(i);
     xs_[size_t(slot)] = positions[i].x();
     ys_[size_t(slot)] = positions[i].y();
   }
@@ -112,16 +110,6 @@ Vec2 NeighbourGrid::separation(const std::vector<Vec2>& positions, size_t self, 
     }
   });
   return Vec2(ax, ay);  // the particle itself adds a zero vector
-}
-
-void NeighbourGrid::near(const std::vector<Vec2>& positions, size_t self,
-                         std::vector<Vec2>& out) const {
-  out.clear();
-  if (cols_ == 0) return;
-  forRuns(positions[self], [&](int begin, int end) {
-    for (int k = begin; k < end; ++k)
-      if (size_t(order_[size_t(k)]) != self) out.emplace_back(xs_[size_t(k)], ys_[size_t(k)]);
-  });
 }
 
 }  // namespace swarmtrack

@@ -94,15 +94,15 @@ TEST(NeighbourGrid, FindsTheSameNeighboursAsBruteForce) {
   for (int i = 0; i < 200; ++i) pts.emplace_back((i * 37) % 61 + 0.3 * i / 7.0, (i * 17) % 43);
   NeighbourGrid grid;
   grid.build(pts, 5.5);
-  std::vector<Vec2> near;
+  int pushed = 0;
   for (size_t i = 0; i < pts.size(); ++i) {
-    grid.near(pts, i, near);
     std::vector<Vec2> all = pts;
     all.erase(all.begin() + i);
-    const Vec2 a = separation(pts[i], near, 11), b = separation(pts[i], all, 11);
-    ASSERT_NEAR((a - b).norm(), 0.0, 1e-9) << i;
+    const Vec2 b = separation(pts[i], all, 11);
+    pushed += b.norm() > 0.0;
     ASSERT_NEAR((grid.separation(pts, i, 11) - b).norm(), 0.0, 1e-9) << i;
   }
+  EXPECT_GT(pushed, 50);  // enough particles with close neighbours for the check to mean much
 }
 
 TEST(WeightedCentre, Equations41And42) {

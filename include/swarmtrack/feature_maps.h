@@ -22,7 +22,8 @@ class FeatureMaps {
  public:
   // Buffers are allocated once per frame size so that later frames allocate nothing.
   void allocate(const cv::Size& frame_size);
-  // Builds the requested maps over `region` (clipped to the frame) of an 8-bit BGR frame.
+  // Builds the requested maps over `region` (clipped to the frame) of an 8-bit BGR frame,
+  // which must outlive the reads of this frame's maps (unfiltered colours come from it).
   void compute(const cv::Mat& frame, const cv::Rect& region, const FeatureSet& set,
                Preprocess preprocess, int gaussian_aperture, double salient_radius);
   // Forgets the previous frame (motion starts again from zero).
@@ -32,7 +33,7 @@ class FeatureMaps {
   bool contains(int x, int y) const { return region_.contains(cv::Point(x, y)); }
 
   // Accessors in frame coordinates; (x, y) must lie inside region().
-  const cv::Vec3b& colour(int x, int y) const { return colour_.at<cv::Vec3b>(y, x); }
+  const cv::Vec3b& colour(int x, int y) const { return colour_view_.at<cv::Vec3b>(y, x); }
   float gradient(int x, int y) const { return gradient_.at<float>(y, x); }
   uint8_t zeroCrossing(int x, int y) const { return zero_crossing_.at<uint8_t>(y, x); }
   uint8_t lbp(int x, int y) const { return lbp_.at<uint8_t>(y, x); }
@@ -44,6 +45,7 @@ class FeatureMaps {
   bool have_previous_ = false;
   cv::Size size_;
   // Full-frame buffers; only the current region is valid.
+  cv::Mat colour_view_;  // the frame, or colour_ when it was filtered
   cv::Mat colour_, grey_, previous_grey_, dx_, dy_, raw_gradient_, gradient_, laplacian_,
       zero_crossing_, lbp_, motion_, difference_, salient_;
   std::vector<cv::Point2f> corners_;

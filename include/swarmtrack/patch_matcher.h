@@ -33,8 +33,8 @@ void twoBestMinima(const cv::Mat& surface, cv::Point* at, double* m1, double* m2
 
 // The SSD of `templ` at every position of `image` (both 8-bit, continuous, same channels),
 // divided by the template's values: what cv::matchTemplate(TM_SQDIFF) gives, computed
-// directly because at these sizes (33x33 against 11x11) it costs a third as much
-// (20 against 67 microseconds on this project's machines; bench/ measures it).
+// directly because at these sizes (33x33 against 11x11) it costs less than a third as much
+// (16 against 57 microseconds here: BM_SsdSurface in bench/micro.cpp).
 void ssdSurface(const cv::Mat& image, const cv::Mat& templ, cv::Mat& surface);
 
 // Matches one template in a window by SSD, with a sub-pixel refinement of the minimum.

@@ -70,10 +70,8 @@ SwarmCentre weightedCentre(const std::vector<Vec2>& x, const std::vector<Vec2>& 
 class NeighbourGrid {
  public:
   void build(const std::vector<Vec2>& positions, double cell);
-  // Every position (other than index `self`) in the 3x3 cells around positions[self].
-  void near(const std::vector<Vec2>& positions, size_t self, std::vector<Vec2>& out) const;
-  // Rule 4 for positions[self] over the grid (cell side at least n/2), without gathering the
-  // neighbours first: the same vector as separation(x, near(...), n).
+  // Rule 4 for positions[self] over the grid (cell side at least n/2): the same vector as
+  // separation(x, every other position, n), reading only the 3x3 cells around it.
   Vec2 separation(const std::vector<Vec2>& positions, size_t self, int n) const;
 
  private:
@@ -87,7 +85,6 @@ class NeighbourGrid {
   std::vector<int> start_;       // first sorted index of each cell, plus the end
   std::vector<int> cell_index_;  // per position
   std::vector<int> slot_;        // next free sorted index of each cell, while building
-  std::vector<int> order_;       // sorted index -> position index
   std::vector<double> xs_, ys_;  // positions in sorted order
 };
 
