@@ -77,6 +77,21 @@ void BM_SsdSurface(benchmark::State& state) {
 }
 BENCHMARK(BM_SsdSurface)->Arg(1)->Arg(0);
 
+// A search window of a 20-pixel patch (60 frame pixels to 33: area averaging).
+void BM_WindowResample(benchmark::State& state) {
+  cv::Mat frame(480, 640, CV_8UC3), out;
+  cv::randu(frame, 0, 255);
+  const cv::Rect square(300, 200, 60, 60);
+  SquareSampler sampler;
+  for (auto _ : state) {
+    if (state.range(0)) sampler.sample(frame, square, 33, out);
+    else cv::resize(frame(square), out, {33, 33}, 0, 0, cv::INTER_AREA);
+    benchmark::DoNotOptimize(out.data);
+  }
+  state.SetLabel(state.range(0) ? "SquareSampler" : "cv::resize INTER_AREA");
+}
+BENCHMARK(BM_WindowResample)->Arg(1)->Arg(0);
+
 void BM_RagdollUpdate(benchmark::State& state) {
   static const auto f = frames({640, 480}, {160, 160}, 60);
   SyntheticScene scene({640, 480}, {160, 160}, 3);

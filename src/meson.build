@@ -4,6 +4,7 @@ core_sources = files(
   'layout.cpp',
   'noise_wave.cpp',
   'patch_matcher.cpp',
+  'square_sampler.cpp',
   'pheromone_map.cpp',
   'ragdoll.cpp',
   'ragdoll_tracker.cpp',

@@ -1,35 +1,16 @@
 #include "swarmtrack/patch_matcher.h"
 
+#include <algorithm>
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 
 namespace swarmtrack {
 
 namespace {
 
-// The integer square of side `side` around `centre`, read with replicated borders and
-// resampled to size x size (area averaging when shrinking, so small templates do not alias).
-void sampleSquare(const cv::Mat& frame, cv::Point2d centre, double side, int size, cv::Mat& out,
-                  cv::Point2d* origin, double* scale) {
+// The integer square of side `side` around `centre`.
+cv::Rect squareAround(cv::Point2d centre, double side) {
   const int s = std::max(1, int(std::lround(side)));
-  const cv::Rect r(int(std::lround(centre.x - s / 2.0)), int(std::lround(centre.y - s / 2.0)), s, s);
-  const cv::Rect inside = r & cv::Rect(0, 0, frame.cols, frame.rows);
-  *origin = cv::Point2d(r.x, r.y);
-  *scale = double(s) / size;
-  const int interp = s > size ? cv::INTER_AREA : cv::INTER_LINEAR;
-  if (inside == r) {
-    cv::resize(frame(r), out, cv::Size(size, size), 0, 0, interp);
-    return;
-  }
-  cv::Mat padded;
-  if (inside.empty()) {  // wholly outside: the nearest border pixel
-    const cv::Point near(std::clamp(r.x, 0, frame.cols - 1), std::clamp(r.y, 0, frame.rows - 1));
-    padded = cv::Mat(s, s, frame.type(), cv::Scalar(frame.at<cv::Vec3b>(near)));
-  } else {
-    cv::copyMakeBorder(frame(inside), padded, inside.y - r.y, r.br().y - inside.br().y,
-                       inside.x - r.x, r.br().x - inside.br().x, cv::BORDER_REPLICATE);
-  }
-  cv::resize(padded, out, cv::Size(size, size), 0, 0, interp);
+  return {int(std::lround(centre.x - s / 2.0)), int(std::lround(centre.y - s / 2.0)), s, s};
 }
 
 // Vertex offset of a parabola through (-1, l), (0, c), (1, r).
@@ -40,15 +21,23 @@ double parabola(double l, double c, double r) {
 
 }  // namespace
 
+void samplePatch(const cv::Mat& frame, cv::Point2d centre, double side, int size, cv::Mat& out,
+                 SquareSampler& sampler) {
+  sampler.sample(frame, squareAround(centre, side), size, out);
+}
+
 void samplePatch(const cv::Mat& frame, cv::Point2d centre, double side, int size, cv::Mat& out) {
-  cv::Point2d origin;
-  double scale;
-  sampleSquare(frame, centre, side, size, out, &origin, &scale);
+  SquareSampler sampler;
+  samplePatch(frame, centre, side, size, out, sampler);
 }
 
 void SearchWindow::extract(const cv::Mat& frame, cv::Point2d centre, double side,
                            int template_size, int factor) {
-  sampleSquare(frame, centre, side * factor, template_size * factor, pixels, &origin, &scale);
+  const cv::Rect square = squareAround(centre, side * factor);
+  const int size = template_size * factor;
+  sampler.sample(frame, square, size, pixels);
+  origin = cv::Point2d(square.x, square.y);
+  scale = double(square.width) / size;
 }
 
 void twoBestMinima(const cv::Mat& surface, cv::Point* at, double* m1, double* m2, int exclusion) {

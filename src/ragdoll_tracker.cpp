@@ -112,7 +112,7 @@ void RagdollTracker::see(size_t i, const cv::Mat& frame) {
   v.worst = matchQuality(worst_m1);
   v.usefulness = utility(views[best_index], now_);
   if (v.bank.policy() != UpdatePolicy::None && v.rule.shouldUpdate(best.m1, best.m2)) {
-    samplePatch(frame, best.at, side, params_.template_size, v.patch);
+    samplePatch(frame, best.at, side, params_.template_size, v.patch, v.window.sampler);
     v.bank.add(v.patch, now_);
     v.rule.reset(best.m1, best.m2);
   }

@@ -104,21 +104,25 @@ TEST(Allocations, SwarmTrackerDefaultsAllocateNothingPerFrame) {
   EXPECT_EQ(allocationsWhileTracking(t, scene, 20, 100), 0);
 }
 
-// The ragdoll's only per-frame allocations are cv::resize's coefficient tables, one per
-// resampled search window or new view (OpenCV allocates them for non-integer scales).
-TEST(Allocations, RagdollTrackerAllocatesOnlyInsideResize) {
+// The ragdoll resamples its windows with SquareSampler (cv::resize allocates coefficient
+// tables at every non-integer scale). Without updating it allocates nothing; with canonic
+// updating only a view bank still filling its slots may.
+TEST(Allocations, RagdollTrackerAllocatesNothingPerFrame) {
   SKIP_UNDER_ASAN();
   SyntheticScene scene({320, 240}, {60, 60}, 2);
   cv::setNumThreads(1);  // the thread pool's own bookkeeping is not the tracker's
   RagdollParams p;
   p.layout = Layout::DelaunayGrid;
-  RagdollTracker t(p);
-  const int frames = 100;
-  const long n = allocationsWhileTracking(t, scene, 20, frames);
-  const double per_frame = double(n) / frames, particles = double(t.body().particles.size());
-  EXPECT_LE(per_frame, 1.5 * particles) << particles << " particles";
-  p.update = UpdatePolicy::None;  // no new views: exactly one resize per particle and frame
+  p.update = UpdatePolicy::None;
   RagdollTracker still(p);
-  EXPECT_EQ(allocationsWhileTracking(still, scene, 20, frames), long(particles) * frames);
+  EXPECT_EQ(allocationsWhileTracking(still, scene, 20, 100), 0);
+  p.update = UpdatePolicy::Canonic;
+  RagdollTracker updating(p);
+  const long slots = long(updating.params().bank_capacity);
+  const long n = allocationsWhileTracking(updating, scene, 20, 100);
+  const long particles = long(updating.body().particles.size());
+  EXPECT_LE(n, particles * slots) << particles << " particles";
+  // Once every bank is full, slots are reused: nothing more.
+  EXPECT_EQ(allocationsWhileTracking(updating, scene, 300, 100), 0);
   cv::setNumThreads(-1);
 }

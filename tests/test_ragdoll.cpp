@@ -202,6 +202,44 @@ TEST(Matcher, DirectSsdEqualsOpenCvMatchTemplate) {
   }
 }
 
+// The allocation-free sampler gives what cv::resize gives on the border-replicated square
+// (area when shrinking, bilinear when enlarging), at integer and fractional scales.
+TEST(Matcher, SquareSamplerEqualsOpenCvResize) {
+  const cv::Mat img = texture({90, 70}, 5);
+  SquareSampler sampler;
+  struct Case {
+    cv::Rect square;
+    int size;
+  };
+  for (const Case& c : {Case{{10, 12, 33, 33}, 33}, Case{{5, 5, 66, 66}, 33},
+                        Case{{3, 7, 50, 50}, 33}, Case{{20, 20, 47, 47}, 11},
+                        Case{{30, 30, 7, 7}, 33}, Case{{40, 20, 20, 20}, 33},
+                        Case{{-15, -9, 40, 40}, 33}, Case{{70, 50, 41, 41}, 11},
+                        Case{{200, 200, 30, 30}, 11}}) {
+    const cv::Rect inside = c.square & cv::Rect(0, 0, img.cols, img.rows);
+    cv::Mat padded, expected, ours;
+    if (inside.empty()) {
+      const cv::Point near(std::clamp(c.square.x, 0, img.cols - 1),
+                           std::clamp(c.square.y, 0, img.rows - 1));
+      padded = cv::Mat(c.square.size(), img.type(), cv::Scalar(img.at<cv::Vec3b>(near)));
+    } else {
+      cv::copyMakeBorder(img(inside), padded, inside.y - c.square.y,
+                         c.square.br().y - inside.br().y, inside.x - c.square.x,
+                         c.square.br().x - inside.br().x, cv::BORDER_REPLICATE);
+    }
+    const bool shrink = c.square.width > c.size;
+    cv::resize(padded, expected, {c.size, c.size}, 0, 0, shrink ? cv::INTER_AREA : cv::INTER_LINEAR);
+    sampler.sample(img, c.square, c.size, ours);
+    ASSERT_EQ(ours.size(), expected.size());
+    ASSERT_EQ(ours.type(), expected.type());
+    double worst;
+    cv::Mat diff;
+    cv::absdiff(ours, expected, diff);
+    cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
+    EXPECT_LE(worst, 1.0) << c.square << " -> " << c.size;  // OpenCV rounds in fixed point
+  }
+}
+
 TEST(Delaunay, LinksOfKnownPointSets) {
   // A square and its centre: 4 sides and 4 spokes, no diagonal.
   auto links = delaunayLinks({{0, 0}, {10, 0}, {10, 10}, {0, 10}, {5, 5}});

@@ -5,16 +5,21 @@
 
 #include <opencv2/core.hpp>
 
+#include "swarmtrack/square_sampler.h"
+
 namespace swarmtrack {
 
 // A square patch of side `side` (frame pixels) centred at `centre`, resampled to size x size.
-// Parts outside the frame repeat the border.
+// Parts outside the frame repeat the border. The sampler's buffers are reused.
+void samplePatch(const cv::Mat& frame, cv::Point2d centre, double side, int size, cv::Mat& out,
+                 SquareSampler& sampler);
 void samplePatch(const cv::Mat& frame, cv::Point2d centre, double side, int size, cv::Mat& out);
 
 struct SearchWindow {
   cv::Mat pixels;      // (factor * template) pixels square, 8-bit BGR
   cv::Point2d origin;  // frame position of the window's top-left corner
   double scale = 1.0;  // frame pixels per window pixel
+  SquareSampler sampler;
   // Fills the window around `centre` for patches of `side` pixels.
   void extract(const cv::Mat& frame, cv::Point2d centre, double side, int template_size,
                int factor);

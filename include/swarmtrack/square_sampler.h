@@ -1,0 +1,35 @@
+// Resampling of a square of the frame to a fixed size, as cv::resize does (area averaging
+// when shrinking, bilinear when enlarging), with replicated borders, and without a heap
+// allocation once its buffers have grown: cv::resize allocates coefficient tables on every
+// call with a non-integer scale, once per particle per frame in a ragdoll.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace swarmtrack {
+
+class SquareSampler {
+ public:
+  // Fills `out` (size x size, the frame's 8-bit type) from the integer square `square` of the
+  // frame; pixels of the square outside the frame repeat the nearest border pixel.
+  void sample(const cv::Mat& frame, const cv::Rect& square, int size, cv::Mat& out);
+
+ private:
+  struct Tap {
+    int source;  // frame column or row
+    float weight;
+  };
+  // Taps of output i are taps[first[i]] .. taps[first[i + 1] - 1].
+  struct Axis {
+    std::vector<Tap> taps;
+    std::vector<int> first;
+    void build(int start, int side, int size, int limit);
+  };
+  template <int CN>
+  void resample(const cv::Mat& frame, int size, cv::Mat& out);
+  Axis x_, y_;
+  std::vector<float> line_;  // the frame columns read, averaged vertically for one output row
+};
+
+}  // namespace swarmtrack

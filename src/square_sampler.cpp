@@ -1,0 +1,79 @@
+#include "swarmtrack/square_sampler.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swarmtrack {
+
+// Output pixel i covers [i, i + 1) * side / size of the square. Shrinking, each source pixel
+// weighs by its overlap with that interval (INTER_AREA); enlarging, the two source pixels
+// around the interval's centre weigh by distance (INTER_LINEAR). Sources are clamped to
+// 0..limit-1, which replicates the border.
+void SquareSampler::Axis::build(int start, int side, int size, int limit) {
+  taps.clear();
+  first.clear();
+  const double scale = double(side) / size;
+  auto clamped = [&](int k) { return std::clamp(start + k, 0, limit - 1); };
+  for (int i = 0; i < size; ++i) {
+    first.push_back(int(taps.size()));
+    if (scale > 1.0) {
+      const double lo = i * scale, hi = (i + 1) * scale;
+      for (int k = int(std::floor(lo)); k < int(std::ceil(hi)) && k < side; ++k) {
+        const double overlap = std::min(hi, k + 1.0) - std::max(lo, double(k));
+        if (overlap > 1e-9) taps.push_back({clamped(k), float(overlap / scale)});
+      }
+    } else {
+      const double c = (i + 0.5) * scale - 0.5;
+      const int k = int(std::floor(c));
+      const float f = float(c - k);
+      taps.push_back({clamped(std::max(k, 0)), 1.0f - f});
+      taps.push_back({clamped(std::min(k + 1, side - 1)), f});
+    }
+  }
+  first.push_back(int(taps.size()));
+}
+
+// Vertical pass first, on contiguous frame rows (it vectorises), then the horizontal one on
+// the size output rows only.
+template <int CN>
+void SquareSampler::resample(const cv::Mat& frame, int size, cv::Mat& out) {
+  auto bySource = [](const Tap& a, const Tap& b) { return a.source < b.source; };
+  const int col0 = std::min_element(x_.taps.begin(), x_.taps.end(), bySource)->source;
+  const int col1 = std::max_element(x_.taps.begin(), x_.taps.end(), bySource)->source;
+  const int span = (col1 - col0 + 1) * CN;
+  line_.resize(size_t(span));
+  for (int j = 0; j < size; ++j) {
+    std::fill(line_.begin(), line_.end(), 0.0f);
+    for (int t = y_.first[j]; t < y_.first[j + 1]; ++t) {
+      const float w = y_.taps[t].weight;
+      const uint8_t* in = frame.ptr<uint8_t>(y_.taps[t].source) + col0 * CN;
+      for (int k = 0; k < span; ++k) line_[k] += w * in[k];
+    }
+    uint8_t* o = out.ptr<uint8_t>(j);
+    for (int i = 0; i < size; ++i, o += CN) {
+      float sum[CN] = {};
+      for (int t = x_.first[i]; t < x_.first[i + 1]; ++t) {
+        const float* px = line_.data() + (x_.taps[t].source - col0) * CN;
+        const float w = x_.taps[t].weight;
+        for (int c = 0; c < CN; ++c) sum[c] += w * px[c];
+      }
+      for (int c = 0; c < CN; ++c) o[c] = cv::saturate_cast<uint8_t>(sum[c]);
+    }
+  }
+}
+
+void SquareSampler::sample(const cv::Mat& frame, const cv::Rect& square, int size, cv::Mat& out) {
+  CV_Assert(frame.depth() == CV_8U && frame.channels() <= 4 && !frame.empty() && size > 0 &&
+            square.width > 0 && square.height > 0);
+  x_.build(square.x, square.width, size, frame.cols);
+  y_.build(square.y, square.height, size, frame.rows);
+  out.create(size, size, frame.type());
+  switch (frame.channels()) {  // the channel count as a constant, so the tap loops unroll
+    case 1: resample<1>(frame, size, out); break;
+    case 2: resample<2>(frame, size, out); break;
+    case 3: resample<3>(frame, size, out); break;
+    default: resample<4>(frame, size, out); break;
+  }
+}
+
+}  // namespace swarmtrack
