@@ -36,7 +36,7 @@ void BM_SwarmUpdate(benchmark::State& state) {
     }
   }
 }
-BENCHMARK(BM_SwarmUpdate)->Arg(150)->Arg(1500);
+BENCHMARK(BM_SwarmUpdate)->Arg(150)->Arg(1500)->Arg(5000);
 
 void BM_Hunt(benchmark::State& state) {
   static const auto f = frames({320, 240}, {64, 64}, 2);
@@ -52,17 +52,17 @@ void BM_Hunt(benchmark::State& state) {
 }
 BENCHMARK(BM_Hunt)->Arg(1)->Arg(0);
 
-void BM_Separation(benchmark::State& state) {
-  std::vector<Vec2> pts;
+void BM_SeparationSweep(benchmark::State& state) {
+  std::vector<Vec2> pts, away;
   cv::RNG rng(1);
   for (int i = 0; i < state.range(0); ++i) pts.emplace_back(rng.gaussian(8), rng.gaussian(8));
-  NeighbourGrid grid;
+  SeparationSweep sweep;
   for (auto _ : state) {
-    grid.build(pts, 5.5);
-    for (size_t i = 0; i < pts.size(); ++i) benchmark::DoNotOptimize(grid.separation(pts, i, 11));
+    sweep.compute(pts, 11, away);
+    benchmark::DoNotOptimize(away.data());
   }
 }
-BENCHMARK(BM_Separation)->Arg(150)->Arg(1500);
+BENCHMARK(BM_SeparationSweep)->Arg(150)->Arg(1500)->Arg(5000);
 
 void BM_SsdSurface(benchmark::State& state) {
   cv::Mat w(33, 33, CV_8UC3), t(11, 11, CV_8UC3), r;

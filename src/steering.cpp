@@ -49,67 +49,92 @@ SwarmCentre weightedCentre(const std::vector<Vec2>& x, const std::vector<Vec2>& 
   return c;
 }
 
-void NeighbourGrid::cellOf(const Vec2& p, int* cx, int* cy) const {
-  *cx = std::clamp(int((p.x() - x0_) / cell_), 0, cols_ - 1);
-  *cy = std::clamp(int((p.y() - y0_) / cell_), 0, rows_ - 1);
-}
-
-void NeighbourGrid::build(const std::vector<Vec2>& positions, double cell) {
-  cell_ = std::max(1.0, cell);
-  cols_ = rows_ = 0;
-  if (positions.empty()) return;
-  Vec2 lo = positions[0], hi = positions[0];
-  for (const Vec2& p : positions) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  x0_ = lo.x();
-  y0_ = lo.y();
-  // Bound the grid so a scattered swarm cannot ask for a huge table.
-  cols_ = std::clamp(int((hi.x() - lo.x()) / cell_) + 1, 1, 1024);
-  rows_ = std::clamp(int((hi.y() - lo.y()) / cell_) + 1, 1, 1024);
-  // Counting sort by cell.
-  start_.assign(size_t(cols_) * rows_ + 1, 0);
-  cell_index_.resize(positions.size());
-  for (size_t i = 0; i < positions.size(); ++i) {
-    int cx, cy;
-    cellOf(positions[i], &cx, &cy);
-    cell_index_[i] = cy * cols_ + cx;
-    ++start_[size_t(cell_index_[i]) + 1];
-  }
-  for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
-  xs_.resize(positions.size());
-  ys_.resize(positions.size());
-  slot_.assign(start_.begin(), start_.end() - 1);
-  for (size_t i = 0; i < positions.size(); ++i) {
-    const int slot = slot_[size_t(cell_index_[i])]++;
-    xs_[size_t(slot)] = positions[i].x();
-    ys_[size_t(slot)] = positions[i].y();
+void SeparationSweep::add(int rank, const Sums& s) {
+  for (size_t i = size_t(rank) + 1; i < tree_.size(); i += i & (~i + 1)) {
+    tree_[i].count += s.count;
+    tree_[i].x += s.x;
+    tree_[i].y += s.y;
   }
 }
 
-template <class F>
-void NeighbourGrid::forRuns(const Vec2& p, F&& f) const {
-  int cx, cy;
-  cellOf(p, &cx, &cy);
-  const int c0 = std::max(0, cx - 1), c1 = std::min(cols_ - 1, cx + 1);
-  for (int y = std::max(0, cy - 1); y <= std::min(rows_ - 1, cy + 1); ++y)
-    f(start_[size_t(y) * cols_ + c0], start_[size_t(y) * cols_ + c1 + 1]);
+SeparationSweep::Sums SeparationSweep::prefix(int rank) const {
+  Sums s;
+  for (size_t i = size_t(rank); i > 0; i -= i & (~i + 1)) {
+    s.count += tree_[i].count;
+    s.x += tree_[i].x;
+    s.y += tree_[i].y;
+  }
+  return s;
 }
 
-Vec2 NeighbourGrid::separation(const std::vector<Vec2>& positions, size_t self, int n) const {
-  if (cols_ == 0) return Vec2::Zero();
-  const double px = positions[self].x(), py = positions[self].y(), limit = n * 0.5;
-  double ax = 0.0, ay = 0.0;
-  forRuns(positions[self], [&](int begin, int end) {
-    for (int k = begin; k < end; ++k) {  // branch-free, so it vectorises
-      const double dx = px - xs_[size_t(k)], dy = py - ys_[size_t(k)];
-      const double in = (std::abs(dx) + std::abs(dy) < limit) ? 1.0 : 0.0;
-      ax += in * dx;
-      ay += in * dy;
+void SeparationSweep::compute(const std::vector<Vec2>& positions, int n,
+                              std::vector<Vec2>& away) {
+  const size_t count = positions.size();
+  away.assign(count, Vec2::Zero());
+  const double limit = n * 0.5;
+  if (count < 2 || limit <= 0.0) return;
+  // Relative to the first particle, so the prefix sums stay small and exact enough.
+  const Vec2 origin = positions[0];
+  u_.resize(count);
+  v_.resize(count);
+  by_u_.resize(count);
+  by_v_.resize(count);
+  for (size_t i = 0; i < count; ++i) {
+    const Vec2 d = positions[i] - origin;
+    u_[i] = d.x() + d.y();
+    v_[i] = d.x() - d.y();
+    by_u_[i] = by_v_[i] = int(i);
+  }
+  std::sort(by_u_.begin(), by_u_.end(), [&](int a, int b) { return u_[a] < u_[b]; });
+  std::sort(by_v_.begin(), by_v_.end(), [&](int a, int b) { return v_[a] < v_[b]; });
+  // Each particle's v range (v - L, v + L) as ranks lo .. hi-1: two pointers over v order.
+  rank_.resize(count);
+  lo_.resize(count);
+  hi_.resize(count);
+  for (size_t r = 0, lo = 0, hi = 0; r < count; ++r) {
+    const double v = v_[size_t(by_v_[r])];
+    while (v_[size_t(by_v_[lo])] <= v - limit) ++lo;
+    while (hi < count && v_[size_t(by_v_[hi])] < v + limit) ++hi;
+    const size_t i = size_t(by_v_[r]);
+    rank_[i] = int(r);
+    lo_[i] = int(lo);
+    hi_[i] = int(hi);
+  }
+  // Inside the open square = (u < u_i + L) minus (u <= u_i - L), within the v range. Both
+  // edges come in u order: merging them is the sweep.
+  tree_.assign(count + 1, Sums{});
+  inside_.assign(count, Sums{});
+  size_t next = 0;  // in u order: the first particle not yet in the tree
+  auto insertWhile = [&](auto&& before) {
+    for (; next < count && before(u_[size_t(by_u_[next])]); ++next) {
+      const size_t j = size_t(by_u_[next]);
+      add(rank_[j], {1.0, u_[j] * 0.5 + v_[j] * 0.5, u_[j] * 0.5 - v_[j] * 0.5});
     }
-  });
-  return Vec2(ax, ay);  // the particle itself adds a zero vector
+  };
+  auto count_in = [&](size_t i, double sign) {
+    const Sums a = prefix(hi_[i]), b = prefix(lo_[i]);
+    inside_[i].count += sign * (a.count - b.count);
+    inside_[i].x += sign * (a.x - b.x);
+    inside_[i].y += sign * (a.y - b.y);
+  };
+  for (size_t upper = 0, lower = 0; upper < count;) {
+    const size_t iu = size_t(by_u_[upper]);
+    const double edge_u = u_[iu] + limit;
+    if (lower < count && u_[size_t(by_u_[lower])] - limit < edge_u) {
+      const size_t il = size_t(by_u_[lower++]);
+      const double edge = u_[il] - limit;
+      insertWhile([edge](double u) { return u <= edge; });
+      count_in(il, -1.0);
+    } else {
+      insertWhile([edge_u](double u) { return u < edge_u; });
+      count_in(iu, 1.0);
+      ++upper;
+    }
+  }
+  for (size_t i = 0; i < count; ++i) {
+    const Vec2 x = positions[i] - origin;  // the particle itself adds a zero vector
+    away[i] = Vec2(inside_[i].count * x.x() - inside_[i].x, inside_[i].count * x.y() - inside_[i].y);
+  }
 }
 
 }  // namespace swarmtrack

@@ -273,7 +273,7 @@ Estimate SwarmTracker::update(const cv::Mat& frame) {
     sums.weight += c;
     positions_[i] = p.x;
   }
-  grid_.build(positions_, n * 0.5);
+  sweep_.compute(positions_, n, separations_);
 
   std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
   const double max_speed = double(n) * (1 << levels);
@@ -285,7 +285,7 @@ Estimate SwarmTracker::update(const cv::Mat& frame) {
     const double c = leadership(p);
     Vec2 v = params_.momentum * p.v + w[0] * hunt_vectors_[i] +
              w[1] * cohesion(p.x, p.v, c, sums) + w[2] * alignment(p.x, p.v, c, sums) +
-             w[3] * grid_.separation(positions_, i, n);
+             w[3] * separations_[i];
     if (params_.exploration > 0.0) {
       const double a = angle(rng_);
       v += params_.exploration * (1.0 - std::min(1.0, p.comfort)) * (n * 0.5) *

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <opencv2/core.hpp>
+
 #include "swarmtrack/steering.h"
 
 using namespace swarmtrack;
@@ -89,20 +91,34 @@ TEST(Separation, OnlyManhattanNeighboursCloserThanHalfWindow) {
   EXPECT_NEAR(v4.y(), -3.0, 1e-12);
 }
 
-TEST(NeighbourGrid, FindsTheSameNeighboursAsBruteForce) {
-  std::vector<Vec2> pts;
-  for (int i = 0; i < 200; ++i) pts.emplace_back((i * 37) % 61 + 0.3 * i / 7.0, (i * 17) % 43);
-  NeighbourGrid grid;
-  grid.build(pts, 5.5);
-  int pushed = 0;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    std::vector<Vec2> all = pts;
-    all.erase(all.begin() + i);
-    const Vec2 b = separation(pts[i], all, 11);
-    pushed += b.norm() > 0.0;
-    ASSERT_NEAR((grid.separation(pts, i, 11) - b).norm(), 0.0, 1e-9) << i;
+// The sweep gives rule 4 of the brute force for every particle, also on ties (integer
+// positions exactly n/2 apart) and in a dense clump.
+TEST(SeparationSweep, EqualsBruteForce) {
+  SeparationSweep sweep;
+  std::vector<Vec2> away;
+  cv::RNG rng(4);
+  for (int trial = 0; trial < 3; ++trial) {
+    std::vector<Vec2> pts;
+    for (int i = 0; i < 300; ++i) {
+      if (trial == 0) pts.emplace_back((i * 37) % 61 + 0.3 * i / 7.0, (i * 17) % 43);
+      if (trial == 1) pts.emplace_back(rng.uniform(0, 20), rng.uniform(0, 20));  // integers
+      if (trial == 2) pts.emplace_back(300 + rng.gaussian(3), 200 + rng.gaussian(3));
+    }
+    const int n = trial == 1 ? 10 : 11;  // integer positions: many exactly n/2 apart
+    sweep.compute(pts, n, away);
+    ASSERT_EQ(away.size(), pts.size());
+    int pushed = 0;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      std::vector<Vec2> all = pts;
+      all.erase(all.begin() + i);
+      const Vec2 b = separation(pts[i], all, n);
+      pushed += b.norm() > 0.0;
+      ASSERT_NEAR((away[i] - b).norm(), 0.0, 1e-7) << trial << " " << i;
+    }
+    EXPECT_GT(pushed, 50) << trial;
   }
-  EXPECT_GT(pushed, 50);  // enough particles with close neighbours for the check to mean much
+  sweep.compute({{1, 1}}, 11, away);
+  EXPECT_EQ(away[0], Vec2::Zero());
 }
 
 TEST(WeightedCentre, Equations41And42) {

@@ -65,27 +65,24 @@ struct SwarmCentre {
 SwarmCentre weightedCentre(const std::vector<Vec2>& x, const std::vector<Vec2>& v,
                            const std::vector<double>& weight);
 
-// Buckets positions on a grid of cell side n/2, sorted by cell (row-major), so that rule 4 reads
-// each of its three rows of neighbouring cells as one contiguous run.
-class NeighbourGrid {
+// Rule 4 for every particle at once, at a cost that does not grow with the swarm's density.
+// With u = x + y and v = x - y the Manhattan ball |dx| + |dy| < n/2 is the open square
+// |du| < n/2, |dv| < n/2, and the rule is (count * x - sum of positions) over that square:
+// an offline sweep along u with a Fenwick tree over v ranks gives both in O(N log N).
+class SeparationSweep {
  public:
-  void build(const std::vector<Vec2>& positions, double cell);
-  // Rule 4 for positions[self] over the grid (cell side at least n/2): the same vector as
-  // separation(x, every other position, n), reading only the 3x3 cells around it.
-  Vec2 separation(const std::vector<Vec2>& positions, size_t self, int n) const;
+  // away[i] == separation(positions[i], every other position, n), up to rounding.
+  void compute(const std::vector<Vec2>& positions, int n, std::vector<Vec2>& away);
 
  private:
-  void cellOf(const Vec2& p, int* cx, int* cy) const;
-  // Calls f(begin, end) for the sorted runs covering the 3x3 cells around p.
-  template <class F>
-  void forRuns(const Vec2& p, F&& f) const;
-  double cell_ = 1.0;
-  double x0_ = 0.0, y0_ = 0.0;
-  int cols_ = 0, rows_ = 0;
-  std::vector<int> start_;       // first sorted index of each cell, plus the end
-  std::vector<int> cell_index_;  // per position
-  std::vector<int> slot_;        // next free sorted index of each cell, while building
-  std::vector<double> xs_, ys_;  // positions in sorted order
+  struct Sums {
+    double count = 0, x = 0, y = 0;
+  };
+  void add(int rank, const Sums& s);
+  Sums prefix(int rank) const;  // over ranks 0 .. rank-1
+  std::vector<double> u_, v_;
+  std::vector<int> by_u_, by_v_, rank_, lo_, hi_;  // v rank and v range of each particle
+  std::vector<Sums> tree_, inside_;
 };
 
 }  // namespace swarmtrack

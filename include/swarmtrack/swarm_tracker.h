@@ -127,7 +127,8 @@ class SwarmTracker : public Tracker {
   std::vector<Particle> swarm_;
   FeatureMaps maps_;
   PheromoneMap pheromones_;
-  NeighbourGrid grid_;
+  SeparationSweep sweep_;
+  std::vector<Vec2> separations_;  // rule 4 of every particle this frame
   std::vector<Vec2> positions_, velocities_, hunt_vectors_;
   std::vector<double> weights_;
   std::vector<float> window_weights_;
