@@ -187,16 +187,29 @@ def main():
           f"{per[-1] * 1000:.2f} µs at {ns[-1]} | {'yes' if per[-1] <= per[0] * 1.2 else 'no'} |")
     w(f"| ragdolltrack, 200 particles: ≥ 1.6× faster on two cores | {one['ms'] / two['ms']:.2f}× | "
       f"{'yes' if one['ms'] / two['ms'] >= 1.6 else 'no'} |")
+    for what, binary, filt in (
+            ("no heap allocation per frame in the cores (malloc counted: tests/test_allocations.cpp)",
+             "test_allocations", "*"),
+            ("no buffer copy in the elements with draw empty (tests/test_element.cpp)",
+             "test_element", "*NoCopyWhenNothingIsDrawn*")):
+        path = os.path.join(BUILD, "tests", binary)
+        if os.path.exists(path):
+            p = subprocess.run([path, f"--gtest_filter={filt}"], capture_output=True, text=True, env=ENV)
+            passed = [l.split("]", 1)[1].split("(")[0].strip() for l in p.stdout.splitlines()
+                      if l.startswith("[       OK ]")]
+            w(f"| {what} | {'passed: ' + ', '.join(passed) if p.returncode == 0 else 'failed'} | "
+              f"{'yes' if p.returncode == 0 else 'no'} |")
     w("")
     micro = os.path.join(BUILD, "bench", "swarmtrack-micro")
     if os.path.exists(micro):
         out, _ = run([micro, "--benchmark_format=json", "--benchmark_min_time=0.2"])
         b = json.loads(out)
         w("## Microbenchmarks of the core's hot paths (Google Benchmark)\n")
-        w("| benchmark | time | CPU |")
-        w("|---|---|---|")
+        w("| benchmark | what | time | CPU |")
+        w("|---|---|---|---|")
         for x in b["benchmarks"]:
-            w(f"| {x['name']} | {x['real_time']:.1f} {x['time_unit']} | {x['cpu_time']:.1f} {x['time_unit']} |")
+            w(f"| {x['name']} | {x.get('label', '')} | {x['real_time']:.1f} {x['time_unit']} | "
+              f"{x['cpu_time']:.1f} {x['time_unit']} |")
         w("")
     open(os.path.join(a.out, "PERFORMANCE.md"), "w").write("\n".join(md) + "\n")
     print(f"wrote {os.path.join(a.out, 'PERFORMANCE.md')}")
