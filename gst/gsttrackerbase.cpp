@@ -390,9 +390,16 @@ void
 attach_meta (GstBuffer * buf, const gchar * name, const State & st,
     const swarmtrack::Estimate & e)
 {
-  const guint x = guint (std::lround (e.box.x)), y = guint (std::lround (e.box.y));
-  const guint w = guint (std::max (1L, std::lround (e.box.width)));
-  const guint h = guint (std::max (1L, std::lround (e.box.height)));
+  // Rounded edges (not origin and size apart), so the box never reaches past the frame.
+  auto span =[](double lo, double length, int limit, guint * start, guint * size) {
+    const long a = std::clamp (std::lround (lo), 0L, long (limit) - 1);
+    const long b = std::clamp (std::lround (lo + length), a + 1, long (limit));
+    *start = guint (a);
+    *size = guint (b - a);
+  };
+  guint x, y, w, h;
+  span (e.box.x, e.box.width, st.size.width, &x, &w);
+  span (e.box.y, e.box.height, st.size.height, &y, &h);
   GstVideoRegionOfInterestMeta *roi =
       gst_buffer_add_video_region_of_interest_meta (buf, name, x, y, w, h);
   roi->id = gint (st.track_id);

@@ -17,10 +17,18 @@ endforeach
 support_lib = static_library('gst-test-support', 'gst_test_support.cpp',
   dependencies : [shell_dep, gstcheck_dep, gtest_dep])
 element_test_deps = [shell_dep, scene_dep, gstcheck_dep, gtest_dep]
-foreach name : ['frame_convert', 'element']
+foreach name : ['frame_convert', 'element', 'reliability']
   exe = executable('test_' + name, 'test_' + name + '.cpp',
     link_with : support_lib, dependencies : element_test_deps)
   test(name, exe, suite : 'element', timeout : 300,
+    env : ['GST_PLUGIN_SYSTEM_PATH_1_0=', 'GST_REGISTRY_UPDATE=no'])
+endforeach
+
+# The soak: 3,000 frames per element here; `swarmtrack-soak ELEMENT 100000` is the long run.
+soak = executable('swarmtrack-soak', 'soak.cpp', link_with : support_lib,
+  dependencies : element_test_deps)
+foreach element : ['swarmtrack', 'ragdolltrack']
+  test('soak_' + element, soak, args : [element, '3000'], suite : 'element', timeout : 300,
     env : ['GST_PLUGIN_SYSTEM_PATH_1_0=', 'GST_REGISTRY_UPDATE=no'])
 endforeach
 

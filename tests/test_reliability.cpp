@@ -1,0 +1,435 @@
+// Reliability of both elements (GstHarness): stream events, hostile sizes and boxes, a target
+// that leaves, and settings changed from another thread while buffers flow. Every buffer that
+// comes out is checked for consistent metadata: no NaN, boxes inside the frame, one track id.
+#include <atomic>
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include <opencv2/imgproc.hpp>
+
+#include "gst_test_support.h"
+#include "synthetic_scene.h"
+
+using namespace swarmtrack;
+using namespace swarmtrack::test;
+
+namespace {
+
+#if defined(__SANITIZE_THREAD__)
+constexpr bool kUnderTsan = true;
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+constexpr bool kUnderTsan = true;
+#else
+constexpr bool kUnderTsan = false;
+#endif
+#else
+constexpr bool kUnderTsan = false;
+#endif
+
+class Reliability : public ::testing::TestWithParam<const char*> {
+ protected:
+  void SetUp() override {
+    registerElements();
+    h_ = gst_harness_new(GetParam());
+    bus_ = gst_bus_new();
+    gst_element_set_bus(h_->element, bus_);
+    set("draw", "box+centroid+particles+trails");
+    setFormat(GST_VIDEO_FORMAT_BGRx, 320, 240);
+  }
+  void TearDown() override {
+    gst_harness_teardown(h_);
+    gst_object_unref(bus_);
+  }
+  void set(const char* prop, const char* value) {
+    gst_util_set_object_arg(G_OBJECT(h_->element), prop, value);
+  }
+  void setFormat(GstVideoFormat f, int w, int h) {
+    info_ = makeInfo(f, w, h, false);
+    gst_harness_set_src_caps_str(h_, capsString(info_).c_str());
+  }
+  // Frame t of a 320x240 scene, resized to the negotiated size; its true box scaled alike.
+  GstBuffer* frame(int t, GstClockTime pts) {
+    cv::Mat bgr;
+    scene_.render(t, bgr);
+    const cv::Size size(GST_VIDEO_INFO_WIDTH(&info_), GST_VIDEO_INFO_HEIGHT(&info_));
+    if (size != bgr.size()) cv::resize(bgr, bgr, size, 0, 0, cv::INTER_NEAREST);
+    return makeBuffer(bgr, info_, pts);
+  }
+  cv::Rect2d truth(int t) const {
+    const cv::Rect2d b = scene_.box(t);
+    const double sx = GST_VIDEO_INFO_WIDTH(&info_) / 320.0;
+    const double sy = GST_VIDEO_INFO_HEIGHT(&info_) / 240.0;
+    return {b.x * sx, b.y * sy, b.width * sx, b.height * sy};
+  }
+  std::string roiOf(const cv::Rect2d& b) const {
+    return cv::format("%.1f,%.1f,%.1f,%.1f", b.x, b.y, b.width, b.height);
+  }
+  // Pushes frame t; returns whether it carried a track, after checking what it carried.
+  bool pushAndCheck(int t, GstClockTime pts = GST_CLOCK_TIME_NONE) {
+    if (pts == GST_CLOCK_TIME_NONE) pts = GstClockTime(t) * GST_SECOND / 30;
+    GstBuffer* out = gst_harness_push_and_pull(h_, frame(t, pts));
+    EXPECT_NE(out, nullptr) << "frame " << t;
+    if (!out) return false;
+    const bool tracked = checkMeta(out);
+    gst_buffer_unref(out);
+    return tracked;
+  }
+  // The ROI meta and the particle meta agree and lie in the frame; returns whether present.
+  bool checkMeta(GstBuffer* out) {
+    const guint w = guint(GST_VIDEO_INFO_WIDTH(&info_)), h = guint(GST_VIDEO_INFO_HEIGHT(&info_));
+    GstVideoRegionOfInterestMeta* roi = roiMeta(out);
+    GstSwarmtrackParticleMeta* pm = gst_buffer_get_swarmtrack_particle_meta(out);
+    if (!roi) {
+      EXPECT_EQ(pm, nullptr) << "particles without a box";
+      return false;
+    }
+    EXPECT_EQ(g_quark_to_string(roi->roi_type), std::string(GetParam()));
+    EXPECT_GE(roi->w, 1u);
+    EXPECT_GE(roi->h, 1u);
+    EXPECT_LE(roi->x + roi->w, w) << "box outside the frame";
+    EXPECT_LE(roi->y + roi->h, h) << "box outside the frame";
+    for (const char* f : {"confidence", "centre-x", "centre-y", "velocity-x", "velocity-y",
+                          "dispersion"})
+      EXPECT_TRUE(std::isfinite(roiParam(roi, f))) << f;
+    const double conf = roiParam(roi, "confidence");
+    EXPECT_TRUE(conf >= 0.0 && conf <= 1.0) << conf;
+    EXPECT_TRUE(roiParam(roi, "centre-x") >= 0 && roiParam(roi, "centre-x") <= w);
+    EXPECT_TRUE(roiParam(roi, "centre-y") >= 0 && roiParam(roi, "centre-y") <= h);
+    EXPECT_NE(pm, nullptr) << "a box without particles";
+    if (pm) {
+      EXPECT_EQ(guint(roi->id), pm->track_id) << "one frame, one track";
+      EXPECT_GT(pm->n_particles, 0u);
+      for (guint i = 0; i < pm->n_particles; ++i) {
+        const auto& p = pm->particles[i];
+        EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.weight) &&
+                    std::isfinite(p.mass));
+        EXPECT_TRUE(p.x >= 0 && p.x <= w && p.y >= 0 && p.y <= h) << p.x << "," << p.y;
+      }
+      for (guint i = 0; i < pm->n_links; ++i) {
+        EXPECT_LT(pm->links[i].a, pm->n_particles);
+        EXPECT_LT(pm->links[i].b, pm->n_particles);
+        EXPECT_TRUE(std::isfinite(pm->links[i].strain));
+      }
+    }
+    return true;
+  }
+  std::vector<std::string> drainWarnings() {
+    std::vector<std::string> out;
+    while (GstMessage* m = gst_bus_pop_filtered(bus_, GST_MESSAGE_WARNING)) {
+      GError* err = nullptr;
+      gst_message_parse_warning(m, &err, nullptr);
+      out.push_back(err->message);
+      g_error_free(err);
+      gst_message_unref(m);
+    }
+    return out;
+  }
+  int countMessages(const std::string& name) {
+    int n = 0;
+    while (GstMessage* m = gst_bus_pop_filtered(bus_, GST_MESSAGE_ELEMENT)) {
+      n += gst_structure_has_name(gst_message_get_structure(m), name.c_str());
+      gst_message_unref(m);
+    }
+    return n;
+  }
+  void newSegment(GstClockTime start) {
+    GstSegment seg;
+    gst_segment_init(&seg, GST_FORMAT_TIME);
+    seg.start = seg.time = start;
+    ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_segment(&seg)));
+  }
+
+  GstHarness* h_ = nullptr;
+  GstBus* bus_ = nullptr;
+  GstVideoInfo info_;
+  SyntheticScene scene_{{320, 240}, {40, 40}, 1};
+};
+
+const GstVideoFormat kFormats[] = {GST_VIDEO_FORMAT_RGB,  GST_VIDEO_FORMAT_BGR,
+                                   GST_VIDEO_FORMAT_RGBx, GST_VIDEO_FORMAT_BGRx,
+                                   GST_VIDEO_FORMAT_xRGB, GST_VIDEO_FORMAT_xBGR,
+                                   GST_VIDEO_FORMAT_RGBA, GST_VIDEO_FORMAT_BGRA,
+                                   GST_VIDEO_FORMAT_ARGB, GST_VIDEO_FORMAT_ABGR,
+                                   GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_NV12};
+
+}  // namespace
+
+// Every format to every other one in mid-stream, each time at another size: the track
+// follows the picture (the box is rescaled) and every buffer keeps consistent metadata.
+TEST_P(Reliability, RenegotiatesBetweenEveryFormatAndSize) {
+  set("roi", roiOf(truth(0)).c_str());
+  const cv::Size sizes[] = {{320, 240}, {161, 97}, {640, 480}, {33, 17}};
+  int t = 0, tracked = 0, pushed = 0;
+  for (GstVideoFormat from : kFormats)
+    for (GstVideoFormat to : kFormats) {
+      if (from == to) continue;
+      for (GstVideoFormat f : {from, to}) {
+        const cv::Size s = sizes[size_t(t / 2) % 4];
+        setFormat(f, s.width, s.height);
+        SCOPED_TRACE(cv::format("%s %dx%d", gst_video_format_to_string(f), s.width, s.height));
+        tracked += pushAndCheck(t++);
+        ++pushed;
+      }
+    }
+  EXPECT_EQ(pushed, 12 * 11 * 2);
+  EXPECT_GE(tracked, pushed * 9 / 10) << "the track survives renegotiation";
+  for (const std::string& w : drainWarnings()) ADD_FAILURE() << "unexpected warning: " << w;
+}
+
+// Down to 1x1 and up to 7680x4320: buffers flow; where the target cannot be followed (it is
+// less than a pixel), a warning says so instead of a crash.
+TEST_P(Reliability, ExtremeSizes) {
+  set("roi", roiOf(truth(0)).c_str());
+  for (int i = 0; i < 3; ++i) pushAndCheck(i);
+  for (cv::Size s : {cv::Size(1, 1), cv::Size(2, 2), cv::Size(1, 240), cv::Size(320, 1),
+                     cv::Size(7680, 4320), cv::Size(3, 3), cv::Size(320, 240)}) {
+    for (GstVideoFormat f : {GST_VIDEO_FORMAT_BGRx, GST_VIDEO_FORMAT_I420}) {
+      SCOPED_TRACE(cv::format("%s %dx%d", gst_video_format_to_string(f), s.width, s.height));
+      setFormat(f, s.width, s.height);
+      const int frames = s.area() > 1000000 ? 2 : 4;
+      for (int i = 0; i < frames; ++i) pushAndCheck(3 + i);
+    }
+    drainWarnings();
+  }
+  // Back at a normal size, a new target is tracked again.
+  set("roi", roiOf(truth(10)).c_str());
+  EXPECT_TRUE(pushAndCheck(10));
+  EXPECT_TRUE(pushAndCheck(11));
+}
+
+// A flush in mid-stream (what a flushing seek does) followed by a segment elsewhere in time
+// and frames from another place of the scene: tracking goes on from the last box.
+TEST_P(Reliability, FlushingSeekInTheMiddle) {
+  scene_.setSpeed(0.3);
+  set("roi", roiOf(truth(0)).c_str());
+  for (int t = 0; t < 20; ++t) ASSERT_TRUE(pushAndCheck(t));
+  for (GstClockTime to : {GstClockTime(0), GstClockTime(5 * GST_SECOND), GstClockTime(GST_SECOND / 3)}) {
+    ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_start()));
+    ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_stop(TRUE)));
+    newSegment(to);
+    for (int t = 20; t < 30; ++t) ASSERT_TRUE(pushAndCheck(t, to + GstClockTime(t - 20) * 33000000));
+  }
+  // A non-flushing segment update (a segment seek) changes nothing either.
+  newSegment(10 * GST_SECOND);
+  EXPECT_TRUE(pushAndCheck(30, 10 * GST_SECOND));
+  GstBuffer* out = gst_harness_push_and_pull(h_, frame(31, 10 * GST_SECOND + 33000000));
+  ASSERT_NE(roiMeta(out), nullptr);
+  EXPECT_TRUE(truth(31).contains({roiParam(roiMeta(out), "centre-x"),
+                                  roiParam(roiMeta(out), "centre-y")}));
+  EXPECT_EQ(roiMeta(out)->id, 1);
+  gst_buffer_unref(out);
+}
+
+// EOS with no frame at all, with and without caps, then the element goes down cleanly.
+TEST_P(Reliability, EosBeforeAnyFrame) {
+  set("roi", "10,10,20,20");
+  ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_eos()));
+  GstEvent* e = gst_harness_try_pull_event(h_);
+  bool eos = false;
+  while (e) {
+    eos |= GST_EVENT_TYPE(e) == GST_EVENT_EOS;
+    gst_event_unref(e);
+    e = gst_harness_try_pull_event(h_);
+  }
+  EXPECT_TRUE(eos);
+  EXPECT_EQ(gst_element_set_state(h_->element, GST_STATE_NULL), GST_STATE_CHANGE_SUCCESS);
+  // And without caps ever set.
+  GstHarness* bare = gst_harness_new(GetParam());
+  gst_harness_play(bare);
+  EXPECT_TRUE(gst_harness_push_event(bare, gst_event_new_eos()));
+  gst_harness_teardown(bare);
+}
+
+// Buffers without timestamps and GAP events between frames: tracking and messages go on.
+TEST_P(Reliability, BuffersWithoutTimestampsAndGaps) {
+  set("roi", roiOf(truth(0)).c_str());
+  set("post-messages", "true");
+  int tracked = 0;
+  for (int t = 0; t < 30; ++t) {
+    GstBuffer* in = frame(t, GST_CLOCK_TIME_NONE);
+    GST_BUFFER_DTS(in) = GST_BUFFER_DURATION(in) = GST_CLOCK_TIME_NONE;
+    GstBuffer* out = gst_harness_push_and_pull(h_, in);
+    ASSERT_NE(out, nullptr);
+    tracked += checkMeta(out);
+    gst_buffer_unref(out);
+    if (t % 5 == 4) {
+      ASSERT_TRUE(gst_harness_push_event(
+          h_, gst_event_new_gap(GstClockTime(t) * GST_SECOND / 30, GST_SECOND / 30)));
+    }
+  }
+  EXPECT_EQ(tracked, 30);
+  EXPECT_EQ(countMessages(GetParam()), 30);
+  for (const std::string& w : drainWarnings()) ADD_FAILURE() << "unexpected warning: " << w;
+}
+
+// A box larger than the frame is clipped to it and tracked.
+TEST_P(Reliability, TargetBoxLargerThanTheFrame) {
+  set("roi", "-100,-50,1000,800");
+  for (int t = 0; t < 10; ++t) ASSERT_TRUE(pushAndCheck(t)) << t;
+  GstBuffer* out = gst_harness_push_and_pull(h_, frame(10, 0));
+  EXPECT_LE(roiMeta(out)->w, 320u);
+  gst_buffer_unref(out);
+}
+
+// The object leaves the picture (the frames are a window the object's path crosses) and
+// comes back: the box never leaves the frame, and lost is reported meanwhile.
+TEST_P(Reliability, TargetLeavesTheFrameAndReturns) {
+  const cv::Rect window(0, 0, 200, 240);  // the object's path spans x = 30..290
+  info_ = makeInfo(GST_VIDEO_FORMAT_BGR, window.width, window.height, false);
+  gst_harness_set_src_caps_str(h_, capsString(info_).c_str());
+  int first = -1;
+  for (int t = 0; t < 400 && first < 0; ++t)
+    if ((scene_.box(t) & cv::Rect2d(window)).area() == scene_.box(t).area()) first = t;
+  ASSERT_GE(first, 0);
+  set("roi", roiOf(scene_.box(first)).c_str());
+  int lost = 0, outside = 0;
+  for (int t = first; t < first + 400; ++t) {
+    cv::Mat bgr;
+    scene_.render(t, bgr);
+    GstBuffer* out =
+        gst_harness_push_and_pull(h_, makeBuffer(bgr(window).clone(), info_, GstClockTime(t)));
+    ASSERT_NE(out, nullptr);
+    if (checkMeta(out)) {
+      const bool gone = (scene_.box(t) & cv::Rect2d(window)).area() < 1;
+      outside += gone;
+      lost += gone && roiParam(roiMeta(out), "lost");
+    }
+    gst_buffer_unref(out);
+  }
+  ASSERT_GT(outside, 10) << "the scene must take the object out of the window";
+  EXPECT_GT(lost, outside / 3) << "lost while the object is away";
+}
+
+// Lost within a bounded number of frames after the target disappears, one lost message, one
+// found message when it returns; the thresholds are properties (0 never loses it).
+TEST_P(Reliability, LostAndFoundWithinBoundsAndThresholds) {
+  constexpr int kHide = 20, kBack = 35, kBound = 12;
+  scene_.setSpeed(0.2);
+  scene_.hide(kHide, kBack);
+  const std::string name = GetParam();
+  auto run = [&](const char* lost_threshold, int* lost_at, int* found_at, int* lost_msgs,
+                 int* found_msgs) {
+    set("lost-threshold", lost_threshold);
+    set("roi", roiOf(truth(0)).c_str());
+    *lost_at = *found_at = -1;
+    *lost_msgs = *found_msgs = 0;
+    for (int t = 0; t < kBack + 30; ++t) {
+      GstBuffer* out = gst_harness_push_and_pull(h_, frame(t, GstClockTime(t)));
+      ASSERT_TRUE(checkMeta(out));
+      const bool lost = roiParam(roiMeta(out), "lost");
+      if (lost && *lost_at < 0) *lost_at = t;
+      if (!lost && *lost_at >= 0 && *found_at < 0) *found_at = t;
+      gst_buffer_unref(out);
+      while (GstMessage* m = gst_bus_pop_filtered(bus_, GST_MESSAGE_ELEMENT)) {
+        const GstStructure* s = gst_message_get_structure(m);
+        *lost_msgs += gst_structure_has_name(s, (name + "-lost").c_str());
+        *found_msgs += gst_structure_has_name(s, (name + "-found").c_str());
+        gst_message_unref(m);
+      }
+    }
+  };
+  int lost_at, found_at, lost_msgs, found_msgs;
+  run("0.25", &lost_at, &found_at, &lost_msgs, &found_msgs);
+  EXPECT_GE(lost_at, kHide) << "not lost while visible";
+  EXPECT_LE(lost_at, kHide + kBound) << "lost within " << kBound << " frames";
+  EXPECT_EQ(lost_msgs, 1);
+  EXPECT_GE(found_at, kBack);
+  EXPECT_LE(found_at, kBack + kBound) << "found within " << kBound << " frames of its return";
+  EXPECT_EQ(found_msgs, 1);
+  run("0", &lost_at, &found_at, &lost_msgs, &found_msgs);
+  EXPECT_EQ(lost_at, -1) << "lost-threshold=0 never loses the target";
+  EXPECT_EQ(lost_msgs, 0);
+}
+
+// Another thread changes every writable property of the element to random valid values
+// (and sometimes invalid ones), and emits the action signals, at random moments while
+// buffers flow: no crash, no race (under ThreadSanitizer), consistent metadata on every buffer.
+TEST_P(Reliability, SettingsChangedFromAnotherThread) {
+  const int frames = kUnderTsan ? 1000 : 2000;
+  set("roi", roiOf(truth(0)).c_str());
+  set("post-messages", "true");
+  guint n = 0;
+  GParamSpec** specs = g_object_class_list_properties(G_OBJECT_GET_CLASS(h_->element), &n);
+  std::vector<GParamSpec*> props;
+  for (guint i = 0; i < n; ++i) {
+    const GType owner = specs[i]->owner_type;
+    if ((specs[i]->flags & G_PARAM_WRITABLE) && owner != GST_TYPE_OBJECT &&
+        !(specs[i]->flags & G_PARAM_CONSTRUCT_ONLY))
+      props.push_back(specs[i]);
+  }
+  g_free(specs);
+  ASSERT_GT(props.size(), 5u);
+
+  std::atomic<bool> done{false};
+  std::atomic<int> changes{0};
+  std::thread changer([&] {
+    std::mt19937 rng(7);
+    auto uniform = [&](double lo, double hi) {
+      return std::uniform_real_distribution<double>(lo, hi)(rng);
+    };
+    while (!done) {
+      const GParamSpec* p = props[rng() % props.size()];
+      GValue v = G_VALUE_INIT;
+      g_value_init(&v, p->value_type);
+      const GType t = G_PARAM_SPEC_TYPE(p);
+      if (t == G_TYPE_PARAM_DOUBLE) {
+        const auto* d = G_PARAM_SPEC_DOUBLE(p);
+        g_value_set_double(&v, uniform(d->minimum, std::min(d->maximum, d->minimum + 10.0)));
+      } else if (t == G_TYPE_PARAM_INT) {
+        // Integers within a few times their default, so particle counts stay affordable.
+        const auto* d = G_PARAM_SPEC_INT(p);
+        const int hi = std::min(d->maximum, std::max(d->minimum + 4, 3 * d->default_value));
+        g_value_set_int(&v, d->minimum + int(rng() % unsigned(hi - d->minimum + 1)));
+      } else if (t == G_TYPE_PARAM_UINT) {
+        g_value_set_uint(&v, guint(rng() % 1000));
+      } else if (t == G_TYPE_PARAM_BOOLEAN) {
+        g_value_set_boolean(&v, rng() % 2);
+      } else if (t == G_TYPE_PARAM_ENUM) {
+        GEnumClass* e = G_PARAM_SPEC_ENUM(p)->enum_class;
+        g_value_set_enum(&v, e->values[rng() % e->n_values].value);
+      } else if (t == G_TYPE_PARAM_FLAGS) {
+        g_value_set_flags(&v, guint(rng()) & G_PARAM_SPEC_FLAGS(p)->flags_class->mask);
+      } else if (t == G_TYPE_PARAM_STRING && std::string(p->name) == "roi") {
+        const int kind = int(rng() % 10);
+        const std::string box =
+            kind == 0 ? "" : kind == 1 ? "garbage" : kind == 2 ? "5000,5000,10,10"
+            : cv::format("%d,%d,%d,%d", int(rng() % 300), int(rng() % 220), 5 + int(rng() % 60),
+                         5 + int(rng() % 60));
+        g_value_set_string(&v, box.c_str());
+      } else {
+        g_value_unset(&v);
+        continue;
+      }
+      g_object_set_property(G_OBJECT(h_->element), p->name, &v);
+      g_value_unset(&v);
+      switch (rng() % 8) {
+        case 0: g_signal_emit_by_name(h_->element, "reset"); break;
+        case 1:
+          g_signal_emit_by_name(h_->element, "set-target", uniform(0, 300), uniform(0, 220),
+                                uniform(5, 60), uniform(5, 60));
+          break;
+        default: break;
+      }
+      ++changes;
+      std::this_thread::sleep_for(std::chrono::microseconds(200 + rng() % 3000));
+    }
+  });
+  int tracked = 0;
+  for (int t = 0; t < frames; ++t) {
+    tracked += pushAndCheck(t);
+    if (HasFailure()) break;
+    drainWarnings();  // bad boxes warn: expected here
+    countMessages(GetParam());
+  }
+  done = true;
+  changer.join();
+  EXPECT_GT(changes.load(), 100);
+  EXPECT_GT(tracked, frames / 20) << "tracking between the resets";
+  // Whatever state the changes left, a new target is tracked from the next frame on.
+  set("roi", roiOf(truth(frames)).c_str());
+  for (int t = frames; t < frames + 10; ++t) EXPECT_TRUE(pushAndCheck(t)) << t;
+}
+
+INSTANTIATE_TEST_SUITE_P(Both, Reliability, ::testing::Values("swarmtrack", "ragdolltrack"));
