@@ -1,4 +1,5 @@
 #include "gstragdolltrack.h"
+#include "object_lock.h"
 
 #include "property_helpers.h"
 #include "swarmtrack/ragdoll_tracker.h"
@@ -84,7 +85,7 @@ gst_ragdolltrack_set_property (GObject * object, guint id, const GValue * value,
   GstRagdolltrack *self = GST_RAGDOLLTRACK (object);
   RagdollParams & p = self->params;
 
-  GST_OBJECT_LOCK (self);
+  TRACKER_OBJECT_LOCK (self);
   if (!swarmtrack::set_numeric (numeric, PROP_FIRST_NUMERIC, id, p, value)) {
     switch (id) {
       case PROP_LAYOUT: p.layout = swarmtrack::Layout (g_value_get_enum (value)); break;
@@ -95,7 +96,7 @@ gst_ragdolltrack_set_property (GObject * object, guint id, const GValue * value,
     }
   }
   gst_tracker_base_settings_changed (GST_TRACKER_BASE (self));
-  GST_OBJECT_UNLOCK (self);
+  TRACKER_OBJECT_UNLOCK (self);
 }
 
 static void
@@ -105,7 +106,7 @@ gst_ragdolltrack_get_property (GObject * object, guint id, GValue * value,
   GstRagdolltrack *self = GST_RAGDOLLTRACK (object);
   const RagdollParams & p = self->params;
 
-  GST_OBJECT_LOCK (self);
+  TRACKER_OBJECT_LOCK (self);
   if (!swarmtrack::get_numeric (numeric, PROP_FIRST_NUMERIC, id, p, value)) {
     switch (id) {
       case PROP_LAYOUT: g_value_set_enum (value, int (p.layout)); break;
@@ -115,7 +116,7 @@ gst_ragdolltrack_get_property (GObject * object, guint id, GValue * value,
       default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, id, pspec); break;
     }
   }
-  GST_OBJECT_UNLOCK (self);
+  TRACKER_OBJECT_UNLOCK (self);
 }
 
 static void

@@ -1,4 +1,5 @@
 #include "gstswarmtrack.h"
+#include "object_lock.h"
 
 #include "property_helpers.h"
 #include "swarmtrack/swarm_tracker.h"
@@ -108,7 +109,7 @@ gst_swarmtrack_set_property (GObject * object, guint id, const GValue * value,
   GstSwarmtrack *self = GST_SWARMTRACK (object);
   SwarmParams & p = self->params;
 
-  GST_OBJECT_LOCK (self);
+  TRACKER_OBJECT_LOCK (self);
   if (!swarmtrack::set_numeric (numeric, PROP_FIRST_NUMERIC, id, p, value)) {
     switch (id) {
       case PROP_SCENT:
@@ -145,7 +146,7 @@ gst_swarmtrack_set_property (GObject * object, guint id, const GValue * value,
     }
   }
   gst_tracker_base_settings_changed (GST_TRACKER_BASE (self));
-  GST_OBJECT_UNLOCK (self);
+  TRACKER_OBJECT_UNLOCK (self);
 }
 
 static void
@@ -154,7 +155,7 @@ gst_swarmtrack_get_property (GObject * object, guint id, GValue * value, GParamS
   GstSwarmtrack *self = GST_SWARMTRACK (object);
   const SwarmParams & p = self->params;
 
-  GST_OBJECT_LOCK (self);
+  TRACKER_OBJECT_LOCK (self);
   if (!swarmtrack::get_numeric (numeric, PROP_FIRST_NUMERIC, id, p, value)) {
     switch (id) {
       case PROP_SCENT: g_value_set_flags (value, p.scent); break;
@@ -168,7 +169,7 @@ gst_swarmtrack_get_property (GObject * object, guint id, GValue * value, GParamS
       default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, id, pspec); break;
     }
   }
-  GST_OBJECT_UNLOCK (self);
+  TRACKER_OBJECT_UNLOCK (self);
 }
 
 static void

@@ -1,4 +1,5 @@
 #include "gsttrackerbase.h"
+#include "object_lock.h"
 
 #include <deque>
 #include <memory>
@@ -169,17 +170,17 @@ gst_tracker_base_set_target (GstTrackerBase * self, gdouble x, gdouble y, gdoubl
             "height. The target is unchanged.", x, y, w, h), (NULL));
     return;
   }
-  GST_OBJECT_LOCK (self);
+  TRACKER_OBJECT_LOCK (self);
   request_target (self, cv::Rect2d (x, y, w, h));
-  GST_OBJECT_UNLOCK (self);
+  TRACKER_OBJECT_UNLOCK (self);
 }
 
 static void
 gst_tracker_base_reset (GstTrackerBase * self)
 {
-  GST_OBJECT_LOCK (self);
+  TRACKER_OBJECT_LOCK (self);
   request_clear (self);
-  GST_OBJECT_UNLOCK (self);
+  TRACKER_OBJECT_UNLOCK (self);
 }
 
 static void
@@ -194,13 +195,13 @@ gst_tracker_base_set_property (GObject * object, guint prop_id, const GValue * v
       const gchar *text = g_value_get_string (value);
       cv::Rect2d box;
       if (!text || !*text) {
-        GST_OBJECT_LOCK (self);
+        TRACKER_OBJECT_LOCK (self);
         request_clear (self);
-        GST_OBJECT_UNLOCK (self);
+        TRACKER_OBJECT_UNLOCK (self);
       } else if (swarmtrack::parseRoi (text, &box)) {
-        GST_OBJECT_LOCK (self);
+        TRACKER_OBJECT_LOCK (self);
         request_target (self, box);
-        GST_OBJECT_UNLOCK (self);
+        TRACKER_OBJECT_UNLOCK (self);
       } else {
         GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS,
             ("Ignored roi \"%s\": expected \"x,y,w,h\" in pixels, with a positive width and "
@@ -209,26 +210,26 @@ gst_tracker_base_set_property (GObject * object, guint prop_id, const GValue * v
       break;
     }
     case PROP_DRAW:
-      GST_OBJECT_LOCK (self);
+      TRACKER_OBJECT_LOCK (self);
       s.draw = g_value_get_flags (value);
-      GST_OBJECT_UNLOCK (self);
+      TRACKER_OBJECT_UNLOCK (self);
       break;
     case PROP_POST_MESSAGES:
-      GST_OBJECT_LOCK (self);
+      TRACKER_OBJECT_LOCK (self);
       s.post_messages = g_value_get_boolean (value);
-      GST_OBJECT_UNLOCK (self);
+      TRACKER_OBJECT_UNLOCK (self);
       break;
     case PROP_LOST_THRESHOLD:
-      GST_OBJECT_LOCK (self);
+      TRACKER_OBJECT_LOCK (self);
       s.lost_threshold = g_value_get_double (value);
       s.params_dirty = true;
-      GST_OBJECT_UNLOCK (self);
+      TRACKER_OBJECT_UNLOCK (self);
       break;
     case PROP_FOUND_THRESHOLD:
-      GST_OBJECT_LOCK (self);
+      TRACKER_OBJECT_LOCK (self);
       s.found_threshold = g_value_get_double (value);
       s.params_dirty = true;
-      GST_OBJECT_UNLOCK (self);
+      TRACKER_OBJECT_UNLOCK (self);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
@@ -243,7 +244,7 @@ gst_tracker_base_get_property (GObject * object, guint prop_id, GValue * value,
   GstTrackerBase *self = GST_TRACKER_BASE (object);
   Settings & s = priv (self)->settings;
 
-  GST_OBJECT_LOCK (self);
+  TRACKER_OBJECT_LOCK (self);
   switch (prop_id) {
     case PROP_ROI:
       g_value_set_string (value, s.roi.c_str ());
@@ -264,7 +265,7 @@ gst_tracker_base_get_property (GObject * object, guint prop_id, GValue * value,
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
       break;
   }
-  GST_OBJECT_UNLOCK (self);
+  TRACKER_OBJECT_UNLOCK (self);
 }
 
 static const gchar *
@@ -459,7 +460,7 @@ gst_tracker_base_transform_ip (GstBaseTransform * trans, GstBuffer * buf)
     return GST_FLOW_NOT_NEGOTIATED;
 
   // Take the user's requests, then work without the lock.
-  GST_OBJECT_LOCK (self);
+  TRACKER_OBJECT_LOCK (self);
   Settings & s = p->settings;
   if (s.clear_pending) {
     st.has_target = false;
@@ -487,7 +488,7 @@ gst_tracker_base_transform_ip (GstBaseTransform * trans, GstBuffer * buf)
   if (st.tracker)
     st.tracker->setLossThresholds (s.lost_threshold, s.found_threshold);
   s.params_dirty = false;
-  GST_OBJECT_UNLOCK (self);
+  TRACKER_OBJECT_UNLOCK (self);
 
   if (!st.has_target)
     return GST_FLOW_OK;         // nothing to track: the buffer passes untouched

@@ -335,3 +335,29 @@ TEST_P(RagdollEndToEnd, DeformationAndOcclusion) {
 // background: one stays off after this occlusion, mean strain about 0.1.)
 INSTANTIATE_TEST_SUITE_P(Layouts, RagdollEndToEnd,
                          ::testing::Values(Layout::DelaunayGrid, Layout::Salient));
+
+// The particles' visual processes run in parallel and share nothing: one thread or two give
+// the same ragdoll, frame after frame (ThreadSanitizer cannot see into OpenCV's TBB pool).
+TEST(Parallel, SameResultOnOneAndTwoThreads) {
+  SyntheticScene scene({320, 240}, {60, 60}, 4);
+  std::vector<cv::Mat> frames(60);
+  for (size_t i = 0; i < frames.size(); ++i) scene.render(int(i), frames[i]);
+  auto run = [&](int threads) {
+    cv::setNumThreads(threads);
+    RagdollParams p;
+    p.layout = Layout::DelaunayGrid;
+    RagdollTracker t(p);
+    t.init(frames[0], scene.box(0));
+    std::vector<cv::Point2d> out;
+    for (size_t i = 1; i < frames.size(); ++i) {
+      t.update(frames[i]);
+      for (const auto& q : t.body().particles) out.emplace_back(q.x.x(), q.x.y());
+    }
+    return out;
+  };
+  const auto one = run(1), two = run(2);
+  cv::setNumThreads(-1);
+  ASSERT_EQ(one.size(), two.size());
+  ASSERT_GT(one.size(), 59u * 10);
+  for (size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << i;
+}
