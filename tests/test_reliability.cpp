@@ -432,4 +432,27 @@ TEST_P(Reliability, SettingsChangedFromAnotherThread) {
   for (int t = frames; t < frames + 10; ++t) EXPECT_TRUE(pushAndCheck(t)) << t;
 }
 
+// Bad input from the application or upstream: a warning that names it, and buffers flow on.
+TEST_P(Reliability, BadInputWarnsAndBuffersFlow) {
+  set("roi", roiOf(truth(0)).c_str());
+  ASSERT_TRUE(pushAndCheck(0));
+  g_signal_emit_by_name(h_->element, "set-target", 10.0, 10.0, 0.0, 20.0);
+  g_signal_emit_by_name(h_->element, "set-target", std::nan(""), 10.0, 20.0, 20.0);
+  std::vector<std::string> w = drainWarnings();
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_NE(w[0].find("10,10,0,20"), std::string::npos) << w[0];
+  EXPECT_NE(w[1].find("nan"), std::string::npos) << w[1];
+  ASSERT_TRUE(pushAndCheck(1)) << "the target is unchanged";
+  // A buffer far smaller than its caps say: warned about, passed on, and the next is tracked.
+  GstBuffer* small = gst_buffer_new_allocate(nullptr, 100, nullptr);
+  GstBuffer* out = gst_harness_push_and_pull(h_, small);
+  ASSERT_NE(out, nullptr);
+  EXPECT_EQ(roiMeta(out), nullptr);
+  gst_buffer_unref(out);
+  w = drainWarnings();
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("map"), std::string::npos) << w[0];
+  EXPECT_TRUE(pushAndCheck(2));
+}
+
 INSTANTIATE_TEST_SUITE_P(Both, Reliability, ::testing::Values("swarmtrack", "ragdolltrack"));
