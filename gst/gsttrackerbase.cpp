@@ -416,6 +416,8 @@ attach_meta (GstBuffer * buf, const gchar * name, const State & st,
 
   GstSwarmtrackParticleMeta *pm = gst_buffer_add_swarmtrack_particle_meta (buf, st.track_id,
       guint (st.particles.size ()), guint (st.links.size ()));
+  pm->estimate = {e.confidence, gboolean (e.lost), e.centre.x, e.centre.y, e.velocity.x,
+    e.velocity.y, e.dispersion};
   for (size_t i = 0; i < st.particles.size (); ++i) {
     const auto & p = st.particles[i];
     pm->particles[i] = {p.x, p.y, p.weight, p.mass};

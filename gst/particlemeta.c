@@ -26,6 +26,7 @@ particle_meta_init (GstMeta * meta, gpointer params, GstBuffer * buffer)
   (void) params;
   (void) buffer;
   m->track_id = 0;
+  memset (&m->estimate, 0, sizeof m->estimate);
   m->n_particles = 0;
   m->particles = NULL;
   m->n_links = 0;
@@ -57,6 +58,7 @@ particle_meta_transform (GstBuffer * dest, GstMeta * meta, GstBuffer * buffer,
         src->n_particles, src->n_links);
     if (!dst)
       return FALSE;
+    dst->estimate = src->estimate;
     memcpy (dst->particles, src->particles,
         src->n_particles * sizeof (GstSwarmtrackParticle));
     memcpy (dst->links, src->links, src->n_links * sizeof (GstSwarmtrackLink));
@@ -74,6 +76,12 @@ particle_meta_transform (GstBuffer * dest, GstMeta * meta, GstBuffer * buffer,
         src->n_particles, src->n_links);
     if (!dst)
       return FALSE;
+    dst->estimate = src->estimate;
+    dst->estimate.centre_x *= sx;
+    dst->estimate.centre_y *= sy;
+    dst->estimate.velocity_x *= sx;
+    dst->estimate.velocity_y *= sy;
+    dst->estimate.dispersion *= sqrt (sx * sy);
     for (i = 0; i < src->n_particles; i++) {
       dst->particles[i] = src->particles[i];
       dst->particles[i].x = (gfloat) (src->particles[i].x * sx);

@@ -100,6 +100,9 @@ class Reliability : public ::testing::TestWithParam<const char*> {
     EXPECT_NE(pm, nullptr) << "a box without particles";
     if (pm) {
       EXPECT_EQ(guint(roi->id), pm->track_id) << "one frame, one track";
+      EXPECT_EQ(pm->estimate.confidence, conf) << "the same estimate in both metas";
+      EXPECT_EQ(pm->estimate.centre_x, roiParam(roi, "centre-x"));
+      EXPECT_EQ(bool(pm->estimate.lost), bool(roiParam(roi, "lost")));
       EXPECT_GT(pm->n_particles, 0u);
       for (guint i = 0; i < pm->n_particles; ++i) {
         const auto& p = pm->particles[i];

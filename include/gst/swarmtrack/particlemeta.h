@@ -20,9 +20,21 @@ typedef struct {
   gfloat strain;  /* (length - rest) / rest: > 0 stretched, < 0 compressed */
 } GstSwarmtrackLink;
 
+/* The track's estimate: the values of the ROI meta's "tracking" structure, kept here as well
+ * because GStreamer 1.22's own ROI meta transforms (videoconvert, videoscale) drop parameter
+ * structures; these are rescaled with the picture. */
+typedef struct {
+  gdouble confidence;              /* 0..1 */
+  gboolean lost;
+  gdouble centre_x, centre_y;      /* frame pixels */
+  gdouble velocity_x, velocity_y;  /* pixels per frame */
+  gdouble dispersion;              /* the particles' RMS distance to the centre, pixels */
+} GstSwarmtrackEstimate;
+
 typedef struct {
   GstMeta meta;
   guint track_id;                    /* the id of the track's GstVideoRegionOfInterestMeta */
+  GstSwarmtrackEstimate estimate;
   guint n_particles;
   GstSwarmtrackParticle *particles;  /* n_particles entries, owned by the meta */
   guint n_links;
