@@ -52,16 +52,24 @@ GstBuffer* trackedBuffer() {
   m->estimate = {0.8, FALSE, 120.0, 65.0, 2.0, -1.0, 9.0};
   return in;
 }
+
+// trackedBuffer() (320x240 BGRx) through `chain` to a sink of `sink_caps`.
+GstBuffer* through(const char* chain, const char* sink_caps) {
+  gst_init(nullptr, nullptr);
+  GstHarness* h = gst_harness_new_parse(chain);
+  gst_harness_set_src_caps_str(h, "video/x-raw,format=BGRx,width=320,height=240,framerate=30/1");
+  gst_harness_set_sink_caps_str(h, sink_caps);
+  GstBuffer* out = gst_harness_push_and_pull(h, trackedBuffer());
+  gst_harness_teardown(h);
+  return out;
+}
 }  // namespace
 
 // A format conversion keeps both metas (GStreamer 1.22's videoconvert drops the ROI meta's
 // parameter structures: the particle meta carries the same estimate).
 TEST(ParticleMeta, KeptWholeByVideoconvert) {
-  gst_init(nullptr, nullptr);
-  GstHarness* h = gst_harness_new("videoconvert");
-  gst_harness_set_src_caps_str(h, "video/x-raw,format=BGRx,width=320,height=240,framerate=30/1");
-  gst_harness_set_sink_caps_str(h, "video/x-raw,format=I420,width=320,height=240,framerate=30/1");
-  GstBuffer* out = gst_harness_push_and_pull(h, trackedBuffer());
+  GstBuffer* out =
+      through("videoconvert", "video/x-raw,format=I420,width=320,height=240,framerate=30/1");
   ASSERT_NE(out, nullptr);
   GstVideoRegionOfInterestMeta* r = gst_buffer_get_video_region_of_interest_meta(out);
   ASSERT_NE(r, nullptr) << "the ROI meta was dropped";
@@ -74,18 +82,14 @@ TEST(ParticleMeta, KeptWholeByVideoconvert) {
   EXPECT_DOUBLE_EQ(o->estimate.centre_x, 120.0);
   EXPECT_DOUBLE_EQ(o->estimate.dispersion, 9.0);
   gst_buffer_unref(out);
-  gst_harness_teardown(h);
 }
 
 // The usual chain after a tracker: boxes and particles reach the sink in its coordinates.
 // (GStreamer 1.22's own scale transform of the ROI meta keeps the box, id and parent_id but
 // not the parameter structures; the particle meta, with the estimate, is rescaled by ours.)
 TEST(ParticleMeta, RescaledThroughVideoconvertAndVideoscale) {
-  gst_init(nullptr, nullptr);
-  GstHarness* h = gst_harness_new_parse("videoconvert ! videoscale");
-  gst_harness_set_src_caps_str(h, "video/x-raw,format=BGRx,width=320,height=240,framerate=30/1");
-  gst_harness_set_sink_caps_str(h, "video/x-raw,format=I420,width=640,height=480,framerate=30/1");
-  GstBuffer* out = gst_harness_push_and_pull(h, trackedBuffer());
+  GstBuffer* out = through("videoconvert ! videoscale",
+                           "video/x-raw,format=I420,width=640,height=480,framerate=30/1");
   ASSERT_NE(out, nullptr);
   GstVideoRegionOfInterestMeta* r = gst_buffer_get_video_region_of_interest_meta(out);
   ASSERT_NE(r, nullptr) << "the ROI meta was dropped";
@@ -107,5 +111,4 @@ TEST(ParticleMeta, RescaledThroughVideoconvertAndVideoscale) {
   EXPECT_DOUBLE_EQ(o->estimate.velocity_y, -2.0);
   EXPECT_DOUBLE_EQ(o->estimate.dispersion, 18.0);
   gst_buffer_unref(out);
-  gst_harness_teardown(h);
 }

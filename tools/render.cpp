@@ -24,6 +24,12 @@ struct Options {
   gchar* tracker = nullptr;
   gint frames = 300;
   gboolean quiet = FALSE;
+  Options() = default;
+  Options(const Options&) = delete;
+  Options& operator=(const Options&) = delete;
+  ~Options() {  // GOption hands over newly allocated strings
+    for (gchar* s : {input, roi, output, track, tracker}) g_free(s);
+  }
 };
 
 struct Row {
@@ -225,6 +231,8 @@ int main(int argc, char** argv) {
   GError* err = nullptr;
   if (!g_option_context_parse(ctx, &argc, &argv, &err)) {
     g_printerr("%s\n", err->message);
+    g_error_free(err);
+    g_option_context_free(ctx);
     return 2;
   }
   g_option_context_free(ctx);
@@ -298,6 +306,8 @@ int main(int argc, char** argv) {
   const gint64 start = g_get_monotonic_time();
   gst_element_set_state(job.pipeline, GST_STATE_PLAYING);
   g_main_loop_run(job.loop);
+  g_main_loop_unref(job.loop);
+  job.loop = nullptr;
   const double seconds = (g_get_monotonic_time() - start) / 1e6;
   gst_element_set_state(job.pipeline, GST_STATE_NULL);
   gst_object_unref(job.pipeline);
