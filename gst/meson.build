@@ -33,6 +33,17 @@ gstswarmtrack = library('gstswarmtrack', 'plugin.cpp',
   install : true,
   install_dir : plugins_install_dir)
 
+# A GObject-introspection typelib (GstSwarmtrack-1.0), so Python (PyGObject) reads the meta.
+if get_option('introspection').allowed() and find_program('g-ir-scanner', required : get_option('introspection')).found()
+  gir = import('gnome').generate_gir(meta_lib,
+    sources : ['particlemeta.c', '../include/gst/swarmtrack/particlemeta.h'],
+    namespace : 'GstSwarmtrack', nsversion : '1.0',
+    identifier_prefix : 'GstSwarmtrack', symbol_prefix : ['gst_swarmtrack', 'gst'],
+    includes : ['Gst-1.0'], header : 'gst/swarmtrack/particlemeta.h',
+    extra_args : ['--quiet', '-I' + meson.project_source_root() / 'include'],
+    install : true)
+endif
+
 pkg = import('pkgconfig')
 pkg.generate(meta_lib, name : 'gstreamer-swarmtrack-1.0',
   description : 'swarmtrack particle metadata', subdirs : 'gstreamer-1.0')

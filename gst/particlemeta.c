@@ -130,3 +130,31 @@ gst_buffer_add_swarmtrack_particle_meta (GstBuffer * buffer, guint track_id,
   m->links = g_new0 (GstSwarmtrackLink, n_links ? n_links : 1);
   return m;
 }
+
+GstSwarmtrackParticleMeta *
+gst_buffer_get_swarmtrack_particle_meta_id (GstBuffer * buffer, guint track_id)
+{
+  gpointer state = NULL;
+  GstMeta *meta;
+
+  g_return_val_if_fail (GST_IS_BUFFER (buffer), NULL);
+  while ((meta = gst_buffer_iterate_meta_filtered (buffer, &state,
+              GST_SWARMTRACK_PARTICLE_META_API_TYPE)))
+    if (((GstSwarmtrackParticleMeta *) meta)->track_id == track_id)
+      return (GstSwarmtrackParticleMeta *) meta;
+  return NULL;
+}
+
+GstSwarmtrackParticle *
+gst_swarmtrack_particle_meta_get_particle (GstSwarmtrackParticleMeta * meta, guint index)
+{
+  g_return_val_if_fail (meta != NULL, NULL);
+  return index < meta->n_particles ? &meta->particles[index] : NULL;
+}
+
+GstSwarmtrackLink *
+gst_swarmtrack_particle_meta_get_link (GstSwarmtrackParticleMeta * meta, guint index)
+{
+  g_return_val_if_fail (meta != NULL, NULL);
+  return index < meta->n_links ? &meta->links[index] : NULL;
+}

@@ -59,6 +59,17 @@ test('evaluate', find_program('test_evaluate.sh'), suite : 'evaluation', timeout
   env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])
 endif
 
+# The Python example, where the typelib was built and PyGObject is there.
+pygobject = run_command('/usr/bin/python3', '-c', 'import gi', check : false).returncode() == 0
+if scripts_tests and pygobject and is_variable('gir')
+test('python_example', find_program('test_read_tracks.sh'), suite : 'user', timeout : 120,
+  args : [meson.project_source_root() / 'pipelines' / 'read-tracks.py'],
+  depends : [gstswarmtrack, gir[1]],
+  env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst',
+         'GI_TYPELIB_PATH=' + meson.project_build_root() / 'gst',
+         'LD_LIBRARY_PATH=' + meson.project_build_root() / 'gst'])
+endif
+
 meta_test = executable('test_meta_transform', 'test_meta_transform.cpp',
   dependencies : [meta_dep, gstcheck_dep, gtest_dep])
 test('meta_transform', meta_test, suite : 'element')

@@ -47,9 +47,43 @@ GType gst_swarmtrack_particle_meta_api_get_type (void);
 const GstMetaInfo *gst_swarmtrack_particle_meta_get_info (void);
 #define GST_SWARMTRACK_PARTICLE_META_INFO (gst_swarmtrack_particle_meta_get_info ())
 
-/* Adds a meta with room for n_particles and n_links (contents zeroed). */
+/**
+ * gst_buffer_add_swarmtrack_particle_meta: (skip)
+ *
+ * Adds a meta with room for n_particles and n_links (contents zeroed).
+ */
 GstSwarmtrackParticleMeta *gst_buffer_add_swarmtrack_particle_meta (GstBuffer *buffer,
     guint track_id, guint n_particles, guint n_links);
+
+/**
+ * gst_buffer_get_swarmtrack_particle_meta_id:
+ * @buffer: a #GstBuffer
+ * @track_id: the track, as the `id` of its GstVideoRegionOfInterestMeta
+ *
+ * Returns: (transfer none) (nullable): the particle meta of that track, or %NULL.
+ */
+GstSwarmtrackParticleMeta *gst_buffer_get_swarmtrack_particle_meta_id (GstBuffer *buffer,
+    guint track_id);
+
+/**
+ * gst_swarmtrack_particle_meta_get_particle:
+ * @meta: a #GstSwarmtrackParticleMeta
+ * @index: 0 .. n_particles - 1
+ *
+ * Returns: (transfer none) (nullable): particle @index, or %NULL past the end.
+ */
+GstSwarmtrackParticle *gst_swarmtrack_particle_meta_get_particle (GstSwarmtrackParticleMeta *meta,
+    guint index);
+
+/**
+ * gst_swarmtrack_particle_meta_get_link:
+ * @meta: a #GstSwarmtrackParticleMeta
+ * @index: 0 .. n_links - 1
+ *
+ * Returns: (transfer none) (nullable): link @index, or %NULL past the end.
+ */
+GstSwarmtrackLink *gst_swarmtrack_particle_meta_get_link (GstSwarmtrackParticleMeta *meta,
+    guint index);
 
 /* The first particle meta of the buffer, or NULL. Iterate with
  * gst_buffer_iterate_meta_filtered() and GST_SWARMTRACK_PARTICLE_META_API_TYPE for several. */

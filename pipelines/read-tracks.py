@@ -1,0 +1,85 @@
+#!/usr/bin/python3
+"""Reads the tracking metadata of every buffer from Python (PyGObject): the ROI meta (GstVideo)
+and the particle meta (GstSwarmtrack-1.0 typelib, built with the project). Prints one line per
+buffer and, with --plot FILE.png, draws the track and the last particles.
+
+Usage: read-tracks.py [--input VIDEO] [--roi x,y,w,h] [--tracker ragdolltrack|swarmtrack ...]
+                      [--frames N] [--plot FILE.png]
+Without --input it tracks videotestsrc's moving ball. Uninstalled, run it with
+GST_PLUGIN_PATH=build/gst GI_TYPELIB_PATH=build/gst LD_LIBRARY_PATH=build/gst.
+"""
+import argparse
+import sys
+
+import gi
+
+gi.require_version("Gst", "1.0")
+gi.require_version("GstVideo", "1.0")
+gi.require_version("GstSwarmtrack", "1.0")
+from gi.repository import Gst, GstSwarmtrack, GstVideo  # noqa: E402
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--input", help="a video file (default: videotestsrc pattern=ball)")
+    ap.add_argument("--roi", default="130,90,60,60", help="target on the first frame")
+    ap.add_argument("--tracker", default="ragdolltrack")
+    ap.add_argument("--frames", type=int, default=120)
+    ap.add_argument("--plot", help="PNG of the centre's path and the last particles")
+    a = ap.parse_args()
+
+    Gst.init(None)
+    if a.input:
+        src = f'filesrc location="{a.input}" ! decodebin ! videoconvert'
+    else:
+        src = (f"videotestsrc pattern=ball num-buffers={a.frames} ! "
+               "video/x-raw,width=320,height=240,framerate=30/1")
+    pipeline = Gst.parse_launch(f"{src} ! {a.tracker} name=tracker roi={a.roi} draw=0 ! "
+                                "videoconvert ! videoscale ! video/x-raw,width=640,height=480 ! "
+                                "fakesink name=sink")
+    path, last = [], []
+
+    def on_buffer(pad, info):
+        buf = info.get_buffer()
+        # The ROI meta: one per track, id = track id (1 for the first target set).
+        for track_id in range(1, 65):
+            roi = GstVideo.buffer_get_video_region_of_interest_meta_id(buf, track_id)
+            if not roi:
+                continue
+            meta = GstSwarmtrack.buffer_get_swarmtrack_particle_meta_id(buf, track_id)
+            if not meta:
+                continue
+            e = meta.estimate
+            particles = [meta.get_particle(i) for i in range(meta.n_particles)]
+            print(f"pts={buf.pts} track={track_id} box={roi.x},{roi.y},{roi.w},{roi.h} "
+                  f"centre={e.centre_x:.1f},{e.centre_y:.1f} confidence={e.confidence:.3f} "
+                  f"lost={bool(e.lost)} particles={len(particles)}", flush=True)
+            path.append((e.centre_x, e.centre_y))
+            last[:] = [(p.x, p.y, p.weight) for p in particles]
+        return Gst.PadProbeReturn.OK
+
+    # Downstream of videoconvert and videoscale: the metas arrive rescaled to 640x480.
+    pipeline.get_by_name("sink").get_static_pad("sink").add_probe(Gst.PadProbeType.BUFFER,
+                                                                  on_buffer)
+    pipeline.set_state(Gst.State.PLAYING)
+    msg = pipeline.get_bus().timed_pop_filtered(Gst.CLOCK_TIME_NONE,
+                                                Gst.MessageType.EOS | Gst.MessageType.ERROR)
+    pipeline.set_state(Gst.State.NULL)
+    if msg.type == Gst.MessageType.ERROR:
+        print(msg.parse_error()[0].message, file=sys.stderr)
+        return 1
+    if a.plot and path:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(6.4, 4.8))
+        ax.plot([p[0] for p in path], [p[1] for p in path], "-", color="orange", label="centre")
+        ax.scatter([p[0] for p in last], [p[1] for p in last], c=[p[2] for p in last], s=8,
+                   cmap="RdYlGn", vmin=0, vmax=1, label="last particles (weight)")
+        ax.set_xlim(0, 640), ax.set_ylim(480, 0), ax.set_aspect("equal"), ax.legend()
+        fig.savefig(a.plot, dpi=80)
+    return 0 if path else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
