@@ -34,7 +34,8 @@ gstswarmtrack = library('gstswarmtrack', 'plugin.cpp',
   install_dir : plugins_install_dir)
 
 # A GObject-introspection typelib (GstSwarmtrack-1.0), so Python (PyGObject) reads the meta.
-if get_option('introspection').allowed() and find_program('g-ir-scanner', required : get_option('introspection')).found()
+# Not in sanitizer builds: the scanner runs an instrumented program without the runtime.
+if get_option('introspection').allowed() and get_option('b_sanitize') == 'none' and find_program('g-ir-scanner', required : get_option('introspection')).found()
   gir = import('gnome').generate_gir(meta_lib,
     sources : ['particlemeta.c', '../include/gst/swarmtrack/particlemeta.h'],
     namespace : 'GstSwarmtrack', nsversion : '1.0',
