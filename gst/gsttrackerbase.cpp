@@ -1,6 +1,7 @@
 #include "gsttrackerbase.h"
 #include "object_lock.h"
 
+#include <algorithm>
 #include <deque>
 #include <memory>
 #include <new>
@@ -24,13 +25,21 @@ constexpr guint kDefaultDraw = GST_TRACKER_DRAW_BOX;
 constexpr double kDefaultLostThreshold = 0.25;
 constexpr double kDefaultFoundThreshold = 0.4;
 constexpr size_t kTrailLength = 64;
+constexpr guint kDefaultMaxTargets = 16;
+constexpr guint kMaxTargets = 256;
 
 // What the user asked for; read and written under the object lock.
+struct Target {
+  guint id;
+  cv::Rect2d box;
+};
+
 struct Settings {
   std::string roi;
-  bool target_pending = false;  // a new target waits for the next frame
-  cv::Rect2d pending_box;
-  bool clear_pending = false;   // forget the target on the next frame
+  std::vector<Target> targets;  // as the user set them; the stream follows on the next frame
+  bool targets_dirty = false;
+  guint next_track_id = 1;
+  guint max_targets = kDefaultMaxTargets;
   guint draw = kDefaultDraw;
   gboolean post_messages = FALSE;
   double lost_threshold = kDefaultLostThreshold;
@@ -38,31 +47,59 @@ struct Settings {
   bool params_dirty = false;
 };
 
-// What the stream built; touched only by the streaming thread (and by state changes, when
-// no streaming thread runs).
-struct State {
+// One target followed by its own core tracker.
+struct Track {
+  guint id = 0;
   std::unique_ptr<swarmtrack::Tracker> tracker;
-  bool has_target = false;
-  bool need_init = false;
+  bool need_init = true;
   cv::Rect2d target_box;  // as the user set it
   cv::Rect2d box;         // where the target is now
-  guint track_id = 0;
-  guint next_track_id = 1;
   bool lost = false;
   std::deque<cv::Point2f> trail;
-  cv::Size size;
-  cv::Mat bgr, scratch;
   std::vector<swarmtrack::ParticleSample> particles;
   std::vector<swarmtrack::LinkSample> links;
-  swarmtrack::Overlay overlay;
+  // This frame's outcome.
+  swarmtrack::Estimate estimate;
+  bool lost_changed = false;
+  std::string failure;  // what OpenCV said, when tracking failed on this frame
 
-  // Starts the current target again on the next frame, from `from`.
+  // Starts this target again on the next frame, from `from`.
   void rearm(const cv::Rect2d& from) {
     tracker.reset();
     box = from;
-    need_init = has_target;
+    need_init = true;
     lost = false;
     trail.clear();
+  }
+};
+
+// What the stream built; touched only by the streaming thread (and by state changes, when
+// no streaming thread runs).
+struct State {
+  std::vector<Track> tracks;
+  cv::Size size;
+  cv::Mat bgr, scratch;
+  swarmtrack::Overlay overlay;
+
+  void rearm(bool from_target) {
+    for (Track& t : tracks) t.rearm(from_target ? t.target_box : t.box);
+  }
+  // Follows the user's targets: tracks no longer wanted end, new ones start.
+  void follow(const std::vector<Target>& targets) {
+    std::vector<Track> kept;
+    for (const Target& want : targets) {
+      auto it = std::find_if(tracks.begin(), tracks.end(),
+                             [&](const Track& t) { return t.id == want.id; });
+      if (it != tracks.end()) {
+        kept.push_back(std::move(*it));
+        continue;
+      }
+      Track t;
+      t.id = want.id;
+      t.target_box = t.box = want.box;
+      kept.push_back(std::move(t));
+    }
+    tracks = std::move(kept);
   }
 };
 
@@ -81,9 +118,10 @@ enum {
   PROP_POST_MESSAGES,
   PROP_LOST_THRESHOLD,
   PROP_FOUND_THRESHOLD,
+  PROP_MAX_TARGETS,
 };
 
-enum { SIGNAL_SET_TARGET, SIGNAL_RESET, N_SIGNALS };
+enum { SIGNAL_SET_TARGET, SIGNAL_RESET, SIGNAL_ADD_TARGET, SIGNAL_REMOVE_TARGET, N_SIGNALS };
 static guint signals[N_SIGNALS];
 
 G_DEFINE_ABSTRACT_TYPE_WITH_CODE (GstTrackerBase, gst_tracker_base, GST_TYPE_VIDEO_FILTER,
@@ -134,15 +172,25 @@ box_to_string (const cv::Rect2d & b)
   return out;
 }
 
-/* Object lock held. */
+/* Object lock held. The roi property shows the targets as the user set them. */
 static void
-request_target (GstTrackerBase * self, const cv::Rect2d & box)
+targets_changed (Settings & s)
+{
+  s.roi.clear ();
+  for (const Target & t:s.targets)
+    s.roi += (s.roi.empty ()? "" : ";") + box_to_string (t.box);
+  s.targets_dirty = true;
+}
+
+/* Object lock held: these targets replace every current one, each with a new track id. */
+static void
+request_targets (GstTrackerBase * self, const std::vector < cv::Rect2d > &boxes)
 {
   Settings & s = priv (self)->settings;
-  s.pending_box = box;
-  s.target_pending = true;
-  s.clear_pending = false;
-  s.roi = box_to_string (box);
+  s.targets.clear ();
+  for (const cv::Rect2d & b:boxes)
+    s.targets.push_back ({s.next_track_id++, b});
+  targets_changed (s);
 }
 
 /* Object lock held. */
@@ -150,9 +198,20 @@ static void
 request_clear (GstTrackerBase * self)
 {
   Settings & s = priv (self)->settings;
-  s.target_pending = false;
-  s.clear_pending = true;
-  s.roi.clear ();
+  s.targets.clear ();
+  targets_changed (s);
+}
+
+static bool
+valid_box (GstTrackerBase * self, gdouble x, gdouble y, gdouble w, gdouble h)
+{
+  if (w > 0 && h > 0 && std::isfinite (x) && std::isfinite (y) && std::isfinite (w)
+      && std::isfinite (h))
+    return true;
+  GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS,
+      ("Ignored target %g,%g,%g,%g: it needs a finite position and a positive width and "
+          "height. The targets are unchanged.", x, y, w, h), (NULL));
+  return false;
 }
 
 void
@@ -164,15 +223,48 @@ gst_tracker_base_settings_changed (GstTrackerBase * self)
 static void
 gst_tracker_base_set_target (GstTrackerBase * self, gdouble x, gdouble y, gdouble w, gdouble h)
 {
-  if (!(w > 0 && h > 0) || !std::isfinite (x) || !std::isfinite (y)) {
-    GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS,
-        ("Ignored target %g,%g,%g,%g: it needs a finite position and a positive width and "
-            "height. The target is unchanged.", x, y, w, h), (NULL));
+  if (!valid_box (self, x, y, w, h))
     return;
-  }
   TRACKER_OBJECT_LOCK (self);
-  request_target (self, cv::Rect2d (x, y, w, h));
+  request_targets (self, {cv::Rect2d (x, y, w, h)});
   TRACKER_OBJECT_UNLOCK (self);
+}
+
+static guint
+gst_tracker_base_add_target (GstTrackerBase * self, gdouble x, gdouble y, gdouble w, gdouble h)
+{
+  if (!valid_box (self, x, y, w, h))
+    return 0;
+  TRACKER_OBJECT_LOCK (self);
+  Settings & s = priv (self)->settings;
+  guint id = 0;
+  const guint max = s.max_targets;
+  if (s.targets.size () < max) {
+    id = s.next_track_id++;
+    s.targets.push_back ({id, cv::Rect2d (x, y, w, h)});
+    targets_changed (s);
+  }
+  TRACKER_OBJECT_UNLOCK (self);
+  if (!id)
+    GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS,
+        ("Ignored target %g,%g,%g,%g: already %u targets (max-targets).", x, y, w, h, max),
+        (NULL));
+  return id;
+}
+
+static gboolean
+gst_tracker_base_remove_target (GstTrackerBase * self, guint id)
+{
+  TRACKER_OBJECT_LOCK (self);
+  Settings & s = priv (self)->settings;
+  const size_t before = s.targets.size ();
+  s.targets.erase (std::remove_if (s.targets.begin (), s.targets.end (),
+          [id](const Target & t) { return t.id == id; }), s.targets.end ());
+  const bool removed = s.targets.size () != before;
+  if (removed)
+    targets_changed (s);
+  TRACKER_OBJECT_UNLOCK (self);
+  return removed;
 }
 
 static void
@@ -193,19 +285,22 @@ gst_tracker_base_set_property (GObject * object, guint prop_id, const GValue * v
   switch (prop_id) {
     case PROP_ROI:{
       const gchar *text = g_value_get_string (value);
-      cv::Rect2d box;
+      std::vector < cv::Rect2d > boxes;
       if (!text || !*text) {
         TRACKER_OBJECT_LOCK (self);
         request_clear (self);
         TRACKER_OBJECT_UNLOCK (self);
-      } else if (swarmtrack::parseRoi (text, &box)) {
+      } else if (swarmtrack::parseRois (text, &boxes)) {
         TRACKER_OBJECT_LOCK (self);
-        request_target (self, box);
+        if (boxes.size () > s.max_targets)
+          boxes.resize (s.max_targets);
+        request_targets (self, boxes);
         TRACKER_OBJECT_UNLOCK (self);
       } else {
         GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS,
             ("Ignored roi \"%s\": expected \"x,y,w,h\" in pixels, with a positive width and "
-                "height. The target is unchanged.", text), (NULL));
+                "height, several separated by \";\". The targets are unchanged.", text),
+            (NULL));
       }
       break;
     }
@@ -217,6 +312,15 @@ gst_tracker_base_set_property (GObject * object, guint prop_id, const GValue * v
     case PROP_POST_MESSAGES:
       TRACKER_OBJECT_LOCK (self);
       s.post_messages = g_value_get_boolean (value);
+      TRACKER_OBJECT_UNLOCK (self);
+      break;
+    case PROP_MAX_TARGETS:
+      TRACKER_OBJECT_LOCK (self);
+      s.max_targets = g_value_get_uint (value);
+      if (s.targets.size () > s.max_targets) {
+        s.targets.resize (s.max_targets);
+        targets_changed (s);
+      }
       TRACKER_OBJECT_UNLOCK (self);
       break;
     case PROP_LOST_THRESHOLD:
@@ -255,6 +359,9 @@ gst_tracker_base_get_property (GObject * object, guint prop_id, GValue * value,
     case PROP_POST_MESSAGES:
       g_value_set_boolean (value, s.post_messages);
       break;
+    case PROP_MAX_TARGETS:
+      g_value_set_uint (value, s.max_targets);
+      break;
     case PROP_LOST_THRESHOLD:
       g_value_set_double (value, s.lost_threshold);
       break;
@@ -284,20 +391,21 @@ gst_tracker_base_set_info (GstVideoFilter * filter, GstCaps *, GstVideoInfo *,
   const cv::Size size (GST_VIDEO_INFO_WIDTH (out_info), GST_VIDEO_INFO_HEIGHT (out_info));
 
   if (st.size != size) {
-    if (st.size.area () > 0 && st.has_target) {
+    if (st.size.area () > 0) {
       // Same place in the picture at the new resolution.
       const double sx = double (size.width) / st.size.width;
       const double sy = double (size.height) / st.size.height;
       auto scale =[&](const cv::Rect2d & b) {
         return cv::Rect2d (b.x * sx, b.y * sy, b.width * sx, b.height * sy);
       };
-      st.target_box = scale (st.target_box);
-      st.rearm (scale (st.box));
-      GST_INFO_OBJECT (self, "resolution %dx%d -> %dx%d: tracking again from the scaled box",
+      for (Track & t:st.tracks) {
+        t.target_box = scale (t.target_box);
+        t.rearm (scale (t.box));
+      }
+      GST_INFO_OBJECT (self, "resolution %dx%d -> %dx%d: tracking again from the scaled boxes",
           st.size.width, st.size.height, size.width, size.height);
     } else {
-      st.tracker.reset ();
-      st.need_init = st.has_target;
+      st.rearm (false);
     }
     st.size = size;
     st.bgr.create (size, CV_8UC3);
@@ -318,8 +426,8 @@ gst_tracker_base_stop (GstBaseTransform * trans)
 {
   GstTrackerBase *self = GST_TRACKER_BASE (trans);
   State & st = priv (self)->state;
-  // Back to READY: the next run starts from the target as the user set it.
-  st.rearm (st.target_box);
+  // Back to READY: the next run starts from the targets as the user set them.
+  st.rearm (true);
   st.bgr.release ();
   st.scratch.release ();
   st.size = cv::Size ();
@@ -332,19 +440,13 @@ gst_tracker_base_sink_event (GstBaseTransform * trans, GstEvent * event)
   GstTrackerBase *self = GST_TRACKER_BASE (trans);
   if (GST_EVENT_TYPE (event) == GST_EVENT_FLUSH_STOP) {
     State & st = priv (self)->state;
-    GST_DEBUG_OBJECT (self, "flush: tracking again from the last box");
-    st.rearm (st.box);
+    GST_DEBUG_OBJECT (self, "flush: tracking again from the last boxes");
+    st.rearm (false);
   }
   return GST_BASE_TRANSFORM_CLASS (gst_tracker_base_parent_class)->sink_event (trans, event);
 }
 
 namespace {
-
-struct FrameResult {
-  swarmtrack::Estimate estimate;
-  bool lost_changed = false;
-  guint track_id = 0;
-};
 
 cv::Scalar weight_colour (float w)
 {
@@ -360,10 +462,9 @@ cv::Scalar strain_colour (float strain)
 }
 
 void
-build_overlay (State & st, guint draw, const swarmtrack::Estimate & e)
+add_to_overlay (swarmtrack::Overlay & o, const Track & st, guint draw)
 {
-  swarmtrack::Overlay & o = st.overlay;
-  o.clear ();
+  const swarmtrack::Estimate & e = st.estimate;
   if (draw & GST_TRACKER_DRAW_TRAILS && st.trail.size () >= 2)
     o.polyline (std::vector < cv::Point2f > (st.trail.begin (), st.trail.end ()),
         cv::Scalar (0, 200, 255), 1);
@@ -388,9 +489,9 @@ build_overlay (State & st, guint draw, const swarmtrack::Estimate & e)
 }
 
 void
-attach_meta (GstBuffer * buf, const gchar * name, const State & st,
-    const swarmtrack::Estimate & e)
+attach_meta (GstBuffer * buf, const gchar * name, const Track & st, const cv::Size & size)
 {
+  const swarmtrack::Estimate & e = st.estimate;
   // Rounded edges (not origin and size apart), so the box never reaches past the frame.
   auto span =[](double lo, double length, int limit, guint * start, guint * size) {
     const long a = std::clamp (std::lround (lo), 0L, long (limit) - 1);
@@ -399,11 +500,11 @@ attach_meta (GstBuffer * buf, const gchar * name, const State & st,
     *size = guint (b - a);
   };
   guint x, y, w, h;
-  span (e.box.x, e.box.width, st.size.width, &x, &w);
-  span (e.box.y, e.box.height, st.size.height, &y, &h);
+  span (e.box.x, e.box.width, size.width, &x, &w);
+  span (e.box.y, e.box.height, size.height, &y, &h);
   GstVideoRegionOfInterestMeta *roi =
       gst_buffer_add_video_region_of_interest_meta (buf, name, x, y, w, h);
-  roi->id = gint (st.track_id);
+  roi->id = gint (st.id);
   gst_video_region_of_interest_meta_add_param (roi,
       gst_structure_new ("tracking",
           "confidence", G_TYPE_DOUBLE, e.confidence,
@@ -414,7 +515,7 @@ attach_meta (GstBuffer * buf, const gchar * name, const State & st,
           "velocity-y", G_TYPE_DOUBLE, e.velocity.y,
           "dispersion", G_TYPE_DOUBLE, e.dispersion, NULL));
 
-  GstSwarmtrackParticleMeta *pm = gst_buffer_add_swarmtrack_particle_meta (buf, st.track_id,
+  GstSwarmtrackParticleMeta *pm = gst_buffer_add_swarmtrack_particle_meta (buf, st.id,
       guint (st.particles.size ()), guint (st.links.size ()));
   pm->estimate = {e.confidence, gboolean (e.lost), e.centre.x, e.centre.y, e.velocity.x,
     e.velocity.y, e.dispersion};
@@ -430,7 +531,7 @@ attach_meta (GstBuffer * buf, const gchar * name, const State & st,
 
 GstStructure *
 track_structure (const gchar * name, GstBaseTransform * trans, GstBuffer * buf,
-    const FrameResult & r)
+    const Track & r)
 {
   const GstClockTime pts = GST_BUFFER_PTS (buf);
   const GstSegment *seg = &trans->segment;
@@ -439,7 +540,7 @@ track_structure (const gchar * name, GstBaseTransform * trans, GstBuffer * buf,
       "timestamp", G_TYPE_UINT64, pts,
       "stream-time", G_TYPE_UINT64, gst_segment_to_stream_time (seg, GST_FORMAT_TIME, pts),
       "running-time", G_TYPE_UINT64, gst_segment_to_running_time (seg, GST_FORMAT_TIME, pts),
-      "track-id", G_TYPE_UINT, r.track_id,
+      "track-id", G_TYPE_UINT, r.id,
       "x", G_TYPE_DOUBLE, e.box.x, "y", G_TYPE_DOUBLE, e.box.y,
       "width", G_TYPE_DOUBLE, e.box.width, "height", G_TYPE_DOUBLE, e.box.height,
       "centre-x", G_TYPE_DOUBLE, e.centre.x, "centre-y", G_TYPE_DOUBLE, e.centre.y,
@@ -464,54 +565,50 @@ gst_tracker_base_transform_ip (GstBaseTransform * trans, GstBuffer * buf)
   // Take the user's requests, then work without the lock.
   TRACKER_OBJECT_LOCK (self);
   Settings & s = p->settings;
-  if (s.clear_pending) {
-    st.has_target = false;
-    st.rearm (cv::Rect2d ());
-    s.clear_pending = false;
-  }
-  if (s.target_pending) {
-    st.has_target = true;
-    st.target_box = s.pending_box;
-    st.track_id = st.next_track_id++;
-    st.rearm (s.pending_box);
-    s.target_pending = false;
+  if (s.targets_dirty) {
+    st.follow (s.targets);
+    s.targets_dirty = false;
   }
   const guint draw = s.draw;
   const gboolean post_messages = s.post_messages;
-  bool create = st.has_target && (st.need_init || !st.tracker);
-  if (st.has_target && st.tracker && s.params_dirty && !create) {
-    if (!klass->configure_tracker (self, st.tracker.get ())) {
-      st.need_init = true;
+  for (Track & t:st.tracks) {
+    bool create = t.need_init || !t.tracker;
+    if (!create && s.params_dirty && !klass->configure_tracker (self, t.tracker.get ())) {
+      t.need_init = true;       // rebuilt from where the target is now
       create = true;
     }
+    if (create)
+      t.tracker.reset (klass->create_tracker (self));
+    t.tracker->setLossThresholds (s.lost_threshold, s.found_threshold);
   }
-  if (create)
-    st.tracker.reset (klass->create_tracker (self));
-  if (st.tracker)
-    st.tracker->setLossThresholds (s.lost_threshold, s.found_threshold);
   s.params_dirty = false;
   TRACKER_OBJECT_UNLOCK (self);
 
-  if (!st.has_target)
+  if (st.tracks.empty ())
     return GST_FLOW_OK;         // nothing to track: the buffer passes untouched
 
   const cv::Rect2d frame_rect (0, 0, st.size.width, st.size.height);
-  if (st.need_init) {
-    const cv::Rect2d clipped = st.box & frame_rect;
-    if (clipped.width < 1 || clipped.height < 1) {
-      GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS,
-          ("The target box %s lies outside the %dx%d frame (or is empty): not tracking. "
-              "Set a box inside the frame.", box_to_string (st.box).c_str (),
-              st.size.width, st.size.height), (NULL));
-      st.has_target = false;
-      st.tracker.reset ();
-      return GST_FLOW_OK;
+  for (auto it = st.tracks.begin (); it != st.tracks.end ();) {
+    Track & t = *it;
+    if (t.need_init) {
+      const cv::Rect2d clipped = t.box & frame_rect;
+      if (clipped.width < 1 || clipped.height < 1) {
+        GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS,
+            ("The target box %s lies outside the %dx%d frame (or is empty): not tracking it. "
+                "Set a box inside the frame.", box_to_string (t.box).c_str (),
+                st.size.width, st.size.height), (NULL));
+        it = st.tracks.erase (it);
+        continue;
+      }
+      if (clipped != t.box)
+        GST_INFO_OBJECT (self, "target box %s clipped to the frame",
+            box_to_string (t.box).c_str ());
+      t.box = clipped;
     }
-    if (clipped != st.box)
-      GST_INFO_OBJECT (self, "target box %s clipped to the frame",
-          box_to_string (st.box).c_str ());
-    st.box = clipped;
+    ++it;
   }
+  if (st.tracks.empty ())
+    return GST_FLOW_OK;
 
   GstVideoFrame frame;
   const bool drawing = draw != 0;
@@ -523,56 +620,75 @@ gst_tracker_base_transform_ip (GstBaseTransform * trans, GstBuffer * buf)
     return GST_FLOW_OK;
   }
 
-  FrameResult r;
-  r.track_id = st.track_id;
-  try {
-    swarmtrack::frameRegionToBgr (&frame, st.tracker->readRegion (st.size), st.bgr, st.scratch);
-    if (st.need_init) {
-      st.tracker->init (st.bgr, st.box);
-      st.need_init = false;
-      r.estimate.box = st.box;
-      r.estimate.centre = (st.box.tl () + st.box.br ()) * 0.5;
-      r.estimate.confidence = 1.0;
-    } else {
-      r.estimate = st.tracker->update (st.bgr);
+  // One conversion for every track: the union of what they will read.
+  cv::Rect region;
+  for (const Track & t:st.tracks)
+    region |= t.tracker->readRegion (st.size);
+  swarmtrack::frameRegionToBgr (&frame, region, st.bgr, st.scratch);
+
+  // The tracks are independent: in parallel (each only reads the shared picture).
+  cv::parallel_for_ (cv::Range (0, int (st.tracks.size ())),[&](const cv::Range & range) {
+    for (int i = range.start; i < range.end; ++i) {
+      Track & t = st.tracks[size_t (i)];
+      t.failure.clear ();
+      try {
+        if (t.need_init) {
+          t.tracker->init (st.bgr, t.box);
+          t.need_init = false;
+          t.estimate = swarmtrack::Estimate ();
+          t.estimate.box = t.box;
+          t.estimate.centre = (t.box.tl () + t.box.br ()) * 0.5;
+          t.estimate.confidence = 1.0;
+        } else {
+          t.estimate = t.tracker->update (st.bgr);
+        }
+      } catch (const cv::Exception & ex) {
+        t.failure = ex.what ();
+      }
     }
-  } catch (const cv::Exception & ex) {
-    gst_video_frame_unmap (&frame);
-    GST_ELEMENT_WARNING (self, LIBRARY, FAILED,
-        ("Tracking failed on this frame; the target is dropped and buffers keep flowing."),
-        ("OpenCV: %s", ex.what ()));
-    st.has_target = false;
-    st.tracker.reset ();
-    return GST_FLOW_OK;
-  }
-  const swarmtrack::Estimate & e = r.estimate;
-  st.box = e.box;
-  r.lost_changed = e.lost != st.lost;
-  st.lost = e.lost;
-  st.tracker->particles (st.particles);
-  st.tracker->links (st.links);
-  st.trail.emplace_back (float (e.centre.x), float (e.centre.y));
-  if (st.trail.size () > kTrailLength)
-    st.trail.pop_front ();
+  });
 
   const gchar *name = element_name (self);
-  attach_meta (buf, name, st, e);
-  if (drawing) {
-    build_overlay (st, draw, e);
-    st.overlay.render (&frame);
+  st.overlay.clear ();
+  for (auto it = st.tracks.begin (); it != st.tracks.end ();) {
+    Track & t = *it;
+    if (!t.failure.empty ()) {
+      GST_ELEMENT_WARNING (self, LIBRARY, FAILED,
+          ("Tracking failed on this frame; target %u is dropped and buffers keep flowing.",
+              t.id), ("OpenCV: %s", t.failure.c_str ()));
+      it = st.tracks.erase (it);
+      continue;
+    }
+    const swarmtrack::Estimate & e = t.estimate;
+    t.box = e.box;
+    t.lost_changed = e.lost != t.lost;
+    t.lost = e.lost;
+    t.tracker->particles (t.particles);
+    t.tracker->links (t.links);
+    t.trail.emplace_back (float (e.centre.x), float (e.centre.y));
+    if (t.trail.size () > kTrailLength)
+      t.trail.pop_front ();
+    attach_meta (buf, name, t, st.size);
+    if (drawing)
+      add_to_overlay (st.overlay, t, draw);
+    ++it;
   }
+  if (drawing)
+    st.overlay.render (&frame);
   gst_video_frame_unmap (&frame);
 
   // Messages go out with no lock held.
-  if (post_messages)
-    gst_element_post_message (GST_ELEMENT (self),
-        gst_message_new_element (GST_OBJECT (self), track_structure (name, trans, buf, r)));
-  if (r.lost_changed) {
-    gchar *event = g_strdup_printf ("%s-%s", name, e.lost ? "lost" : "found");
-    GST_INFO_OBJECT (self, "track %u %s", r.track_id, e.lost ? "lost" : "found again");
-    gst_element_post_message (GST_ELEMENT (self),
-        gst_message_new_element (GST_OBJECT (self), track_structure (event, trans, buf, r)));
-    g_free (event);
+  for (const Track & t:st.tracks) {
+    if (post_messages)
+      gst_element_post_message (GST_ELEMENT (self),
+          gst_message_new_element (GST_OBJECT (self), track_structure (name, trans, buf, t)));
+    if (t.lost_changed) {
+      gchar *event = g_strdup_printf ("%s-%s", name, t.estimate.lost ? "lost" : "found");
+      GST_INFO_OBJECT (self, "track %u %s", t.id, t.estimate.lost ? "lost" : "found again");
+      gst_element_post_message (GST_ELEMENT (self),
+          gst_message_new_element (GST_OBJECT (self), track_structure (event, trans, buf, t)));
+      g_free (event);
+    }
   }
   return GST_FLOW_OK;
 }
@@ -607,9 +723,9 @@ gst_tracker_base_class_init (GstTrackerBaseClass * klass)
       GST_PARAM_MUTABLE_PLAYING);
   g_object_class_install_property (gobject_class, PROP_ROI,
       g_param_spec_string ("roi", "Region of interest",
-          "The target as \"x,y,w,h\" in pixels of the incoming frames. Setting it (also while "
-          "playing) starts a new track on the next frame; an empty string stops tracking. A "
-          "box partly outside the frame is clipped.", "", rw));
+          "The targets as \"x,y,w,h\" in pixels of the incoming frames, several separated by "
+          "\";\". Setting it (also while playing) starts new tracks on the next frame; an "
+          "empty string stops tracking. A box partly outside the frame is clipped.", "", rw));
   g_object_class_install_property (gobject_class, PROP_DRAW,
       g_param_spec_flags ("draw", "Draw",
           "What to draw on the frames. With nothing to draw, frames are only read.",
@@ -627,11 +743,36 @@ gst_tracker_base_class_init (GstTrackerBaseClass * klass)
           "A lost target counts as found again when confidence reaches this", 0.0, 1.0,
           kDefaultFoundThreshold, rw));
 
+  g_object_class_install_property (gobject_class, PROP_MAX_TARGETS,
+      g_param_spec_uint ("max-targets", "Maximum targets",
+          "How many targets are tracked at most (roi boxes beyond are ignored, add-target "
+          "refuses more)", 1, kMaxTargets, kDefaultMaxTargets, rw));
+
   klass->set_target = gst_tracker_base_set_target;
   klass->reset = gst_tracker_base_reset;
+  klass->add_target = gst_tracker_base_add_target;
+  klass->remove_target = gst_tracker_base_remove_target;
+  /**
+   * GstTrackerBase::add-target:
+   * Tracks the box (x, y, width, height in pixels) as well, from the next frame on.
+   * Returns: its track id (the ROI meta's id), or 0 when max-targets are tracked already.
+   */
+  signals[SIGNAL_ADD_TARGET] = g_signal_new ("add-target", G_TYPE_FROM_CLASS (klass),
+      GSignalFlags (G_SIGNAL_RUN_LAST | G_SIGNAL_ACTION),
+      G_STRUCT_OFFSET (GstTrackerBaseClass, add_target), NULL, NULL, NULL, G_TYPE_UINT, 4,
+      G_TYPE_DOUBLE, G_TYPE_DOUBLE, G_TYPE_DOUBLE, G_TYPE_DOUBLE);
+  /**
+   * GstTrackerBase::remove-target:
+   * Stops tracking the target with this track id. Returns: whether there was one.
+   */
+  signals[SIGNAL_REMOVE_TARGET] = g_signal_new ("remove-target", G_TYPE_FROM_CLASS (klass),
+      GSignalFlags (G_SIGNAL_RUN_LAST | G_SIGNAL_ACTION),
+      G_STRUCT_OFFSET (GstTrackerBaseClass, remove_target), NULL, NULL, NULL, G_TYPE_BOOLEAN,
+      1, G_TYPE_UINT);
   /**
    * GstTrackerBase::set-target:
-   * Tracks the box (x, y, width, height in pixels) from the next frame on.
+   * Tracks the box (x, y, width, height in pixels) from the next frame on, instead of every
+   * current target.
    */
   signals[SIGNAL_SET_TARGET] = g_signal_new ("set-target", G_TYPE_FROM_CLASS (klass),
       GSignalFlags (G_SIGNAL_RUN_LAST | G_SIGNAL_ACTION),
@@ -639,7 +780,7 @@ gst_tracker_base_class_init (GstTrackerBaseClass * klass)
       G_TYPE_DOUBLE, G_TYPE_DOUBLE, G_TYPE_DOUBLE, G_TYPE_DOUBLE);
   /**
    * GstTrackerBase::reset:
-   * Forgets the target: buffers pass untouched until a new one is set.
+   * Forgets every target: buffers pass untouched until a new one is set.
    */
   signals[SIGNAL_RESET] = g_signal_new ("reset", G_TYPE_FROM_CLASS (klass),
       GSignalFlags (G_SIGNAL_RUN_LAST | G_SIGNAL_ACTION),

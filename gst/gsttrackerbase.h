@@ -40,8 +40,10 @@ struct _GstTrackerBaseClass {
   /* Action signals. */
   void (*set_target) (GstTrackerBase * base, gdouble x, gdouble y, gdouble w, gdouble h);
   void (*reset) (GstTrackerBase * base);
+  guint (*add_target) (GstTrackerBase * base, gdouble x, gdouble y, gdouble w, gdouble h);
+  gboolean (*remove_target) (GstTrackerBase * base, guint id);
 
-  gpointer padding[8];
+  gpointer padding[6];
 };
 
 /* For subclasses' set_property, with the object lock held: settings changed, apply them on

@@ -22,4 +22,19 @@ bool parseRoi(const char* text, cv::Rect2d* box) {
   return true;
 }
 
+bool parseRois(const char* text, std::vector<cv::Rect2d>* boxes) {
+  if (!text) return false;
+  gchar** parts = g_strsplit(text, ";", -1);
+  std::vector<cv::Rect2d> out;
+  bool ok = parts[0] != nullptr;
+  for (gchar** p = parts; ok && *p; ++p) {
+    cv::Rect2d b;
+    ok = parseRoi(*p, &b);
+    out.push_back(b);
+  }
+  g_strfreev(parts);
+  if (ok) *boxes = std::move(out);
+  return ok;
+}
+
 }  // namespace swarmtrack

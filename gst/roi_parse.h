@@ -1,12 +1,17 @@
-// Parsing of the `roi` property: "x,y,w,h" in pixels.
+// Parsing of the `roi` property: "x,y,w,h" in pixels, several separated by ";".
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace swarmtrack {
 
 // Reads "x,y,w,h" (numbers, optional spaces, locale-independent) with w, h > 0.
 // Returns false, leaving *box untouched, on anything else.
 bool parseRoi(const char* text, cv::Rect2d* box);
+
+// Reads one or more boxes separated by ";" (each as parseRoi). Returns false, leaving *boxes
+// untouched, if any is malformed.
+bool parseRois(const char* text, std::vector<cv::Rect2d>* boxes);
 
 }  // namespace swarmtrack
