@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -56,7 +57,7 @@ GstPadProbeReturn leave(GstPad*, GstPadProbeInfo*, gpointer data) {
 
 int main(int argc, char** argv) {
   gchar* tracker = nullptr;
-  gint width = 640, height = 480, target = 64, frames = 150, threads = 0;
+  gint width = 640, height = 480, target = 64, frames = 150, threads = 0, targets = 1;
   GOptionEntry entries[] = {
       {"tracker", 't', 0, G_OPTION_ARG_STRING, &tracker, "Element line (default swarmtrack)", "E"},
       {"width", 'w', 0, G_OPTION_ARG_INT, &width, "Frame width (640)", "W"},
@@ -64,6 +65,8 @@ int main(int argc, char** argv) {
       {"target", 's', 0, G_OPTION_ARG_INT, &target, "Target side in pixels (64)", "S"},
       {"frames", 'n', 0, G_OPTION_ARG_INT, &frames, "Frames (150; the first 10 are not timed)", "N"},
       {"threads", 'j', 0, G_OPTION_ARG_INT, &threads, "OpenCV threads (0: all cores)", "J"},
+      {"targets", 'k', 0, G_OPTION_ARG_INT, &targets,
+       "Targets: the moving object, then patches of the background on a grid (1)", "K"},
       {nullptr, 0, 0, G_OPTION_ARG_NONE, nullptr, nullptr, nullptr}};
   GOptionContext* ctx = g_option_context_new("- cost per frame of a tracker element");
   g_option_context_add_main_entries(ctx, entries, nullptr);
@@ -84,7 +87,17 @@ int main(int argc, char** argv) {
   bench.scene = &scene;
   bench.frames = frames;
   const cv::Rect2d b = scene.box(0);
-  const std::string element = swarmtrack::eval::withInitialBox(line, b);
+  std::string element = swarmtrack::eval::withInitialBox(line, b);
+  if (targets > 1) {  // the object, then target-sized boxes spread over the frame
+    std::string roi = cv::format("%.1f,%.1f,%.1f,%.1f", b.x, b.y, b.width, b.height);
+    const int cols = int(std::ceil(std::sqrt(double(targets - 1))));
+    for (int k = 0; k < targets - 1; ++k) {
+      const double x = (k % cols + 0.5) * width / cols - target / 2.0;
+      const double y = (k / cols + 0.5) * height / cols - target / 2.0;
+      roi += cv::format(";%.1f,%.1f,%d,%d", std::max(0.0, x), std::max(0.0, y), target, target);
+    }
+    element = line + " roi=\"" + roi + "\"";
+  }
   gchar* launch = g_strdup_printf(
       "appsrc name=src format=time caps=video/x-raw,format=I420,width=%d,height=%d,framerate=30/1"
       " ! videoconvert ! %s name=tracker ! fakesink sync=false",
@@ -119,8 +132,8 @@ int main(int argc, char** argv) {
   double mean = 0;
   for (double v : timed) mean += v / timed.size();
   printf("{\"tracker\": \"%s\", \"width\": %d, \"height\": %d, \"target\": %d, \"threads\": %d, "
-         "\"frames\": %zu, \"median_ms\": %.4f, \"mean_ms\": %.4f, \"p90_ms\": %.4f}\n",
-         line.c_str(), width, height, target, threads ? threads : cv::getNumberOfCPUs(),
+         "\"targets\": %d, \"frames\": %zu, \"median_ms\": %.4f, \"mean_ms\": %.4f, \"p90_ms\": %.4f}\n",
+         line.c_str(), width, height, target, threads ? threads : cv::getNumberOfCPUs(), targets,
          timed.size(), timed[timed.size() / 2] / 1000.0, mean / 1000.0,
          timed[timed.size() * 9 / 10] / 1000.0);
   return 0;

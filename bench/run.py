@@ -36,9 +36,10 @@ def run(cmd):
     return out, usage.ru_maxrss / 1024.0
 
 
-def bench(tracker, width=640, height=480, target=64, frames=120, threads=0):
+def bench(tracker, width=640, height=480, target=64, frames=120, threads=0, targets=1):
     out, rss = run([os.path.join(BUILD, "bench", "swarmtrack-bench"), "-t", tracker, "-w", str(width),
-                    "-h", str(height), "-s", str(target), "-n", str(frames), "-j", str(threads)])
+                    "-h", str(height), "-s", str(target), "-n", str(frames), "-j", str(threads),
+                    "-k", str(targets)])
     r = json.loads(out.strip().splitlines()[-1])
     r["rss_mib"] = rss
     return r
@@ -160,6 +161,28 @@ def main():
     plt.tight_layout(), plt.savefig(os.path.join(plots, "particles.png"), dpi=90), plt.close()
     w("![cost against particles](performance/particles.png)\n")
 
+    # 3b. Targets: one element tracking several (cvtracker follows one box per element).
+    target_n = [1, 4, 16] if a.quick else [1, 2, 4, 8, 16]
+    tg = {(t, n): repeated(lambda: bench(t, targets=n), a.repeat) for t in OURS for n in target_n}
+    mosse1 = repeated(lambda: bench("cvtracker algorithm=MOSSE"), a.repeat)
+    w("## Targets per element (640×480, 64×64 boxes: the moving object and background patches)\n")
+    w("| tracker | " + " | ".join(f"{n} target{'s' if n > 1 else ''}" for n in target_n) + " |")
+    w("|---|" + "---|" * len(target_n))
+    for t in OURS:
+        w(f"| {t} ms/frame | " + " | ".join(spread(tg[(t, n)]) for n in target_n) + " |")
+        w(f"| {t} ms per target | " + " | ".join(f"{tg[(t, n)]['ms'] / n:.3f}" for n in target_n) + " |")
+    w(f"| cvtracker MOSSE, one element per target | " +
+      " | ".join(f"{mosse1['ms'] * n:.3f}" for n in target_n) + " |")
+    w("")
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    for t in OURS:
+        ax.plot(target_n, [tg[(t, n)]["ms"] for n in target_n], "o-", label=t)
+    ax.plot(target_n, [mosse1["ms"] * n for n in target_n], "--", label="MOSSE × targets")
+    ax.set_xscale("log"), ax.set_yscale("log"), ax.set_xlabel("targets"), ax.set_ylabel("ms per frame")
+    ax.grid(alpha=0.3), ax.legend()
+    plt.tight_layout(), plt.savefig(os.path.join(plots, "targets.png"), dpi=90), plt.close()
+    w("![cost against targets](performance/targets.png)\n")
+
     # 4. Threads.
     line = "ragdolltrack layout=delaunay-grid particle-size=0.05 max-particles=200"
     one = repeated(lambda: bench(line, target=240, threads=1), a.repeat)
@@ -185,6 +208,10 @@ def main():
         per = [d[n]["ms"] / n for n in ns]
         w(f"| {name}: no faster than linear in particles | cost per particle {per[0] * 1000:.2f} µs at {ns[0]}, "
           f"{per[-1] * 1000:.2f} µs at {ns[-1]} | {'yes' if per[-1] <= per[0] * 1.2 else 'no'} |")
+    for t in OURS:
+        per = [tg[(t, n)]["ms"] / n for n in target_n]
+        w(f"| {t}: no faster than linear in targets | {per[0]:.3f} ms per target at 1, {per[-1]:.3f} at "
+          f"{target_n[-1]} | {'yes' if per[-1] <= per[0] * 1.2 else 'no'} |")
     w(f"| ragdolltrack, 200 particles: ≥ 1.6× faster on two cores | {one['ms'] / two['ms']:.2f}× | "
       f"{'yes' if one['ms'] / two['ms'] >= 1.6 else 'no'} |")
     for what, binary, filt in (

@@ -1,5 +1,7 @@
 // GstHarness tests of both elements (and so of the shared tracker base), and of what is
 // particular to each.
+#include <map>
+
 #include "gst_test_support.h"
 #include "synthetic_scene.h"
 
@@ -429,6 +431,78 @@ TEST_F(RagdollElement, DrawsLinksAndMasses) {
   const cv::Rect box = cv::Rect(scene_.box(0));
   EXPECT_GT(cv::countNonZero(diff(box).reshape(1) > 60), 100) << "links drawn on the object";
   EXPECT_EQ(cv::countNonZero(diff(cv::Rect(0, 0, 40, 40)).reshape(1) > 60), 0) << "nothing away";
+  gst_buffer_unref(out);
+}
+
+// Every ROI meta of a buffer, by track id.
+std::map<int, GstVideoRegionOfInterestMeta*> roiMetas(GstBuffer* buf) {
+  std::map<int, GstVideoRegionOfInterestMeta*> out;
+  gpointer state = nullptr;
+  while (GstMeta* m = gst_buffer_iterate_meta_filtered(buf, &state,
+                                                       GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE))
+    out[reinterpret_cast<GstVideoRegionOfInterestMeta*>(m)->id] =
+        reinterpret_cast<GstVideoRegionOfInterestMeta*>(m);
+  return out;
+}
+
+// Two targets from one roi string: the moving object and a patch of the still background.
+// Each gets its own ROI meta and particle meta; the object's track follows it, the other
+// stays put.
+TEST_P(Element, SeveralTargetsEachWithItsOwnMetas) {
+  const cv::Rect2d still(20, 180, 40, 40);  // background, away from the object's path
+  set("roi", (roiOf(0) + ";20,180,40,40").c_str());
+  for (int t = 0; t < 40; ++t) {
+    GstBuffer* out = push(t);
+    const auto metas = roiMetas(out);
+    ASSERT_EQ(metas.size(), 2u) << t;
+    ASSERT_TRUE(metas.count(1) && metas.count(2)) << t;
+    EXPECT_TRUE(centreInside(metas.at(1), scene_.box(t))) << t;
+    EXPECT_TRUE(centreInside(metas.at(2), still)) << t;
+    for (int id : {1, 2}) {
+      GstSwarmtrackParticleMeta* pm = gst_buffer_get_swarmtrack_particle_meta_id(out, guint(id));
+      ASSERT_NE(pm, nullptr) << id;
+      EXPECT_GT(pm->n_particles, 0u);
+      EXPECT_DOUBLE_EQ(pm->estimate.centre_x, roiParam(metas.at(id), "centre-x"));
+    }
+    gst_buffer_unref(out);
+  }
+  gchar* roi = nullptr;
+  g_object_get(h_->element, "roi", &roi, NULL);
+  EXPECT_NE(std::string(roi).find(';'), std::string::npos) << roi;
+  g_free(roi);
+}
+
+TEST_P(Element, AddAndRemoveTargets) {
+  set("roi", roiOf(0).c_str());
+  gst_buffer_unref(push(0));
+  guint added = 0;
+  g_signal_emit_by_name(h_->element, "add-target", 20.0, 180.0, 40.0, 40.0, &added);
+  EXPECT_EQ(added, 2u);
+  GstBuffer* out = push(1);
+  EXPECT_EQ(roiMetas(out).size(), 2u);
+  EXPECT_NE(roiParam(roiMetas(out).at(1), "velocity-x"), 0.0) << "track 1 went on, not restarted";
+  gst_buffer_unref(out);
+  gboolean removed = FALSE;
+  g_signal_emit_by_name(h_->element, "remove-target", 1u, &removed);
+  EXPECT_TRUE(removed);
+  g_signal_emit_by_name(h_->element, "remove-target", 99u, &removed);
+  EXPECT_FALSE(removed);
+  out = push(2);
+  auto metas = roiMetas(out);
+  ASSERT_EQ(metas.size(), 1u);
+  EXPECT_EQ(metas.begin()->first, 2);
+  gst_buffer_unref(out);
+  // max-targets: a second target is refused with a warning.
+  set("max-targets", "1");
+  g_signal_emit_by_name(h_->element, "add-target", 100.0, 100.0, 20.0, 20.0, &added);
+  EXPECT_EQ(added, 0u);
+  std::string text;
+  ASSERT_TRUE(popWarning(&text));
+  EXPECT_NE(text.find("max-targets"), std::string::npos) << text;
+  // The last one removed: buffers pass untouched.
+  g_signal_emit_by_name(h_->element, "remove-target", 2u, &removed);
+  out = push(3);
+  EXPECT_TRUE(roiMetas(out).empty());
   gst_buffer_unref(out);
 }
 
