@@ -26,6 +26,7 @@ constexpr double kDefaultLostThreshold = 0.25;
 constexpr double kDefaultFoundThreshold = 0.4;
 constexpr size_t kTrailLength = 64;
 constexpr guint kDefaultMaxTargets = 16;
+constexpr double kDetectionOverlap = 0.2;  // IoU above which a detection is of a track
 constexpr guint kMaxTargets = 256;
 
 // What the user asked for; read and written under the object lock.
@@ -45,6 +46,13 @@ struct Settings {
   double lost_threshold = kDefaultLostThreshold;
   double found_threshold = kDefaultFoundThreshold;
   bool params_dirty = false;
+  GQuark roi_from = 0;  // roi_type of the upstream detections that seed tracks
+  GstTrackerCorrection correction = GST_TRACKER_CORRECT_WHEN_LOST;
+  guint lost_timeout = 0;  // frames lost after which a track ends (0: never)
+  gboolean mouse_select = TRUE;  // press-drag-release in the video window sets the target
+  bool pressed = false;          // a drag is under way, from press_at
+  cv::Point2d press_at;
+  bool clear_seeded = false;  // reset: detection-seeded tracks end too
 };
 
 // One target followed by its own core tracker.
@@ -55,6 +63,9 @@ struct Track {
   cv::Rect2d target_box;  // as the user set it
   cv::Rect2d box;         // where the target is now
   bool lost = false;
+  guint lost_for = 0;    // frames in a row
+  gint parent_id = -1;   // the upstream detection it comes from (roi-from), or -1
+  bool seeded = false;   // started by a detection rather than by the user
   std::deque<cv::Point2f> trail;
   std::vector<swarmtrack::ParticleSample> particles;
   std::vector<swarmtrack::LinkSample> links;
@@ -84,9 +95,13 @@ struct State {
   void rearm(bool from_target) {
     for (Track& t : tracks) t.rearm(from_target ? t.target_box : t.box);
   }
-  // Follows the user's targets: tracks no longer wanted end, new ones start.
-  void follow(const std::vector<Target>& targets) {
+  // Follows the user's targets: tracks no longer wanted end, new ones start. Tracks seeded
+  // by detections stay unless `clear_seeded`.
+  void follow(const std::vector<Target>& targets, bool clear_seeded) {
     std::vector<Track> kept;
+    if (!clear_seeded)
+      for (Track& t : tracks)
+        if (t.seeded) kept.push_back(std::move(t));
     for (const Target& want : targets) {
       auto it = std::find_if(tracks.begin(), tracks.end(),
                              [&](const Track& t) { return t.id == want.id; });
@@ -119,6 +134,10 @@ enum {
   PROP_LOST_THRESHOLD,
   PROP_FOUND_THRESHOLD,
   PROP_MAX_TARGETS,
+  PROP_ROI_FROM,
+  PROP_CORRECTION,
+  PROP_LOST_TIMEOUT,
+  PROP_MOUSE_SELECT,
 };
 
 enum { SIGNAL_SET_TARGET, SIGNAL_RESET, SIGNAL_ADD_TARGET, SIGNAL_REMOVE_TARGET, N_SIGNALS };
@@ -133,6 +152,25 @@ static Private *
 priv (GstTrackerBase * self)
 {
   return static_cast < Private * >(gst_tracker_base_get_instance_private (self));
+}
+
+GType
+gst_tracker_correction_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_TRACKER_CORRECT_NEVER, "Detections only start tracks where there is none", "never"},
+    {GST_TRACKER_CORRECT_WHEN_LOST, "A lost track restarts from an overlapping detection",
+        "when-lost"},
+    {GST_TRACKER_CORRECT_ALWAYS, "Every overlapped track restarts from the detection",
+        "always"},
+    {0, NULL, NULL}
+  };
+  if (g_once_init_enter (&type)) {
+    GType t = g_enum_register_static ("GstTrackerCorrection", values);
+    g_once_init_leave (&type, t);
+  }
+  return type;
 }
 
 GType
@@ -199,7 +237,60 @@ request_clear (GstTrackerBase * self)
 {
   Settings & s = priv (self)->settings;
   s.targets.clear ();
+  s.clear_seeded = true;
   targets_changed (s);
+}
+
+static double
+iou (const cv::Rect2d & a, const cv::Rect2d & b)
+{
+  const double inter = (a & b).area ();
+  return inter > 0 ? inter / (a.area () + b.area () - inter) : 0.0;
+}
+
+/* Object lock held (track ids come from the settings). Upstream detections of the roi-from
+ * type start tracks where none is, and may restart the tracks they overlap. */
+static void
+seed_from_detections (GstTrackerBase * self, GstBuffer * buf, Settings & s, State & st)
+{
+  if (!s.roi_from)
+    return;
+  const cv::Rect2d frame (0, 0, st.size.width, st.size.height);
+  gpointer state = NULL;
+  while (GstMeta * m = gst_buffer_iterate_meta_filtered (buf, &state,
+          GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE)) {
+    const auto *d = reinterpret_cast < GstVideoRegionOfInterestMeta * >(m);
+    if (d->roi_type != s.roi_from)
+      continue;
+    const cv::Rect2d box = cv::Rect2d (d->x, d->y, d->w, d->h) & frame;
+    if (box.width < 1 || box.height < 1)
+      continue;
+    Track *best = nullptr;
+    double best_iou = kDetectionOverlap;
+    for (Track & t:st.tracks)
+      if (iou (t.box, box) > best_iou) {
+        best_iou = iou (t.box, box);
+        best = &t;
+      }
+    if (best) {
+      if (s.correction == GST_TRACKER_CORRECT_ALWAYS ||
+          (s.correction == GST_TRACKER_CORRECT_WHEN_LOST && best->lost)) {
+        GST_DEBUG_OBJECT (self, "track %u restarted from detection %d", best->id, d->id);
+        best->rearm (box);
+        best->parent_id = d->id;
+      }
+      continue;
+    }
+    if (st.tracks.size () >= s.max_targets)
+      continue;
+    Track t;
+    t.id = s.next_track_id++;
+    t.target_box = t.box = box;
+    t.parent_id = d->id;
+    t.seeded = true;
+    GST_INFO_OBJECT (self, "track %u started from detection %d", t.id, d->id);
+    st.tracks.push_back (std::move (t));
+  }
 }
 
 static bool
@@ -323,6 +414,28 @@ gst_tracker_base_set_property (GObject * object, guint prop_id, const GValue * v
       }
       TRACKER_OBJECT_UNLOCK (self);
       break;
+    case PROP_ROI_FROM:{
+      const gchar *type = g_value_get_string (value);
+      TRACKER_OBJECT_LOCK (self);
+      s.roi_from = type && *type ? g_quark_from_string (type) : 0;
+      TRACKER_OBJECT_UNLOCK (self);
+      break;
+    }
+    case PROP_CORRECTION:
+      TRACKER_OBJECT_LOCK (self);
+      s.correction = GstTrackerCorrection (g_value_get_enum (value));
+      TRACKER_OBJECT_UNLOCK (self);
+      break;
+    case PROP_LOST_TIMEOUT:
+      TRACKER_OBJECT_LOCK (self);
+      s.lost_timeout = g_value_get_uint (value);
+      TRACKER_OBJECT_UNLOCK (self);
+      break;
+    case PROP_MOUSE_SELECT:
+      TRACKER_OBJECT_LOCK (self);
+      s.mouse_select = g_value_get_boolean (value);
+      TRACKER_OBJECT_UNLOCK (self);
+      break;
     case PROP_LOST_THRESHOLD:
       TRACKER_OBJECT_LOCK (self);
       s.lost_threshold = g_value_get_double (value);
@@ -361,6 +474,18 @@ gst_tracker_base_get_property (GObject * object, guint prop_id, GValue * value,
       break;
     case PROP_MAX_TARGETS:
       g_value_set_uint (value, s.max_targets);
+      break;
+    case PROP_ROI_FROM:
+      g_value_set_string (value, s.roi_from ? g_quark_to_string (s.roi_from) : "");
+      break;
+    case PROP_CORRECTION:
+      g_value_set_enum (value, s.correction);
+      break;
+    case PROP_LOST_TIMEOUT:
+      g_value_set_uint (value, s.lost_timeout);
+      break;
+    case PROP_MOUSE_SELECT:
+      g_value_set_boolean (value, s.mouse_select);
       break;
     case PROP_LOST_THRESHOLD:
       g_value_set_double (value, s.lost_threshold);
@@ -434,6 +559,42 @@ gst_tracker_base_stop (GstBaseTransform * trans)
   return TRUE;
 }
 
+/* Navigation from a display sink: a drag with the first button draws the new target (the
+ * sink and videoscale translate pointer positions to stream pixels). The event goes on
+ * upstream either way. */
+static gboolean
+gst_tracker_base_src_event (GstBaseTransform * trans, GstEvent * event)
+{
+  GstTrackerBase *self = GST_TRACKER_BASE (trans);
+  if (GST_EVENT_TYPE (event) == GST_EVENT_NAVIGATION) {
+    const GstNavigationEventType type = gst_navigation_event_get_type (event);
+    gint button = 0;
+    gdouble x = 0, y = 0;
+    if ((type == GST_NAVIGATION_EVENT_MOUSE_BUTTON_PRESS ||
+            type == GST_NAVIGATION_EVENT_MOUSE_BUTTON_RELEASE) &&
+        gst_navigation_event_parse_mouse_button_event (event, &button, &x, &y) && button == 1) {
+      TRACKER_OBJECT_LOCK (self);
+      Settings & s = priv (self)->settings;
+      if (s.mouse_select && type == GST_NAVIGATION_EVENT_MOUSE_BUTTON_PRESS) {
+        s.pressed = true;
+        s.press_at = cv::Point2d (x, y);
+      } else if (s.mouse_select && s.pressed) {
+        s.pressed = false;
+        const cv::Rect2d box (cv::Point2d (std::min (x, s.press_at.x), std::min (y,
+                    s.press_at.y)), cv::Point2d (std::max (x, s.press_at.x), std::max (y,
+                    s.press_at.y)));
+        if (box.width >= 4 && box.height >= 4) {  // a click is not a selection
+          GST_INFO_OBJECT (self, "target selected with the mouse: %s",
+              box_to_string (box).c_str ());
+          request_targets (self, {box});
+        }
+      }
+      TRACKER_OBJECT_UNLOCK (self);
+    }
+  }
+  return GST_BASE_TRANSFORM_CLASS (gst_tracker_base_parent_class)->src_event (trans, event);
+}
+
 static gboolean
 gst_tracker_base_sink_event (GstBaseTransform * trans, GstEvent * event)
 {
@@ -505,6 +666,8 @@ attach_meta (GstBuffer * buf, const gchar * name, const Track & st, const cv::Si
   GstVideoRegionOfInterestMeta *roi =
       gst_buffer_add_video_region_of_interest_meta (buf, name, x, y, w, h);
   roi->id = gint (st.id);
+  if (st.parent_id >= 0)
+    roi->parent_id = st.parent_id;
   gst_video_region_of_interest_meta_add_param (roi,
       gst_structure_new ("tracking",
           "confidence", G_TYPE_DOUBLE, e.confidence,
@@ -566,11 +729,14 @@ gst_tracker_base_transform_ip (GstBaseTransform * trans, GstBuffer * buf)
   TRACKER_OBJECT_LOCK (self);
   Settings & s = p->settings;
   if (s.targets_dirty) {
-    st.follow (s.targets);
+    st.follow (s.targets, s.clear_seeded);
     s.targets_dirty = false;
+    s.clear_seeded = false;
   }
+  seed_from_detections (self, buf, s, st);
   const guint draw = s.draw;
   const gboolean post_messages = s.post_messages;
+  const guint lost_timeout = s.lost_timeout;
   for (Track & t:st.tracks) {
     bool create = t.need_init || !t.tracker;
     if (!create && s.params_dirty && !klass->configure_tracker (self, t.tracker.get ())) {
@@ -626,27 +792,33 @@ gst_tracker_base_transform_ip (GstBaseTransform * trans, GstBuffer * buf)
     region |= t.tracker->readRegion (st.size);
   swarmtrack::frameRegionToBgr (&frame, region, st.bgr, st.scratch);
 
-  // The tracks are independent: in parallel (each only reads the shared picture).
-  cv::parallel_for_ (cv::Range (0, int (st.tracks.size ())),[&](const cv::Range & range) {
-    for (int i = range.start; i < range.end; ++i) {
-      Track & t = st.tracks[size_t (i)];
-      t.failure.clear ();
-      try {
-        if (t.need_init) {
-          t.tracker->init (st.bgr, t.box);
-          t.need_init = false;
-          t.estimate = swarmtrack::Estimate ();
-          t.estimate.box = t.box;
-          t.estimate.centre = (t.box.tl () + t.box.br ()) * 0.5;
-          t.estimate.confidence = 1.0;
-        } else {
-          t.estimate = t.tracker->update (st.bgr);
-        }
-      } catch (const cv::Exception & ex) {
-        t.failure = ex.what ();
+  // The tracks are independent (each only reads the shared picture): in parallel when there
+  // are several. One runs on this thread, so that its own parallel work (the ragdoll's
+  // matching) is not made serial as nested in OpenCV's parallel_for_.
+  auto step =[&](Track & t) {
+    t.failure.clear ();
+    try {
+      if (t.need_init) {
+        t.tracker->init (st.bgr, t.box);
+        t.need_init = false;
+        t.estimate = swarmtrack::Estimate ();
+        t.estimate.box = t.box;
+        t.estimate.centre = (t.box.tl () + t.box.br ()) * 0.5;
+        t.estimate.confidence = 1.0;
+      } else {
+        t.estimate = t.tracker->update (st.bgr);
       }
+    } catch (const cv::Exception & ex) {
+      t.failure = ex.what ();
     }
-  });
+  };
+  if (st.tracks.size () == 1)
+    step (st.tracks[0]);
+  else
+    cv::parallel_for_ (cv::Range (0, int (st.tracks.size ())),[&](const cv::Range & range) {
+      for (int i = range.start; i < range.end; ++i)
+        step (st.tracks[size_t (i)]);
+    });
 
   const gchar *name = element_name (self);
   st.overlay.clear ();
@@ -663,6 +835,7 @@ gst_tracker_base_transform_ip (GstBaseTransform * trans, GstBuffer * buf)
     t.box = e.box;
     t.lost_changed = e.lost != t.lost;
     t.lost = e.lost;
+    t.lost_for = e.lost ? t.lost_for + 1 : 0;
     t.tracker->particles (t.particles);
     t.tracker->links (t.links);
     t.trail.emplace_back (float (e.centre.x), float (e.centre.y));
@@ -688,6 +861,35 @@ gst_tracker_base_transform_ip (GstBaseTransform * trans, GstBuffer * buf)
       gst_element_post_message (GST_ELEMENT (self),
           gst_message_new_element (GST_OBJECT (self), track_structure (event, trans, buf, t)));
       g_free (event);
+    }
+  }
+  // Tracks lost too long end (and leave the user's targets, so they do not come back).
+  if (lost_timeout > 0) {
+    std::vector < guint > ended;
+    for (auto it = st.tracks.begin (); it != st.tracks.end ();) {
+      if (it->lost_for < lost_timeout) {
+        ++it;
+        continue;
+      }
+      gchar *event = g_strdup_printf ("%s-ended", name);
+      GST_INFO_OBJECT (self, "track %u ended: lost for %u frames", it->id, it->lost_for);
+      gst_element_post_message (GST_ELEMENT (self),
+          gst_message_new_element (GST_OBJECT (self), track_structure (event, trans, buf,
+                  *it)));
+      g_free (event);
+      ended.push_back (it->id);
+      it = st.tracks.erase (it);
+    }
+    if (!ended.empty ()) {
+      TRACKER_OBJECT_LOCK (self);
+      auto & targets = s.targets;
+      const size_t before = targets.size ();
+      targets.erase (std::remove_if (targets.begin (), targets.end (),[&](const Target & t) {
+            return std::find (ended.begin (), ended.end (), t.id) != ended.end ();}),
+          targets.end ());
+      if (targets.size () != before)
+        targets_changed (s);    // following them again keeps every remaining track
+      TRACKER_OBJECT_UNLOCK (self);
     }
   }
   return GST_FLOW_OK;
@@ -748,6 +950,24 @@ gst_tracker_base_class_init (GstTrackerBaseClass * klass)
           "How many targets are tracked at most (roi boxes beyond are ignored, add-target "
           "refuses more)", 1, kMaxTargets, kDefaultMaxTargets, rw));
 
+  g_object_class_install_property (gobject_class, PROP_ROI_FROM,
+      g_param_spec_string ("roi-from", "ROI from",
+          "roi_type of upstream GstVideoRegionOfInterestMeta (e.g. \"face\" from facedetect) "
+          "whose detections start a track where none is; empty: none", "", rw));
+  g_object_class_install_property (gobject_class, PROP_CORRECTION,
+      g_param_spec_enum ("correction", "Correction",
+          "What a roi-from detection does to a track it overlaps",
+          GST_TYPE_TRACKER_CORRECTION, GST_TRACKER_CORRECT_WHEN_LOST, rw));
+  g_object_class_install_property (gobject_class, PROP_LOST_TIMEOUT,
+      g_param_spec_uint ("lost-timeout", "Lost timeout",
+          "A track lost for this many frames in a row ends, with an <element>-ended message "
+          "(0: tracks never end by themselves)", 0, G_MAXUINT, 0, rw));
+
+  g_object_class_install_property (gobject_class, PROP_MOUSE_SELECT,
+      g_param_spec_boolean ("mouse-select", "Mouse select",
+          "Pressing, dragging and releasing the first mouse button in the video window sets "
+          "the target (GstNavigation events from the display sink)", TRUE, rw));
+
   klass->set_target = gst_tracker_base_set_target;
   klass->reset = gst_tracker_base_reset;
   klass->add_target = gst_tracker_base_add_target;
@@ -796,6 +1016,7 @@ gst_tracker_base_class_init (GstTrackerBaseClass * klass)
   trans_class->start = gst_tracker_base_start;
   trans_class->stop = gst_tracker_base_stop;
   trans_class->sink_event = gst_tracker_base_sink_event;
+  trans_class->src_event = gst_tracker_base_src_event;
   trans_class->transform_ip = gst_tracker_base_transform_ip;
   trans_class->passthrough_on_same_caps = FALSE;
   trans_class->transform_ip_on_passthrough = FALSE;
@@ -803,4 +1024,5 @@ gst_tracker_base_class_init (GstTrackerBaseClass * klass)
 
   gst_type_mark_as_plugin_api (GST_TYPE_TRACKER_BASE, GstPluginAPIFlags (0));
   gst_type_mark_as_plugin_api (GST_TYPE_TRACKER_DRAW_FLAGS, GstPluginAPIFlags (0));
+  gst_type_mark_as_plugin_api (GST_TYPE_TRACKER_CORRECTION, GstPluginAPIFlags (0));
 }

@@ -25,6 +25,16 @@ typedef enum {
   GST_TRACKER_DRAW_MASSES = (1 << 5),
 } GstTrackerDrawFlags;
 
+/* What a detection from upstream (roi-from) does to a track it overlaps. */
+typedef enum {
+  GST_TRACKER_CORRECT_NEVER,    /* detections only start tracks where there is none */
+  GST_TRACKER_CORRECT_WHEN_LOST,/* and restart a lost track from the detection's box */
+  GST_TRACKER_CORRECT_ALWAYS,   /* and restart every overlapped track from it */
+} GstTrackerCorrection;
+
+GType gst_tracker_correction_get_type (void);
+#define GST_TYPE_TRACKER_CORRECTION (gst_tracker_correction_get_type ())
+
 GType gst_tracker_draw_flags_get_type (void);
 #define GST_TYPE_TRACKER_DRAW_FLAGS (gst_tracker_draw_flags_get_type ())
 

@@ -217,7 +217,8 @@ TEST_P(Element, MalformedRoiWarnsAndKeepsTheTarget) {
   set("roi", "10,20,30,40");
   gst_buffer_unref(push(0));
   for (const char* bad : {"1,2,3", "a,b,c,d", "10,20,0,40", "10,20,30,-4", "1,2,3,4,5",
-                          "10;20;30;40", "nan,1,2,3", "1e400,0,5,5"}) {
+                          "10;20;30;40", "nan,1,2,3", "1e400,0,5,5", "10,20,30,40;",
+                          "1,2,3,4;x"}) {
     set("roi", bad);
     std::string text;
     ASSERT_TRUE(popWarning(&text)) << bad;
@@ -503,6 +504,91 @@ TEST_P(Element, AddAndRemoveTargets) {
   g_signal_emit_by_name(h_->element, "remove-target", 2u, &removed);
   out = push(3);
   EXPECT_TRUE(roiMetas(out).empty());
+  gst_buffer_unref(out);
+}
+
+// Detections from upstream (GstVideoRegionOfInterestMeta of roi_type "face", as facedetect
+// makes) start tracks where there is none; ids stay while the object is tracked; a track lost
+// for lost-timeout frames ends with a message.
+TEST_P(Element, TracksSeededFromUpstreamDetections) {
+  set("roi-from", "face");
+  set("lost-timeout", "5");
+  scene_.setSpeed(0.3);
+  scene_.hide(30, 200);
+  auto pushWithDetections = [&](int t, const std::vector<std::pair<int, cv::Rect2d>>& faces) {
+    cv::Mat bgr;
+    scene_.render(t, bgr);
+    GstBuffer* in = makeBuffer(bgr, info_, GstClockTime(t) * GST_SECOND / 30);
+    for (const auto& [id, b] : faces) {
+      GstVideoRegionOfInterestMeta* m = gst_buffer_add_video_region_of_interest_meta(
+          in, "face", guint(b.x), guint(b.y), guint(b.width), guint(b.height));
+      m->id = id;
+    }
+    return gst_harness_push_and_pull(h_, in);
+  };
+  const cv::Rect2d still(20, 180, 40, 40);
+  for (int t = 0; t < 30; ++t) {
+    std::vector<std::pair<int, cv::Rect2d>> faces;
+    if (t % 3 == 0) faces.push_back({100 + t, scene_.box(t)});  // a detector every third frame
+    if (t >= 10) faces.push_back({500 + t, still});
+    GstBuffer* out = pushWithDetections(t, faces);
+    std::map<int, GstVideoRegionOfInterestMeta*> ours;
+    for (const auto& [id, m] : roiMetas(out))
+      if (g_quark_to_string(m->roi_type) == name_) ours[id] = m;
+    ASSERT_EQ(ours.size(), t < 10 ? 1u : 2u) << "frame " << t;
+    EXPECT_EQ(ours.begin()->first, 1) << "the first track keeps its id";
+    EXPECT_TRUE(centreInside(ours.at(1), scene_.box(t))) << t;
+    if (t == 0) EXPECT_EQ(ours.at(1)->parent_id, 100) << "linked to its detection";
+    if (t >= 10) {
+      ASSERT_TRUE(ours.count(2)) << t;
+      EXPECT_EQ(ours.at(2)->parent_id, 510);
+    }
+    gst_buffer_unref(out);
+  }
+  countMessages("");  // drop what is queued
+  // The object leaves; detections stop: its track ends after being lost 5 frames.
+  int ended = 0, last_frame_with_track_1 = -1;
+  for (int t = 30; t < 70; ++t) {
+    GstBuffer* out = pushWithDetections(t, {});
+    if (roiMetas(out).count(1)) last_frame_with_track_1 = t;
+    gst_buffer_unref(out);
+    ended += countMessages(message("-ended").c_str());
+  }
+  EXPECT_GE(ended, 1) << "an ended message";
+  EXPECT_GT(last_frame_with_track_1, 30);
+  EXPECT_LT(last_frame_with_track_1, 50) << "ended within lost + 5 frames";
+}
+
+// Press, drag and release in the video window (navigation events from the display sink)
+// sets the target; a click does not; mouse-select=false ignores the mouse.
+TEST_P(Element, MouseSelectsTheTarget) {
+  auto drag = [&](double x0, double y0, double x1, double y1) {
+    ASSERT_TRUE(gst_harness_push_upstream_event(
+        h_, gst_navigation_event_new_mouse_button_press(1, x0, y0, GST_NAVIGATION_MODIFIER_NONE)));
+    ASSERT_TRUE(gst_harness_push_upstream_event(
+        h_, gst_navigation_event_new_mouse_move(x1 - 1, y1 - 1, GST_NAVIGATION_MODIFIER_NONE)));
+    ASSERT_TRUE(gst_harness_push_upstream_event(
+        h_, gst_navigation_event_new_mouse_button_release(1, x1, y1,
+                                                          GST_NAVIGATION_MODIFIER_NONE)));
+  };
+  gst_buffer_unref(push(0));
+  const cv::Rect2d b = scene_.box(1);
+  drag(b.br().x, b.br().y, b.x, b.y);  // dragged from the bottom-right corner
+  GstBuffer* out = push(1);
+  GstVideoRegionOfInterestMeta* m = roiMeta(out);
+  ASSERT_NE(m, nullptr) << "the drag set a target";
+  EXPECT_NEAR(m->x, b.x, 1.0);
+  EXPECT_NEAR(m->y, b.y, 1.0);
+  EXPECT_NEAR(m->w, b.width, 1.0);
+  gst_buffer_unref(out);
+  drag(5, 5, 6, 6);  // a click
+  out = push(2);
+  EXPECT_EQ(roiMeta(out)->id, 1) << "a click changes nothing";
+  gst_buffer_unref(out);
+  set("mouse-select", "false");
+  drag(10, 10, 60, 60);
+  out = push(3);
+  EXPECT_EQ(roiMeta(out)->id, 1) << "mouse-select=false";
   gst_buffer_unref(out);
 }
 

@@ -74,6 +74,13 @@ TEST_F(Pipelines, WebcamParses) { expectParses({"webcam.sh", "10,10,40,40"}); }
 TEST_F(Pipelines, RenderFileParses) {
   expectParses({"render-file.sh", clip_, "/tmp/out.webm", "60,40,30,30"});
 }
+TEST_F(Pipelines, SelectWithMouseParses) { expectParses({"select-with-mouse.sh", clip_}); }
+TEST_F(Pipelines, FacesParses) {
+  GstElementFactory* f = gst_element_factory_find("facedetect");
+  if (!f) GTEST_SKIP() << "no facedetect (gstreamer1.0-opencv) here";
+  gst_object_unref(f);
+  expectParses({"faces.sh", clip_});
+}
 TEST_F(Pipelines, PrintMetadataParses) { expectParses({"print-metadata.sh", clip_, "60,40,30,30"}); }
 
 TEST_F(Pipelines, RenderFileRuns) {

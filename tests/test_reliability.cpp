@@ -76,15 +76,25 @@ class Reliability : public ::testing::TestWithParam<const char*> {
     gst_buffer_unref(out);
     return tracked;
   }
-  // The ROI meta and the particle meta agree and lie in the frame; returns whether present.
+  // Every track's ROI meta and particle meta agree and lie in the frame; returns whether any.
   bool checkMeta(GstBuffer* out) {
-    const guint w = guint(GST_VIDEO_INFO_WIDTH(&info_)), h = guint(GST_VIDEO_INFO_HEIGHT(&info_));
-    GstVideoRegionOfInterestMeta* roi = roiMeta(out);
-    GstSwarmtrackParticleMeta* pm = gst_buffer_get_swarmtrack_particle_meta(out);
-    if (!roi) {
-      EXPECT_EQ(pm, nullptr) << "particles without a box";
-      return false;
+    gpointer state = nullptr;
+    bool any = false;
+    while (GstMeta* m = gst_buffer_iterate_meta_filtered(
+               out, &state, GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE)) {
+      checkTrack(out, reinterpret_cast<GstVideoRegionOfInterestMeta*>(m));
+      any = true;
     }
+    if (!any) {
+      EXPECT_EQ(gst_buffer_get_swarmtrack_particle_meta(out), nullptr)
+          << "particles without a box";
+    }
+    return any;
+  }
+  void checkTrack(GstBuffer* out, GstVideoRegionOfInterestMeta* roi) {
+    const guint w = guint(GST_VIDEO_INFO_WIDTH(&info_)), h = guint(GST_VIDEO_INFO_HEIGHT(&info_));
+    GstSwarmtrackParticleMeta* pm =
+        gst_buffer_get_swarmtrack_particle_meta_id(out, guint(roi->id));
     EXPECT_EQ(g_quark_to_string(roi->roi_type), std::string(GetParam()));
     EXPECT_GE(roi->w, 1u);
     EXPECT_GE(roi->h, 1u);
@@ -116,7 +126,6 @@ class Reliability : public ::testing::TestWithParam<const char*> {
         EXPECT_TRUE(std::isfinite(pm->links[i].strain));
       }
     }
-    return true;
   }
   std::vector<std::string> drainWarnings() {
     std::vector<std::string> out;
@@ -396,10 +405,15 @@ TEST_P(Reliability, SettingsChangedFromAnotherThread) {
         g_value_set_flags(&v, guint(rng()) & G_PARAM_SPEC_FLAGS(p)->flags_class->mask);
       } else if (t == G_TYPE_PARAM_STRING && std::string(p->name) == "roi") {
         const int kind = int(rng() % 10);
-        const std::string box =
-            kind == 0 ? "" : kind == 1 ? "garbage" : kind == 2 ? "5000,5000,10,10"
-            : cv::format("%d,%d,%d,%d", int(rng() % 300), int(rng() % 220), 5 + int(rng() % 60),
-                         5 + int(rng() % 60));
+        auto one = [&] {
+          return cv::format("%d,%d,%d,%d", int(rng() % 300), int(rng() % 220),
+                            5 + int(rng() % 60), 5 + int(rng() % 60));
+        };
+        const std::string box = kind == 0   ? ""
+                                : kind == 1 ? "garbage"
+                                : kind == 2 ? "5000,5000,10,10"
+                                : kind == 3 ? one() + ";" + one() + ";" + one()
+                                            : one();
         g_value_set_string(&v, box.c_str());
       } else {
         g_value_unset(&v);
@@ -413,6 +427,17 @@ TEST_P(Reliability, SettingsChangedFromAnotherThread) {
           g_signal_emit_by_name(h_->element, "set-target", uniform(0, 300), uniform(0, 220),
                                 uniform(5, 60), uniform(5, 60));
           break;
+        case 2: {
+          guint id = 0;
+          g_signal_emit_by_name(h_->element, "add-target", uniform(0, 300), uniform(0, 220),
+                                uniform(5, 60), uniform(5, 60), &id);
+          break;
+        }
+        case 3: {
+          gboolean removed = FALSE;
+          g_signal_emit_by_name(h_->element, "remove-target", guint(rng() % 40), &removed);
+          break;
+        }
         default: break;
       }
       ++changes;

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Every face OpenCV's facedetect finds becomes a track (roi-from=face); a face lost for a
+# second ends its track. Usage: faces.sh [--print] [VIDEO | /dev/videoN]
+source "$(dirname "$0")/common.sh"
+in="${1:-/dev/video0}"
+if [[ "$in" == /dev/video* ]]; then src="v4l2src device=$in"; else src="filesrc location=$in ! decodebin"; fi
+run_pipeline $src ! videoconvert ! video/x-raw,width=640,height=480 ! \
+  facedetect display=false updates=every_frame ! videoconvert ! \
+  $tracker roi-from=face lost-timeout=30 max-targets=8 draw=box+trails ! \
+  videoconvert ! autovideosink sync=false
