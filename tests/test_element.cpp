@@ -538,7 +538,9 @@ TEST_P(Element, TracksSeededFromUpstreamDetections) {
     ASSERT_EQ(ours.size(), t < 10 ? 1u : 2u) << "frame " << t;
     EXPECT_EQ(ours.begin()->first, 1) << "the first track keeps its id";
     EXPECT_TRUE(centreInside(ours.at(1), scene_.box(t))) << t;
-    if (t == 0) EXPECT_EQ(ours.at(1)->parent_id, 100) << "linked to its detection";
+    if (t == 0) {
+      EXPECT_EQ(ours.at(1)->parent_id, 100) << "linked to its detection";
+    }
     if (t >= 10) {
       ASSERT_TRUE(ours.count(2)) << t;
       EXPECT_EQ(ours.at(2)->parent_id, 510);

@@ -4,6 +4,7 @@
 #include <gst/gst.h>
 #include <gst/video/video.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -44,6 +45,7 @@ struct Job {
   std::unique_ptr<swarmtrack::SyntheticScene> scene;
   gint pushed = 0;
   std::vector<Row> rows;
+  std::atomic<guint64> frames{0};  // written by the streaming thread, read by progress()
   std::string roi_type;
   GMainLoop* loop = nullptr;
   GstElement* pipeline = nullptr;
@@ -68,15 +70,16 @@ void needData(GstAppSrc* src, guint, gpointer data) {
 GstPadProbeReturn onBuffer(GstPad*, GstPadProbeInfo* info, gpointer data) {
   Job* job = static_cast<Job*>(data);
   GstBuffer* buf = GST_PAD_PROBE_INFO_BUFFER(info);
-  Row r{};
-  r.frame = job->rows.size();
-  r.pts = GST_BUFFER_PTS(buf);
+  const guint64 frame = job->frames++;
   gpointer state = nullptr;
   GstMeta* meta;
   while ((meta = gst_buffer_iterate_meta_filtered(buf, &state,
                                                   GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE))) {
     auto* roi = reinterpret_cast<GstVideoRegionOfInterestMeta*>(meta);
     if (job->roi_type != g_quark_to_string(roi->roi_type)) continue;
+    Row r{};  // one per track and frame
+    r.frame = frame;
+    r.pts = GST_BUFFER_PTS(buf);
     r.has_track = true;
     r.id = roi->id;
     r.x = roi->x;
@@ -91,9 +94,8 @@ GstPadProbeReturn onBuffer(GstPad*, GstPadProbeInfo* info, gpointer data) {
       gst_structure_get_boolean(s, "lost", &lost);
       r.lost = lost;
     }
-    break;
+    job->rows.push_back(r);
   }
-  job->rows.push_back(r);
   return GST_PAD_PROBE_OK;
 }
 
@@ -136,9 +138,10 @@ gboolean progress(gpointer data) {
   gst_element_query_duration(job->pipeline, GST_FORMAT_TIME, &dur);
   if (job->scene) dur = gst_util_uint64_scale(job->opt.frames, GST_SECOND, 30);
   if (dur > 0 && pos >= 0)
-    g_printerr("\r%zu frames, %3.0f%%", job->rows.size(), 100.0 * double(pos) / double(dur));
+    g_printerr("\r%" G_GUINT64_FORMAT " frames, %3.0f%%", job->frames.load(),
+               100.0 * double(pos) / double(dur));
   else
-    g_printerr("\r%zu frames", job->rows.size());
+    g_printerr("\r%" G_GUINT64_FORMAT " frames", job->frames.load());
   return G_SOURCE_CONTINUE;
 }
 
@@ -317,7 +320,8 @@ int main(int argc, char** argv) {
     g_printerr("could not write %s\n", track.c_str());
     return 1;
   }
-  g_printerr("\r%zu frames in %.1f s -> %s, %s\n", job.rows.size(), seconds, output.c_str(),
+  g_printerr("\r%" G_GUINT64_FORMAT " frames in %.1f s -> %s, %s\n", job.frames.load(), seconds,
+             output.c_str(),
              track.c_str());
   if (job.scene) {  // the generated clip has a ground truth: say how it went
     int inside = 0, scored = 0;
