@@ -70,6 +70,11 @@ test('python_example', find_program('test_read_tracks.sh'), suite : 'user', time
          'LD_LIBRARY_PATH=' + meson.project_build_root() / 'gst'])
 endif
 
+facedetect_test = executable('test_facedetect', 'test_facedetect.cpp',
+  dependencies : [gstcheck_dep, gstvideo_dep, opencv_dep, gtest_dep])
+test('facedetect', facedetect_test, suite : 'element', timeout : 120, depends : gstswarmtrack,
+  env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])
+
 meta_test = executable('test_meta_transform', 'test_meta_transform.cpp',
   dependencies : [meta_dep, gstcheck_dep, gtest_dep])
 test('meta_transform', meta_test, suite : 'element')
