@@ -41,7 +41,14 @@ if get_option('introspection').allowed() and get_option('b_sanitize') == 'none' 
     namespace : 'GstSwarmtrack', nsversion : '1.0',
     identifier_prefix : 'GstSwarmtrack', symbol_prefix : ['gst_swarmtrack', 'gst'],
     includes : ['Gst-1.0'], header : 'gst/swarmtrack/particlemeta.h',
-    extra_args : ['--quiet', '-I' + meson.project_source_root() / 'include'],
+    # The scanner's dumper calls the meta's get_type, which needs GStreamer initialised (as
+    # GStreamer's own libraries do it).
+    extra_args : ['--quiet', '-I' + meson.project_source_root() / 'include',
+      '--add-init-section=extern void gst_init(gint*,gchar**);' +
+      'g_setenv("GST_REGISTRY_1.0", "/no/such/registry.reg", TRUE);' +
+      'g_setenv("GST_PLUGIN_PATH_1_0", "", TRUE);' +
+      'g_setenv("GST_PLUGIN_SYSTEM_PATH_1_0", "", TRUE);' +
+      'gst_init(NULL,NULL);'],
     install : true)
 endif
 
