@@ -72,8 +72,10 @@ endif
 
 facedetect_test = executable('test_facedetect', 'test_facedetect.cpp',
   dependencies : [gstcheck_dep, gstvideo_dep, opencv_dep, gtest_dep])
+# GST_REGISTRY_FORK=no: plugins are loaded in this process, not by gst-plugin-scanner (which,
+# uninstrumented, cannot load a sanitizer build's plugin).
 test('facedetect', facedetect_test, suite : 'element', timeout : 120, depends : gstswarmtrack,
-  env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])
+  env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst', 'GST_REGISTRY_FORK=no'])
 
 meta_test = executable('test_meta_transform', 'test_meta_transform.cpp',
   dependencies : [meta_dep, gstcheck_dep, gtest_dep])
