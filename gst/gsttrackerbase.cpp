@@ -267,11 +267,13 @@ seed_from_detections (GstTrackerBase * self, GstBuffer * buf, Settings & s, Stat
       continue;
     Track *best = nullptr;
     double best_iou = kDetectionOverlap;
-    for (Track & t:st.tracks)
-      if (iou (t.box, box) > best_iou) {
-        best_iou = iou (t.box, box);
+    for (Track & t:st.tracks) {
+      const double overlap = iou (t.box, box);
+      if (overlap > best_iou) {
+        best_iou = overlap;
         best = &t;
       }
+    }
     if (best) {
       if (s.correction == GST_TRACKER_CORRECT_ALWAYS ||
           (s.correction == GST_TRACKER_CORRECT_WHEN_LOST && best->lost)) {
