@@ -55,4 +55,13 @@ std::vector<std::string> listSequences(const std::string& root) {
   return names;
 }
 
+Sequence startingAt(const Sequence& seq, size_t start) {
+  Sequence out = seq;
+  if (start == 0) return out;
+  out.name = seq.name + "@" + std::to_string(seq.first + int(start));
+  out.first = seq.first + int(start);
+  out.truth.assign(seq.truth.begin() + long(start), seq.truth.end());
+  return out;
+}
+
 }  // namespace swarmtrack::eval

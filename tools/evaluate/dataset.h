@@ -10,7 +10,11 @@ namespace swarmtrack::eval {
 struct Sequence {
   std::string name, dir;
   std::vector<cv::Rect2d> truth;  // 0-based; NaN where the target is not visible
+  int first = 1;                  // image number of truth[0] (later starts of --starts)
 };
+
+// The sequence started again at truth index `start` (temporal robustness, OTB's TRE).
+Sequence startingAt(const Sequence& seq, size_t start);
 
 // Reads a ground-truth file's text (comma, tab or space separated). False when empty.
 bool parseGroundTruth(const std::string& text, std::vector<cv::Rect2d>* truth);

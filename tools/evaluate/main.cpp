@@ -60,9 +60,9 @@ struct Result {
 };
 
 void printRow(const std::string& seq, const std::string& label, const SequenceScore& s) {
-  printf("%-13s %-34.34s %6d %7.1f %6.2f %6.2f %6.3f %6.3f %5.2f %9.3f\n", seq.c_str(),
+  printf("%-16s %-34.34s %6d %7.1f %6.2f %6.2f %6.3f %6.3f %6.3f %5.2f %9.3f\n", seq.c_str(),
          label.c_str(), s.frames, s.mean_error, s.median_eps_s, s.median_eps_a, s.auc,
-         s.precision20, s.lost_fraction, s.ms_per_frame);
+         s.precision20, s.mean_iou, s.lost_fraction, s.ms_per_frame);
   fflush(stdout);
 }
 
@@ -71,7 +71,7 @@ void printRow(const std::string& seq, const std::string& label, const SequenceSc
 int main(int argc, char** argv) {
   gchar *datasets = nullptr, *sequences = nullptr, *experiments = nullptr, *json = nullptr;
   gchar** trackers = nullptr;
-  gint repeat = 1;
+  gint repeat = 1, starts = 1;
   GOptionEntry entries[] = {
       {"datasets", 'd', 0, G_OPTION_ARG_STRING, &datasets, "Folder of OTB-style sequences", "DIR"},
       {"sequences", 's', 0, G_OPTION_ARG_STRING, &sequences,
@@ -82,6 +82,9 @@ int main(int argc, char** argv) {
        "File of \"group | label | tracker\" lines", "FILE"},
       {"repeat", 'r', 0, G_OPTION_ARG_INT, &repeat, "Runs per tracker and sequence (cost median)",
        "N"},
+      {"starts", 0, 0, G_OPTION_ARG_INT, &starts,
+       "Runs of each sequence from N evenly spaced frames (1: the one-pass protocol; more: "
+       "temporal robustness, for comparisons less sensitive to one start)", "N"},
       {"json", 'j', 0, G_OPTION_ARG_FILENAME, &json, "Write every score, per frame, here", "FILE"},
       {nullptr, 0, 0, G_OPTION_ARG_NONE, nullptr, nullptr, nullptr}};
   GOptionContext* ctx = g_option_context_new("- score trackers on annotated sequences");
@@ -118,16 +121,23 @@ int main(int argc, char** argv) {
   std::vector<Sequence> seqs;
   for (const auto& n : names) {
     Sequence s;
-    if (loadSequence(datasets, n, &s)) seqs.push_back(s);
-    else g_printerr("skipping %s: no usable ground truth\n", n.c_str());
+    if (!loadSequence(datasets, n, &s)) {
+      g_printerr("skipping %s: no usable ground truth\n", n.c_str());
+      continue;
+    }
+    for (int k = 0; k < std::max(1, starts); ++k) {
+      size_t at = s.truth.size() * size_t(k) / size_t(std::max(1, starts));
+      while (at < s.truth.size() && !(s.truth[at].area() > 0)) ++at;  // NaN: not visible
+      if (at + 2 < s.truth.size()) seqs.push_back(startingAt(s, at));
+    }
   }
   if (seqs.empty()) {
     g_printerr("no sequences in %s\n", datasets);
     return 2;
   }
 
-  printf("%-13s %-34s %6s %7s %6s %6s %6s %6s %5s %9s\n", "sequence", "tracker", "frames",
-         "err_px", "eps_S", "eps_A", "AUC", "P@20", "lost", "ms/frame");
+  printf("%-16s %-34s %6s %7s %6s %6s %6s %6s %6s %5s %9s\n", "sequence", "tracker", "frames",
+         "err_px", "eps_S", "eps_A", "AUC", "P@20", "IoU", "lost", "ms/frame");
   std::vector<Result> results;
   const size_t total = seqs.size() * configs.size();
   bool failed = false;
@@ -166,6 +176,7 @@ int main(int argc, char** argv) {
       m.median_eps_a += r.score.median_eps_a;
       m.auc += r.score.auc;
       m.precision20 += r.score.precision20;
+      m.mean_iou += r.score.mean_iou;
       m.lost_fraction += r.score.lost_fraction;
       m.ms_per_frame += r.score.ms_per_frame;
     }
@@ -175,6 +186,7 @@ int main(int argc, char** argv) {
     m.median_eps_a /= n;
     m.auc /= n;
     m.precision20 /= n;
+    m.mean_iou /= n;
     m.lost_fraction /= n;
     m.ms_per_frame /= n;
     printRow("MEAN", configs[c].label, m);

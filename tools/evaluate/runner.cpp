@@ -14,8 +14,8 @@ namespace swarmtrack::eval {
 namespace {
 
 std::string source(const Sequence& seq) {
-  return "multifilesrc location=\"" + seq.dir + "/img/%04d.jpg\" index=1 "
-         "caps=image/jpeg,framerate=30/1 ! jpegdec ! videoconvert ! queue";
+  return "multifilesrc location=\"" + seq.dir + "/img/%04d.jpg\" index=" +
+         std::to_string(seq.first) + " start-index=" + std::to_string(seq.first) + " caps=image/jpeg,framerate=30/1 ! jpegdec ! videoconvert ! queue";
 }
 
 // Whether the element named first in `line` has property `name`.
