@@ -82,6 +82,10 @@ static const NumericProperty numeric[] = {
       0, 10, false, SWARMTRACK_FIELD (SwarmParams, exploration)},
   {"evaporation", "Evaporation", "Fraction of the pheromones that evaporates each frame", 0, 1,
       false, SWARMTRACK_FIELD (SwarmParams, evaporation)},
+  {"min-objectness", "Minimum objectness",
+      "A particle whose prey colour is not this object-like (P(object | colour) against the "
+      "ring around the first box) hunts the most object-like colour of its window instead; "
+      "0 keeps every prey", 0, 1, false, SWARMTRACK_FIELD (SwarmParams, min_objectness)},
   {"wave-min-step", "Noise wave minimum step",
       "Noise-wave weights: the slowest change per frame (1/longest section)", 0.001, 1, false,
       SWARMTRACK_FIELD (SwarmParams, wave_min_step)},

@@ -1,5 +1,6 @@
 core_sources = files(
   'camshift_tracker.cpp',
+  'colour_contrast.cpp',
   'feature_maps.cpp',
   'layout.cpp',
   'noise_wave.cpp',

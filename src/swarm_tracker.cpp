@@ -1,5 +1,7 @@
 #include "swarmtrack/swarm_tracker.h"
 
+#include "swarmtrack/colour_contrast.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -23,7 +25,7 @@ void AttractionTable::setBandwidth(double delta) {
 bool needsReinit(const SwarmParams& a, const SwarmParams& b) {
   return a.particles != b.particles || a.scent != b.scent ||
          a.scent_list_size != b.scent_list_size || a.weighting != b.weighting ||
-         a.seed != b.seed || a.window != b.window || a.wave_min_step != b.wave_min_step ||
+         a.seed != b.seed || a.min_objectness != b.min_objectness || a.window != b.window || a.wave_min_step != b.wave_min_step ||
          a.wave_max_step != b.wave_max_step || (a.intensity != b.intensity);
 }
 
@@ -221,9 +223,24 @@ void SwarmTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   const int half = params_.window / 2;
   std::uniform_int_distribution<int> offset(-half, half);
   const cv::Rect inside = cv::Rect(box) & maps_.region();
+  const double least = params_.min_objectness;
+  ColourContrast contrast;
+  if (least > 0) contrast.build(frame, cv::Rect(box));
   for (Particle& p : swarm_) {
-    const int px = std::clamp(int(p.x.x()), inside.x, inside.x + inside.width - 1);
-    const int py = std::clamp(int(p.x.y()), inside.y, inside.y + inside.height - 1);
+    int px = std::clamp(int(p.x.x()), inside.x, inside.x + inside.width - 1);
+    int py = std::clamp(int(p.x.y()), inside.y, inside.y + inside.height - 1);
+    const double own = least > 0 ? contrast.objectness(maps_.colour(px, py)) : 1.0;
+    if (own < least) {
+      // A colour its surroundings have as well: the most telling prey of its window instead.
+      const cv::Rect w = cv::Rect(px - half, py - half, 2 * half + 1, 2 * half + 1) & inside;
+      double best = own;
+      for (int y = w.y; y < w.y + w.height; ++y)
+        for (int x = w.x; x < w.x + w.width; ++x) {
+          const double o = contrast.objectness(maps_.colour(x, y));
+          if (o > best) best = o, px = x, py = y;
+        }
+      p.x = Vec2(px, py);
+    }
     p.scents.assign(1, scentAt(px, py));
     p.comfort = 1.0;  // it sits on its prey
     for (int k = 1; k < params_.scent_list_size; ++k) {

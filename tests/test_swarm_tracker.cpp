@@ -35,6 +35,7 @@ TEST(Attraction, ScentListTakesTheBestMatch) {
   SwarmParams p;
   p.particles = 1;
   p.scent_list_size = 8;
+  p.min_objectness = 0;  // the prey under the particle, so the list is around (20, 20)
   SwarmTracker t(p);
   t.init(img, cv::Rect2d(10, 10, 20, 20));
   const auto& particle = t.swarm()[0];

@@ -55,6 +55,10 @@ struct SwarmParams {
   double exploration = 0.0;                      // 4.7.3, random steps in units of n/2
   int pyramid_levels = 0;                        // 4.7.3, wider strides for low comfort
   double evaporation = 0.1;                      // 4.7.4, fraction lost per frame
+  // 7.3, features chosen against the context: a particle whose prey colour is not at least
+  // this object-like (P(object | colour) against the ring around the first box) hunts the most
+  // object-like colour of its window instead. 0 keeps the prey under every particle.
+  double min_objectness = 0.8;
   unsigned seed = 0;
 };
 

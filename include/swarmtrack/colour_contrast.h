@@ -1,0 +1,22 @@
+// How much a colour says "object" rather than "its surroundings" (thesis 7.3: features chosen
+// against the context): colour histograms of the first box and of the ring around it.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+namespace swarmtrack {
+
+class ColourContrast {
+ public:
+  // Histograms of `box` and of the ring reaching `ring` box sizes further out (clipped).
+  void build(const cv::Mat& frame, const cv::Rect& box, double ring = 0.5);
+  // P(object | colour) with equal priors: 1 only on the object, 0 only around it, 0.5 when
+  // both have it as often (or neither has it).
+  double objectness(const cv::Vec3b& colour) const;
+
+ private:
+  static constexpr int kBins = 8;  // per channel: coarse, so small boxes fill their bins
+  cv::Mat object_, context_;        // normalised 3-D histograms
+};
+
+}  // namespace swarmtrack

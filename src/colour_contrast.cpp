@@ -1,0 +1,43 @@
+#include "swarmtrack/colour_contrast.h"
+
+#include <opencv2/imgproc.hpp>
+
+namespace swarmtrack {
+
+namespace {
+cv::Mat histogram(const cv::Mat& frame, const cv::Mat& mask, int bins) {
+  const int channels[] = {0, 1, 2}, sizes[] = {bins, bins, bins};
+  const float range[] = {0, 256};
+  const float* ranges[] = {range, range, range};
+  cv::Mat h;
+  cv::calcHist(&frame, 1, channels, mask, h, 3, sizes, ranges);
+  const double total = cv::sum(h)[0];
+  if (total > 0) h /= total;
+  return h;
+}
+}  // namespace
+
+void ColourContrast::build(const cv::Mat& frame, const cv::Rect& box, double ring) {
+  const cv::Rect all(0, 0, frame.cols, frame.rows);
+  const int dx = int(box.width * ring + 0.5), dy = int(box.height * ring + 0.5);
+  const cv::Rect outer = cv::Rect(box.x - dx, box.y - dy, box.width + 2 * dx,
+                                  box.height + 2 * dy) & all;
+  const cv::Rect inner = box & all;
+  // Masks over the outer rectangle only: the histograms read nothing else.
+  cv::Mat object_mask(outer.size(), CV_8U, cv::Scalar(0));
+  object_mask(inner - outer.tl()).setTo(255);
+  const cv::Mat context_mask = 255 - object_mask;
+  object_ = histogram(frame(outer), object_mask, kBins);
+  context_ = histogram(frame(outer), context_mask, kBins);
+}
+
+double ColourContrast::objectness(const cv::Vec3b& c) const {
+  if (object_.empty()) return 0.5;
+  constexpr int shift = 8 - 3;  // 256 / kBins = 32 = 2^5
+  static_assert(256 >> shift == kBins);
+  const int i[] = {c[0] >> shift, c[1] >> shift, c[2] >> shift};
+  const float o = object_.at<float>(i), b = context_.at<float>(i);
+  return o + b > 0 ? o / (o + b) : 0.5;
+}
+
+}  // namespace swarmtrack
