@@ -42,7 +42,7 @@ SWARMTRACK_DEFINE_GTYPE (mass_get_type, enum, Enum, "GstRagdolltrackMass",
 
 enum {
   PROP_0,
-  PROP_LAYOUT, PROP_UPDATE, PROP_MASS, PROP_ADAPT_SCALE,
+  PROP_LAYOUT, PROP_UPDATE, PROP_MASS, PROP_ADAPT_SCALE, PROP_ROOT,
   PROP_FIRST_NUMERIC,
 };
 
@@ -92,6 +92,7 @@ gst_ragdolltrack_set_property (GObject * object, guint id, const GValue * value,
       case PROP_UPDATE: p.update = swarmtrack::UpdatePolicy (g_value_get_enum (value)); break;
       case PROP_MASS: p.mass = swarmtrack::MassPolicy (g_value_get_enum (value)); break;
       case PROP_ADAPT_SCALE: p.adapt_scale = g_value_get_boolean (value); break;
+      case PROP_ROOT: p.root = g_value_get_boolean (value); break;
       default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, id, pspec); break;
     }
   }
@@ -113,6 +114,7 @@ gst_ragdolltrack_get_property (GObject * object, guint id, GValue * value,
       case PROP_UPDATE: g_value_set_enum (value, int (p.update)); break;
       case PROP_MASS: g_value_set_enum (value, int (p.mass)); break;
       case PROP_ADAPT_SCALE: g_value_set_boolean (value, p.adapt_scale); break;
+      case PROP_ROOT: g_value_set_boolean (value, p.root); break;
       default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, id, pspec); break;
     }
   }
@@ -162,6 +164,10 @@ gst_ragdolltrack_class_init (GstRagdolltrackClass * klass)
       g_param_spec_boolean ("adapt-scale", "Adapt scale",
           "When the links stretch or shrink together, the ragdoll follows the scale change",
           d.adapt_scale, rw));
+  g_object_class_install_property (gobject_class, PROP_ROOT,
+      g_param_spec_boolean ("root", "Root particle",
+          "A particle covering the whole object, linked to every other, searches first and "
+          "its motion predicts where the others search", d.root, rw));
 
   gst_element_class_set_static_metadata (GST_ELEMENT_CLASS (klass),
       "Ragdoll tracker", "Filter/Analyzer/Video",

@@ -10,12 +10,14 @@ namespace {
 constexpr double kScaleAgreement = 0.8;  // share of links that must strain the same way
 constexpr double kScaleDeadZone = 0.02;  // strain below this is noise
 constexpr double kScaleRate = 0.5;       // fraction of the common strain adopted per frame
+constexpr double kRootWeight = 4.0;      // the root's mass over the sum of the others'
 
 cv::Point2d toCv(const Vec2& v) { return {v.x(), v.y()}; }
 }  // namespace
 
 bool needsReinit(const RagdollParams& a, const RagdollParams& b) {
-  return a.layout != b.layout || a.update != b.update || a.bank_capacity != b.bank_capacity ||
+  return a.layout != b.layout || a.root != b.root || a.update != b.update ||
+         a.bank_capacity != b.bank_capacity ||
          a.template_size != b.template_size || a.search_factor != b.search_factor ||
          a.layout_params.particle_fraction != b.layout_params.particle_fraction ||
          a.layout_params.min_variance != b.layout_params.min_variance ||
@@ -41,8 +43,19 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   now_ = 0;
   confidence_.reset();
   loss_.reset();
+  last_confidence_ = 1.0;
+  root_confidence_.reset();
 
-  const LayoutResult layout = makeLayout(frame, box, params_.layout, params_.layout_params);
+  LayoutResult layout = makeLayout(frame, box, params_.layout, params_.layout_params);
+  rooted_ = params_.root;
+  if (rooted_) {  // particle 0: the whole object, linked to every other one
+    const cv::Point2f centre(float(box.x + box.width / 2), float(box.y + box.height / 2));
+    const size_t parts = layout.points.size();
+    layout.points.insert(layout.points.begin(),
+                         LayoutPoint{centre, float(std::min(box.width, box.height))});
+    for (auto& [a, b] : layout.links) ++a, ++b;
+    for (size_t i = 1; i <= parts; ++i) layout.links.emplace_back(0, int(i));
+  }
   body_ = Body();
   visuals_.assign(layout.points.size(), Visual{});
   for (size_t i = 0; i < layout.points.size(); ++i) {
@@ -64,12 +77,6 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
     body_.links.push_back({a, b, (body_.particles[b].x - body_.particles[a].x).norm()});
   body_.index();
   stress_.assign(body_.particles.size(), 0.0);
-
-  Vec2 centre = Vec2::Zero();
-  for (const auto& p : body_.particles) centre += p.x;
-  centre /= double(body_.particles.size());
-  size0_ = 1e-6;
-  for (const auto& p : body_.particles) size0_ = std::max(size0_, (p.x - centre).norm());
   initialised_ = true;
 }
 
@@ -77,10 +84,14 @@ cv::Rect RagdollTracker::readRegion(const cv::Size& frame_size) const {
   const cv::Rect frame(0, 0, frame_size.width, frame_size.height);
   if (!initialised_) return frame;
   cv::Rect region;
+  // Under a root the others search where its motion takes them: up to its reach further.
+  const double reach = rooted_ ? 0.5 * visuals_[0].side * scale_ * (params_.search_factor - 1) : 0;
   for (size_t i = 0; i < body_.particles.size(); ++i) {
     const BodyParticle& p = body_.particles[i];
     const Vec2 next = 2.0 * p.x - p.x_prev;  // where the Verlet step will put it
-    const int half = int(std::ceil(0.5 * visuals_[i].side * scale_ * params_.search_factor)) + 2;
+    const double extra = rooted_ && i > 0 ? reach : 0.0;
+    const int half =
+        int(std::ceil(0.5 * visuals_[i].side * scale_ * params_.search_factor + extra)) + 2;
     const cv::Rect r(int(next.x()) - half, int(next.y()) - half, 2 * half, 2 * half);
     region = region.empty() ? r : (region | r);
   }
@@ -89,7 +100,7 @@ cv::Rect RagdollTracker::readRegion(const cv::Size& frame_size) const {
 
 // The particle's visual process: best view in the window around its predicted position,
 // context-based bank update, and the quality measures the masses use.
-void RagdollTracker::see(size_t i, const cv::Mat& frame) {
+Match RagdollTracker::see(size_t i, const cv::Mat& frame, bool learn) {
   Visual& v = visuals_[i];
   BodyParticle& p = body_.particles[i];
   const double side = v.side * scale_;
@@ -111,12 +122,33 @@ void RagdollTracker::see(size_t i, const cv::Mat& frame) {
   v.quality = matchQuality(best.m1);
   v.worst = matchQuality(worst_m1);
   v.usefulness = utility(views[best_index], now_);
-  if (v.bank.policy() != UpdatePolicy::None && v.rule.shouldUpdate(best.m1, best.m2)) {
-    samplePatch(frame, best.at, side, params_.template_size, v.patch, v.window.sampler);
-    v.bank.add(v.patch, now_);
-    v.rule.reset(best.m1, best.m2);
-  }
+  if (learn) this->learn(i, frame, best);
   p.x = Vec2(best.at.x, best.at.y);  // the external constraint: projected onto its match
+  return best;
+}
+
+// Context-based updating of particle i's bank from its best match this frame.
+void RagdollTracker::learn(size_t i, const cv::Mat& frame, const Match& best) {
+  Visual& v = visuals_[i];
+  if (v.bank.policy() == UpdatePolicy::None || !v.rule.shouldUpdate(best.m1, best.m2)) return;
+  samplePatch(frame, best.at, v.side * scale_, params_.template_size, v.patch, v.window.sampler);
+  v.bank.add(v.patch, now_);
+  v.rule.reset(best.m1, best.m2);
+}
+
+// The root sees first; the others then start from where its motion carries them.
+void RagdollTracker::lead(const cv::Mat& frame) {
+  const Vec2 predicted = body_.particles[0].x;
+  const Match best = see(0, frame, false);
+  // A root that matches nothing like the object (it has left, or is hidden): it stays where
+  // it was and leaves the others to their own eyes.
+  if (root_confidence_(visuals_[0].first) < loss_.lost_threshold) {
+    body_.particles[0].x = predicted;
+    return;
+  }
+  if (learning_) learn(0, frame, best);  // only views of what it believes is the object
+  const Vec2 shift = body_.particles[0].x - predicted;
+  for (size_t i = 1; i < body_.particles.size(); ++i) body_.particles[i].x += shift;
 }
 
 void RagdollTracker::weigh() {
@@ -140,6 +172,8 @@ void RagdollTracker::weigh() {
     }
     body_.particles[i].inv_mass = 1.0 / std::max(1e-3, mass);
   }
+  if (rooted_ && body_.particles.size() > 1)  // its own mass, times the others' count
+    body_.particles[0].inv_mass /= kRootWeight * double(body_.particles.size() - 1);
 }
 
 void RagdollTracker::adaptScale() {
@@ -164,13 +198,25 @@ void RagdollTracker::adaptScale() {
 Estimate RagdollTracker::update(const cv::Mat& frame) {
   CV_Assert(initialised_ && frame.size() == frame_size_ && frame.type() == CV_8UC3);
   ++now_;
+  // While the evidence is below the lost threshold the ragdoll waits where it is (no inertia,
+  // no move, no scale change), so it does not wander off over the background.
+  const bool doubtful = last_confidence_ < loss_.lost_threshold;
+  learning_ = !doubtful;  // nor does it learn views of whatever is there instead
+  if (doubtful)
+    for (auto& p : body_.particles) p.x_prev = p.x;
   body_.integrate();  // forces: none; Verlet carries each particle's velocity on
+  const int first = rooted_ && body_.particles.size() > 1 ? 1 : 0;
+  if (first) lead(frame);
   // The visual processes are independent: one per particle, in parallel.
-  cv::parallel_for_(cv::Range(0, int(body_.particles.size())), [&](const cv::Range& r) {
-    for (int i = r.start; i < r.end; ++i) see(size_t(i), frame);
+  cv::parallel_for_(cv::Range(first, int(body_.particles.size())), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) see(size_t(i), frame, learning_);
   });
-  weigh();
-  adaptScale();
+  if (doubtful) {  // they still look (the views' qualities tell when it is back), but stay
+    for (auto& p : body_.particles) p.x = p.x_prev;
+  } else {
+    weigh();
+    adaptScale();
+  }
   body_.relax(params_.iterations);
   for (auto& p : body_.particles) {
     p.x.x() = std::clamp(p.x.x(), 0.0, frame_size_.width - 1.0);
@@ -191,16 +237,15 @@ Estimate RagdollTracker::estimate() {
   const double n = double(body_.particles.size());
   centre /= n;
   velocity /= n;
-  double size = 0.0, spread = 0.0;
-  for (const auto& p : body_.particles) {
-    const double d = (p.x - centre).norm();
-    size = std::max(size, d);
-    spread += d * d;
+  if (rooted_) {  // the root is the whole object: where it is, the object is
+    centre = body_.particles[0].x;
+    velocity = body_.particles[0].x - body_.particles[0].x_prev;
   }
-  // 6.2: centre = mean position, size = distance to the furthest particle. The box keeps the
-  // first box's proportions, scaled by how the size changed.
-  // A single particle has no size of its own: its box follows the scale of its patch.
-  const double s = size0_ > 1.0 ? std::clamp(size / size0_, 0.25, 4.0) : scale_;
+  double spread = 0.0;
+  for (const auto& p : body_.particles) spread += (p.x - centre).squaredNorm();
+  // The box keeps the first box's proportions, scaled as the links (5.5). Measured against
+  // 6.2's furthest particle (one stray inflates that): 0.247 -> 0.262 mean AUC, 3 starts.
+  const double s = scale_;
   e.centre = toCv(centre);
   e.velocity = toCv(velocity);
   e.dispersion = std::sqrt(spread / n);
@@ -211,6 +256,7 @@ Estimate RagdollTracker::estimate() {
   // a piece of background perfectly, the first frame's view only matches the object.
   e.confidence = confidence_(quality / n);
   e.lost = loss_.update(e.confidence);
+  last_confidence_ = e.confidence;
   return e;
 }
 

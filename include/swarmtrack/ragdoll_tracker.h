@@ -24,6 +24,10 @@ struct RagdollParams {
   int template_size = 11;                   // 6.2
   int search_factor = 3;                    // search window side / template side
   bool adapt_scale = true;                  // 5.5: rest lengths follow uniform link strain
+  // A compound ragdoll (7.3): particle 0 sees the whole object, is linked to every other
+  // particle, searches first, and its motion carries the others before they search. It weighs as much as kRootWeight times all the others and
+  // its place is the ragdoll's centre; the others give the scale and the shape.
+  bool root = true;
   LayoutParams layout_params;
 };
 
@@ -60,7 +64,9 @@ class RagdollTracker : public Tracker {
   const std::vector<Visual>& visuals() const { return visuals_; }
 
  private:
-  void see(size_t i, const cv::Mat& frame);
+  Match see(size_t i, const cv::Mat& frame, bool learn);
+  void learn(size_t i, const cv::Mat& frame, const Match& best);
+  void lead(const cv::Mat& frame);
   void weigh();
   void adaptScale();
   Estimate estimate();
@@ -72,10 +78,13 @@ class RagdollTracker : public Tracker {
   std::vector<double> strains_, sorted_;  // scratch of adaptScale()
   cv::Size frame_size_;
   cv::Size2d box_size_;
-  double size0_ = 1.0;
   double scale_ = 1.0;
   int now_ = 0;
   bool initialised_ = false;
+  bool rooted_ = false;  // particle 0 is a root (set at init)
+  double last_confidence_ = 1.0;
+  bool learning_ = true;  // views may be added this frame
+  ConfidenceScale root_confidence_;
   ConfidenceScale confidence_;
 };
 
