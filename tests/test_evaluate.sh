@@ -30,3 +30,14 @@ for x in r["results"]:
     assert 0.0 <= x["auc"] <= 1.0
 print("ok")
 PY
+# --starts 2: the sequence again from its middle frame (image 46), scored on frames 47..90.
+"$evaluate" -d "$dir/datasets" -t swarmtrack --starts 2 --json "$dir/s.json" > "$dir/table2" 2> /dev/null
+python3 - "$dir/s.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert [s["name"] for s in r["sequences"]] == ["Generated", "Generated@46"], r["sequences"]
+frames = sorted(x["frames"] for x in r["results"])
+assert frames == [44, 89], frames
+assert all(x["precision20"] > 0.95 for x in r["results"]), [x["precision20"] for x in r["results"]]
+print("starts ok")
+PY

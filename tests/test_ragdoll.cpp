@@ -303,6 +303,53 @@ INSTANTIATE_TEST_SUITE_P(All, Layouts,
                          ::testing::Values(Layout::SimpleGrid, Layout::RigidGrid,
                                            Layout::DelaunayGrid, Layout::Klt, Layout::Salient));
 
+// The root (particle 0) covers the box, is linked to every other particle, and its motion
+// carries them: an object jumping back and forth by more than a part's search reach (so
+// neither the parts' windows nor their inertia find it) is followed with a root only.
+TEST(RagdollTracker, RootLeadsThePartsThroughJumps) {
+  const cv::Mat background = texture({320, 240}, 11), object = texture({60, 60}, 12);
+  auto frame = [&](int t, cv::Mat& f) {
+    background.copyTo(f);
+    const cv::Rect2d box(130 + (t % 2 ? 16 : 0), 90, 60, 60);
+    object.copyTo(f(cv::Rect(box)));
+    return box;
+  };
+  RagdollParams p;
+  p.layout = Layout::DelaunayGrid;
+  p.layout_params.particle_fraction = 0.2;
+  cv::Mat f;
+  const cv::Rect2d first = frame(0, f);
+  RagdollTracker rooted(p);
+  rooted.init(f, first);
+  ASSERT_GT(rooted.body().particles.size(), 3u);
+  EXPECT_NEAR(rooted.body().particles[0].x.x(), 160.0, 1e-9);
+  EXPECT_NEAR(rooted.body().particles[0].x.y(), 120.0, 1e-9);
+  size_t star = 0;
+  for (const auto& l : rooted.body().links) star += l.p == 0;
+  EXPECT_EQ(star, rooted.body().particles.size() - 1) << "linked to every other particle";
+  p.root = false;
+  RagdollTracker alone(p);
+  alone.init(f, first);
+  std::vector<Vec2> start;
+  for (const auto& q : rooted.body().particles) start.push_back(q.x);
+  int with = 0, parts_on = 0, without = 0;
+  for (int t = 1; t < 40; ++t) {
+    const cv::Rect2d box = frame(t, f);
+    const cv::Point2d c = (box.tl() + box.br()) * 0.5;
+    with += cv::norm(rooted.update(f).centre - c) < 4.0;
+    without += cv::norm(alone.update(f).centre - c) < 4.0;
+    // The object moves rigidly: each part belongs where it started, shifted with the box.
+    const Vec2 moved(box.x - first.x, box.y - first.y);
+    double error = 0.0;
+    for (size_t i = 1; i < start.size(); ++i)
+      error += (rooted.body().particles[i].x - (start[i] + moved)).norm();
+    parts_on += error / double(start.size() - 1) < 2.0;
+  }
+  EXPECT_GE(with, 37) << "the root follows every jump";
+  EXPECT_GE(parts_on, 37) << "and carries the parts with it";
+  EXPECT_LT(without, 30) << "the test must need the root";
+}
+
 // The end-to-end criterion: a deforming object, partly occluded for a while; the centre stays
 // inside it and the ragdoll gets its shape back afterwards.
 class RagdollEndToEnd : public ::testing::TestWithParam<Layout> {};

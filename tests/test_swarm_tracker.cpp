@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "swarmtrack/colour_contrast.h"
 #include "swarmtrack/swarm_tracker.h"
 #include "synthetic_scene.h"
 
@@ -66,6 +67,40 @@ TEST(Intensity, ProductAndAverage) {
   inv.init(img, cv::Rect2d(10, 10, 20, 20));
   EXPECT_NEAR(inv.intensity(12, 20), 1.0, 1e-12);
   EXPECT_NEAR(inv.intensity(20, 20), 0.0, 1e-12);
+}
+
+// P(object | colour) against the ring around the box: a colour only the box has, one only
+// the ring has, one both have as often, one neither has.
+TEST(ColourContrast, ObjectOnlyContextOnlyAndShared) {
+  cv::Mat img(100, 100, CV_8UC3, cv::Scalar(0, 200, 0));       // the surroundings: green
+  img(cv::Rect(40, 40, 20, 20)).setTo(cv::Scalar(0, 0, 200));  // the box: red...
+  img(cv::Rect(40, 40, 20, 10)).setTo(cv::Scalar(0, 200, 0));  // ...whose top half is green
+  ColourContrast c;
+  c.build(img, cv::Rect(40, 40, 20, 20));
+  EXPECT_DOUBLE_EQ(c.objectness({0, 0, 200}), 1.0);
+  EXPECT_LT(c.objectness({0, 200, 0}), 0.5);  // the ring (10 px around) has more green
+  EXPECT_DOUBLE_EQ(c.objectness({200, 0, 0}), 0.5);  // seen nowhere
+}
+
+// With min-objectness, a particle born on a colour the surroundings share hunts a colour of
+// its window that only the object has; with 0 it keeps the prey under it.
+TEST(SwarmTracker, ParticlesHuntObjectLikeColours) {
+  cv::Mat img(120, 120, CV_8UC3, cv::Scalar(0, 200, 0));
+  img(cv::Rect(40, 40, 40, 40)).setTo(cv::Scalar(0, 200, 0));
+  for (int x = 40; x < 80; x += 4) img(cv::Rect(x, 40, 2, 40)).setTo(cv::Scalar(0, 0, 200));
+  auto red = [](const SwarmTracker& t) {
+    int n = 0;
+    for (const auto& q : t.swarm()) n += q.scents[0].colour == cv::Vec3b(0, 0, 200);
+    return double(n) / t.swarm().size();
+  };
+  SwarmParams p;
+  SwarmTracker chosen(p);
+  chosen.init(img, cv::Rect2d(40, 40, 40, 40));
+  EXPECT_EQ(red(chosen), 1.0) << "every particle hunts the object's own colour";
+  p.min_objectness = 0;
+  SwarmTracker kept(p);
+  kept.init(img, cv::Rect2d(40, 40, 40, 40));
+  EXPECT_LT(red(kept), 0.7) << "half the box is the background's green";
 }
 
 TEST(SwarmTracker, LaysOutAboutTheRequestedParticlesInsideTheBox) {
