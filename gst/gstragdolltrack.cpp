@@ -42,7 +42,7 @@ SWARMTRACK_DEFINE_GTYPE (mass_get_type, enum, Enum, "GstRagdolltrackMass",
 
 enum {
   PROP_0,
-  PROP_LAYOUT, PROP_UPDATE, PROP_MASS, PROP_ADAPT_SCALE, PROP_ROOT,
+  PROP_LAYOUT, PROP_UPDATE, PROP_MASS, PROP_ADAPT_SCALE, PROP_ROOT, PROP_PARTNER_SWARM,
   PROP_FIRST_NUMERIC,
 };
 
@@ -93,6 +93,7 @@ gst_ragdolltrack_set_property (GObject * object, guint id, const GValue * value,
       case PROP_MASS: p.mass = swarmtrack::MassPolicy (g_value_get_enum (value)); break;
       case PROP_ADAPT_SCALE: p.adapt_scale = g_value_get_boolean (value); break;
       case PROP_ROOT: p.root = g_value_get_boolean (value); break;
+      case PROP_PARTNER_SWARM: p.partner_swarm = g_value_get_boolean (value); break;
       default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, id, pspec); break;
     }
   }
@@ -115,6 +116,7 @@ gst_ragdolltrack_get_property (GObject * object, guint id, GValue * value,
       case PROP_MASS: g_value_set_enum (value, int (p.mass)); break;
       case PROP_ADAPT_SCALE: g_value_set_boolean (value, p.adapt_scale); break;
       case PROP_ROOT: g_value_set_boolean (value, p.root); break;
+      case PROP_PARTNER_SWARM: g_value_set_boolean (value, p.partner_swarm); break;
       default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, id, pspec); break;
     }
   }
@@ -168,6 +170,10 @@ gst_ragdolltrack_class_init (GstRagdolltrackClass * klass)
       g_param_spec_boolean ("root", "Root particle",
           "A particle covering the whole object, linked to every other, searches first and "
           "its motion predicts where the others search", d.root, rw));
+  g_object_class_install_property (gobject_class, PROP_PARTNER_SWARM,
+      g_param_spec_boolean ("partner-swarm", "Partner swarm",
+          "A tracking swarm runs beside the ragdoll; when one of the two is clearly more "
+          "confident, it moves the other onto its target", d.partner_swarm, rw));
 
   gst_element_class_set_static_metadata (GST_ELEMENT_CLASS (klass),
       "Ragdoll tracker", "Filter/Analyzer/Video",

@@ -11,12 +11,13 @@ constexpr double kScaleAgreement = 0.8;  // share of links that must strain the 
 constexpr double kScaleDeadZone = 0.02;  // strain below this is noise
 constexpr double kScaleRate = 0.5;       // fraction of the common strain adopted per frame
 constexpr double kRootWeight = 4.0;      // the root's mass over the sum of the others'
+constexpr double kPartnerMargin = 0.3;   // confidence one tracker needs over the other to lead
 
 cv::Point2d toCv(const Vec2& v) { return {v.x(), v.y()}; }
 }  // namespace
 
 bool needsReinit(const RagdollParams& a, const RagdollParams& b) {
-  return a.layout != b.layout || a.root != b.root || a.update != b.update ||
+  return a.layout != b.layout || a.root != b.root || a.partner_swarm != b.partner_swarm || a.update != b.update ||
          a.bank_capacity != b.bank_capacity ||
          a.template_size != b.template_size || a.search_factor != b.search_factor ||
          a.layout_params.particle_fraction != b.layout_params.particle_fraction ||
@@ -78,6 +79,11 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   body_.index();
   stress_.assign(body_.particles.size(), 0.0);
   initialised_ = true;
+  swarm_.reset();
+  if (params_.partner_swarm) {
+    swarm_ = std::make_unique<SwarmTracker>();
+    swarm_->init(frame, box);
+  }
 }
 
 cv::Rect RagdollTracker::readRegion(const cv::Size& frame_size) const {
@@ -95,6 +101,7 @@ cv::Rect RagdollTracker::readRegion(const cv::Size& frame_size) const {
     const cv::Rect r(int(next.x()) - half, int(next.y()) - half, 2 * half, 2 * half);
     region = region.empty() ? r : (region | r);
   }
+  if (swarm_) region |= swarm_->readRegion(frame_size);
   return region & frame;
 }
 
@@ -222,7 +229,24 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
     p.x.x() = std::clamp(p.x.x(), 0.0, frame_size_.width - 1.0);
     p.x.y() = std::clamp(p.x.y(), 0.0, frame_size_.height - 1.0);
   }
-  return estimate();
+  Estimate e = estimate();
+  if (swarm_) {  // whichever of the two is clearly surer puts the other back on the target
+    const Estimate s = swarm_->update(frame);
+    if (s.confidence > e.confidence + kPartnerMargin) {
+      const Vec2 d(s.centre.x - e.centre.x, s.centre.y - e.centre.y);
+      for (auto& p : body_.particles) {
+        p.x += d;
+        p.x_prev = p.x;
+      }
+      e.centre = s.centre;
+      e.box.x += d.x();
+      e.box.y += d.y();
+      e.box &= cv::Rect2d(0, 0, frame_size_.width, frame_size_.height);
+    } else if (e.confidence > s.confidence + kPartnerMargin) {
+      swarm_->shift(Vec2(e.centre.x - s.centre.x, e.centre.y - s.centre.y));
+    }
+  }
+  return e;
 }
 
 Estimate RagdollTracker::estimate() {

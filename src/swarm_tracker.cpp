@@ -351,6 +351,10 @@ Estimate SwarmTracker::estimate() {
   return e;
 }
 
+void SwarmTracker::shift(const Vec2& d) {
+  for (Particle& p : swarm_) p.x += d;
+}
+
 void SwarmTracker::particles(std::vector<ParticleSample>& out) const {
   out.resize(swarm_.size());
   for (size_t i = 0; i < swarm_.size(); ++i)

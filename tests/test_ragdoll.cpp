@@ -350,6 +350,31 @@ TEST(RagdollTracker, RootLeadsThePartsThroughJumps) {
   EXPECT_LT(without, 30) << "the test must need the root";
 }
 
+// The partner swarm: a ragdoll that cannot search (its windows are its patches) sees the
+// object slide off its particles; the swarm follows it and, being the surer of the two,
+// brings the ragdoll along. Without the swarm the ragdoll stays behind.
+TEST(RagdollTracker, PartnerSwarmBringsItAlong) {
+  SyntheticScene scene({320, 240}, {40, 40}, 7);
+  auto run = [&](bool partner) {
+    RagdollParams p;
+    p.partner_swarm = partner;
+    p.search_factor = 1;
+    RagdollTracker t(p);
+    cv::Mat f;
+    scene.render(0, f);
+    t.init(f, scene.box(0));
+    int inside = 0;
+    for (int i = 1; i < 60; ++i) {
+      scene.render(i, f);
+      inside += scene.box(i).contains(t.update(f).centre);
+    }
+    return inside;
+  };
+  // (Measured: 44 of 59 frames with the swarm, 8 without.)
+  EXPECT_GE(run(true), 40) << "on the object on two thirds of the frames or more";
+  EXPECT_LT(run(false), 20) << "the test must need the swarm";
+}
+
 // The end-to-end criterion: a deforming object, partly occluded for a while; the centre stays
 // inside it and the ragdoll gets its shape back afterwards.
 class RagdollEndToEnd : public ::testing::TestWithParam<Layout> {};

@@ -2,11 +2,13 @@
 // distance constraints.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "swarmtrack/layout.h"
 #include "swarmtrack/patch_matcher.h"
 #include "swarmtrack/ragdoll.h"
+#include "swarmtrack/swarm_tracker.h"
 #include "swarmtrack/tracker.h"
 #include "swarmtrack/view_bank.h"
 
@@ -28,6 +30,9 @@ struct RagdollParams {
   // particle, searches first, and its motion carries the others before they search. It weighs as much as kRootWeight times all the others and
   // its place is the ragdoll's centre; the others give the scale and the shape.
   bool root = true;
+  // A compound tracker (7.3): a tracking swarm (chapter 4) runs beside the ragdoll; when one
+  // is clearly more confident than the other, it moves the other onto its target.
+  bool partner_swarm = true;
   LayoutParams layout_params;
 };
 
@@ -86,6 +91,7 @@ class RagdollTracker : public Tracker {
   bool learning_ = true;  // views may be added this frame
   ConfidenceScale root_confidence_;
   ConfidenceScale confidence_;
+  std::unique_ptr<SwarmTracker> swarm_;
 };
 
 }  // namespace swarmtrack

@@ -90,6 +90,8 @@ class SwarmTracker : public Tracker {
   Estimate update(const cv::Mat& frame) override;
   cv::Rect readRegion(const cv::Size& frame_size) const override;
   void particles(std::vector<ParticleSample>& out) const override;
+  // Moves every particle by `d` (a partner tracker knows better where the target is).
+  void shift(const Vec2& d);
 
   struct Scent {
     cv::Vec3b colour;
