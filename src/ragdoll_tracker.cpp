@@ -239,9 +239,7 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
         p.x_prev = p.x;
       }
       e.centre = s.centre;
-      e.box.x += d.x();
-      e.box.y += d.y();
-      e.box &= cv::Rect2d(0, 0, frame_size_.width, frame_size_.height);
+      e.box = boxAt(s.centre);
     } else if (e.confidence > s.confidence + kPartnerMargin) {
       swarm_->shift(Vec2(e.centre.x - s.centre.x, e.centre.y - s.centre.y));
     }
@@ -269,19 +267,23 @@ Estimate RagdollTracker::estimate() {
   for (const auto& p : body_.particles) spread += (p.x - centre).squaredNorm();
   // The box keeps the first box's proportions, scaled as the links (5.5). Measured against
   // 6.2's furthest particle (one stray inflates that): 0.247 -> 0.262 mean AUC, 3 starts.
-  const double s = scale_;
   e.centre = toCv(centre);
   e.velocity = toCv(velocity);
   e.dispersion = std::sqrt(spread / n);
-  e.box = cv::Rect2d(centre.x() - box_size_.width * s / 2, centre.y() - box_size_.height * s / 2,
-                     box_size_.width * s, box_size_.height * s) &
-          cv::Rect2d(0, 0, frame_size_.width, frame_size_.height);
+  e.box = boxAt(toCv(centre));
   // Confidence from the oldest views (canonic ones by default): an updated view can match
   // a piece of background perfectly, the first frame's view only matches the object.
   e.confidence = confidence_(quality / n);
   e.lost = loss_.update(e.confidence);
   last_confidence_ = e.confidence;
   return e;
+}
+
+cv::Rect2d RagdollTracker::boxAt(cv::Point2d centre) const {
+  const cv::Size2d size = box_size_ * scale_;
+  return cv::Rect2d(centre.x - size.width / 2, centre.y - size.height / 2, size.width,
+                    size.height) &
+         cv::Rect2d(0, 0, frame_size_.width, frame_size_.height);
 }
 
 double RagdollTracker::meanStrain() const {

@@ -75,6 +75,8 @@ class RagdollTracker : public Tracker {
   void weigh();
   void adaptScale();
   Estimate estimate();
+  // The first box's proportions at the ragdoll's scale, centred there (inside the frame).
+  cv::Rect2d boxAt(cv::Point2d centre) const;
 
   RagdollParams params_;
   Body body_;
