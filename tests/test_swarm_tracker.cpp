@@ -117,9 +117,7 @@ TEST(SwarmTracker, LaysOutAboutTheRequestedParticlesInsideTheBox) {
   }
   // The tracker only asks for the area around the swarm.
   const cv::Rect r = t.readRegion(img.size());
-  // The box and the reach of the widest hunting window (n / 2 * 2^levels + 2 = 22 pixels).
-  EXPECT_LE(r.area(), (40 + 2 * 22) * (30 + 2 * 22));
-  EXPECT_LT(r.area(), img.size().area() * 3 / 5);
+  EXPECT_LT(r.area(), 60 * 50);
   EXPECT_TRUE(r.contains(cv::Point(10, 20)));
 }
 

@@ -53,7 +53,7 @@ struct SwarmParams {
   bool weighted_windows = false;                 // 4.7.2
   bool tiredness = false;                        // 4.7.2
   double exploration = 0.0;                      // 4.7.3, random steps in units of n/2
-  int pyramid_levels = 2;                        // 4.7.3, wider strides for low comfort (issue 8)
+  int pyramid_levels = 0;                        // 4.7.3, wider strides for low comfort
   double evaporation = 0.1;                      // 4.7.4, fraction lost per frame
   // 7.3, features chosen against the context: a particle whose prey colour is not at least
   // this object-like (P(object | colour) against the ring around the first box) hunts the most
