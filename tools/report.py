@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Writes docs/RESULTS.md and its plots from the JSON of swarmtrack-evaluate.
 
-Usage: tools/report.py RESULTS.json [OUT_DIR=docs]. Every number in the report comes from the
-JSON, so `scripts/report` (evaluation + this) reproduces all of it.
+Usage: tools/report.py RESULTS.json [OUT_DIR=docs [ROBUSTNESS.json]]. Every number in the report
+comes from the JSON files (the second one from `--starts 3`), so `scripts/report` (evaluation +
+this) reproduces all of it.
 """
 import json
 import os
@@ -108,7 +109,7 @@ def boxplot(cell, seq, configs, field, title, path):
 
 def seed_margin(rows):
     """The range of the default swarm's mean AUC over seeds: below it, a difference is noise."""
-    aucs = [x["auc"] for x in rows if x["label"] == "W1 colour" or x["group"] == "seeds"]
+    aucs = [x["auc"] for x in rows if x["label"] == "swarmtrack (default)" or x["group"] == "seeds"]
     return (max(aucs) - min(aucs), len(aucs)) if len(aucs) > 1 else (0.0, len(aucs))
 
 
@@ -156,6 +157,76 @@ def verdicts(rows, margin):
     claim("6.5: the swarm beats CamShift, the other colour tracker (W1 above CamShift)",
           ["W1 colour", "CamShift"], lambda: g("W1 colour")["auc"] > g("CamShift")["auc"])
     return out
+
+
+def targets(w, rows, margin):
+    """Issue 8's targets for the defaults, from the one-pass means."""
+    g = lambda label: by_label(rows, label)
+    swarm, rag = g("swarmtrack (default)"), g("ragdolltrack (default)")
+    need = [swarm, rag, g("MOSSE"), g("KCF"), g("CamShift"), g("Boosting"), g("MIL"), g("CSRT")]
+    if not all(need):
+        return
+    _, _, mosse, kcf, camshift, boosting, mil, csrt = need
+    w("## The defaults against the trackers people use (issue 8)\n")
+    w(f"One-pass means over the sequences, this run; a swarm's runs differ by up to {margin:.3f} "
+      "between seeds (group `seeds`).\n")
+    w("| target | measured | met |")
+    w("|---|---|---|")
+    yes = lambda b: "yes" if b else "**no**"
+    for other in (mosse, kcf, camshift):
+        w(f'| swarmtrack above {other["label"]} | {swarm["auc"]:.3f} vs {other["auc"]:.3f} | '
+          f'{yes(swarm["auc"] > other["auc"])} |')
+    w(f'| swarmtrack at MOSSE\'s cost or less | {swarm["ms"]:.3f} vs {mosse["ms"]:.3f} ms/frame '
+      f'({swarm["ms"] / mosse["ms"]:.2f}x) | {yes(swarm["ms"] <= mosse["ms"])} |')
+    for other in (boosting, mil):
+        w(f'| ragdolltrack above {other["label"]} | {rag["auc"]:.3f} vs {other["auc"]:.3f} | '
+          f'{yes(rag["auc"] > other["auc"])} |')
+    w(f'| ragdolltrack closing on CSRT | {rag["auc"]:.3f} vs {csrt["auc"]:.3f} | – |')
+    w(f'| ragdolltrack at a tenth of CSRT\'s cost or less | {rag["ms"]:.3f} vs {csrt["ms"]:.3f} '
+      f'ms/frame ({rag["ms"] / csrt["ms"]:.3f}x) | {yes(rag["ms"] <= csrt["ms"] / 10)} |')
+    w("")
+
+
+def robustness(w, path, margin):
+    """Temporal robustness: means and per-sequence AUC over three starts per sequence."""
+    r = json.load(open(path))
+    per = {}
+    for x in r["results"]:
+        name = r["sequences"][x["sequence"]]["name"].split("@")[0]
+        per.setdefault((x["config"], name), []).append(x)
+    seqs = [s for s in THESIS_LIKE if any(k[1] == s for k in per)]
+    seqs += sorted({k[1] for k in per} - set(seqs))
+    w("## Temporal robustness: three starts per sequence\n")
+    w("One start decides a whole sequence: a tracker that loses the object early scores near 0 "
+      "there, one that survives that moment may score 0.6, and which happens can turn on one "
+      "grey level. So the defaults were chosen on runs from frames 1, N/3 and 2N/3 of every "
+      "sequence (`swarmtrack-evaluate --starts 3`, OTB's TRE): 36 runs per tracker. AUC below is "
+      "the mean over a sequence's three runs.\n")
+    w("| group | configuration | AUC | P@20 | mean IoU | ms/frame |")
+    w("|---|---|---|---|---|---|")
+    for c, cfg in enumerate(r["configs"]):
+        xs = [x for (k, s), v in per.items() if k == c for x in v]
+        if xs:
+            w(f'| {cfg["group"]} | {cfg["label"]} | {mean(x["auc"] for x in xs):.3f} | '
+              f'{mean(x["precision20"] for x in xs):.3f} | {mean(x["mean_iou"] for x in xs):.3f} | '
+              f'{mean(x["ms_per_frame"] for x in xs):.2f} |')
+    w("\n| configuration | " + " | ".join(seqs) + " |")
+    w("|---|" + "---|" * len(seqs))
+    auc = lambda c, s: mean(x["auc"] for x in per.get((c, s), [])) if (c, s) in per else None
+    for c, cfg in enumerate(r["configs"]):
+        w(f'| {cfg["label"]} | ' + " | ".join(f"{auc(c, s):.3f}" if auc(c, s) is not None else "–"
+                                         for s in seqs) + " |")
+    labels = [cfg["label"] for cfg in r["configs"]]
+    for default, thesis in (("swarmtrack (default)", "W1 colour (thesis swarm)"),
+                            ("ragdolltrack (default)", "SALIENT canonic (thesis ragdoll)")):
+        if default in labels and thesis in labels:
+            d, t = labels.index(default), labels.index(thesis)
+            worse = [f"{s} ({auc(d, s):.3f} vs {auc(t, s):.3f})" for s in THESIS_LIKE
+                     if auc(d, s) is not None and auc(d, s) < auc(t, s) - margin]
+            w(f"\n- {default} against {thesis} on the five thesis-like sequences: " +
+              ("worse by more than the seed margin on " + ", ".join(worse) if worse
+               else f"nowhere worse by more than the seed margin ({margin:.3f})"))
+    w("")
 
 
 def main():
@@ -241,6 +312,9 @@ def main():
         w("")
 
     margin, seeds = seed_margin(rows)
+    targets(w, rows, margin)
+    if len(sys.argv) > 3:
+        robustness(w, sys.argv[3], margin)
     w("## Do the thesis' conclusions hold here?\n")
     w("Each claim checked on the mean AUC over all the sequences measured here. A swarm is "
       f"chaotic: the default swarm's mean AUC spans {margin:.3f} over {seeds} seeds (group `seeds`), "
