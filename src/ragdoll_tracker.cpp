@@ -17,8 +17,8 @@ cv::Point2d toCv(const Vec2& v) { return {v.x(), v.y()}; }
 }  // namespace
 
 bool needsReinit(const RagdollParams& a, const RagdollParams& b) {
-  return a.layout != b.layout || a.root != b.root || a.partner_swarm != b.partner_swarm || a.update != b.update ||
-         a.bank_capacity != b.bank_capacity ||
+  return a.layout != b.layout || a.root != b.root || a.partner_swarm != b.partner_swarm ||
+         a.update != b.update || a.bank_capacity != b.bank_capacity ||
          a.template_size != b.template_size || a.search_factor != b.search_factor ||
          a.layout_params.particle_fraction != b.layout_params.particle_fraction ||
          a.layout_params.min_variance != b.layout_params.min_variance ||
@@ -184,7 +184,7 @@ void RagdollTracker::weigh() {
     }
     body_.particles[i].inv_mass = 1.0 / std::max(1e-3, mass);
   }
-  if (rooted_ && body_.particles.size() > 1)  // its own mass, times the others' count
+  if (rooted_ && body_.particles.size() > 1)  // its own mass, times kRootWeight x the others' count
     body_.particles[0].inv_mass /= kRootWeight * double(body_.particles.size() - 1);
 }
 
