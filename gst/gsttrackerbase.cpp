@@ -375,85 +375,70 @@ gst_tracker_base_set_property (GObject * object, guint prop_id, const GValue * v
   GstTrackerBase *self = GST_TRACKER_BASE (object);
   Settings & s = priv (self)->settings;
 
-  switch (prop_id) {
-    case PROP_ROI:{
-      const gchar *text = g_value_get_string (value);
-      std::vector < cv::Rect2d > boxes;
-      if (!text || !*text) {
-        TRACKER_OBJECT_LOCK (self);
-        request_clear (self);
-        TRACKER_OBJECT_UNLOCK (self);
-      } else if (swarmtrack::parseRois (text, &boxes)) {
-        TRACKER_OBJECT_LOCK (self);
-        if (boxes.size () > s.max_targets)
-          boxes.resize (s.max_targets);
-        request_targets (self, boxes);
-        TRACKER_OBJECT_UNLOCK (self);
-      } else {
-        GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS,
-            ("Ignored roi \"%s\": expected \"x,y,w,h\" in pixels, with a positive width and "
-                "height, several separated by \";\". The targets are unchanged.", text),
-            (NULL));
-      }
-      break;
-    }
-    case PROP_DRAW:
+  if (prop_id == PROP_ROI) {     /* the one setting that may warn: not under the lock */
+    const gchar *text = g_value_get_string (value);
+    std::vector < cv::Rect2d > boxes;
+    if (!text || !*text) {
       TRACKER_OBJECT_LOCK (self);
-      s.draw = g_value_get_flags (value);
+      request_clear (self);
       TRACKER_OBJECT_UNLOCK (self);
+    } else if (swarmtrack::parseRois (text, &boxes)) {
+      TRACKER_OBJECT_LOCK (self);
+      if (boxes.size () > s.max_targets)
+        boxes.resize (s.max_targets);
+      request_targets (self, boxes);
+      TRACKER_OBJECT_UNLOCK (self);
+    } else {
+      GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS,
+          ("Ignored roi \"%s\": expected \"x,y,w,h\" in pixels, with a positive width and "
+              "height, several separated by \";\". The targets are unchanged.", text),
+          (NULL));
+    }
+    return;
+  }
+
+  TRACKER_OBJECT_LOCK (self);
+  switch (prop_id) {
+    case PROP_DRAW:
+      s.draw = g_value_get_flags (value);
       break;
     case PROP_POST_MESSAGES:
-      TRACKER_OBJECT_LOCK (self);
       s.post_messages = g_value_get_boolean (value);
-      TRACKER_OBJECT_UNLOCK (self);
       break;
     case PROP_MAX_TARGETS:
-      TRACKER_OBJECT_LOCK (self);
       s.max_targets = g_value_get_uint (value);
       if (s.targets.size () > s.max_targets) {
         s.targets.resize (s.max_targets);
         targets_changed (s);
       }
-      TRACKER_OBJECT_UNLOCK (self);
       break;
     case PROP_ROI_FROM:{
       const gchar *type = g_value_get_string (value);
-      TRACKER_OBJECT_LOCK (self);
       s.roi_from = type && *type ? g_quark_from_string (type) : 0;
-      TRACKER_OBJECT_UNLOCK (self);
       break;
     }
     case PROP_CORRECTION:
-      TRACKER_OBJECT_LOCK (self);
       s.correction = GstTrackerCorrection (g_value_get_enum (value));
-      TRACKER_OBJECT_UNLOCK (self);
       break;
     case PROP_LOST_TIMEOUT:
-      TRACKER_OBJECT_LOCK (self);
       s.lost_timeout = g_value_get_uint (value);
-      TRACKER_OBJECT_UNLOCK (self);
       break;
     case PROP_MOUSE_SELECT:
-      TRACKER_OBJECT_LOCK (self);
       s.mouse_select = g_value_get_boolean (value);
-      TRACKER_OBJECT_UNLOCK (self);
       break;
     case PROP_LOST_THRESHOLD:
-      TRACKER_OBJECT_LOCK (self);
       s.lost_threshold = g_value_get_double (value);
       s.params_dirty = true;
-      TRACKER_OBJECT_UNLOCK (self);
       break;
     case PROP_FOUND_THRESHOLD:
-      TRACKER_OBJECT_LOCK (self);
       s.found_threshold = g_value_get_double (value);
       s.params_dirty = true;
-      TRACKER_OBJECT_UNLOCK (self);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
       break;
   }
+  TRACKER_OBJECT_UNLOCK (self);
 }
 
 static void
@@ -715,6 +700,18 @@ track_structure (const gchar * name, GstBaseTransform * trans, GstBuffer * buf,
 
 }  // namespace
 
+/* Posts track `t` as an element message named after the element, or "<element>-<event>". */
+static void
+post_track (GstTrackerBase * self, GstBaseTransform * trans, GstBuffer * buf, const Track & t,
+    const gchar * event)
+{
+  gchar *name = event ? g_strdup_printf ("%s-%s", element_name (self), event)
+      : g_strdup (element_name (self));
+  gst_element_post_message (GST_ELEMENT (self),
+      gst_message_new_element (GST_OBJECT (self), track_structure (name, trans, buf, t)));
+  g_free (name);
+}
+
 static GstFlowReturn
 gst_tracker_base_transform_ip (GstBaseTransform * trans, GstBuffer * buf)
 {
@@ -855,14 +852,10 @@ gst_tracker_base_transform_ip (GstBaseTransform * trans, GstBuffer * buf)
   // Messages go out with no lock held.
   for (const Track & t:st.tracks) {
     if (post_messages)
-      gst_element_post_message (GST_ELEMENT (self),
-          gst_message_new_element (GST_OBJECT (self), track_structure (name, trans, buf, t)));
+      post_track (self, trans, buf, t, NULL);
     if (t.lost_changed) {
-      gchar *event = g_strdup_printf ("%s-%s", name, t.estimate.lost ? "lost" : "found");
       GST_INFO_OBJECT (self, "track %u %s", t.id, t.estimate.lost ? "lost" : "found again");
-      gst_element_post_message (GST_ELEMENT (self),
-          gst_message_new_element (GST_OBJECT (self), track_structure (event, trans, buf, t)));
-      g_free (event);
+      post_track (self, trans, buf, t, t.estimate.lost ? "lost" : "found");
     }
   }
   // Tracks lost too long end (and leave the user's targets, so they do not come back).
@@ -873,12 +866,8 @@ gst_tracker_base_transform_ip (GstBaseTransform * trans, GstBuffer * buf)
         ++it;
         continue;
       }
-      gchar *event = g_strdup_printf ("%s-ended", name);
       GST_INFO_OBJECT (self, "track %u ended: lost for %u frames", it->id, it->lost_for);
-      gst_element_post_message (GST_ELEMENT (self),
-          gst_message_new_element (GST_OBJECT (self), track_structure (event, trans, buf,
-                  *it)));
-      g_free (event);
+      post_track (self, trans, buf, *it, "ended");
       ended.push_back (it->id);
       it = st.tracks.erase (it);
     }
