@@ -149,7 +149,7 @@ void RagdollTracker::learn(size_t i, const cv::Mat& frame, const Match& best) {
 }
 
 // The root sees first; the others then start from where its motion carries them.
-void RagdollTracker::lead(const cv::Mat& frame) {
+void RagdollTracker::lead(const cv::Mat& frame, bool learn) {
   const Vec2 predicted = body_.particles[0].x;
   const Match best = see(0, frame, false);
   // A root that matches nothing like the object (it has left, or is hidden): it stays where
@@ -158,7 +158,7 @@ void RagdollTracker::lead(const cv::Mat& frame) {
     body_.particles[0].x = predicted;
     return;
   }
-  if (learning_) learn(0, frame, best);  // only views of what it believes is the object
+  if (learn) this->learn(0, frame, best);  // only views of what it believes is the object
   const Vec2 shift = body_.particles[0].x - predicted;
   for (size_t i = 1; i < body_.particles.size(); ++i) body_.particles[i].x += shift;
 }
@@ -213,12 +213,14 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
   // While the evidence is below the lost threshold the ragdoll waits where it is (no inertia,
   // no move, no scale change), so it does not wander off over the background.
   const bool doubtful = last_confidence_ < loss_.lost_threshold;
-  learning_ = !doubtful;  // nor does it learn views of whatever is there instead
+  // Nor does it learn views of whatever is there instead. (A member, not a local: the
+  // parallel body below then captures two words and std::function does not allocate.)
+  learning_ = !doubtful;
   if (doubtful)
     for (auto& p : body_.particles) p.x_prev = p.x;
   body_.integrate();  // forces: none; Verlet carries each particle's velocity on
   const int first = rooted_ && body_.particles.size() > 1 ? 1 : 0;
-  if (first) lead(frame);
+  if (first) lead(frame, learning_);
   // The visual processes are independent: one per particle, in parallel.
   cv::parallel_for_(cv::Range(first, int(body_.particles.size())), [&](const cv::Range& r) {
     for (int i = r.start; i < r.end; ++i) see(size_t(i), frame, learning_);
@@ -262,12 +264,10 @@ Estimate RagdollTracker::estimate() {
     quality += visuals_[i].first;
   }
   const double n = double(body_.particles.size());
-  centre /= n;
-  velocity /= n;
-  if (rooted_) {  // the root is the whole object: where it is, the object is
-    centre = body_.particles[0].x;
-    velocity = body_.particles[0].x - body_.particles[0].x_prev;
-  }
+  // The root is the whole object: where it is, the object is. Without one, the mean (6.2).
+  const BodyParticle& root = body_.particles[0];
+  centre = rooted_ ? root.x : Vec2(centre / n);
+  velocity = rooted_ ? Vec2(root.x - root.x_prev) : Vec2(velocity / n);
   double spread = 0.0;
   for (const auto& p : body_.particles) spread += (p.x - centre).squaredNorm();
   // The box keeps the first box's proportions, scaled as the links (5.5). Measured against

@@ -27,8 +27,9 @@ struct RagdollParams {
   int search_factor = 3;                    // search window side / template side
   bool adapt_scale = true;                  // 5.5: rest lengths follow uniform link strain
   // A compound ragdoll (7.3): particle 0 sees the whole object, is linked to every other
-  // particle, searches first, and its motion carries the others before they search. It weighs as much as kRootWeight times all the others and
-  // its place is the ragdoll's centre; the others give the scale and the shape.
+  // particle, searches first, and its motion carries the others before they search. It
+  // weighs 4 times all the others together and its place is the ragdoll's centre; the others
+  // give the scale and the shape.
   bool root = true;
   // A compound tracker (7.3): a tracking swarm (chapter 4) runs beside the ragdoll; when one
   // is clearly more confident than the other, it moves the other onto its target.
@@ -71,7 +72,7 @@ class RagdollTracker : public Tracker {
  private:
   Match see(size_t i, const cv::Mat& frame, bool learn);
   void learn(size_t i, const cv::Mat& frame, const Match& best);
-  void lead(const cv::Mat& frame);
+  void lead(const cv::Mat& frame, bool learn);
   void weigh();
   void adaptScale();
   Estimate estimate();
@@ -89,9 +90,9 @@ class RagdollTracker : public Tracker {
   int now_ = 0;
   bool initialised_ = false;
   bool rooted_ = false;  // particle 0 is a root (set at init)
-  double last_confidence_ = 1.0;
-  bool learning_ = true;  // views may be added this frame
-  ConfidenceScale root_confidence_;
+  double last_confidence_ = 1.0;     // below the lost threshold the ragdoll waits
+  bool learning_ = true;             // views may be added this frame
+  ConfidenceScale root_confidence_;  // the root's first view against its first frames
   ConfidenceScale confidence_;
   std::unique_ptr<SwarmTracker> swarm_;
 };
