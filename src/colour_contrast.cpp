@@ -27,17 +27,20 @@ void ColourContrast::build(const cv::Mat& frame, const cv::Rect& box, double rin
   cv::Mat object_mask(outer.size(), CV_8U, cv::Scalar(0));
   object_mask(inner - outer.tl()).setTo(255);
   const cv::Mat context_mask = 255 - object_mask;
-  object_ = histogram(frame(outer), object_mask, kBins);
-  context_ = histogram(frame(outer), context_mask, kBins);
+  const cv::Mat object = histogram(frame(outer), object_mask, kBins);
+  const cv::Mat context = histogram(frame(outer), context_mask, kBins);
+  // P(object | colour) per bin; 0.5 where neither has the colour.
+  const cv::Mat both = object + context;
+  cv::divide(object, both, ratio_);
+  ratio_.setTo(0.5, both == 0);
 }
 
 double ColourContrast::objectness(const cv::Vec3b& c) const {
-  if (object_.empty()) return 0.5;
+  if (ratio_.empty()) return 0.5;
   constexpr int shift = 8 - 3;  // 256 / kBins = 32 = 2^5
   static_assert(256 >> shift == kBins);
   const int i[] = {c[0] >> shift, c[1] >> shift, c[2] >> shift};
-  const float o = object_.at<float>(i), b = context_.at<float>(i);
-  return o + b > 0 ? o / (o + b) : 0.5;
+  return ratio_.at<float>(i);
 }
 
 }  // namespace swarmtrack

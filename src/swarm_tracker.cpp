@@ -25,7 +25,8 @@ void AttractionTable::setBandwidth(double delta) {
 bool needsReinit(const SwarmParams& a, const SwarmParams& b) {
   return a.particles != b.particles || a.scent != b.scent ||
          a.scent_list_size != b.scent_list_size || a.weighting != b.weighting ||
-         a.seed != b.seed || a.min_objectness != b.min_objectness || a.window != b.window || a.wave_min_step != b.wave_min_step ||
+         a.seed != b.seed || a.min_objectness != b.min_objectness || a.window != b.window ||
+         a.wave_min_step != b.wave_min_step ||
          a.wave_max_step != b.wave_max_step || (a.intensity != b.intensity);
 }
 

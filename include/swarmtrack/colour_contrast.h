@@ -16,7 +16,7 @@ class ColourContrast {
 
  private:
   static constexpr int kBins = 8;  // per channel: coarse, so small boxes fill their bins
-  cv::Mat object_, context_;        // normalised 3-D histograms
+  cv::Mat ratio_;                   // P(object | colour), a 3-D table of bins
 };
 
 }  // namespace swarmtrack
