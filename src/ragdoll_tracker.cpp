@@ -232,10 +232,7 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
     adaptScale();
   }
   body_.relax(params_.iterations);
-  for (auto& p : body_.particles) {
-    p.x.x() = std::clamp(p.x.x(), 0.0, frame_size_.width - 1.0);
-    p.x.y() = std::clamp(p.x.y(), 0.0, frame_size_.height - 1.0);
-  }
+  keepInside();
   Estimate e = estimate();
   if (swarm_) {  // whichever of the two is clearly surer puts the other back on the target
     const Estimate s = swarm_->update(frame);
@@ -245,6 +242,7 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
         p.x += d;
         p.x_prev = p.x;
       }
+      keepInside();  // the move may carry some particles past the edge
       e.centre = s.centre;
       e.box = boxAt(s.centre);
     } else if (e.confidence > s.confidence + kPartnerMargin) {
@@ -282,6 +280,10 @@ Estimate RagdollTracker::estimate() {
   e.lost = loss_.update(e.confidence);
   last_confidence_ = e.confidence;
   return e;
+}
+
+void RagdollTracker::keepInside() {
+  for (auto& p : body_.particles) clampToFrame(p.x, frame_size_.width, frame_size_.height);
 }
 
 cv::Rect2d RagdollTracker::boxAt(cv::Point2d centre) const {

@@ -314,8 +314,7 @@ Estimate SwarmTracker::update(const cv::Mat& frame) {
     if (speed > max_speed) v *= max_speed / speed;
     p.v = v;
     p.x += v;
-    p.x.x() = std::clamp(p.x.x(), 0.0, frame_size_.width - 1.0);
-    p.x.y() = std::clamp(p.x.y(), 0.0, frame_size_.height - 1.0);
+    clampToFrame(p.x, frame_size_.width, frame_size_.height);
     if (params_.tiredness)
       p.tiredness = speed > n * kTiringJump ? std::min(1.0, p.tiredness + kTiring)
                                             : std::max(0.0, p.tiredness - kRecovery);
@@ -353,7 +352,10 @@ Estimate SwarmTracker::estimate() {
 }
 
 void SwarmTracker::shift(const Vec2& d) {
-  for (Particle& p : swarm_) p.x += d;
+  for (Particle& p : swarm_) {
+    p.x += d;
+    clampToFrame(p.x, frame_size_.width, frame_size_.height);
+  }
 }
 
 void SwarmTracker::particles(std::vector<ParticleSample>& out) const {

@@ -375,6 +375,38 @@ TEST(RagdollTracker, PartnerSwarmBringsItAlong) {
   EXPECT_LT(run(false), 20) << "the test must need the swarm";
 }
 
+// When the swarm moves the ragdoll near the frame's edge, no particle is left outside it.
+TEST(RagdollTracker, PartnerMovesKeepParticlesInside) {
+  // Colours the swarm can tell apart: reddish object, greenish background.
+  const cv::Mat background = texture({200, 150}, 31).mul(cv::Scalar(0.6, 1.0, 0.3));
+  const cv::Mat object = texture({40, 40}, 32).mul(cv::Scalar(0.3, 0.3, 1.0));
+  RagdollParams p;
+  p.search_factor = 1;  // blind: only the swarm moves it
+  RagdollTracker t(p);
+  cv::Mat f;
+  int moved_near_edge = 0;
+  for (int i = 0; i < 40; ++i) {
+    background.copyTo(f);
+    const int x = std::max(-25, 60 - 3 * i);  // runs partly out of the picture, stays there
+    const cv::Rect drawn = cv::Rect(x, 50, 40, 40) & cv::Rect(0, 0, f.cols, f.rows);
+    object(drawn - cv::Point(x, 50)).copyTo(f(drawn));
+    if (i == 0) {
+      t.init(f, cv::Rect2d(60, 50, 40, 40));
+      continue;
+    }
+    const double before = t.body().particles[0].x.x();
+    t.update(f);
+    moved_near_edge += before - t.body().particles[0].x.x() > 2.0 && x < 0;
+    for (const auto& q : t.body().particles) {
+      ASSERT_GE(q.x.x(), 0.0) << "frame " << i;
+      ASSERT_GE(q.x.y(), 0.0) << "frame " << i;
+      ASSERT_LE(q.x.x(), f.cols - 1.0) << "frame " << i;
+      ASSERT_LE(q.x.y(), f.rows - 1.0) << "frame " << i;
+    }
+  }
+  EXPECT_GT(moved_near_edge, 0) << "the swarm must have moved it near the edge";
+}
+
 // The end-to-end criterion: a deforming object, partly occluded for a while; the centre stays
 // inside it and the ragdoll gets its shape back afterwards.
 class RagdollEndToEnd : public ::testing::TestWithParam<Layout> {};

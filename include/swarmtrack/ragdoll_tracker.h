@@ -76,6 +76,7 @@ class RagdollTracker : public Tracker {
   void weigh();
   void adaptScale();
   Estimate estimate();
+  void keepInside();  // every particle inside the frame
   // The first box's proportions at the ragdoll's scale, centred there (inside the frame).
   cv::Rect2d boxAt(cv::Point2d centre) const;
 

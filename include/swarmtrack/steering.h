@@ -3,12 +3,19 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 namespace swarmtrack {
 
 using Vec2 = Eigen::Vector2d;
+
+// Keeps a position on the pixels of a width x height frame.
+inline void clampToFrame(Vec2& x, int width, int height) {
+  x.x() = std::clamp(x.x(), 0.0, width - 1.0);
+  x.y() = std::clamp(x.y(), 0.0, height - 1.0);
+}
 
 struct HuntResult {
   Vec2 vector = Vec2::Zero();  // V1, equation 4.3
