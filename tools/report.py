@@ -226,6 +226,17 @@ def robustness(w, path, margin):
             w(f"\n- {default} against {thesis} on the five thesis-like sequences: " +
               ("worse by more than the seed margin on " + ", ".join(worse) if worse
                else f"nowhere worse by more than the seed margin ({margin:.3f})"))
+    # Issue 8's ragdoll targets again, where one start's luck counts less.
+    mean_auc = lambda c: mean(x["auc"] for (k, s), v in per.items() if k == c for x in v)
+    if "ragdolltrack (default)" in labels:
+        d = labels.index("ragdolltrack (default)")
+        for other in ("Boosting", "MIL", "CSRT"):
+            if other in labels:
+                a, b = mean_auc(d), mean_auc(labels.index(other))
+                verdict = ("above" if a > b + margin else "below" if a < b - margin
+                           else "within the seed margin of")
+                w(f"- ragdolltrack (default) {verdict} {other} over three starts: "
+                  f"{a:.3f} vs {b:.3f}")
     w("")
 
 
