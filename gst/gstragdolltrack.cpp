@@ -64,6 +64,10 @@ static const NumericProperty numeric[] = {
       SWARMTRACK_FIELD (RagdollParams, layout_params.min_variance)},
   {"max-particles", "Maximum particles", "At most this many particles", 1, 5000, true,
       SWARMTRACK_FIELD (RagdollParams, layout_params.max_particles)},
+  {"distractors", "Distractors",
+      "Look-alikes the root remembers (what came second to its match); it prefers places "
+      "unlike them (0: it searches by likeness to its views alone)", 0, 16, true,
+      SWARMTRACK_FIELD (RagdollParams, distractors)},
 };
 
 static gboolean

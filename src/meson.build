@@ -5,6 +5,7 @@ core_sources = files(
   'layout.cpp',
   'noise_wave.cpp',
   'patch_matcher.cpp',
+  'distractors.cpp',
   'square_sampler.cpp',
   'pheromone_map.cpp',
   'ragdoll.cpp',

@@ -40,11 +40,13 @@ void SearchWindow::extract(const cv::Mat& frame, cv::Point2d centre, double side
   scale = double(square.width) / size;
 }
 
-void twoBestMinima(const cv::Mat& surface, cv::Point* at, double* m1, double* m2, int exclusion) {
+void twoBestMinima(const cv::Mat& surface, cv::Point* at, double* m1, double* m2, int exclusion,
+                   cv::Point* at2) {
   double lo, hi;
   cv::minMaxLoc(surface, &lo, &hi, at, nullptr);
   *m1 = lo;
   double second = hi;
+  if (at2) *at2 = cv::Point(-1, -1);
   for (int y = 0; y < surface.rows; ++y)
     for (int x = 0; x < surface.cols; ++x) {
       if (std::abs(x - at->x) <= exclusion && std::abs(y - at->y) <= exclusion) continue;
@@ -60,7 +62,10 @@ void twoBestMinima(const cv::Mat& surface, cv::Point* at, double* m1, double* m2
             break;
           }
         }
-      if (local) second = v;
+      if (local) {
+        second = v;
+        if (at2) *at2 = cv::Point(x, y);
+      }
     }
   *m2 = second;
 }
@@ -92,8 +97,11 @@ void ssdSurface(const cv::Mat& image, const cv::Mat& templ, cv::Mat& surface) {
 Match matchTemplate(const SearchWindow& window, const cv::Mat& view, cv::Mat& surface) {
   ssdSurface(window.pixels, view, surface);
   Match m;
-  cv::Point at;
-  twoBestMinima(surface, &at, &m.m1, &m.m2);
+  cv::Point at, at2;
+  twoBestMinima(surface, &at, &m.m1, &m.m2, 2, &at2);
+  if (at2.x >= 0)
+    m.at2 = window.origin + window.scale * cv::Point2d(at2.x + view.cols / 2.0,
+                                                       at2.y + view.rows / 2.0);
   double dx = 0, dy = 0;
   if (at.x > 0 && at.x + 1 < surface.cols)
     dx = parabola(surface.at<float>(at.y, at.x - 1), m.m1, surface.at<float>(at.y, at.x + 1));

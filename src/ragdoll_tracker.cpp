@@ -19,6 +19,7 @@ cv::Point2d toCv(const Vec2& v) { return {v.x(), v.y()}; }
 bool needsReinit(const RagdollParams& a, const RagdollParams& b) {
   return a.layout != b.layout || a.root != b.root || a.partner_swarm != b.partner_swarm ||
          a.update != b.update || a.bank_capacity != b.bank_capacity ||
+         a.distractors != b.distractors ||
          a.template_size != b.template_size || a.search_factor != b.search_factor ||
          a.layout_params.particle_fraction != b.layout_params.particle_fraction ||
          a.layout_params.min_variance != b.layout_params.min_variance ||
@@ -32,6 +33,7 @@ void RagdollTracker::setParams(const RagdollParams& params) {
   params_.template_size = std::max(3, params_.template_size | 1);
   params_.search_factor = std::max(1, params_.search_factor);
   params_.iterations = std::max(0, params_.iterations);
+  params_.distractors = std::max(0, params_.distractors);
 }
 
 void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
@@ -73,6 +75,9 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
                      params_.search_factor);
     const Match m = matchTemplate(v.window, v.bank.views()[0].pixels, v.surface);
     v.rule.reset(m.m1, m.m2);
+    static const int part_distractors = getenv("SWT_PD") ? atoi(getenv("SWT_PD")) : 0;
+    v.distractors = Distractors(rooted_ && i == 0 ? params_.distractors : part_distractors);
+    v.distractors.add(frame, m, v.side, params_.template_size, v.window.sampler);
   }
   for (const auto& [a, b] : layout.links)
     body_.links.push_back({a, b, (body_.particles[b].x - body_.particles[a].x).norm()});
@@ -117,19 +122,10 @@ Match RagdollTracker::see(size_t i, const cv::Mat& frame, bool learn) {
   BodyParticle& p = body_.particles[i];
   const double side = v.side * scale_;
   v.window.extract(frame, toCv(p.x), side, params_.template_size, params_.search_factor);
-  const auto& views = v.bank.views();
-  Match best;
   size_t best_index = 0;
   double worst_m1 = -1.0;
-  for (size_t k = 0; k < views.size(); ++k) {
-    const Match m = matchTemplate(v.window, views[k].pixels, v.surface);
-    if (k == 0 || m.m1 < best.m1) {
-      best = m;
-      best_index = k;
-    }
-    if (k == 0) v.first = matchQuality(m.m1);
-    worst_m1 = std::max(worst_m1, m.m1);
-  }
+  const Match best = matchViews(v, &best_index, &worst_m1);
+  const auto& views = v.bank.views();
   v.bank.use(best_index, now_);
   v.quality = matchQuality(best.m1);
   v.worst = matchQuality(worst_m1);
@@ -139,10 +135,40 @@ Match RagdollTracker::see(size_t i, const cv::Mat& frame, bool learn) {
   return best;
 }
 
+// The best place in the particle's window for its views, and which view matched there.
+Match RagdollTracker::matchViews(Visual& v, size_t* best_index, double* worst_m1) {
+  const auto& views = v.bank.views();
+  if (v.distractors.empty()) {  // each view's own best place; the best of those
+    Match best;
+    for (size_t k = 0; k < views.size(); ++k) {
+      const Match m = matchTemplate(v.window, views[k].pixels, v.surface);
+      if (k == 0 || m.m1 < best.m1) {
+        best = m;
+        *best_index = k;
+      }
+      if (k == 0) v.first = matchQuality(m.m1);
+      *worst_m1 = std::max(*worst_m1, m.m1);
+    }
+    return best;
+  }
+  v.surfaces.resize(views.size());
+  for (size_t k = 0; k < views.size(); ++k) {
+    ssdSurface(v.window.pixels, views[k].pixels, v.surfaces[k]);
+    if (k == 0) {  // the oldest view's best anywhere in the window, as without distractors
+      double lo;
+      cv::minMaxLoc(v.surfaces[0], &lo);
+      v.first = matchQuality(std::max(0.0, lo));
+    }
+  }
+  return v.distractors.search(v.window, v.surfaces, views[0].pixels.size(), best_index, worst_m1);
+}
+
 // Context-based updating of particle i's bank from its best match this frame.
 void RagdollTracker::learn(size_t i, const cv::Mat& frame, const Match& best) {
   Visual& v = visuals_[i];
   if (v.bank.policy() == UpdatePolicy::None || !v.rule.shouldUpdate(best.m1, best.m2)) return;
+  // A look-alike came close (or the match got worse): remember what came second, too.
+  v.distractors.add(frame, best, v.side * scale_, params_.template_size, v.window.sampler);
   samplePatch(frame, best.at, v.side * scale_, params_.template_size, v.patch, v.window.sampler);
   v.bank.add(v.patch, now_);
   v.rule.reset(best.m1, best.m2);

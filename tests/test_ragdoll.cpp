@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "swarmtrack/distractors.h"
 #include "swarmtrack/layout.h"
 #include "swarmtrack/patch_matcher.h"
 #include "swarmtrack/ragdoll.h"
@@ -353,6 +354,80 @@ TEST(RagdollTracker, RootLeadsThePartsThroughJumps) {
 // The partner swarm: a ragdoll that cannot search (its windows are its patches) sees the
 // object slide off its particles; the swarm follows it and, being the surer of the two,
 // brings the ragdoll along. Without the swarm the ragdoll stays behind.
+TEST(Distractors, ARememberedLookAlikeLosesToTheObject) {
+  // A window with the object, seen darker than its view, and a look-alike that happens to be
+  // nearer the view: brighter, but otherwise the object itself.
+  const cv::Mat view = texture({11, 11}, 31);
+  cv::Mat window = texture({33, 33}, 32);
+  cv::Mat object = view - cv::Scalar::all(30), alike = view + cv::Scalar::all(20);
+  object.copyTo(window(cv::Rect(3, 4, 11, 11)));
+  alike.copyTo(window(cv::Rect(19, 18, 11, 11)));
+  SearchWindow w;
+  w.pixels = window;
+  cv::Mat surface;
+  const Match plain = matchTemplate(w, view, surface);
+  EXPECT_NEAR(plain.at.x, 24.5, 0.6) << "by likeness alone the look-alike wins";
+  EXPECT_NEAR(plain.at.y, 23.5, 0.6);
+
+  Distractors none(0), remembered(4);
+  SquareSampler sampler;
+  Match met;
+  met.at2 = {24.5, 23.5};  // where it came second once
+  none.add(window, met, 11, 11, sampler);
+  remembered.add(window, met, 11, 11, sampler);
+  EXPECT_TRUE(none.empty()) << "no memory without capacity";
+  ASSERT_EQ(remembered.size(), 1u);
+  size_t view_index = 9;
+  double worst = 0;
+  const Match m = remembered.search(w, {surface}, view.size(), &view_index, &worst);
+  EXPECT_NEAR(m.at.x, 8.5, 1e-9) << "against the look-alike it met, the object wins";
+  EXPECT_NEAR(m.at.y, 9.5, 1e-9);
+  EXPECT_EQ(view_index, 0u);
+  EXPECT_NEAR(m.m1, 900.0, 50.0) << "m1 is still the likeness to the view (30 levels off)";
+  EXPECT_DOUBLE_EQ(worst, m.m1);
+  EXPECT_GE(m.at2.x, 0.0) << "and the look-alike came second";
+  for (int k = 0; k < 6; ++k) remembered.add(window, met, 11, 11, sampler);
+  EXPECT_EQ(remembered.size(), 4u) << "the oldest are replaced when full";
+}
+
+TEST(RagdollTracker, RootIsNotFooledByALookAlikeItMet) {
+  // A look-alike (the object, brighter) stands beside the object from the first frame; then
+  // the object darkens, and by likeness alone the look-alike is nearer its first view.
+  // Coarse textures: the root sees a 40-pixel object through an 11-pixel template.
+  auto coarse = [](cv::Size size, cv::Size cells, unsigned seed) {
+    cv::Mat small(cells, CV_8UC3), big;
+    cv::RNG(seed).fill(small, cv::RNG::UNIFORM, 30, 225);
+    cv::resize(small, big, size, 0, 0, cv::INTER_LINEAR);
+    return big;
+  };
+  const cv::Mat background = coarse({320, 240}, {64, 48}, 41), object = coarse({40, 40}, {8, 8}, 42);
+  const cv::Rect box(140, 100, 40, 40), beside(180, 100, 40, 40);
+  auto frame = [&](int t, cv::Mat& f) {
+    background.copyTo(f);
+    cv::Mat seen = t == 0 ? object.clone() : cv::Mat(object - cv::Scalar::all(30));
+    seen.copyTo(f(box));
+    cv::Mat(object + cv::Scalar::all(20)).copyTo(f(beside));
+  };
+  auto run = [&](int distractors) {
+    RagdollParams p;
+    p.layout = Layout::DelaunayGrid;
+    p.partner_swarm = false;
+    p.distractors = distractors;
+    RagdollTracker t(p);
+    cv::Mat f;
+    frame(0, f);
+    t.init(f, box);
+    double error = 0.0;
+    for (int i = 1; i < 10; ++i) {
+      frame(i, f);
+      error = std::max(error, cv::norm(t.update(f).centre - cv::Point2d(160, 120)));
+    }
+    return error;
+  };
+  EXPECT_LT(run(4), 4.0) << "it remembered the look-alike and stays on the object";
+  EXPECT_GT(run(0), 30.0) << "the test must need the distractors";
+}
+
 TEST(RagdollTracker, PartnerSwarmBringsItAlong) {
   SyntheticScene scene({320, 240}, {40, 40}, 7);
   auto run = [&](bool partner) {

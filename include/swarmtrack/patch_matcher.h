@@ -29,12 +29,13 @@ struct Match {
   cv::Point2d at;      // frame position of the matched template's centre
   double m1 = 0.0;     // global minimum (mean squared difference per channel value)
   double m2 = 0.0;     // second-best local minimum (context), or the surface maximum
+  cv::Point2d at2{-1, -1};  // frame position of that second minimum (x < 0: none)
 };
 
 // Two best minima of an SSD surface: the global one (with its location) and the best other
 // local minimum farther than `exclusion` pixels from it.
 void twoBestMinima(const cv::Mat& surface, cv::Point* at, double* m1, double* m2,
-                   int exclusion = 2);
+                   int exclusion = 2, cv::Point* at2 = nullptr);
 
 // The SSD of `templ` at every position of `image` (both 8-bit, continuous, same channels),
 // divided by the template's values: what cv::matchTemplate(TM_SQDIFF) gives, computed

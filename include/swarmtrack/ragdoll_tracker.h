@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "swarmtrack/distractors.h"
 #include "swarmtrack/layout.h"
 #include "swarmtrack/patch_matcher.h"
 #include "swarmtrack/ragdoll.h"
@@ -34,6 +35,9 @@ struct RagdollParams {
   // A compound tracker (7.3): a tracking swarm (chapter 4) runs beside the ragdoll; when one
   // is clearly more confident than the other, it moves the other onto its target.
   bool partner_swarm = true;
+  // Look-alikes the root remembers and searches against (7.3, features chosen against the
+  // context): 0 searches by likeness to its views alone, as in chapter 5.
+  int distractors = 4;
   LayoutParams layout_params;
 };
 
@@ -64,14 +68,17 @@ class RagdollTracker : public Tracker {
     double worst = 1.0;     // matching quality of the worst view
     double first = 1.0;     // matching quality of the oldest view (the canonic one)
     double usefulness = 0;  // utility of the best view
+    Distractors distractors;
     SearchWindow window;    // scratch, reused every frame
     cv::Mat surface, patch;
+    std::vector<cv::Mat> surfaces;  // one per view, when searching against distractors
   };
   const std::vector<Visual>& visuals() const { return visuals_; }
 
  private:
   Match see(size_t i, const cv::Mat& frame, bool learn);
   void learn(size_t i, const cv::Mat& frame, const Match& best);
+  Match matchViews(Visual& v, size_t* best_index, double* worst_m1);
   void lead(const cv::Mat& frame, bool learn);
   void weigh();
   void adaptScale();

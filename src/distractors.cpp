@@ -1,0 +1,72 @@
+#include "swarmtrack/distractors.h"
+
+#include <algorithm>
+
+namespace swarmtrack {
+
+namespace {
+// How much a distractor's likeness counts against a place. Mean AUC over 3 starts of the 12
+// development sequences with 4 distractors: weights 0.5, 1, 2, 3, 4, 5, 6, 8 gave 0.424,
+// 0.425, 0.436, 0.446, 0.448, 0.433, 0.435, 0.422; without distractors 0.404.
+constexpr float kDistractorWeight = 4.0f;
+// An SSD of this much (10 levels RMS) in the denominator keeps flat places comparable.
+constexpr float kFloor = 100.0f;
+
+// Per-position minimum of `surfaces` into `out`.
+void nearestOf(const std::vector<cv::Mat>& surfaces, cv::Mat& out) {
+  surfaces[0].copyTo(out);
+  for (size_t k = 1; k < surfaces.size(); ++k) cv::min(out, surfaces[k], out);
+}
+}  // namespace
+
+void Distractors::add(const cv::Mat& frame, const Match& m, double side, int size,
+                      SquareSampler& sampler) {
+  if (capacity_ == 0 || m.at2.x < 0) return;
+  if (patches_.size() < size_t(capacity_)) {
+    patches_.emplace_back();
+    samplePatch(frame, m.at2, side, size, patches_.back(), sampler);
+    return;
+  }
+  samplePatch(frame, m.at2, side, size, patches_[oldest_], sampler);
+  oldest_ = (oldest_ + 1) % patches_.size();
+}
+
+Match Distractors::search(const SearchWindow& window, const std::vector<cv::Mat>& view_surfaces,
+                          cv::Size templ, size_t* view, double* worst) {
+  CV_Assert(!view_surfaces.empty() && !patches_.empty());
+  nearestOf(view_surfaces, nearest_);
+  for (size_t k = 0; k < patches_.size(); ++k) {
+    ssdSurface(window.pixels, patches_[k], k ? scratch_ : distractor_);
+    if (k) cv::min(distractor_, scratch_, distractor_);
+  }
+  relative_.create(nearest_.size(), CV_32F);
+  for (int y = 0; y < nearest_.rows; ++y) {
+    const float* near = nearest_.ptr<float>(y);
+    const float* far = distractor_.ptr<float>(y);
+    float* out = relative_.ptr<float>(y);
+    for (int x = 0; x < nearest_.cols; ++x)
+      out[x] = near[x] / (near[x] + kFloor + kDistractorWeight * far[x]);
+  }
+  cv::Point at, at2;
+  double r1, r2;
+  twoBestMinima(relative_, &at, &r1, &r2, 2, &at2);
+  const auto centre = [&](cv::Point q) {
+    return window.origin + window.scale * cv::Point2d(q.x + templ.width / 2.0,
+                                                      q.y + templ.height / 2.0);
+  };
+  Match m;
+  m.at = centre(at);
+  m.m1 = std::max(0.0f, nearest_.at<float>(at));
+  m.m2 = at2.x >= 0 ? nearest_.at<float>(at2) : m.m1;
+  if (at2.x >= 0) m.at2 = centre(at2);
+  *view = 0;
+  *worst = view_surfaces[0].at<float>(at);
+  for (size_t k = 1; k < view_surfaces.size(); ++k) {
+    const double d = view_surfaces[k].at<float>(at);
+    if (d < view_surfaces[*view].at<float>(at)) *view = k;
+    *worst = std::max(*worst, d);
+  }
+  return m;
+}
+
+}  // namespace swarmtrack
