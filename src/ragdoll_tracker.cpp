@@ -75,8 +75,8 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
                      params_.search_factor);
     const Match m = matchTemplate(v.window, v.bank.views()[0].pixels, v.surface);
     v.rule.reset(m.m1, m.m2);
-    static const int part_distractors = getenv("SWT_PD") ? atoi(getenv("SWT_PD")) : 0;
-    v.distractors = Distractors(rooted_ && i == 0 ? params_.distractors : part_distractors);
+    // Only the root: on every particle (2 or 4 each) it cost twice as much and tracked worse.
+    v.distractors = Distractors(rooted_ && i == 0 ? params_.distractors : 0);
     v.distractors.add(frame, m, v.side, params_.template_size, v.window.sampler);
   }
   for (const auto& [a, b] : layout.links)
