@@ -13,7 +13,8 @@ namespace swarmtrack {
 
 class Distractors {
  public:
-  explicit Distractors(int capacity = 0) : capacity_(std::max(0, capacity)) {}
+  Distractors() = default;
+  explicit Distractors(int capacity) : capacity_(std::max(0, capacity)) {}
   bool empty() const { return patches_.empty(); }
   size_t size() const { return patches_.size(); }
   // Remembers the patch of side `side` at the match's second place, if it has one; when full
@@ -27,7 +28,7 @@ class Distractors {
                cv::Size templ, size_t* view, double* worst);
 
  private:
-  int capacity_;
+  int capacity_ = 0;
   size_t oldest_ = 0;
   std::vector<cv::Mat> patches_;
   cv::Mat nearest_, scratch_, distractor_, relative_;  // surfaces, reused every frame
