@@ -179,8 +179,9 @@ def targets(w, rows, margin):
     w(f'| swarmtrack at MOSSE\'s cost or less | {swarm["ms"]:.3f} vs {mosse["ms"]:.3f} ms/frame '
       f'({swarm["ms"] / mosse["ms"]:.2f}x) | {yes(swarm["ms"] <= mosse["ms"])} |')
     for other in (boosting, mil):
+        close = abs(rag["auc"] - other["auc"]) <= margin
         w(f'| ragdolltrack above {other["label"]} | {rag["auc"]:.3f} vs {other["auc"]:.3f} | '
-          f'{yes(rag["auc"] > other["auc"])} |')
+          f'{yes(rag["auc"] > other["auc"])}{" (within the seed margin)" if close else ""} |')
     w(f'| ragdolltrack closing on CSRT | {rag["auc"]:.3f} vs {csrt["auc"]:.3f} | – |')
     w(f'| ragdolltrack at a tenth of CSRT\'s cost or less | {rag["ms"]:.3f} vs {csrt["ms"]:.3f} '
       f'ms/frame ({rag["ms"] / csrt["ms"]:.3f}x) | {yes(rag["ms"] <= csrt["ms"] / 10)} |')
