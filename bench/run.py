@@ -45,11 +45,20 @@ def bench(tracker, width=640, height=480, target=64, frames=120, threads=0, targ
     return r
 
 
-def repeated(fn, n):
-    runs = [fn() for _ in range(n)]
+def summarised(runs):
     ms = sorted(r["median_ms"] for r in runs)
     return {"ms": statistics.median(ms), "min": ms[0], "max": ms[-1],
             "rss": max(r["rss_mib"] for r in runs)}
+
+
+def interleaved(jobs, n):
+    """Runs every job of {key: fn} once per round, n rounds, so that a burst of load on this
+    shared machine hits one round of every configuration instead of all repeats of one."""
+    runs = {k: [] for k in jobs}
+    for _ in range(n):
+        for k, fn in jobs.items():
+            runs[k].append(fn())
+    return {k: summarised(v) for k, v in runs.items()}
 
 
 def spread(x):
@@ -116,10 +125,8 @@ def main():
     sizes = [(320, 240), (640, 480), (1280, 720), (1920, 1080), (3840, 2160)]
     if a.quick:
         sizes = [(640, 480), (3840, 2160)]
-    res = {}
-    for wd, ht in sizes:
-        for t in OURS + ANCHORS:
-            res[(t, wd)] = repeated(lambda: bench(t, wd, ht, frames=80 if wd > 2000 else 120), a.repeat)
+    res = interleaved({(t, wd): (lambda t=t, wd=wd, ht=ht: bench(t, wd, ht, frames=80 if wd > 2000 else 120))
+                       for wd, ht in sizes for t in OURS + ANCHORS}, a.repeat)
     w("## Frame size (64×64 target, I420 frames)\n")
     w("| tracker | " + " | ".join(f"{wd}×{ht}" for wd, ht in sizes) + " | 4K / 640×480 | peak MiB at 4K |")
     w("|---|" + "---|" * (len(sizes) + 2))
@@ -139,9 +146,10 @@ def main():
     # 3. Particle counts (640x480, 240x240 target so the ragdoll grids reach 400).
     swarm_n = [50, 150, 500, 1500, 5000] if not a.quick else [50, 500]
     rag_n = [10, 25, 50, 100, 200, 400] if not a.quick else [10, 100]
-    sw = {n: repeated(lambda: bench(f"swarmtrack particles={n}", target=240), a.repeat) for n in swarm_n}
-    rg = {n: repeated(lambda: bench(f"ragdolltrack layout=delaunay-grid particle-size=0.05 max-particles={n}",
-                                    target=240), a.repeat) for n in rag_n}
+    sw = interleaved({n: (lambda n=n: bench(f"swarmtrack particles={n}", target=240)) for n in swarm_n},
+                     a.repeat)
+    rg = interleaved({n: (lambda n=n: bench(f"ragdolltrack layout=delaunay-grid particle-size=0.05 "
+                                            f"max-particles={n}", target=240)) for n in rag_n}, a.repeat)
     w("## Particle count (640×480, 240×240 target)\n")
     w("| swarmtrack particles | " + " | ".join(map(str, swarm_n)) + " |")
     w("|---|" + "---|" * len(swarm_n))
@@ -163,8 +171,10 @@ def main():
 
     # 3b. Targets: one element tracking several (cvtracker follows one box per element).
     target_n = [1, 4, 16] if a.quick else [1, 2, 4, 8, 16]
-    tg = {(t, n): repeated(lambda: bench(t, targets=n), a.repeat) for t in OURS for n in target_n}
-    mosse1 = repeated(lambda: bench("cvtracker algorithm=MOSSE"), a.repeat)
+    jobs = {(t, n): (lambda t=t, n=n: bench(t, targets=n)) for t in OURS for n in target_n}
+    jobs["mosse"] = lambda: bench("cvtracker algorithm=MOSSE")
+    tg = interleaved(jobs, a.repeat)
+    mosse1 = tg["mosse"]
     w("## Targets per element (640×480, 64×64 boxes: the moving object and background patches)\n")
     w("| tracker | " + " | ".join(f"{n} target{'s' if n > 1 else ''}" for n in target_n) + " |")
     w("|---|" + "---|" * len(target_n))
@@ -185,8 +195,8 @@ def main():
 
     # 4. Threads.
     line = "ragdolltrack layout=delaunay-grid particle-size=0.05 max-particles=200"
-    one = repeated(lambda: bench(line, target=240, threads=1), a.repeat)
-    two = repeated(lambda: bench(line, target=240, threads=2), a.repeat)
+    threads = interleaved({j: (lambda j=j: bench(line, target=240, threads=j)) for j in (1, 2)}, a.repeat)
+    one, two = threads[1], threads[2]
     w("## Parallel matching (ragdolltrack, 200 particles)\n")
     w(f"1 thread {spread(one)} ms/frame, 2 threads {spread(two)} ms/frame: "
       f"**{one['ms'] / two['ms']:.2f}×** faster on two cores.\n")
