@@ -50,15 +50,11 @@ Match Distractors::search(const SearchWindow& window, const std::vector<cv::Mat>
   cv::Point at, at2;
   double r1, r2;
   twoBestMinima(relative_, &at, &r1, &r2, 2, &at2);
-  const auto centre = [&](cv::Point q) {
-    return window.origin + window.scale * cv::Point2d(q.x + templ.width / 2.0,
-                                                      q.y + templ.height / 2.0);
-  };
   Match m;
-  m.at = centre(at);
+  m.at = window.toFrame(at, templ);
   m.m1 = std::max(0.0f, nearest_.at<float>(at));
   m.m2 = at2.x >= 0 ? nearest_.at<float>(at2) : m.m1;
-  if (at2.x >= 0) m.at2 = centre(at2);
+  if (at2.x >= 0) m.at2 = window.toFrame(at2, templ);
   *view = 0;
   *worst = view_surfaces[0].at<float>(at);
   for (size_t k = 1; k < view_surfaces.size(); ++k) {

@@ -1,11 +1,11 @@
 core_sources = files(
   'camshift_tracker.cpp',
   'colour_contrast.cpp',
+  'distractors.cpp',
   'feature_maps.cpp',
   'layout.cpp',
   'noise_wave.cpp',
   'patch_matcher.cpp',
-  'distractors.cpp',
   'square_sampler.cpp',
   'pheromone_map.cpp',
   'ragdoll.cpp',

@@ -99,17 +99,13 @@ Match matchTemplate(const SearchWindow& window, const cv::Mat& view, cv::Mat& su
   Match m;
   cv::Point at, at2;
   twoBestMinima(surface, &at, &m.m1, &m.m2, 2, &at2);
-  if (at2.x >= 0)
-    m.at2 = window.origin + window.scale * cv::Point2d(at2.x + view.cols / 2.0,
-                                                       at2.y + view.rows / 2.0);
+  if (at2.x >= 0) m.at2 = window.toFrame(at2, view.size());
   double dx = 0, dy = 0;
   if (at.x > 0 && at.x + 1 < surface.cols)
     dx = parabola(surface.at<float>(at.y, at.x - 1), m.m1, surface.at<float>(at.y, at.x + 1));
   if (at.y > 0 && at.y + 1 < surface.rows)
     dy = parabola(surface.at<float>(at.y - 1, at.x), m.m1, surface.at<float>(at.y + 1, at.x));
-  // The template's centre, in window pixels, mapped back to the frame.
-  m.at = window.origin + window.scale * cv::Point2d(at.x + dx + view.cols / 2.0,
-                                                    at.y + dy + view.rows / 2.0);
+  m.at = window.toFrame(cv::Point2d(at.x + dx, at.y + dy), view.size());
   m.m1 = std::max(0.0, m.m1);
   return m;
 }

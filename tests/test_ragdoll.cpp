@@ -385,7 +385,9 @@ TEST(Distractors, ARememberedLookAlikeLosesToTheObject) {
   EXPECT_EQ(view_index, 0u);
   EXPECT_NEAR(m.m1, 900.0, 50.0) << "m1 is still the likeness to the view (30 levels off)";
   EXPECT_DOUBLE_EQ(worst, m.m1);
-  EXPECT_GE(m.at2.x, 0.0) << "and the look-alike came second";
+  // A second place for the context rule, and not the known look-alike: that one is marked.
+  ASSERT_GE(m.at2.x, 0.0);
+  EXPECT_GT(cv::norm(m.at2 - cv::Point2d(24.5, 23.5)), 2.0);
   for (int k = 0; k < 6; ++k) remembered.add(window, met, 11, 11, sampler);
   EXPECT_EQ(remembered.size(), 4u) << "the oldest are replaced when full";
 }

@@ -23,6 +23,11 @@ struct SearchWindow {
   // Fills the window around `centre` for patches of `side` pixels.
   void extract(const cv::Mat& frame, cv::Point2d centre, double side, int template_size,
                int factor);
+  // Frame position of the centre of a `templ`-sized patch whose top-left corner is at `q`
+  // (window pixels, sub-pixel allowed).
+  cv::Point2d toFrame(cv::Point2d q, cv::Size templ) const {
+    return origin + scale * cv::Point2d(q.x + templ.width / 2.0, q.y + templ.height / 2.0);
+  }
 };
 
 struct Match {
