@@ -68,6 +68,10 @@ static const NumericProperty numeric[] = {
       "Look-alikes the root remembers (what came second to its match); it prefers places "
       "unlike them (0: it searches by likeness to its views alone)", 0, 16, true,
       SWARMTRACK_FIELD (RagdollParams, distractors)},
+  {"colour-weight", "Colour weight",
+      "How much the root's choice of place weighs how object-like the colours there are "
+      "(against the ring around the first box) beside its templates (0: templates only)",
+      0.0, 1.0, false, SWARMTRACK_FIELD (RagdollParams, colour_weight)},
 };
 
 static gboolean

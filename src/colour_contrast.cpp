@@ -35,6 +35,27 @@ void ColourContrast::build(const cv::Mat& frame, const cv::Rect& box, double rin
   ratio_.setTo(0.5, both == 0);
 }
 
+void ColourContrast::patchObjectness(const cv::Mat& image, cv::Size patch, cv::Mat& out,
+                                     cv::Mat& pixels, cv::Mat& sums) const {
+  CV_Assert(image.type() == CV_8UC3 && patch.width <= image.cols && patch.height <= image.rows);
+  pixels.create(image.size(), CV_32F);
+  for (int y = 0; y < image.rows; ++y) {
+    const cv::Vec3b* in = image.ptr<cv::Vec3b>(y);
+    float* o = pixels.ptr<float>(y);
+    for (int x = 0; x < image.cols; ++x) o[x] = float(objectness(in[x]));
+  }
+  cv::integral(pixels, sums, CV_64F);  // sums(y, x): the sum above and left of (x, y)
+  out.create(image.rows - patch.height + 1, image.cols - patch.width + 1, CV_32F);
+  const double area = double(patch.area());
+  for (int y = 0; y < out.rows; ++y) {
+    const double* top = sums.ptr<double>(y);
+    const double* bottom = sums.ptr<double>(y + patch.height);
+    float* o = out.ptr<float>(y);
+    for (int x = 0; x < out.cols; ++x)
+      o[x] = float((bottom[x + patch.width] - bottom[x] - top[x + patch.width] + top[x]) / area);
+  }
+}
+
 double ColourContrast::objectness(const cv::Vec3b& c) const {
   if (ratio_.empty()) return 0.5;
   constexpr int shift = 8 - 3;  // 256 / kBins = 32 = 2^5

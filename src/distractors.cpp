@@ -32,20 +32,28 @@ void Distractors::add(const cv::Mat& frame, const Match& m, double side, int siz
 }
 
 Match Distractors::search(const SearchWindow& window, const std::vector<cv::Mat>& view_surfaces,
-                          cv::Size templ, size_t* view, double* worst) {
-  CV_Assert(!view_surfaces.empty() && !patches_.empty());
+                          cv::Size templ, size_t* view, double* worst, const cv::Mat* colour,
+                          double colour_weight) {
+  CV_Assert(!view_surfaces.empty());
   nearestOf(view_surfaces, nearest_);
   for (size_t k = 0; k < patches_.size(); ++k) {
     ssdSurface(window.pixels, patches_[k], k ? scratch_ : distractor_);
     if (k) cv::min(distractor_, scratch_, distractor_);
   }
   relative_.create(nearest_.size(), CV_32F);
+  const bool blend = colour && colour_weight > 0.0;
+  CV_Assert(!blend || colour->size() == nearest_.size());
+  const float a = blend ? float(colour_weight) : 0.0f;
   for (int y = 0; y < nearest_.rows; ++y) {
     const float* near = nearest_.ptr<float>(y);
-    const float* far = distractor_.ptr<float>(y);
+    const float* far = patches_.empty() ? nullptr : distractor_.ptr<float>(y);
+    const float* like = blend ? colour->ptr<float>(y) : nullptr;
     float* out = relative_.ptr<float>(y);
-    for (int x = 0; x < nearest_.cols; ++x)
-      out[x] = near[x] / (near[x] + kFloor + kDistractorWeight * far[x]);
+    for (int x = 0; x < nearest_.cols; ++x) {
+      const float unlike = far ? kDistractorWeight * far[x] : 0.0f;
+      out[x] = near[x] / (near[x] + kFloor + unlike);
+      if (like) out[x] = (1.0f - a) * out[x] + a * (1.0f - like[x]);
+    }
   }
   cv::Point at, at2;
   double r1, r2;

@@ -34,6 +34,7 @@ void RagdollTracker::setParams(const RagdollParams& params) {
   params_.search_factor = std::max(1, params_.search_factor);
   params_.iterations = std::max(0, params_.iterations);
   params_.distractors = std::max(0, params_.distractors);
+  params_.colour_weight = std::clamp(params_.colour_weight, 0.0, 1.0);
 }
 
 void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
@@ -50,6 +51,7 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   root_confidence_.reset();
 
   LayoutResult layout = makeLayout(frame, box, params_.layout, params_.layout_params);
+  colours_.build(frame, cv::Rect(box));
   rooted_ = params_.root;
   if (rooted_) {  // particle 0: the whole object, linked to every other one
     const cv::Point2f centre(float(box.x + box.width / 2), float(box.y + box.height / 2));
@@ -77,6 +79,7 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
     v.rule.reset(m.m1, m.m2);
     // Only the root: on every particle (2 or 4 each) it cost twice as much and tracked worse.
     v.distractors = Distractors(rooted_ && i == 0 ? params_.distractors : 0);
+    v.relative = rooted_ && i == 0;
     v.distractors.add(frame, m, v.side, params_.template_size, v.window.sampler);
   }
   for (const auto& [a, b] : layout.links)
@@ -138,7 +141,8 @@ Match RagdollTracker::see(size_t i, const cv::Mat& frame, bool learn) {
 // The best place in the particle's window for its views, and which view matched there.
 Match RagdollTracker::matchViews(Visual& v, size_t* best_index, double* worst_m1) {
   const auto& views = v.bank.views();
-  if (v.distractors.empty()) {  // each view's own best place; the best of those
+  const bool colour = params_.colour_weight > 0.0;
+  if (!v.relative || (v.distractors.empty() && !colour)) {  // each view's best; the best of those
     Match best;
     for (size_t k = 0; k < views.size(); ++k) {
       const Match m = matchTemplate(v.window, views[k].pixels, v.surface);
@@ -160,7 +164,11 @@ Match RagdollTracker::matchViews(Visual& v, size_t* best_index, double* worst_m1
       v.first = matchQuality(std::max(0.0, lo));
     }
   }
-  return v.distractors.search(v.window, v.surfaces, views[0].pixels.size(), best_index, worst_m1);
+  const cv::Size templ = views[0].pixels.size();
+  if (colour)
+    colours_.patchObjectness(v.window.pixels, templ, v.colour, v.colour_pixels, v.colour_sums);
+  return v.distractors.search(v.window, v.surfaces, templ, best_index, worst_m1,
+                              colour ? &v.colour : nullptr, params_.colour_weight);
 }
 
 // Context-based updating of particle i's bank from its best match this frame.

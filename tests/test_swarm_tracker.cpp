@@ -82,6 +82,25 @@ TEST(ColourContrast, ObjectOnlyContextOnlyAndShared) {
   EXPECT_DOUBLE_EQ(c.objectness({200, 0, 0}), 0.5);  // seen nowhere
 }
 
+// The mean objectness of every patch, laid out as a matching surface, equals the plain mean.
+TEST(ColourContrast, PatchObjectnessIsTheMeanOverEachPatch) {
+  cv::Mat img(60, 60, CV_8UC3);
+  cv::RNG(3).fill(img, cv::RNG::UNIFORM, 0, 256);
+  ColourContrast c;
+  c.build(img, cv::Rect(20, 20, 20, 20));
+  const cv::Mat window = img(cv::Rect(10, 12, 33, 31)).clone();
+  cv::Mat out, pixels, sums;
+  c.patchObjectness(window, {11, 7}, out, pixels, sums);
+  ASSERT_EQ(out.size(), cv::Size(23, 25));
+  for (int y = 0; y < out.rows; y += 3)
+    for (int x = 0; x < out.cols; x += 2) {
+      double sum = 0;
+      for (int j = 0; j < 7; ++j)
+        for (int i = 0; i < 11; ++i) sum += c.objectness(window.at<cv::Vec3b>(y + j, x + i));
+      EXPECT_NEAR(out.at<float>(y, x), sum / 77, 1e-5) << x << "," << y;
+    }
+}
+
 // With min-objectness, a particle born on a colour the surroundings share hunts a colour of
 // its window that only the object has; with 0 it keeps the prey under it.
 TEST(SwarmTracker, ParticlesHuntObjectLikeColours) {

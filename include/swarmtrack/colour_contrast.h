@@ -13,6 +13,11 @@ class ColourContrast {
   // P(object | colour) with equal priors: 1 only on the object, 0 only around it, 0.5 when
   // both have it as often (or neither has it).
   double objectness(const cv::Vec3b& colour) const;
+  // The mean objectness of every `patch`-sized part of `image` (8-bit BGR): `out` is laid out
+  // as a template-matching surface, (image - patch + 1) in size. `pixels` and `sums` are
+  // scratch, reused.
+  void patchObjectness(const cv::Mat& image, cv::Size patch, cv::Mat& out, cv::Mat& pixels,
+                       cv::Mat& sums) const;
 
  private:
   static constexpr int kBins = 8;  // per channel: coarse, so small boxes fill their bins

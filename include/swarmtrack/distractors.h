@@ -22,10 +22,15 @@ class Distractors {
   void add(const cv::Mat& frame, const Match& m, double side, int size, SquareSampler& sampler);
   // The best place in `window` given each view's SSD surface there (same sizes): the one whose
   // distance to the nearest view, over that plus `weight` times the distance to the nearest
-  // distractor, is smallest. m1/m2 are the nearest view's SSD at the best and second places;
-  // `*view` is the view nearest at the best place and `*worst` the farthest view's SSD there.
+  // distractor (none remembered: over that alone), is smallest. With `colour` (the object-
+  // likeness of the colours at each place, 0..1, same size) that relative distance r is
+  // blended with it as Staple blends its template and colour scores (Bertinetto et al. 2016):
+  // the place with the smallest (1 - colour_weight) r + colour_weight (1 - colour).
+  // m1/m2 are the nearest view's SSD at the best and second places; `*view` is the view
+  // nearest at the best place and `*worst` the farthest view's SSD there.
   Match search(const SearchWindow& window, const std::vector<cv::Mat>& view_surfaces,
-               cv::Size templ, size_t* view, double* worst);
+               cv::Size templ, size_t* view, double* worst, const cv::Mat* colour = nullptr,
+               double colour_weight = 0.0);
 
  private:
   int capacity_ = 0;

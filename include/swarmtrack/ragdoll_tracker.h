@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "swarmtrack/colour_contrast.h"
 #include "swarmtrack/distractors.h"
 #include "swarmtrack/layout.h"
 #include "swarmtrack/patch_matcher.h"
@@ -38,6 +39,10 @@ struct RagdollParams {
   // Look-alikes the root remembers and searches against (7.3, features chosen against the
   // context): 0 searches by likeness to its views alone, as in chapter 5.
   int distractors = 4;
+  // How much the root's choice of place weighs the object-likeness of the colours there
+  // (against the ring around the first box, as the swarm's prey) beside its templates:
+  // Staple's merge of template and colour scores (Bertinetto et al. 2016). 0: templates only.
+  double colour_weight = 0.3;
   LayoutParams layout_params;
 };
 
@@ -69,9 +74,11 @@ class RagdollTracker : public Tracker {
     double first = 1.0;     // matching quality of the oldest view (the canonic one)
     double usefulness = 0;  // utility of the best view
     Distractors distractors;
+    bool relative = false;  // searched by relative distance (and colour): the root
     SearchWindow window;    // scratch, reused every frame
     cv::Mat surface, patch;
-    std::vector<cv::Mat> surfaces;  // one per view, when searching against distractors
+    std::vector<cv::Mat> surfaces;  // one per view, for the relative search
+    cv::Mat colour, colour_pixels, colour_sums;  // object-likeness per place, and its scratch
   };
   const std::vector<Visual>& visuals() const { return visuals_; }
 
@@ -103,6 +110,7 @@ class RagdollTracker : public Tracker {
   ConfidenceScale root_confidence_;  // the root's first view against its first frames
   ConfidenceScale confidence_;
   std::unique_ptr<SwarmTracker> swarm_;
+  ColourContrast colours_;  // the first box's colours against the ring around it
 };
 
 }  // namespace swarmtrack
