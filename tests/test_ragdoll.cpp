@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -419,6 +420,31 @@ TEST(Distractors, ColoursTipTheBalance) {
   EXPECT_NEAR(coloured.m1, 400.0, 30.0) << "m1 is still the likeness to the view";
 }
 
+// A grid ragdoll with its root and without the partner swarm: what the root does shows.
+static RagdollParams rootOnly() {
+  RagdollParams p;
+  p.layout = Layout::DelaunayGrid;
+  p.partner_swarm = false;
+  return p;
+}
+
+// The largest centre error over frames 1..9 of a still object in `box`, drawn by `frame`.
+static double largestError(const RagdollParams& p,
+                           const std::function<void(int, cv::Mat&)>& frame,
+                           const cv::Rect& box) {
+  RagdollTracker t(p);
+  cv::Mat f;
+  frame(0, f);
+  t.init(f, box);
+  const cv::Point2d centre = (cv::Point2d(box.tl()) + cv::Point2d(box.br())) * 0.5;
+  double error = 0.0;
+  for (int i = 1; i < 10; ++i) {
+    frame(i, f);
+    error = std::max(error, cv::norm(t.update(f).centre - centre));
+  }
+  return error;
+}
+
 TEST(RagdollTracker, RootIsNotFooledByALookAlikeItMet) {
   // A look-alike (the object, brighter) stands beside the object from the first frame; then
   // the object darkens, and by likeness alone the look-alike is nearer its first view.
@@ -438,20 +464,9 @@ TEST(RagdollTracker, RootIsNotFooledByALookAlikeItMet) {
     cv::Mat(object + cv::Scalar::all(20)).copyTo(f(beside));
   };
   auto run = [&](int distractors) {
-    RagdollParams p;
-    p.layout = Layout::DelaunayGrid;
-    p.partner_swarm = false;
+    RagdollParams p = rootOnly();
     p.distractors = distractors;
-    RagdollTracker t(p);
-    cv::Mat f;
-    frame(0, f);
-    t.init(f, box);
-    double error = 0.0;
-    for (int i = 1; i < 10; ++i) {
-      frame(i, f);
-      error = std::max(error, cv::norm(t.update(f).centre - cv::Point2d(160, 120)));
-    }
-    return error;
+    return largestError(p, frame, box);
   };
   EXPECT_LT(run(4), 4.0) << "it remembered the look-alike and stays on the object";
   EXPECT_GT(run(0), 30.0) << "the test must need the distractors";
@@ -597,21 +612,10 @@ TEST(RagdollTracker, RootPrefersTheObjectsColours) {
     alike.copyTo(f(beside));
   };
   auto run = [&](double colour_weight) {
-    RagdollParams p;
-    p.layout = Layout::DelaunayGrid;
-    p.partner_swarm = false;
+    RagdollParams p = rootOnly();
     p.distractors = 0;
     p.colour_weight = colour_weight;
-    RagdollTracker t(p);
-    cv::Mat f;
-    frame(0, f);
-    t.init(f, box);
-    double error = 0.0;
-    for (int i = 1; i < 10; ++i) {
-      frame(i, f);
-      error = std::max(error, cv::norm(t.update(f).centre - cv::Point2d(160, 120)));
-    }
-    return error;
+    return largestError(p, frame, box);
   };
   // (Measured: 0.26 px with the default weight, 40 px without colours.)
   EXPECT_LT(run(RagdollParams().colour_weight), 4.0) << "the default weighs colours enough";
