@@ -3,6 +3,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "swarmtrack/colour_contrast.h"
 #include "swarmtrack/feature_maps.h"
 #include "swarmtrack/patch_matcher.h"
 #include "swarmtrack/ragdoll_tracker.h"
@@ -76,6 +77,20 @@ void BM_SsdSurface(benchmark::State& state) {
   state.SetLabel(state.range(0) ? "direct SSD" : "cv::matchTemplate TM_SQDIFF");
 }
 BENCHMARK(BM_SsdSurface)->Arg(1)->Arg(0);
+
+// The root's colour term per frame: object-likeness of every 11x11 place of its window.
+void BM_PatchObjectness(benchmark::State& state) {
+  cv::Mat frame(120, 120, CV_8UC3), w(33, 33, CV_8UC3), out, pixels, sums;
+  cv::randu(frame, 0, 255);
+  cv::randu(w, 0, 255);
+  ColourContrast colours;
+  colours.build(frame, cv::Rect(40, 40, 40, 40));
+  for (auto _ : state) {
+    colours.patchObjectness(w, {11, 11}, out, pixels, sums);
+    benchmark::DoNotOptimize(out.data);
+  }
+}
+BENCHMARK(BM_PatchObjectness);
 
 // A search window of a 20-pixel patch (60 frame pixels to 33: area averaging).
 void BM_WindowResample(benchmark::State& state) {
