@@ -44,7 +44,9 @@ void ColourContrast::patchObjectness(const cv::Mat& image, cv::Size patch, cv::M
     float* o = pixels.ptr<float>(y);
     for (int x = 0; x < image.cols; ++x) o[x] = float(objectness(in[x]));
   }
-  cv::integral(pixels, sums, CV_64F);  // sums(y, x): the sum above and left of (x, y)
+  // Patch sums from the integral image, into kept buffers: nothing is allocated per frame
+  // (tests/test_allocations.cpp). sums(y, x) is the sum above and left of (x, y).
+  cv::integral(pixels, sums, CV_64F);
   out.create(image.rows - patch.height + 1, image.cols - patch.width + 1, CV_32F);
   const double area = double(patch.area());
   for (int y = 0; y < out.rows; ++y) {

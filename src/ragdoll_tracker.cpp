@@ -79,7 +79,6 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
     v.rule.reset(m.m1, m.m2);
     // Only the root: on every particle (2 or 4 each) it cost twice as much and tracked worse.
     v.distractors = Distractors(rooted_ && i == 0 ? params_.distractors : 0);
-    v.relative = rooted_ && i == 0;
     v.distractors.add(frame, m, v.side, params_.template_size, v.window.sampler);
   }
   for (const auto& [a, b] : layout.links)
@@ -127,7 +126,7 @@ Match RagdollTracker::see(size_t i, const cv::Mat& frame, bool learn) {
   v.window.extract(frame, toCv(p.x), side, params_.template_size, params_.search_factor);
   size_t best_index = 0;
   double worst_m1 = -1.0;
-  const Match best = matchViews(v, &best_index, &worst_m1);
+  const Match best = matchViews(v, rooted_ && i == 0, &best_index, &worst_m1);
   const auto& views = v.bank.views();
   v.bank.use(best_index, now_);
   v.quality = matchQuality(best.m1);
@@ -138,11 +137,12 @@ Match RagdollTracker::see(size_t i, const cv::Mat& frame, bool learn) {
   return best;
 }
 
-// The best place in the particle's window for its views, and which view matched there.
-Match RagdollTracker::matchViews(Visual& v, size_t* best_index, double* worst_m1) {
+// The best place in the particle's window for its views, and which view matched there. The
+// root searches by relative distance (and colour) when it has distractors or a colour weight.
+Match RagdollTracker::matchViews(Visual& v, bool root, size_t* best_index, double* worst_m1) {
   const auto& views = v.bank.views();
   const bool colour = params_.colour_weight > 0.0;
-  if (!v.relative || (v.distractors.empty() && !colour)) {  // each view's best; the best of those
+  if (!root || (v.distractors.empty() && !colour)) {  // each view's best; the best of those
     Match best;
     for (size_t k = 0; k < views.size(); ++k) {
       const Match m = matchTemplate(v.window, views[k].pixels, v.surface);

@@ -74,7 +74,6 @@ class RagdollTracker : public Tracker {
     double first = 1.0;     // matching quality of the oldest view (the canonic one)
     double usefulness = 0;  // utility of the best view
     Distractors distractors;
-    bool relative = false;  // searched by relative distance (and colour): the root
     SearchWindow window;    // scratch, reused every frame
     cv::Mat surface, patch;
     std::vector<cv::Mat> surfaces;  // one per view, for the relative search
@@ -85,7 +84,7 @@ class RagdollTracker : public Tracker {
  private:
   Match see(size_t i, const cv::Mat& frame, bool learn);
   void learn(size_t i, const cv::Mat& frame, const Match& best);
-  Match matchViews(Visual& v, size_t* best_index, double* worst_m1);
+  Match matchViews(Visual& v, bool root, size_t* best_index, double* worst_m1);
   void lead(const cv::Mat& frame, bool learn);
   void weigh();
   void adaptScale();
