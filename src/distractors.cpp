@@ -59,7 +59,9 @@ Match Distractors::search(const SearchWindow& window, const std::vector<cv::Mat>
   double r1, r2;
   twoBestMinima(relative_, &at, &r1, &r2, 2, &at2);
   Match m;
-  m.at = window.toFrame(at, templ);
+  // Sub-pixel, as a plain match: a whole window pixel is side / template_size frame pixels
+  // (4 for a 48-pixel root), and those steps are jitter in the root's Verlet velocity.
+  m.at = window.toFrame(subPixelMinimum(relative_, at), templ);
   m.m1 = std::max(0.0f, nearest_.at<float>(at));
   m.m2 = at2.x >= 0 ? nearest_.at<float>(at2) : m.m1;
   if (at2.x >= 0) m.at2 = window.toFrame(at2, templ);

@@ -94,18 +94,24 @@ void ssdSurface(const cv::Mat& image, const cv::Mat& templ, cv::Mat& surface) {
   }
 }
 
+cv::Point2d subPixelMinimum(const cv::Mat& surface, cv::Point at) {
+  CV_Assert(surface.type() == CV_32F);
+  const float c = surface.at<float>(at);
+  double dx = 0, dy = 0;
+  if (at.x > 0 && at.x + 1 < surface.cols)
+    dx = parabola(surface.at<float>(at.y, at.x - 1), c, surface.at<float>(at.y, at.x + 1));
+  if (at.y > 0 && at.y + 1 < surface.rows)
+    dy = parabola(surface.at<float>(at.y - 1, at.x), c, surface.at<float>(at.y + 1, at.x));
+  return {at.x + dx, at.y + dy};
+}
+
 Match matchTemplate(const SearchWindow& window, const cv::Mat& view, cv::Mat& surface) {
   ssdSurface(window.pixels, view, surface);
   Match m;
   cv::Point at, at2;
   twoBestMinima(surface, &at, &m.m1, &m.m2, 2, &at2);
   if (at2.x >= 0) m.at2 = window.toFrame(at2, view.size());
-  double dx = 0, dy = 0;
-  if (at.x > 0 && at.x + 1 < surface.cols)
-    dx = parabola(surface.at<float>(at.y, at.x - 1), m.m1, surface.at<float>(at.y, at.x + 1));
-  if (at.y > 0 && at.y + 1 < surface.rows)
-    dy = parabola(surface.at<float>(at.y - 1, at.x), m.m1, surface.at<float>(at.y + 1, at.x));
-  m.at = window.toFrame(cv::Point2d(at.x + dx, at.y + dy), view.size());
+  m.at = window.toFrame(subPixelMinimum(surface, at), view.size());
   m.m1 = std::max(0.0, m.m1);
   return m;
 }

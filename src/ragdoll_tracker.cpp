@@ -12,9 +12,23 @@ constexpr double kScaleDeadZone = 0.02;  // strain below this is noise
 constexpr double kScaleRate = 0.5;       // fraction of the common strain adopted per frame
 constexpr double kRootWeight = 4.0;      // the root's mass over the sum of the others'
 constexpr double kPartnerMargin = 0.3;   // confidence one tracker needs over the other to lead
+// How far apart (in the ragdoll's box diagonals) the two must be before either moves the
+// other. Mean AUC over 10 starts of the 12 sequences, on the swarm's moves alone: 0.487
+// without, 0.492 / 0.494 / 0.500 / 0.492 at 0.25 / 0.35 / 0.5 / 0.75; with the root's place
+// sub-pixel, 0.500 without and 0.510 at 0.5, and 0.513 when it holds both ways.
+constexpr double kPartnerReach = 0.5;
 
 cv::Point2d toCv(const Vec2& v) { return {v.x(), v.y()}; }
 }  // namespace
+
+PartnerMove partnerMove(const Estimate& ragdoll, const Estimate& swarm) {
+  const double apart = cv::norm(swarm.centre - ragdoll.centre);
+  if (apart <= kPartnerReach * std::hypot(ragdoll.box.width, ragdoll.box.height))
+    return PartnerMove::None;
+  if (swarm.confidence > ragdoll.confidence + kPartnerMargin) return PartnerMove::SwarmMovesRagdoll;
+  if (ragdoll.confidence > swarm.confidence + kPartnerMargin) return PartnerMove::RagdollMovesSwarm;
+  return PartnerMove::None;
+}
 
 bool needsReinit(const RagdollParams& a, const RagdollParams& b) {
   return a.layout != b.layout || a.root != b.root || a.partner_swarm != b.partner_swarm ||
@@ -270,17 +284,19 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
   Estimate e = estimate();
   if (swarm_) {  // whichever of the two is clearly surer puts the other back on the target
     const Estimate s = swarm_->update(frame);
-    if (s.confidence > e.confidence + kPartnerMargin) {
-      const Vec2 d(s.centre.x - e.centre.x, s.centre.y - e.centre.y);
-      for (auto& p : body_.particles) {
-        p.x += d;
-        p.x_prev = p.x;
-      }
-      keepInside();  // the move may carry some particles past the edge
-      e.centre = s.centre;
-      e.box = boxAt(s.centre);
-    } else if (e.confidence > s.confidence + kPartnerMargin) {
-      swarm_->shift(Vec2(e.centre.x - s.centre.x, e.centre.y - s.centre.y));
+    const Vec2 d(s.centre.x - e.centre.x, s.centre.y - e.centre.y);
+    switch (partnerMove(e, s)) {
+      case PartnerMove::SwarmMovesRagdoll:
+        for (auto& p : body_.particles) {
+          p.x += d;
+          p.x_prev = p.x;
+        }
+        keepInside();  // the move may carry some particles past the edge
+        e.centre = s.centre;
+        e.box = boxAt(s.centre);
+        break;
+      case PartnerMove::RagdollMovesSwarm: swarm_->shift(-d); break;
+      case PartnerMove::None: break;
     }
   }
   return e;

@@ -48,6 +48,10 @@ void twoBestMinima(const cv::Mat& surface, cv::Point* at, double* m1, double* m2
 // (16 against 57 microseconds here: BM_SsdSurface in bench/micro.cpp).
 void ssdSurface(const cv::Mat& image, const cv::Mat& templ, cv::Mat& surface);
 
+// The minimum `at` of a surface refined to sub-pixel precision: a parabola through it and its
+// two neighbours along each axis (no refinement along an axis where it lies on the edge).
+cv::Point2d subPixelMinimum(const cv::Mat& surface, cv::Point at);
+
 // Matches one template in a window by SSD, with a sub-pixel refinement of the minimum.
 Match matchTemplate(const SearchWindow& window, const cv::Mat& view, cv::Mat& surface);
 

@@ -48,6 +48,13 @@ struct RagdollParams {
 
 bool needsReinit(const RagdollParams& a, const RagdollParams& b);
 
+// Which of a ragdoll and its partner swarm puts the other onto its own target this frame:
+// the one more confident by a clear margin, and only when the two are more than half the
+// ragdoll's box diagonal apart. Nearer, both are on the same object, and there the
+// templates place it better than the swarm's centroid does.
+enum class PartnerMove { None, SwarmMovesRagdoll, RagdollMovesSwarm };
+PartnerMove partnerMove(const Estimate& ragdoll, const Estimate& swarm);
+
 class RagdollTracker : public Tracker {
  public:
   explicit RagdollTracker(const RagdollParams& params = {});
