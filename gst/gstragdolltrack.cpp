@@ -72,6 +72,10 @@ static const NumericProperty numeric[] = {
       "How much the root's choice of place weighs how object-like the colours there are "
       "(against the ring around the first box) beside its templates (0: templates only)",
       0.0, 1.0, false, SWARMTRACK_FIELD (RagdollParams, colour_weight)},
+  {"partner-reach", "Partner reach",
+      "How far apart (in box diagonals) the ragdoll and its partner swarm must be before the "
+      "surer one moves the other onto its target; nearer, both are on the object (0: at any "
+      "distance)", 0.0, 10.0, false, SWARMTRACK_FIELD (RagdollParams, partner_reach)},
 };
 
 static gboolean

@@ -12,18 +12,13 @@ constexpr double kScaleDeadZone = 0.02;  // strain below this is noise
 constexpr double kScaleRate = 0.5;       // fraction of the common strain adopted per frame
 constexpr double kRootWeight = 4.0;      // the root's mass over the sum of the others'
 constexpr double kPartnerMargin = 0.3;   // confidence one tracker needs over the other to lead
-// How far apart (in the ragdoll's box diagonals) the two must be before either moves the
-// other. Mean AUC over 10 starts of the 12 sequences, on the swarm's moves alone: 0.487
-// without, 0.492 / 0.494 / 0.500 / 0.492 at 0.25 / 0.35 / 0.5 / 0.75; with the root's place
-// sub-pixel, 0.500 without and 0.510 at 0.5, and 0.513 when it holds both ways.
-constexpr double kPartnerReach = 0.5;
 
 cv::Point2d toCv(const Vec2& v) { return {v.x(), v.y()}; }
 }  // namespace
 
-PartnerMove partnerMove(const Estimate& ragdoll, const Estimate& swarm) {
+PartnerMove partnerMove(const Estimate& ragdoll, const Estimate& swarm, double reach) {
   const double apart = cv::norm(swarm.centre - ragdoll.centre);
-  if (apart <= kPartnerReach * std::hypot(ragdoll.box.width, ragdoll.box.height))
+  if (apart <= reach * std::hypot(ragdoll.box.width, ragdoll.box.height))
     return PartnerMove::None;
   if (swarm.confidence > ragdoll.confidence + kPartnerMargin) return PartnerMove::SwarmMovesRagdoll;
   if (ragdoll.confidence > swarm.confidence + kPartnerMargin) return PartnerMove::RagdollMovesSwarm;
@@ -49,6 +44,7 @@ void RagdollTracker::setParams(const RagdollParams& params) {
   params_.iterations = std::max(0, params_.iterations);
   params_.distractors = std::max(0, params_.distractors);
   params_.colour_weight = std::clamp(params_.colour_weight, 0.0, 1.0);
+  params_.partner_reach = std::max(0.0, params_.partner_reach);
 }
 
 void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
@@ -285,7 +281,7 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
   if (swarm_) {  // whichever of the two is clearly surer puts the other back on the target
     const Estimate s = swarm_->update(frame);
     const Vec2 d(s.centre.x - e.centre.x, s.centre.y - e.centre.y);
-    switch (partnerMove(e, s)) {
+    switch (partnerMove(e, s, params_.partner_reach)) {
       case PartnerMove::SwarmMovesRagdoll:
         for (auto& p : body_.particles) {
           p.x += d;

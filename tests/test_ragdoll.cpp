@@ -499,6 +499,7 @@ TEST(RagdollTracker, RootIsNotFooledByALookAlikeItMet) {
 // The two trackers only correct each other when they see different places: more than half
 // the box's diagonal apart (here 0.5 x 50 = 25 px), and then the clearly surer one leads.
 TEST(RagdollTracker, PartnerMovesOnlyWhenApart) {
+  const double reach = RagdollParams().partner_reach;
   auto estimate = [](double x, double confidence) {
     Estimate e;
     e.centre = {x, 100.0};
@@ -507,11 +508,14 @@ TEST(RagdollTracker, PartnerMovesOnlyWhenApart) {
     return e;
   };
   const Estimate ragdoll = estimate(100, 0.3);
-  EXPECT_EQ(partnerMove(ragdoll, estimate(120, 0.9)), PartnerMove::None) << "20 px: same object";
-  EXPECT_EQ(partnerMove(ragdoll, estimate(130, 0.9)), PartnerMove::SwarmMovesRagdoll);
-  EXPECT_EQ(partnerMove(ragdoll, estimate(70, 0.5)), PartnerMove::None) << "not clearly surer";
-  EXPECT_EQ(partnerMove(estimate(100, 0.9), estimate(70, 0.5)), PartnerMove::RagdollMovesSwarm);
-  EXPECT_EQ(partnerMove(estimate(100, 0.9), estimate(80, 0.1)), PartnerMove::None);
+  const Estimate sure = estimate(100, 0.9);
+  EXPECT_EQ(partnerMove(ragdoll, estimate(120, 0.9), reach), PartnerMove::None) << "20 px apart";
+  EXPECT_EQ(partnerMove(ragdoll, estimate(130, 0.9), reach), PartnerMove::SwarmMovesRagdoll);
+  EXPECT_EQ(partnerMove(ragdoll, estimate(70, 0.5), reach), PartnerMove::None) << "not surer";
+  EXPECT_EQ(partnerMove(sure, estimate(70, 0.5), reach), PartnerMove::RagdollMovesSwarm);
+  EXPECT_EQ(partnerMove(sure, estimate(80, 0.1), reach), PartnerMove::None);
+  EXPECT_EQ(partnerMove(ragdoll, estimate(120, 0.9), 0.0), PartnerMove::SwarmMovesRagdoll)
+      << "reach 0: whenever one is clearly surer";
 }
 
 TEST(RagdollTracker, PartnerSwarmBringsItAlong) {

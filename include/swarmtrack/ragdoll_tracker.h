@@ -36,6 +36,11 @@ struct RagdollParams {
   // A compound tracker (7.3): a tracking swarm (chapter 4) runs beside the ragdoll; when one
   // is clearly more confident than the other, it moves the other onto its target.
   bool partner_swarm = true;
+  // ... but only when the two are more than this many of the ragdoll's box diagonals apart.
+  // Nearer, both are on the same object, and there the templates place it better than the
+  // swarm's centroid does. 0: whenever one is clearly surer. Mean AUC over 10 starts of the
+  // 12 development sequences: 0.500 at 0, 0.513 at 0.5 (0.25 to 0.75 a plateau).
+  double partner_reach = 0.5;
   // Look-alikes the root remembers and searches against (7.3, features chosen against the
   // context): 0 searches by likeness to its views alone, as in chapter 5.
   int distractors = 4;
@@ -49,11 +54,10 @@ struct RagdollParams {
 bool needsReinit(const RagdollParams& a, const RagdollParams& b);
 
 // Which of a ragdoll and its partner swarm puts the other onto its own target this frame:
-// the one more confident by a clear margin, and only when the two are more than half the
-// ragdoll's box diagonal apart. Nearer, both are on the same object, and there the
-// templates place it better than the swarm's centroid does.
+// the one more confident by a clear margin (0.3), and only when the two are more than
+// `reach` of the ragdoll's box diagonals apart.
 enum class PartnerMove { None, SwarmMovesRagdoll, RagdollMovesSwarm };
-PartnerMove partnerMove(const Estimate& ragdoll, const Estimate& swarm);
+PartnerMove partnerMove(const Estimate& ragdoll, const Estimate& swarm, double reach);
 
 class RagdollTracker : public Tracker {
  public:
