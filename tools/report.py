@@ -327,6 +327,11 @@ def main():
     targets(w, rows, margin)
     if len(sys.argv) > 3:
         robustness(w, sys.argv[3], margin)
+    # The ledger of kept changes: measured when each was made, with more starts than a report
+    # run has time for, so it is kept by hand beside the experiment lists.
+    changes = os.path.join(os.path.dirname(os.path.abspath(__file__)), "experiments", "changes.md")
+    if os.path.exists(changes):
+        w(open(changes).read())
     w("## Do the thesis' conclusions hold here?\n")
     w("Each claim checked on the mean AUC over all the sequences measured here. A swarm is "
       f"chaotic: the default swarm's mean AUC spans {margin:.3f} over {seeds} seeds (group `seeds`), "
