@@ -599,8 +599,8 @@ TEST_P(RagdollEndToEnd, DeformationAndOcclusion) {
   }
   EXPECT_GE(inside, 0.95 * (frames - 1));
   // Their median: one frame's strain jumps by 0.05 when a particle's match hops a pixel.
-  // (Measured: 0.08 on the Delaunay grid, 0.04 salient; 0.16 and more with one relaxation
-  // pass; 0.02 and less without the occlusion.)
+  // (Measured: 0.08 on the Delaunay grid, 0.04 salient; without relaxation 1.28 / 0.61, with
+  // one pass 0.16 on the grid; without the occlusion 0.02 and less.)
   std::sort(last.begin(), last.end());
   EXPECT_LT(last[last.size() / 2], 0.1) << "shape recovered (worst during occlusion: "
                                         << strain_during << ")";
