@@ -55,7 +55,8 @@ bool needsReinit(const RagdollParams& a, const RagdollParams& b);
 
 // Which of a ragdoll and its partner swarm puts the other onto its own target this frame:
 // the one more confident by a clear margin (0.3), and only when the two are more than
-// `reach` of the ragdoll's box diagonals apart.
+// `reach` of the ragdoll's box diagonals apart. The box is the one reported, clipped to the
+// frame, so near an edge the reach shrinks with what is seen of the object.
 enum class PartnerMove { None, SwarmMovesRagdoll, RagdollMovesSwarm };
 PartnerMove partnerMove(const Estimate& ragdoll, const Estimate& swarm, double reach);
 
