@@ -1,6 +1,9 @@
 core_sources = files(
   'camshift_tracker.cpp',
+  'cell_features.cpp',
   'colour_contrast.cpp',
+  'correlation_filter.cpp',
+  'correlation_visual.cpp',
   'distractors.cpp',
   'feature_maps.cpp',
   'layout.cpp',

@@ -36,13 +36,13 @@ void SquareSampler::Axis::build(int start, int side, int size, int limit) {
 // Vertical pass first, on contiguous frame rows (it vectorises), then the horizontal one on
 // the size output rows only.
 template <int CN>
-void SquareSampler::resample(const cv::Mat& frame, int size, cv::Mat& out) {
+void SquareSampler::resample(const cv::Mat& frame, cv::Size size, cv::Mat& out) {
   auto bySource = [](const Tap& a, const Tap& b) { return a.source < b.source; };
   const int col0 = std::min_element(x_.taps.begin(), x_.taps.end(), bySource)->source;
   const int col1 = std::max_element(x_.taps.begin(), x_.taps.end(), bySource)->source;
   const int span = (col1 - col0 + 1) * CN;
   line_.resize(size_t(span));
-  for (int j = 0; j < size; ++j) {
+  for (int j = 0; j < size.height; ++j) {
     std::fill(line_.begin(), line_.end(), 0.0f);
     for (int t = y_.first[j]; t < y_.first[j + 1]; ++t) {
       const float w = y_.taps[t].weight;
@@ -50,7 +50,7 @@ void SquareSampler::resample(const cv::Mat& frame, int size, cv::Mat& out) {
       for (int k = 0; k < span; ++k) line_[k] += w * in[k];
     }
     uint8_t* o = out.ptr<uint8_t>(j);
-    for (int i = 0; i < size; ++i, o += CN) {
+    for (int i = 0; i < size.width; ++i, o += CN) {
       float sum[CN] = {};
       for (int t = x_.first[i]; t < x_.first[i + 1]; ++t) {
         const float* px = line_.data() + (x_.taps[t].source - col0) * CN;
@@ -63,11 +63,16 @@ void SquareSampler::resample(const cv::Mat& frame, int size, cv::Mat& out) {
 }
 
 void SquareSampler::sample(const cv::Mat& frame, const cv::Rect& square, int size, cv::Mat& out) {
-  CV_Assert(frame.depth() == CV_8U && frame.channels() <= 4 && !frame.empty() && size > 0 &&
-            square.width > 0 && square.height > 0);
-  x_.build(square.x, square.width, size, frame.cols);
-  y_.build(square.y, square.height, size, frame.rows);
-  out.create(size, size, frame.type());
+  sample(frame, square, cv::Size(size, size), out);
+}
+
+void SquareSampler::sample(const cv::Mat& frame, const cv::Rect& region, cv::Size size,
+                           cv::Mat& out) {
+  CV_Assert(frame.depth() == CV_8U && frame.channels() <= 4 && !frame.empty() &&
+            size.width > 0 && size.height > 0 && region.width > 0 && region.height > 0);
+  x_.build(region.x, region.width, size.width, frame.cols);
+  y_.build(region.y, region.height, size.height, frame.rows);
+  out.create(size, frame.type());
   switch (frame.channels()) {  // the channel count as a constant, so the tap loops unroll
     case 1: resample<1>(frame, size, out); break;
     case 2: resample<2>(frame, size, out); break;

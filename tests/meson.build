@@ -8,6 +8,7 @@ core_tests = {
   'swarm_tracker' : 'test_swarm_tracker.cpp',
   'ragdoll' : 'test_ragdoll.cpp',
   'allocations' : 'test_allocations.cpp',
+  'correlation' : 'test_correlation.cpp',
 }
 foreach name, src : core_tests
   exe = executable('test_' + name, src, dependencies : [core_dep, scene_dep, gtest_dep])

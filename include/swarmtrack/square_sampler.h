@@ -14,6 +14,8 @@ class SquareSampler {
   // Fills `out` (size x size, the frame's 8-bit type) from the integer square `square` of the
   // frame; pixels of the square outside the frame repeat the nearest border pixel.
   void sample(const cv::Mat& frame, const cv::Rect& square, int size, cv::Mat& out);
+  // The same for any rectangle of the frame, resampled to `size` (each axis on its own).
+  void sample(const cv::Mat& frame, const cv::Rect& region, cv::Size size, cv::Mat& out);
 
  private:
   struct Tap {
@@ -27,7 +29,7 @@ class SquareSampler {
     void build(int start, int side, int size, int limit);
   };
   template <int CN>
-  void resample(const cv::Mat& frame, int size, cv::Mat& out);
+  void resample(const cv::Mat& frame, cv::Size size, cv::Mat& out);
   Axis x_, y_;
   std::vector<float> line_;  // the frame columns read, averaged vertically for one output row
 };

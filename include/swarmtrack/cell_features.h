@@ -1,0 +1,33 @@
+// Features that survive light changes, blur and missing colour, on a grid of cells: gradient
+// orientation histograms (HOG-style, Dalal & Triggs 2005), the mean intensity, and two opponent
+// colours where the video has colour. OpenCV's HOGDescriptor gives whole-window descriptors,
+// not cell maps, so the cells are computed here.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace swarmtrack {
+
+class CellFeatures {
+ public:
+  static constexpr int kOrientations = 9;  // unsigned, 20 degrees each
+  static constexpr double kClip = 0.2;     // L2-Hys clipping of the normalised bins
+
+  // Channels per cell: the orientations, the intensity, and the two opponent colours.
+  static int channels(bool colour) { return kOrientations + 1 + (colour ? 2 : 0); }
+
+  // Fills `out` with channels(colour) maps of (rows / cell) x (cols / cell) CV_32F values from
+  // an 8-bit BGR patch whose sides are multiples of `cell`. Reuses its buffers.
+  void compute(const cv::Mat& patch, int cell, bool colour, std::vector<cv::Mat>& out);
+
+ private:
+  cv::Mat gray_;    // CV_32F, 0..1
+  cv::Mat hist_;    // cells x (cells * orientations), unnormalised
+  cv::Mat energy_;  // cells, the sum of squared bins
+};
+
+// Whether a frame region has colour: gray video converted to BGR has B = G = R everywhere.
+bool hasColour(const cv::Mat& frame, const cv::Rect& region);
+
+}  // namespace swarmtrack

@@ -1,0 +1,87 @@
+// A discriminative visual process (thesis 7.3 item 2): a correlation filter that learns from
+// its own window what answers high on the patch and low on the context around it, on
+// gradient-orientation cells plus colour (CellFeatures), with a one-dimensional filter over
+// scales beside it (DSST, Danelljan et al. 2014). The filter learnt on the first frame stays
+// as the canonic view; the other one follows the object with a learning rate.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "swarmtrack/cell_features.h"
+#include "swarmtrack/correlation_filter.h"
+#include "swarmtrack/square_sampler.h"
+
+namespace swarmtrack {
+
+struct CorrelationParams {
+  double padding = 1.5;     // the window is (1 + padding) times the box on each side (KCF)
+  int cell = 4;             // model pixels per cell
+  int cells = 24;           // the window is about cells x cells cells (its area kept)
+  double sigma = 0.1;       // the target response's width, times the box's side in cells
+  double lambda = 1e-4;     // ridge regulariser
+  double rate = 0.02;       // learning rate of the translation filter
+  int scales = 17;          // scale filter: samples 1.03^-8 .. 1.03^8 of the box
+  double scale_step = 1.03;
+  double scale_sigma = 0.75;  // the scale response's width, in scale steps (DSST's for 17)
+  double scale_rate = 0.025;
+  int scale_cells = 6;      // each scale sample: about scale_cells x scale_cells cells
+  double scale_padding = 0.5;  // ... of (1 + scale_padding) times the box: with its outline
+};
+
+struct CorrelationMatch {
+  cv::Point2d at;           // frame position of the response's peak
+  cv::Point2d at2{-1, -1};  // the best other local peak (x < 0: none)
+  double peak = 0.0;        // the response there (m1's counterpart: higher is better)
+  double second = 0.0;      // the best other local peak's response (m2's)
+  double sharpness = 0.0;   // peak-to-sidelobe ratio (Bolme et al.)
+  double canonic = 0.0;     // the first frame's filter's response at `at`
+  double scale = 1.0;       // the object's size against the size searched at
+};
+
+class CorrelationVisual {
+ public:
+  explicit CorrelationVisual(const CorrelationParams& params = {}) : params_(params) {}
+
+  // Learns both filters on `box` of the first frame (8-bit BGR); colour features only when
+  // the box has colour.
+  void init(const cv::Mat& frame, const cv::Rect2d& box);
+  bool initialised() const { return translation_.trained(); }
+
+  // Searches the window around `centre` for the object at `scale` times the first box's size.
+  CorrelationMatch locate(const cv::Mat& frame, cv::Point2d centre, double scale);
+
+  // Learns the window of the last locate(), with the object where it was found there (the
+  // filters see every shift alike, so the window need not be taken again around it).
+  void learn();
+
+  // The frame pixels locate() reads around `centre` at `scale`.
+  cv::Rect readRegion(cv::Point2d centre, double scale) const;
+
+  const cv::Mat& response() const { return response_; }
+  bool colour() const { return colour_; }
+
+ private:
+  cv::Rect windowAt(cv::Point2d centre, double scale) const;
+  cv::Point2d gridToFrame(cv::Point2d cell) const;
+  void sampleScales(const cv::Mat& frame, cv::Point2d centre, double scale);
+
+  CorrelationParams params_;
+  bool colour_ = true;
+  cv::Size2d box_size_;        // the first box
+  double pixel_scale_ = 1.0;   // frame pixels per model pixel at scale 1
+  double sigma_ = 1.0;         // cells
+  cv::Size grid_;              // the translation filter's cells
+  cv::Size scale_model_;       // model pixels of each scale sample
+  std::vector<double> scale_factors_;
+  SquareSampler sampler_;
+  CellFeatures features_;
+  cv::Mat patch_, response_, surface_, target_, scale_target_, scale_response_;
+  std::vector<cv::Mat> maps_, scale_maps_, scale_samples_;
+  SpectralWindow window_, scale_window_;
+  CorrelationFilter translation_, canonic_, scale_;
+  cv::Rect last_window_;       // the window locate() read last
+  int last_scale_index_ = 0;   // where the scale response peaked last
+};
+
+}  // namespace swarmtrack

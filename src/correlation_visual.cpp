@@ -1,0 +1,165 @@
+#include "swarmtrack/correlation_visual.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "swarmtrack/patch_matcher.h"
+
+namespace swarmtrack {
+
+namespace {
+
+cv::Rect rectAround(cv::Point2d centre, cv::Size2d size) {
+  const int w = std::max(1, int(std::lround(size.width)));
+  const int h = std::max(1, int(std::lround(size.height)));
+  return {int(std::lround(centre.x - w / 2.0)), int(std::lround(centre.y - h / 2.0)), w, h};
+}
+
+// Mean and standard deviation of `response` outside the square of half side `e` around `at`.
+void sidelobe(const cv::Mat& response, cv::Point at, int e, double* mean, double* sd) {
+  double s = 0, s2 = 0;
+  int n = 0;
+  for (int y = 0; y < response.rows; ++y) {
+    const float* r = response.ptr<float>(y);
+    const bool near_row = std::abs(y - at.y) <= e;
+    for (int x = 0; x < response.cols; ++x) {
+      if (near_row && std::abs(x - at.x) <= e) continue;
+      s += r[x];
+      s2 += double(r[x]) * r[x];
+      ++n;
+    }
+  }
+  *mean = n ? s / n : 0.0;
+  *sd = n ? std::sqrt(std::max(0.0, s2 / n - *mean * *mean)) : 0.0;
+}
+
+// Vertex of a parabola through (-1, l), (0, c), (1, r) at a maximum c.
+double peakOffset(double l, double c, double r) {
+  const double d = l - 2 * c + r;
+  return d < -1e-12 ? std::clamp(0.5 * (l - r) / d, -0.5, 0.5) : 0.0;
+}
+
+}  // namespace
+
+void CorrelationVisual::init(const cv::Mat& frame, const cv::Rect2d& box) {
+  CV_Assert(frame.type() == CV_8UC3 && box.width > 0 && box.height > 0);
+  const CorrelationParams& p = params_;
+  box_size_ = box.size();
+  colour_ = hasColour(frame, cv::Rect(box));
+  const double side = std::sqrt(box.width * box.height);
+  pixel_scale_ = side * (1 + p.padding) / (p.cells * p.cell);
+  const double cell_px = pixel_scale_ * p.cell;  // frame pixels per cell at scale 1
+  grid_ = cv::Size(cv::getOptimalDFTSize(std::max(4, int(std::lround(box.width * (1 + p.padding) / cell_px)))),
+                   cv::getOptimalDFTSize(std::max(4, int(std::lround(box.height * (1 + p.padding) / cell_px)))));
+  sigma_ = p.sigma * side / cell_px;
+  window_.init(grid_, CellFeatures::channels(colour_));
+
+  // The scale samples keep the box's proportions at about scale_cells^2 cells.
+  const double aspect = box.width / box.height;
+  scale_model_ = cv::Size(p.cell * std::max(2, int(std::lround(p.scale_cells * std::sqrt(aspect)))),
+                          p.cell * std::max(2, int(std::lround(p.scale_cells / std::sqrt(aspect)))));
+  const int dims = (scale_model_.width / p.cell) * (scale_model_.height / p.cell) *
+                   CellFeatures::channels(colour_);
+  scale_factors_.resize(size_t(p.scales));
+  for (int n = 0; n < p.scales; ++n)
+    scale_factors_[size_t(n)] = std::pow(p.scale_step, n - (p.scales - 1) / 2.0);
+  scale_samples_.resize(size_t(dims));
+  for (auto& s : scale_samples_) s.create(1, p.scales, CV_32F);
+  scale_window_.init(cv::Size(p.scales, 1), dims);
+
+  const cv::Point2d centre(box.x + box.width / 2, box.y + box.height / 2);
+  locate(frame, centre, 1.0);  // untrained, it only fills the windows and the targets
+  translation_.train(window_, target_, 1.0);
+  canonic_.train(window_, target_, 1.0);
+  scale_.train(scale_window_, scale_target_, 1.0);
+}
+
+cv::Rect CorrelationVisual::windowAt(cv::Point2d centre, double scale) const {
+  const double cell_px = pixel_scale_ * params_.cell * scale;
+  return rectAround(centre, cv::Size2d(grid_.width * cell_px, grid_.height * cell_px));
+}
+
+cv::Rect CorrelationVisual::readRegion(cv::Point2d centre, double scale) const {
+  const double largest = scale * scale_factors_.back();
+  return windowAt(centre, scale) | rectAround(centre, box_size_ * ((1 + params_.scale_padding) * largest));
+}
+
+cv::Point2d CorrelationVisual::gridToFrame(cv::Point2d cell) const {
+  const double cw = double(last_window_.width) / grid_.width;
+  const double ch = double(last_window_.height) / grid_.height;
+  return {last_window_.x + (cell.x + 0.5) * cw, last_window_.y + (cell.y + 0.5) * ch};
+}
+
+void CorrelationVisual::sampleScales(const cv::Mat& frame, cv::Point2d centre, double scale) {
+  for (size_t n = 0; n < scale_factors_.size(); ++n) {
+    sampler_.sample(frame, rectAround(centre, box_size_ * ((1 + params_.scale_padding) * scale * scale_factors_[n])),
+                    scale_model_, patch_);
+    features_.compute(patch_, params_.cell, colour_, scale_maps_);
+    size_t d = 0;
+    for (const cv::Mat& map : scale_maps_)
+      for (int y = 0; y < map.rows; ++y)
+        for (int x = 0; x < map.cols; ++x) scale_samples_[d++].at<float>(0, int(n)) = map.at<float>(y, x);
+  }
+  scale_window_.transform(scale_samples_);
+}
+
+CorrelationMatch CorrelationVisual::locate(const cv::Mat& frame, cv::Point2d centre,
+                                           double scale) {
+  CorrelationMatch m;
+  last_window_ = windowAt(centre, scale);
+  sampler_.sample(frame, last_window_, cv::Size(grid_.width * params_.cell, grid_.height * params_.cell), patch_);
+  features_.compute(patch_, params_.cell, colour_, maps_);
+  window_.transform(maps_);
+  const double cw = double(last_window_.width) / grid_.width;
+  const double ch = double(last_window_.height) / grid_.height;
+  cv::Point2d cell((centre.x - last_window_.x) / cw - 0.5, (centre.y - last_window_.y) / ch - 0.5);
+  m.at = centre;
+  if (translation_.trained()) {
+    translation_.respond(window_, response_);
+    response_.convertTo(surface_, CV_32F, -1.0);  // a surface to minimise, as SSD's
+    const double box_cells = std::min(box_size_.width, box_size_.height) /
+                             (pixel_scale_ * params_.cell);
+    const int exclusion = std::max(2, int(std::lround(0.5 * box_cells)));
+    cv::Point at, at2;
+    double m1, m2;
+    twoBestMinima(surface_, &at, &m1, &m2, exclusion, &at2);
+    m.peak = -m1;
+    m.second = -m2;
+    cell = cv::Point2d(at);
+    if (at.x > 0 && at.x + 1 < grid_.width)
+      cell.x += peakOffset(response_.at<float>(at.y, at.x - 1), m.peak, response_.at<float>(at.y, at.x + 1));
+    if (at.y > 0 && at.y + 1 < grid_.height)
+      cell.y += peakOffset(response_.at<float>(at.y - 1, at.x), m.peak, response_.at<float>(at.y + 1, at.x));
+    m.at = gridToFrame(cell);
+    if (at2.x >= 0) m.at2 = gridToFrame(cv::Point2d(at2));
+    double mean, sd;
+    sidelobe(response_, at, exclusion, &mean, &sd);
+    m.sharpness = (m.peak - mean) / std::max(1e-6, sd);
+    canonic_.respond(window_, surface_);
+    m.canonic = surface_.at<float>(at);
+  }
+  window_.gaussian(cell, sigma_, target_);
+
+  sampleScales(frame, m.at, scale);
+  double best = (params_.scales - 1) / 2.0;
+  if (scale_.trained()) {
+    scale_.respond(scale_window_, scale_response_);
+    cv::Point at;
+    double hi;
+    cv::minMaxLoc(scale_response_, nullptr, &hi, nullptr, &at);
+    best = at.x;
+    if (at.x > 0 && at.x + 1 < params_.scales)
+      best += peakOffset(scale_response_.at<float>(0, at.x - 1), hi,
+                         scale_response_.at<float>(0, at.x + 1));
+    m.scale = std::pow(params_.scale_step, best - (params_.scales - 1) / 2.0);
+  }
+  scale_window_.gaussian(cv::Point2d(best, 0), params_.scale_sigma, scale_target_);
+  return m;
+}
+
+void CorrelationVisual::learn() {
+  translation_.train(window_, target_, params_.rate);
+  scale_.train(scale_window_, scale_target_, params_.scale_rate);
+}
+
+}  // namespace swarmtrack

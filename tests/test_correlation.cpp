@@ -1,0 +1,112 @@
+// The discriminative visual process: a correlation filter on gradient cells that finds a
+// shifted patch to sub-pixel accuracy, a scale filter that recovers a zoom, on colour and
+// gray frames alike.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "swarmtrack/cell_features.h"
+#include "swarmtrack/correlation_visual.h"
+
+using namespace swarmtrack;
+
+namespace {
+
+// A textured scene, shifted by (dx, dy) and zoomed by `zoom` about (cx, cy); smooth enough
+// that a sub-pixel shift is a real sub-pixel shift.
+cv::Mat scene(double dx, double dy, double zoom = 1.0, bool gray = false, unsigned seed = 3) {
+  cv::Mat base(240, 320, CV_8UC3);
+  cv::RNG rng(seed);
+  rng.fill(base, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(base, base, cv::Size(0, 0), 2.0);
+  cv::rectangle(base, cv::Rect(140, 100, 40, 40), cv::Scalar(30, 200, 240), -1);
+  cv::circle(base, cv::Point(160, 120), 9, cv::Scalar(200, 40, 60), -1);
+  cv::line(base, cv::Point(140, 100), cv::Point(180, 140), cv::Scalar(10, 10, 10), 3);
+  cv::GaussianBlur(base, base, cv::Size(0, 0), 1.0);
+  const double cx = 160, cy = 120;
+  cv::Mat m = (cv::Mat_<double>(2, 3) << zoom, 0, cx + dx - zoom * cx, 0, zoom, cy + dy - zoom * cy);
+  cv::Mat out;
+  cv::warpAffine(base, out, m, base.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+  if (gray) {
+    cv::cvtColor(out, out, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(out, out, cv::COLOR_GRAY2BGR);
+  }
+  return out;
+}
+
+const cv::Rect2d kBox(140, 100, 40, 40);
+
+}  // namespace
+
+TEST(CellFeatures, OrientationsFollowTheEdge) {
+  cv::Mat patch(32, 32, CV_8UC3, cv::Scalar::all(0));
+  patch(cv::Rect(16, 0, 16, 32)).setTo(cv::Scalar::all(255));  // a vertical edge
+  CellFeatures f;
+  std::vector<cv::Mat> maps;
+  f.compute(patch, 4, true, maps);
+  ASSERT_EQ(int(maps.size()), CellFeatures::channels(true));
+  // A vertical edge has a horizontal gradient: orientation 0, bin 0 (and its neighbour 8).
+  const cv::Point at(3, 4);  // the cell left of the edge
+  EXPECT_GT(maps[0].at<float>(at), 0.1f);
+  for (int b = 2; b < 7; ++b) EXPECT_LT(maps[size_t(b)].at<float>(at), 1e-3f) << b;
+  // Far from the edge, no gradient at all.
+  EXPECT_LT(maps[0].at<float>(4, 0), 1e-3f);
+  // Intensity: dark left, bright right.
+  EXPECT_LT(maps[9].at<float>(4, 0), -0.4f);
+  EXPECT_GT(maps[9].at<float>(4, 7), 0.4f);
+}
+
+TEST(CellFeatures, GrayHasNoColour) {
+  EXPECT_TRUE(hasColour(scene(0, 0), cv::Rect(kBox)));
+  EXPECT_FALSE(hasColour(scene(0, 0, 1.0, true), cv::Rect(kBox)));
+}
+
+TEST(CorrelationVisual, FindsAShiftedPatchToSubPixelAccuracy) {
+  for (bool gray : {false, true}) {
+    CorrelationVisual v;
+    v.init(scene(0, 0, 1.0, gray), kBox);
+    EXPECT_EQ(v.colour(), !gray);
+    const cv::Point2d centre(160, 120);
+    for (cv::Point2d shift : {cv::Point2d(3.4, -2.7), cv::Point2d(-6.25, 4.5),
+                              cv::Point2d(0.5, 0.5), cv::Point2d(11.0, 7.3)}) {
+      const CorrelationMatch m = v.locate(scene(shift.x, shift.y, 1.0, gray), centre, 1.0);
+      EXPECT_NEAR(m.at.x, centre.x + shift.x, 0.5) << shift << " gray " << gray;
+      EXPECT_NEAR(m.at.y, centre.y + shift.y, 0.5) << shift << " gray " << gray;
+      EXPECT_NEAR(m.scale, 1.0, 0.02);
+      EXPECT_GT(m.peak, m.second);
+      EXPECT_GT(m.sharpness, 8.0);
+    }
+  }
+}
+
+TEST(CorrelationVisual, RecoversAZoom) {
+  for (double zoom : {0.85, 0.92, 1.1, 1.2}) {
+    CorrelationVisual v;
+    v.init(scene(0, 0), kBox);
+    // Followed a few frames at a time, as the ragdoll does: each search within the filter's
+    // range of scales, the size carried on.
+    double scale = 1.0;
+    cv::Point2d at(160, 120);
+    for (int step = 1; step <= 6; ++step) {
+      const double z = std::pow(zoom, step / 6.0);
+      const CorrelationMatch m = v.locate(scene(0, 0, z), at, scale);
+      at = m.at;
+      scale *= m.scale;
+      v.learn();
+    }
+    EXPECT_NEAR(scale, zoom, 0.03 * zoom) << zoom;
+    EXPECT_NEAR(at.x, 160, 1.0);
+    EXPECT_NEAR(at.y, 120, 1.0);
+  }
+}
+
+TEST(CorrelationVisual, TheCanonicFilterKnowsTheObjectFromTheBackground) {
+  CorrelationVisual v;
+  v.init(scene(0, 0), kBox);
+  const CorrelationMatch on = v.locate(scene(2, 1), cv::Point2d(160, 120), 1.0);
+  const CorrelationMatch off = v.locate(scene(2, 1), cv::Point2d(60, 60), 1.0);
+  EXPECT_GT(on.canonic, 0.5);
+  EXPECT_LT(off.canonic, 0.5 * on.canonic);
+  EXPECT_GT(on.sharpness, 2.0 * off.sharpness);
+}
