@@ -39,10 +39,15 @@ SWARMTRACK_DEFINE_GTYPE (mass_get_type, enum, Enum, "GstRagdolltrackMass",
     {int (swarmtrack::MassPolicy::LinkStress), "Lighter when its links are stressed",
         "link-stress"},
     {int (swarmtrack::MassPolicy::Uniform), "All the same", "uniform"})
+SWARMTRACK_DEFINE_GTYPE (visual_get_type, enum, Enum, "GstRagdolltrackVisual",
+    {int (swarmtrack::VisualProcess::Ssd), "SSD templates (thesis 5.4.2)", "ssd"},
+    {int (swarmtrack::VisualProcess::Correlation),
+        "Correlation filter on gradient cells and colour, learnt against the context, with "
+        "a scale filter (thesis 7.3)", "correlation"})
 
 enum {
   PROP_0,
-  PROP_LAYOUT, PROP_UPDATE, PROP_MASS, PROP_ADAPT_SCALE, PROP_ROOT, PROP_PARTNER_SWARM,
+  PROP_LAYOUT, PROP_UPDATE, PROP_MASS, PROP_VISUAL, PROP_ADAPT_SCALE, PROP_ROOT, PROP_PARTNER_SWARM,
   PROP_FIRST_NUMERIC,
 };
 
@@ -103,6 +108,7 @@ gst_ragdolltrack_set_property (GObject * object, guint id, const GValue * value,
       case PROP_LAYOUT: p.layout = swarmtrack::Layout (g_value_get_enum (value)); break;
       case PROP_UPDATE: p.update = swarmtrack::UpdatePolicy (g_value_get_enum (value)); break;
       case PROP_MASS: p.mass = swarmtrack::MassPolicy (g_value_get_enum (value)); break;
+      case PROP_VISUAL: p.visual = swarmtrack::VisualProcess (g_value_get_enum (value)); break;
       case PROP_ADAPT_SCALE: p.adapt_scale = g_value_get_boolean (value); break;
       case PROP_ROOT: p.root = g_value_get_boolean (value); break;
       case PROP_PARTNER_SWARM: p.partner_swarm = g_value_get_boolean (value); break;
@@ -126,6 +132,7 @@ gst_ragdolltrack_get_property (GObject * object, guint id, GValue * value,
       case PROP_LAYOUT: g_value_set_enum (value, int (p.layout)); break;
       case PROP_UPDATE: g_value_set_enum (value, int (p.update)); break;
       case PROP_MASS: g_value_set_enum (value, int (p.mass)); break;
+      case PROP_VISUAL: g_value_set_enum (value, int (p.visual)); break;
       case PROP_ADAPT_SCALE: g_value_set_boolean (value, p.adapt_scale); break;
       case PROP_ROOT: g_value_set_boolean (value, p.root); break;
       case PROP_PARTNER_SWARM: g_value_set_boolean (value, p.partner_swarm); break;
@@ -174,9 +181,15 @@ gst_ragdolltrack_class_init (GstRagdolltrackClass * klass)
   g_object_class_install_property (gobject_class, PROP_MASS,
       g_param_spec_enum ("mass", "Mass", "What makes a particle heavy (it pulls the others)",
           mass_get_type (), int (d.mass), rw));
+  g_object_class_install_property (gobject_class, PROP_VISUAL,
+      g_param_spec_enum ("visual", "Visual process",
+          "How the root sees: SSD templates, or a correlation filter that learns what sets "
+          "the object apart from its context and follows its scale (the other particles keep "
+          "their templates)", visual_get_type (), int (d.visual), rw));
   g_object_class_install_property (gobject_class, PROP_ADAPT_SCALE,
       g_param_spec_boolean ("adapt-scale", "Adapt scale",
-          "When the links stretch or shrink together, the ragdoll follows the scale change",
+          "The ragdoll follows the object's scale: the correlation root's scale filter, or "
+          "(with SSD) the links stretching or shrinking together",
           d.adapt_scale, rw));
   g_object_class_install_property (gobject_class, PROP_ROOT,
       g_param_spec_boolean ("root", "Root particle",
@@ -195,4 +208,5 @@ gst_ragdolltrack_class_init (GstRagdolltrackClass * klass)
   gst_type_mark_as_plugin_api (layout_get_type (), GstPluginAPIFlags (0));
   gst_type_mark_as_plugin_api (update_get_type (), GstPluginAPIFlags (0));
   gst_type_mark_as_plugin_api (mass_get_type (), GstPluginAPIFlags (0));
+  gst_type_mark_as_plugin_api (visual_get_type (), GstPluginAPIFlags (0));
 }

@@ -26,7 +26,8 @@ PartnerMove partnerMove(const Estimate& ragdoll, const Estimate& swarm, double r
 }
 
 bool needsReinit(const RagdollParams& a, const RagdollParams& b) {
-  return a.layout != b.layout || a.root != b.root || a.partner_swarm != b.partner_swarm ||
+  return a.layout != b.layout || a.root != b.root || a.visual != b.visual ||
+         a.partner_swarm != b.partner_swarm ||
          a.update != b.update || a.bank_capacity != b.bank_capacity ||
          a.distractors != b.distractors ||
          a.template_size != b.template_size || a.search_factor != b.search_factor ||
@@ -63,6 +64,8 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   LayoutResult layout = makeLayout(frame, box, params_.layout, params_.layout_params);
   colours_.build(frame, cv::Rect(box));
   rooted_ = params_.root;
+  correlated_ = rooted_ && params_.visual == VisualProcess::Correlation;
+  if (correlated_) root_view_.init(frame, box);
   if (rooted_) {  // particle 0: the whole object, linked to every other one
     const cv::Point2f centre(float(box.x + box.width / 2), float(box.y + box.height / 2));
     const size_t parts = layout.points.size();
@@ -114,6 +117,10 @@ cv::Rect RagdollTracker::readRegion(const cv::Size& frame_size) const {
   cv::Rect region;
   // Under a root the others search where its motion takes them: up to its reach further.
   const double reach = rooted_ ? 0.5 * visuals_[0].side * scale_ * (params_.search_factor - 1) : 0;
+  if (correlated_) {
+    const BodyParticle& root = body_.particles[0];
+    region = root_view_.readRegion(toCv(2.0 * root.x - root.x_prev), scale_);
+  }
   for (size_t i = 0; i < body_.particles.size(); ++i) {
     const BodyParticle& p = body_.particles[i];
     const Vec2 next = 2.0 * p.x - p.x_prev;  // where the Verlet step will put it
@@ -195,16 +202,48 @@ void RagdollTracker::learn(size_t i, const cv::Mat& frame, const Match& best) {
 // The root sees first; the others then start from where its motion carries them.
 void RagdollTracker::lead(const cv::Mat& frame, bool learn) {
   const Vec2 predicted = body_.particles[0].x;
-  const Match best = see(0, frame, false);
-  // A root that matches nothing like the object (it has left, or is hidden): it stays where
-  // it was and leaves the others to their own eyes.
-  if (root_confidence_(visuals_[0].first) < loss_.lost_threshold) {
+  const bool sure = correlated_ ? rootByCorrelation(frame, learn) : rootByTemplates(frame, learn);
+  // A root that sees nothing like the object (it has left, or is hidden): it stays where it
+  // was and leaves the others to their own eyes.
+  if (!sure) {
     body_.particles[0].x = predicted;
     return;
   }
-  if (learn) this->learn(0, frame, best);  // only views of what it believes is the object
   const Vec2 shift = body_.particles[0].x - predicted;
   for (size_t i = 1; i < body_.particles.size(); ++i) body_.particles[i].x += shift;
+}
+
+// The root's SSD templates: whether its first view still matches the object.
+bool RagdollTracker::rootByTemplates(const cv::Mat& frame, bool learn) {
+  const Match best = see(0, frame, false);
+  if (root_confidence_(visuals_[0].first) < loss_.lost_threshold) return false;
+  if (learn) this->learn(0, frame, best);  // only views of what it believes is the object
+  return true;
+}
+
+// The root's correlation filter: its place, the object's scale, and whether the first frame's
+// filter (the canonic view) still answers there.
+bool RagdollTracker::rootByCorrelation(const cv::Mat& frame, bool learn) {
+  Visual& v = visuals_[0];
+  BodyParticle& root = body_.particles[0];
+  const CorrelationMatch m = root_view_.locate(frame, toCv(root.x), scale_);
+  v.first = std::max(0.0, m.canonic);
+  // Its mass from the peak's sharpness: 0.5 at a peak-to-sidelobe ratio of 10.
+  v.quality = v.worst = std::max(0.0, m.sharpness) / (std::max(0.0, m.sharpness) + 10.0);
+  if (root_confidence_(v.first) < loss_.lost_threshold) return false;
+  root.x = Vec2(m.at.x, m.at.y);
+  if (learn) {
+    root_view_.learn();
+    if (params_.adapt_scale) rescale(m.scale);
+  }
+  return true;
+}
+
+// The whole ragdoll takes the root's scale: its links' rest lengths and its patches' sides.
+void RagdollTracker::rescale(double factor) {
+  factor = std::clamp(factor, 0.25 / scale_, 4.0 / scale_);
+  scale_ *= factor;
+  for (auto& l : body_.links) l.rest *= factor;
 }
 
 void RagdollTracker::weigh() {
@@ -233,7 +272,8 @@ void RagdollTracker::weigh() {
 }
 
 void RagdollTracker::adaptScale() {
-  if (!params_.adapt_scale || body_.links.size() < 3) return;
+  // A correlation root measures the scale itself: the links follow it (rescale()).
+  if (!params_.adapt_scale || correlated_ || body_.links.size() < 3) return;
   std::vector<double>& strains = strains_;
   strains.resize(body_.links.size());
   for (size_t i = 0; i < strains.size(); ++i) strains[i] = body_.strain(i);
@@ -247,8 +287,7 @@ void RagdollTracker::adaptScale() {
   if (agree < kScaleAgreement * strains.size()) return;
   const double factor = std::clamp(1.0 + kScaleRate * median, 0.9, 1.1);
   if (scale_ * factor < 0.25 || scale_ * factor > 4.0) return;
-  scale_ *= factor;
-  for (auto& l : body_.links) l.rest *= factor;
+  rescale(factor);
 }
 
 Estimate RagdollTracker::update(const cv::Mat& frame) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "swarmtrack/colour_contrast.h"
+#include "swarmtrack/correlation_visual.h"
 #include "swarmtrack/distractors.h"
 #include "swarmtrack/layout.h"
 #include "swarmtrack/patch_matcher.h"
@@ -18,6 +19,10 @@ namespace swarmtrack {
 
 // How a particle's mass follows its tracking quality (5.4.5).
 enum class MassPolicy { Matching, Utility, MatchingUtility, WorstView, LinkStress, Uniform };
+
+// How the root sees (5.4.2): the thesis' SSD templates, or a correlation filter that learns
+// what sets the object apart from its context (7.3 item 2) and follows its scale.
+enum class VisualProcess { Ssd, Correlation };
 
 struct RagdollParams {
   Layout layout = Layout::Salient;  // best and cheapest layout over the development sequences
@@ -33,6 +38,8 @@ struct RagdollParams {
   // weighs 4 times all the others together and its place is the ragdoll's centre; the others
   // give the scale and the shape.
   bool root = true;
+  // The root's visual process; the other particles keep their SSD templates.
+  VisualProcess visual = VisualProcess::Correlation;
   // A compound tracker (7.3): a tracking swarm (chapter 4) runs beside the ragdoll; when one
   // is clearly more confident than the other, it moves the other onto its target.
   bool partner_swarm = true;
@@ -98,6 +105,9 @@ class RagdollTracker : public Tracker {
   void learn(size_t i, const cv::Mat& frame, const Match& best);
   Match matchViews(Visual& v, bool root, size_t* best_index, double* worst_m1);
   void lead(const cv::Mat& frame, bool learn);
+  bool rootByTemplates(const cv::Mat& frame, bool learn);
+  bool rootByCorrelation(const cv::Mat& frame, bool learn);
+  void rescale(double factor);
   void weigh();
   void adaptScale();
   Estimate estimate();
@@ -116,6 +126,8 @@ class RagdollTracker : public Tracker {
   int now_ = 0;
   bool initialised_ = false;
   bool rooted_ = false;  // particle 0 is a root (set at init)
+  bool correlated_ = false;  // ... that sees by correlation filter (set at init)
+  CorrelationVisual root_view_;
   double last_confidence_ = 1.0;     // below the lost threshold the ragdoll waits
   bool learning_ = true;             // views may be added this frame
   ConfidenceScale root_confidence_;  // the root's first view against its first frames

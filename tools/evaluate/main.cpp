@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
   gchar *datasets = nullptr, *sequences = nullptr, *experiments = nullptr, *json = nullptr;
   gchar** trackers = nullptr;
   gint repeat = 1, starts = 1;
+  gboolean gray = FALSE;
   GOptionEntry entries[] = {
       {"datasets", 'd', 0, G_OPTION_ARG_STRING, &datasets, "Folder of OTB-style sequences", "DIR"},
       {"sequences", 's', 0, G_OPTION_ARG_STRING, &sequences,
@@ -85,6 +86,9 @@ int main(int argc, char** argv) {
       {"starts", 0, 0, G_OPTION_ARG_INT, &starts,
        "Runs of each sequence from N evenly spaced frames (1: the one-pass protocol; more: "
        "temporal robustness, for comparisons less sensitive to one start)", "N"},
+      {"gray", 0, 0, G_OPTION_ARG_NONE, &gray,
+       "Convert every frame to GRAY8 and back before the tracker (every tracker alike)",
+       nullptr},
       {"json", 'j', 0, G_OPTION_ARG_FILENAME, &json, "Write every score, per frame, here", "FILE"},
       {nullptr, 0, 0, G_OPTION_ARG_NONE, nullptr, nullptr, nullptr}};
   GOptionContext* ctx = g_option_context_new("- score trackers on annotated sequences");
@@ -147,7 +151,7 @@ int main(int argc, char** argv) {
                  configs[c].label.c_str());
       Result r{s, c, {}, {}, {}};
       for (int k = 0; k < std::max(1, repeat); ++k) {
-        const Run run = runTracker(seqs[s], configs[c].tracker);
+        const Run run = runTracker(seqs[s], configs[c].tracker, gray);
         if (!run.ok) {
           g_printerr("  failed: %s\n", run.error.c_str());
           failed = true;
@@ -198,8 +202,8 @@ int main(int argc, char** argv) {
       g_printerr("cannot write %s\n", json);
       return 1;
     }
-    fprintf(f, "{\n\"datasets\": %s,\n\"repeat\": %d,\n\"sequences\": [", jsonString(datasets).c_str(),
-            repeat);
+    fprintf(f, "{\n\"datasets\": %s,\n\"repeat\": %d,\n\"gray\": %s,\n\"sequences\": [",
+            jsonString(datasets).c_str(), repeat, gray ? "true" : "false");
     for (size_t s = 0; s < seqs.size(); ++s)
       fprintf(f, "%s{\"name\": %s, \"frames\": %zu}", s ? ", " : "", jsonString(seqs[s].name).c_str(),
               seqs[s].truth.size());

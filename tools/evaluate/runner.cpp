@@ -13,9 +13,11 @@ namespace swarmtrack::eval {
 
 namespace {
 
-std::string source(const Sequence& seq) {
+std::string source(const Sequence& seq, bool gray) {
   return "multifilesrc location=\"" + seq.dir + "/img/%04d.jpg\" index=" +
-         std::to_string(seq.first) + " start-index=" + std::to_string(seq.first) + " caps=image/jpeg,framerate=30/1 ! jpegdec ! videoconvert ! queue";
+         std::to_string(seq.first) + " start-index=" + std::to_string(seq.first) +
+         " caps=image/jpeg,framerate=30/1 ! jpegdec ! videoconvert" +
+         (gray ? " ! video/x-raw,format=GRAY8 ! videoconvert" : "") + " ! queue";
 }
 
 // Whether the element named first in `line` has property `name`.
@@ -112,10 +114,10 @@ bool play(GstElement* pipeline, Run* run) {
   return ok;
 }
 
-Run runElement(const Sequence& seq, const std::string& tracker) {
+Run runElement(const Sequence& seq, const std::string& tracker, bool gray) {
   Run run;
   const std::string launch =
-      source(seq) + " ! " + withInitialBox(tracker, seq.truth[0]) + " name=tracker ! fakesink sync=false";
+      source(seq, gray) + " ! " + withInitialBox(tracker, seq.truth[0]) + " name=tracker ! fakesink sync=false";
   GError* err = nullptr;
   GstElement* pipeline = gst_parse_launch(launch.c_str(), &err);
   if (!pipeline || err) {
@@ -139,10 +141,10 @@ Run runElement(const Sequence& seq, const std::string& tracker) {
   return run;
 }
 
-Run runCamShift(const Sequence& seq) {
+Run runCamShift(const Sequence& seq, bool gray) {
   Run run;
   const std::string launch =
-      source(seq) + " ! video/x-raw,format=BGR ! appsink name=sink sync=false";
+      source(seq, gray) + " ! video/x-raw,format=BGR ! appsink name=sink sync=false";
   GstElement* pipeline = gst_parse_launch(launch.c_str(), nullptr);
   GstElement* sink = gst_bin_get_by_name(GST_BIN(pipeline), "sink");
   CamShiftTracker tracker;
@@ -185,8 +187,8 @@ Run runCamShift(const Sequence& seq) {
 
 }  // namespace
 
-Run runTracker(const Sequence& seq, const std::string& tracker) {
-  return tracker == "camshift" ? runCamShift(seq) : runElement(seq, tracker);
+Run runTracker(const Sequence& seq, const std::string& tracker, bool gray) {
+  return tracker == "camshift" ? runCamShift(seq, gray) : runElement(seq, tracker, gray);
 }
 
 }  // namespace swarmtrack::eval

@@ -19,8 +19,9 @@ struct Run {
 
 // `tracker` is a GStreamer element line (its initial box is filled in: `roi` for the swarmtrack
 // elements, `object-initial-*` for cvtracker) or `camshift` (the OpenCV baseline, run on the
-// decoded frames).
-Run runTracker(const Sequence& seq, const std::string& tracker);
+// decoded frames). With `gray`, every frame is converted to GRAY8 and back before the tracker
+// sees it (a camera without colour).
+Run runTracker(const Sequence& seq, const std::string& tracker, bool gray = false);
 
 // The element line with its initial box set: `roi` for the swarmtrack elements,
 // `object-initial-*` for cvtracker (drawing off), unchanged for elements that track nothing.
