@@ -5,76 +5,79 @@
 
 namespace swarmtrack {
 
-namespace {
-constexpr float kPi = 3.14159265358979f;
-}
-
 void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
                            std::vector<cv::Mat>& out) {
   CV_Assert(patch.type() == CV_8UC3 && cell > 0 && patch.cols % cell == 0 &&
             patch.rows % cell == 0);
-  const int cw = patch.cols / cell, ch = patch.rows / cell, nb = kOrientations;
+  const int cols = patch.cols, rows = patch.rows;
+  const int cw = cols / cell, ch = rows / cell, nb = kOrientations;
   out.resize(size_t(channels(colour)));
-  for (auto& m : out) {
-    m.create(ch, cw, CV_32F);
-    m.setTo(0);
-  }
+  for (auto& m : out) m.create(ch, cw, CV_32F);
   gray_.create(patch.size(), CV_32F);
-  for (int y = 0; y < patch.rows; ++y) {
+  for (int y = 0; y < rows; ++y) {
     const uint8_t* p = patch.ptr<uint8_t>(y);
     float* g = gray_.ptr<float>(y);
-    for (int x = 0; x < patch.cols; ++x, p += 3)
-      g[x] = (0.114f * p[0] + 0.587f * p[1] + 0.299f * p[2]) / 255.0f;
+    for (int x = 0; x < cols; ++x, p += 3)
+      g[x] = (0.114f / 255) * p[0] + (0.587f / 255) * p[1] + (0.299f / 255) * p[2];
   }
+  // Which two cells each column and row votes into, and with what weights (bilinear).
+  const float inv_cell = 1.0f / float(cell);
+  auto spread = [&](int n, int cells, std::vector<Spread>& table) {
+    table.resize(size_t(n));
+    for (int i = 0; i < n; ++i) {
+      const float c = (i + 0.5f) * inv_cell - 0.5f;
+      const int c0 = int(std::floor(c));
+      const float w1 = c - float(c0);
+      // A vote outside the grid is dropped: weight 0 on a clamped cell.
+      table[size_t(i)] = {std::max(c0, 0), std::min(c0 + 1, cells - 1),
+                          c0 >= 0 ? 1.0f - w1 : 0.0f, c0 + 1 < cells ? w1 : 0.0f};
+    }
+  };
+  spread(cols, cw, xs_);
+  spread(rows, ch, ys_);
   hist_.create(ch, cw * nb, CV_32F);
-  hist_.setTo(0);
+  std::fill(hist_.ptr<float>(), hist_.ptr<float>() + hist_.total(), 0.0f);  // setTo allocates
   // Every pixel votes its gradient magnitude into the two nearest orientations and, spread
   // bilinearly, into the four nearest cells: a shift of a pixel changes the cells smoothly.
-  const float inv_cell = 1.0f / float(cell);
-  for (int y = 0; y < patch.rows; ++y) {
+  for (int y = 0; y < rows; ++y) {
     const float* up = gray_.ptr<float>(std::max(0, y - 1));
     const float* row = gray_.ptr<float>(y);
-    const float* down = gray_.ptr<float>(std::min(patch.rows - 1, y + 1));
-    const float cy = (y + 0.5f) * inv_cell - 0.5f;
-    const int y0 = int(std::floor(cy));
-    const float wy1 = cy - float(y0), wy0 = 1.0f - wy1;
-    for (int x = 0; x < patch.cols; ++x) {
-      const float dx = row[std::min(patch.cols - 1, x + 1)] - row[std::max(0, x - 1)];
+    const float* down = gray_.ptr<float>(std::min(rows - 1, y + 1));
+    const Spread sy = ys_[size_t(y)];
+    float* h0 = hist_.ptr<float>(sy.c0);
+    float* h1 = hist_.ptr<float>(sy.c1);
+    for (int x = 0; x < cols; ++x) {
+      const float dx = row[std::min(cols - 1, x + 1)] - row[std::max(0, x - 1)];
       const float dy = down[x] - up[x];
       const float mag = std::sqrt(dx * dx + dy * dy);
       if (mag < 1e-6f) continue;
-      float angle = cv::fastAtan2(dy, dx) * (kPi / 180.0f);  // 0..2 pi
-      if (angle >= kPi) angle -= kPi;                          // unsigned: 0..pi
-      const float b = angle / kPi * nb - 0.5f;
+      float angle = cv::fastAtan2(dy, dx);  // degrees, 0..360
+      if (angle >= 180.0f) angle -= 180.0f;  // unsigned: 0..180
+      const float b = angle * (nb / 180.0f) - 0.5f;
       int b0 = int(std::floor(b));
       const float wb1 = b - float(b0), wb0 = 1.0f - wb1;
-      const int b1 = (b0 + 1) % nb;
-      b0 = (b0 + nb) % nb;
-      const float cx = (x + 0.5f) * inv_cell - 0.5f;
-      const int x0 = int(std::floor(cx));
-      const float wx1 = cx - float(x0), wx0 = 1.0f - wx1;
-      for (int j = 0; j < 2; ++j) {
-        const int yy = y0 + j;
-        if (yy < 0 || yy >= ch) continue;
-        float* h = hist_.ptr<float>(yy);
-        const float wy = mag * (j ? wy1 : wy0);
-        for (int i = 0; i < 2; ++i) {
-          const int xx = x0 + i;
-          if (xx < 0 || xx >= cw) continue;
-          const float w = wy * (i ? wx1 : wx0);
-          h[xx * nb + b0] += w * wb0;
-          h[xx * nb + b1] += w * wb1;
-        }
-      }
+      const int b1 = b0 + 1 >= nb ? 0 : b0 + 1;
+      if (b0 < 0) b0 += nb;
+      const Spread sx = xs_[size_t(x)];
+      const float v00 = mag * sy.w0 * sx.w0, v01 = mag * sy.w0 * sx.w1;
+      const float v10 = mag * sy.w1 * sx.w0, v11 = mag * sy.w1 * sx.w1;
+      float* a = h0 + sx.c0 * nb;
+      float* c = h0 + sx.c1 * nb;
+      float* d = h1 + sx.c0 * nb;
+      float* e = h1 + sx.c1 * nb;
+      a[b0] += v00 * wb0, a[b1] += v00 * wb1;
+      c[b0] += v01 * wb0, c[b1] += v01 * wb1;
+      d[b0] += v10 * wb0, d[b1] += v10 * wb1;
+      e[b0] += v11 * wb0, e[b1] += v11 * wb1;
     }
   }
   energy_.create(ch, cw, CV_32F);
   for (int y = 0; y < ch; ++y) {
     const float* h = hist_.ptr<float>(y);
     float* e = energy_.ptr<float>(y);
-    for (int x = 0; x < cw; ++x) {
+    for (int x = 0; x < cw; ++x, h += nb) {
       float s = 0;
-      for (int k = 0; k < nb; ++k) s += h[x * nb + k] * h[x * nb + k];
+      for (int k = 0; k < nb; ++k) s += h[k] * h[k];
       e[x] = s;
     }
   }
@@ -82,39 +85,45 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
   // light leaves the bins as they were; then clipped, so one strong edge cannot dominate.
   for (int y = 0; y < ch; ++y) {
     const float* h = hist_.ptr<float>(y);
-    for (int x = 0; x < cw; ++x) {
+    const int j0 = std::max(0, y - 1), j1 = std::min(ch - 1, y + 1);
+    for (int x = 0; x < cw; ++x, h += nb) {
+      const int i0 = std::max(0, x - 1), i1 = std::min(cw - 1, x + 1);
       float sum = 0;
-      int n = 0;
-      for (int j = std::max(0, y - 1); j <= std::min(ch - 1, y + 1); ++j)
-        for (int i = std::max(0, x - 1); i <= std::min(cw - 1, x + 1); ++i, ++n)
-          sum += energy_.at<float>(j, i);
-      const float norm = 1.0f / std::sqrt(sum / float(n) + 1e-4f);
+      for (int j = j0; j <= j1; ++j) {
+        const float* e = energy_.ptr<float>(j);
+        for (int i = i0; i <= i1; ++i) sum += e[i];
+      }
+      const float n = float((j1 - j0 + 1) * (i1 - i0 + 1));
+      const float norm = 1.0f / std::sqrt(sum / n + 1e-4f);
       for (int k = 0; k < nb; ++k)
-        out[size_t(k)].at<float>(y, x) = std::min(float(kClip), h[x * nb + k] * norm);
+        out[size_t(k)].ptr<float>(y)[x] = std::min(float(kClip), h[k] * norm);
     }
   }
   // The mean intensity and colours of each cell, centred on zero.
   const float area = 1.0f / float(cell * cell);
-  for (int y = 0; y < ch; ++y)
+  for (int y = 0; y < ch; ++y) {
+    float* gi = out[size_t(nb)].ptr<float>(y);
+    float* rgi = colour ? out[size_t(nb) + 1].ptr<float>(y) : nullptr;
+    float* ybi = colour ? out[size_t(nb) + 2].ptr<float>(y) : nullptr;
     for (int x = 0; x < cw; ++x) {
       float g = 0, rg = 0, yb = 0;
       for (int j = 0; j < cell; ++j) {
         const float* gr = gray_.ptr<float>(y * cell + j) + x * cell;
+        for (int i = 0; i < cell; ++i) g += gr[i];
+        if (!colour) continue;
         const uint8_t* p = patch.ptr<uint8_t>(y * cell + j) + 3 * x * cell;
         for (int i = 0; i < cell; ++i, p += 3) {
-          g += gr[i];
-          if (colour) {
-            rg += float(p[2]) - float(p[1]);
-            yb += 0.5f * (float(p[2]) + float(p[1])) - float(p[0]);
-          }
+          rg += float(p[2]) - float(p[1]);
+          yb += 0.5f * (float(p[2]) + float(p[1])) - float(p[0]);
         }
       }
-      out[nb].at<float>(y, x) = g * area - 0.5f;
+      gi[x] = g * area - 0.5f;
       if (colour) {
-        out[nb + 1].at<float>(y, x) = rg * area / 255.0f;
-        out[nb + 2].at<float>(y, x) = yb * area / 255.0f;
+        rgi[x] = rg * area / 255.0f;
+        ybi[x] = yb * area / 255.0f;
       }
     }
+  }
 }
 
 bool hasColour(const cv::Mat& frame, const cv::Rect& region) {

@@ -9,10 +9,10 @@ namespace swarmtrack {
 
 namespace {
 
-cv::Rect rectAround(cv::Point2d centre, cv::Size2d size) {
-  const int w = std::max(1, int(std::lround(size.width)));
-  const int h = std::max(1, int(std::lround(size.height)));
-  return {int(std::lround(centre.x - w / 2.0)), int(std::lround(centre.y - h / 2.0)), w, h};
+constexpr int kMaxTaps = 3;  // source pixels averaged per window pixel and axis, at most
+
+cv::Rect2d rectAround(cv::Point2d centre, cv::Size2d size) {
+  return {centre.x - size.width / 2, centre.y - size.height / 2, size.width, size.height};
 }
 
 // Mean and standard deviation of `response` outside the square of half side `e` around `at`.
@@ -74,14 +74,17 @@ void CorrelationVisual::init(const cv::Mat& frame, const cv::Rect2d& box) {
   scale_.train(scale_window_, scale_target_, 1.0);
 }
 
-cv::Rect CorrelationVisual::windowAt(cv::Point2d centre, double scale) const {
+cv::Rect2d CorrelationVisual::windowAt(cv::Point2d centre, double scale) const {
   const double cell_px = pixel_scale_ * params_.cell * scale;
   return rectAround(centre, cv::Size2d(grid_.width * cell_px, grid_.height * cell_px));
 }
 
 cv::Rect CorrelationVisual::readRegion(cv::Point2d centre, double scale) const {
   const double largest = scale * scale_factors_.back();
-  return windowAt(centre, scale) | rectAround(centre, box_size_ * ((1 + params_.scale_padding) * largest));
+  const cv::Rect2d r = windowAt(centre, scale) |
+                       rectAround(centre, box_size_ * ((1 + params_.scale_padding) * largest));
+  return {int(std::floor(r.x)) - 1, int(std::floor(r.y)) - 1, int(std::ceil(r.width)) + 3,
+          int(std::ceil(r.height)) + 3};
 }
 
 cv::Point2d CorrelationVisual::gridToFrame(cv::Point2d cell) const {
@@ -90,15 +93,29 @@ cv::Point2d CorrelationVisual::gridToFrame(cv::Point2d cell) const {
   return {last_window_.x + (cell.x + 0.5) * cw, last_window_.y + (cell.y + 0.5) * ch};
 }
 
+// The scale samples come from one patch of the largest one, sampled once from the frame at
+// the smallest one's resolution: one read of the frame instead of one per scale.
 void CorrelationVisual::sampleScales(const cv::Mat& frame, cv::Point2d centre, double scale) {
+  const double lo = scale_factors_.front(), hi = scale_factors_.back();
+  const cv::Size all(int(std::ceil(scale_model_.width * hi / lo)),
+                     int(std::ceil(scale_model_.height * hi / lo)));
+  const cv::Size2d largest = box_size_ * ((1 + params_.scale_padding) * scale * hi);
+  // The patch's exact frame size, so its pixels are the smallest sample's.
+  const cv::Size2d exact(largest.width * all.width / (scale_model_.width * hi / lo),
+                         largest.height * all.height / (scale_model_.height * hi / lo));
+  sampler_.sample(frame, rectAround(centre, exact), all, scales_patch_, kMaxTaps);
+  const cv::Point2d middle(all.width / 2.0, all.height / 2.0);
   for (size_t n = 0; n < scale_factors_.size(); ++n) {
-    sampler_.sample(frame, rectAround(centre, box_size_ * ((1 + params_.scale_padding) * scale * scale_factors_[n])),
-                    scale_model_, patch_);
-    features_.compute(patch_, params_.cell, colour_, scale_maps_);
+    const double f = scale_factors_[n] / lo;
+    sampler_.sample(scales_patch_, rectAround(middle, cv::Size2d(scale_model_) * f),
+                    scale_model_, scale_patch_, kMaxTaps);
+    scale_features_.compute(scale_patch_, params_.cell, colour_, scale_maps_);
     size_t d = 0;
     for (const cv::Mat& map : scale_maps_)
-      for (int y = 0; y < map.rows; ++y)
-        for (int x = 0; x < map.cols; ++x) scale_samples_[d++].at<float>(0, int(n)) = map.at<float>(y, x);
+      for (int y = 0; y < map.rows; ++y) {
+        const float* m = map.ptr<float>(y);
+        for (int x = 0; x < map.cols; ++x) scale_samples_[d++].at<float>(0, int(n)) = m[x];
+      }
   }
   scale_window_.transform(scale_samples_);
 }
@@ -107,7 +124,8 @@ CorrelationMatch CorrelationVisual::locate(const cv::Mat& frame, cv::Point2d cen
                                            double scale) {
   CorrelationMatch m;
   last_window_ = windowAt(centre, scale);
-  sampler_.sample(frame, last_window_, cv::Size(grid_.width * params_.cell, grid_.height * params_.cell), patch_);
+  sampler_.sample(frame, last_window_,
+                  cv::Size(grid_.width * params_.cell, grid_.height * params_.cell), patch_, kMaxTaps);
   features_.compute(patch_, params_.cell, colour_, maps_);
   window_.transform(maps_);
   const double cw = double(last_window_.width) / grid_.width;

@@ -90,6 +90,10 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
                      params_.search_factor);
     const Match m = matchTemplate(v.window, v.bank.views()[0].pixels, v.surface);
     v.rule.reset(m.m1, m.m2);
+    // The relative search's surfaces, one per view to come, taken now: none while tracking.
+    v.surface_pool.resize(size_t(params_.bank_capacity));
+    for (auto& pool : v.surface_pool) pool.create(v.surface.size(), CV_32F);
+    v.surfaces.reserve(v.surface_pool.size());
     // Only the root: on every particle (2 or 4 each) it cost twice as much and tracked worse.
     v.distractors = Distractors(rooted_ && i == 0 ? params_.distractors : 0);
     v.distractors.add(frame, m, v.side, params_.template_size, v.window.sampler);
@@ -172,7 +176,7 @@ Match RagdollTracker::matchViews(Visual& v, bool root, size_t* best_index, doubl
     }
     return best;
   }
-  v.surfaces.resize(views.size());
+  while (v.surfaces.size() < views.size()) v.surfaces.push_back(v.surface_pool[v.surfaces.size()]);
   for (size_t k = 0; k < views.size(); ++k) {
     ssdSurface(v.window.pixels, views[k].pixels, v.surfaces[k]);
     if (k == 0) {  // the oldest view's best anywhere in the window, as without distractors

@@ -13,6 +13,9 @@ void SquareSampler::Axis::build(int start, int side, int size, int limit) {
   taps.clear();
   first.clear();
   const double scale = double(side) / size;
+  // Room for twice this scale's taps: a ragdoll whose scale creeps up does not reallocate.
+  taps.reserve(size_t(size) * (size_t(std::ceil(scale)) + 1) * 2);
+  first.reserve(size_t(size) + 1);
   auto clamped = [&](int k) { return std::clamp(start + k, 0, limit - 1); };
   for (int i = 0; i < size; ++i) {
     first.push_back(int(taps.size()));
@@ -33,6 +36,41 @@ void SquareSampler::Axis::build(int start, int side, int size, int limit) {
   first.push_back(int(taps.size()));
 }
 
+// Output pixel i covers [start + i s, start + (i + 1) s), s = side / size. Shrinking, each
+// source pixel weighs by its overlap (or, past max_taps source pixels, max_taps evenly spaced
+// ones weigh alike); enlarging, the two nearest source pixels weigh by distance.
+void SquareSampler::Axis::build(double start, double side, int size, int limit, int max_taps) {
+  taps.clear();
+  first.clear();
+  // At most max_taps + 1 taps an output pixel whatever the scale: reserved once, so a growing
+  // region never reallocates.
+  taps.reserve(size_t(size) * size_t(max_taps + 1));
+  first.reserve(size_t(size) + 1);
+  const double scale = side / size;
+  auto clamped = [&](int k) { return std::clamp(k, 0, limit - 1); };
+  for (int i = 0; i < size; ++i) {
+    first.push_back(int(taps.size()));
+    const double lo = start + i * scale, hi = lo + scale;
+    if (scale > max_taps) {
+      for (int t = 0; t < max_taps; ++t)
+        taps.push_back({clamped(int(std::floor(lo + (t + 0.5) * scale / max_taps))),
+                        1.0f / float(max_taps)});
+    } else if (scale > 1.0) {
+      for (int k = int(std::floor(lo)); k < int(std::ceil(hi)); ++k) {
+        const double overlap = std::min(hi, k + 1.0) - std::max(lo, double(k));
+        if (overlap > 1e-9) taps.push_back({clamped(k), float(overlap / scale)});
+      }
+    } else {
+      const double c = lo + 0.5 * scale - 0.5;
+      const int k = int(std::floor(c));
+      const float f = float(c - k);
+      taps.push_back({clamped(k), 1.0f - f});
+      taps.push_back({clamped(k + 1), f});
+    }
+  }
+  first.push_back(int(taps.size()));
+}
+
 // Vertical pass first, on contiguous frame rows (it vectorises), then the horizontal one on
 // the size output rows only.
 template <int CN>
@@ -41,6 +79,7 @@ void SquareSampler::resample(const cv::Mat& frame, cv::Size size, cv::Mat& out) 
   const int col0 = std::min_element(x_.taps.begin(), x_.taps.end(), bySource)->source;
   const int col1 = std::max_element(x_.taps.begin(), x_.taps.end(), bySource)->source;
   const int span = (col1 - col0 + 1) * CN;
+  line_.reserve(size_t(frame.cols) * CN);  // the widest span there can be
   line_.resize(size_t(span));
   for (int j = 0; j < size.height; ++j) {
     std::fill(line_.begin(), line_.end(), 0.0f);
@@ -73,6 +112,21 @@ void SquareSampler::sample(const cv::Mat& frame, const cv::Rect& region, cv::Siz
   x_.build(region.x, region.width, size.width, frame.cols);
   y_.build(region.y, region.height, size.height, frame.rows);
   out.create(size, frame.type());
+  resampleAll(frame, size, out);
+}
+
+void SquareSampler::sample(const cv::Mat& frame, const cv::Rect2d& region, cv::Size size,
+                           cv::Mat& out, int max_taps) {
+  CV_Assert(frame.depth() == CV_8U && frame.channels() <= 4 && !frame.empty() &&
+            size.width > 0 && size.height > 0 && region.width > 0 && region.height > 0 &&
+            max_taps > 0);
+  x_.build(region.x, region.width, size.width, frame.cols, max_taps);
+  y_.build(region.y, region.height, size.height, frame.rows, max_taps);
+  out.create(size, frame.type());
+  resampleAll(frame, size, out);
+}
+
+void SquareSampler::resampleAll(const cv::Mat& frame, cv::Size size, cv::Mat& out) {
   switch (frame.channels()) {  // the channel count as a constant, so the tap loops unroll
     case 1: resample<1>(frame, size, out); break;
     case 2: resample<2>(frame, size, out); break;

@@ -4,6 +4,10 @@ namespace swarmtrack {
 
 void ViewBank::start(const cv::Mat& pixels, int now) {
   views_.clear();
+  views_.reserve(size_t(capacity_));
+  // Every later view's memory, now: a bank that fills while tracking allocates nothing.
+  spare_.resize(size_t(capacity_ - 1));
+  for (auto& m : spare_) m.create(pixels.size(), pixels.type());
   View v;
   pixels.copyTo(v.pixels);
   v.tp = 1;
@@ -14,8 +18,11 @@ void ViewBank::start(const cv::Mat& pixels, int now) {
 
 void ViewBank::add(const cv::Mat& pixels, int now) {
   if (int(views_.size()) < capacity_) {
-    views_.reserve(size_t(capacity_));  // once: later views reuse the slots
     View v;
+    if (!spare_.empty()) {
+      v.pixels = spare_.back();
+      spare_.pop_back();
+    }
     pixels.copyTo(v.pixels);
     v.to = now;
     views_.push_back(std::move(v));

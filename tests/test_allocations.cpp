@@ -105,12 +105,14 @@ TEST(Allocations, SwarmTrackerDefaultsAllocateNothingPerFrame) {
 }
 
 // The ragdoll resamples its windows with SquareSampler (cv::resize allocates coefficient
-// tables at every non-integer scale). Without updating it allocates nothing; with canonic
-// updating only a view bank still filling its slots may.
+// tables at every non-integer scale), transforms its correlation root's features with
+// cv::hal::DFT2D plans made at the start (cv::dft allocates on every call), and its view banks
+// take their memory at the start: with the default correlation root nothing is allocated per
+// frame, while the banks fill or after, on OpenCV's default worker threads. The SSD root's
+// distractors still take theirs as they come (at most one per slot).
 TEST(Allocations, RagdollTrackerAllocatesNothingPerFrame) {
   SKIP_UNDER_ASAN();
   SyntheticScene scene({320, 240}, {60, 60}, 2);
-  cv::setNumThreads(1);  // the thread pool's own bookkeeping is not the tracker's
   RagdollParams p;
   p.layout = Layout::DelaunayGrid;
   p.update = UpdatePolicy::None;
@@ -118,11 +120,20 @@ TEST(Allocations, RagdollTrackerAllocatesNothingPerFrame) {
   EXPECT_EQ(allocationsWhileTracking(still, scene, 20, 100), 0);
   p.update = UpdatePolicy::Canonic;
   RagdollTracker updating(p);
-  const long slots = long(updating.params().bank_capacity);
-  const long n = allocationsWhileTracking(updating, scene, 20, 100);
-  const long particles = long(updating.body().particles.size());
-  EXPECT_LE(n, particles * slots) << particles << " particles";
-  // Once every bank is full, slots are reused: nothing more.
-  EXPECT_EQ(allocationsWhileTracking(updating, scene, 300, 100), 0);
-  cv::setNumThreads(-1);
+  EXPECT_EQ(allocationsWhileTracking(updating, scene, 20, 100), 0) << "while banks fill";
+  p.layout = Layout::Salient;  // the default layout
+  RagdollTracker salient(p);
+  EXPECT_EQ(allocationsWhileTracking(salient, scene, 20, 100), 0);
+}
+
+TEST(Allocations, SsdRootAllocatesOnlyWhileItsDistractorsFill) {
+  SKIP_UNDER_ASAN();
+  SyntheticScene scene({320, 240}, {60, 60}, 2);
+  RagdollParams p;
+  p.visual = VisualProcess::Ssd;
+  p.layout = Layout::DelaunayGrid;
+  RagdollTracker t(p);
+  // A distractor is a patch (two buffers: the Mat and the vector's slot) per slot.
+  EXPECT_LE(allocationsWhileTracking(t, scene, 20, 100), 2 * 2 * p.distractors);
+  EXPECT_EQ(allocationsWhileTracking(t, scene, 300, 100), 0) << "once they are full";
 }

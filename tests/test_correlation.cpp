@@ -88,8 +88,8 @@ TEST(CorrelationVisual, RecoversAZoom) {
     // range of scales, the size carried on.
     double scale = 1.0;
     cv::Point2d at(160, 120);
-    for (int step = 1; step <= 6; ++step) {
-      const double z = std::pow(zoom, step / 6.0);
+    for (int step = 1; step <= 12; ++step) {  // six frames of zoom, six to settle
+      const double z = std::pow(zoom, std::min(step, 6) / 6.0);
       const CorrelationMatch m = v.locate(scene(0, 0, z), at, scale);
       at = m.at;
       scale *= m.scale;

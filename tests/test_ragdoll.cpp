@@ -445,8 +445,10 @@ TEST(Distractors, PlacesTheObjectBetweenPixels) {
 }
 
 // A grid ragdoll with its root and without the partner swarm: what the root does shows.
+// A root with the thesis' templates (its distractors and colours are the SSD search's).
 static RagdollParams rootOnly() {
   RagdollParams p;
+  p.visual = VisualProcess::Ssd;
   p.layout = Layout::DelaunayGrid;
   p.partner_swarm = false;
   return p;
@@ -522,6 +524,7 @@ TEST(RagdollTracker, PartnerSwarmBringsItAlong) {
   SyntheticScene scene({320, 240}, {40, 40}, 7);
   auto run = [&](bool partner) {
     RagdollParams p;
+    p.visual = VisualProcess::Ssd;  // a root that cannot follow alone (a correlation root can)
     p.partner_swarm = partner;
     p.search_factor = 1;
     RagdollTracker t(p);

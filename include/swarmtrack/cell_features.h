@@ -22,6 +22,11 @@ class CellFeatures {
   void compute(const cv::Mat& patch, int cell, bool colour, std::vector<cv::Mat>& out);
 
  private:
+  struct Spread {  // the two cells a pixel column (or row) votes into, and their weights
+    int c0, c1;
+    float w0, w1;
+  };
+  std::vector<Spread> xs_, ys_;
   cv::Mat gray_;    // CV_32F, 0..1
   cv::Mat hist_;    // cells x (cells * orientations), unnormalised
   cv::Mat energy_;  // cells, the sum of squared bins

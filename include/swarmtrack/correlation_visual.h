@@ -25,7 +25,7 @@ struct CorrelationParams {
   double scale_step = 1.03;
   double scale_sigma = 0.75;  // the scale response's width, in scale steps (DSST's for 17)
   double scale_rate = 0.025;
-  int scale_cells = 6;      // each scale sample: about scale_cells x scale_cells cells
+  int scale_cells = 4;      // each scale sample: about scale_cells x scale_cells cells
   double scale_padding = 0.5;  // ... of (1 + scale_padding) times the box: with its outline
 };
 
@@ -62,7 +62,7 @@ class CorrelationVisual {
   bool colour() const { return colour_; }
 
  private:
-  cv::Rect windowAt(cv::Point2d centre, double scale) const;
+  cv::Rect2d windowAt(cv::Point2d centre, double scale) const;
   cv::Point2d gridToFrame(cv::Point2d cell) const;
   void sampleScales(const cv::Mat& frame, cv::Point2d centre, double scale);
 
@@ -75,12 +75,12 @@ class CorrelationVisual {
   cv::Size scale_model_;       // model pixels of each scale sample
   std::vector<double> scale_factors_;
   SquareSampler sampler_;
-  CellFeatures features_;
-  cv::Mat patch_, response_, surface_, target_, scale_target_, scale_response_;
+  CellFeatures features_, scale_features_;  // apart: each keeps its buffers' sizes
+  cv::Mat patch_, scales_patch_, scale_patch_, response_, surface_, target_, scale_target_, scale_response_;
   std::vector<cv::Mat> maps_, scale_maps_, scale_samples_;
   SpectralWindow window_, scale_window_;
   CorrelationFilter translation_, canonic_, scale_;
-  cv::Rect last_window_;       // the window locate() read last
+  cv::Rect2d last_window_;     // the window locate() read last
   int last_scale_index_ = 0;   // where the scale response peaked last
 };
 

@@ -96,6 +96,7 @@ class RagdollTracker : public Tracker {
     SearchWindow window;    // scratch, reused every frame
     cv::Mat surface, patch;
     std::vector<cv::Mat> surfaces;  // one per view, for the relative search
+    std::vector<cv::Mat> surface_pool;  // their memory, one per slot of the bank
     cv::Mat colour, colour_pixels, colour_sums;  // object-likeness per place, and its scratch
   };
   const std::vector<Visual>& visuals() const { return visuals_; }

@@ -16,6 +16,11 @@ class SquareSampler {
   void sample(const cv::Mat& frame, const cv::Rect& square, int size, cv::Mat& out);
   // The same for any rectangle of the frame, resampled to `size` (each axis on its own).
   void sample(const cv::Mat& frame, const cv::Rect& region, cv::Size size, cv::Mat& out);
+  // ... for a rectangle placed and sized to a fraction of a pixel. Where one output pixel
+  // covers more than `max_taps` source pixels along an axis, it averages `max_taps` evenly
+  // spaced ones instead of all of them, so the cost stays flat in the frame's resolution.
+  void sample(const cv::Mat& frame, const cv::Rect2d& region, cv::Size size, cv::Mat& out,
+              int max_taps);
 
  private:
   struct Tap {
@@ -27,7 +32,9 @@ class SquareSampler {
     std::vector<Tap> taps;
     std::vector<int> first;
     void build(int start, int side, int size, int limit);
+    void build(double start, double side, int size, int limit, int max_taps);
   };
+  void resampleAll(const cv::Mat& frame, cv::Size size, cv::Mat& out);
   template <int CN>
   void resample(const cv::Mat& frame, cv::Size size, cv::Mat& out);
   Axis x_, y_;

@@ -36,6 +36,7 @@ class ViewBank {
   int capacity_;
   UpdatePolicy policy_;
   std::vector<View> views_;
+  std::vector<cv::Mat> spare_;  // buffers for the views still to come
 };
 
 // Context-based updating (Guerra et al. 2005): update when the best match got worse than the
