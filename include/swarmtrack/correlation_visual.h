@@ -25,7 +25,7 @@ struct CorrelationParams {
   double scale_step = 1.03;
   double scale_sigma = 0.75;  // the scale response's width, in scale steps (DSST's for 17)
   double scale_rate = 0.025;
-  int scale_cells = 4;      // each scale sample: about scale_cells x scale_cells cells
+  int scale_cells = 6;      // each scale sample: about scale_cells x scale_cells cells
   double scale_padding = 0.5;  // ... of (1 + scale_padding) times the box: with its outline
 };
 
