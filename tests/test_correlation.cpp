@@ -8,6 +8,7 @@
 
 #include "swarmtrack/cell_features.h"
 #include "swarmtrack/correlation_visual.h"
+#include "swarmtrack/ragdoll_tracker.h"
 
 using namespace swarmtrack;
 
@@ -109,4 +110,23 @@ TEST(CorrelationVisual, TheCanonicFilterKnowsTheObjectFromTheBackground) {
   EXPECT_GT(on.canonic, 0.5);
   EXPECT_LT(off.canonic, 0.5 * on.canonic);
   EXPECT_GT(on.sharpness, 2.0 * off.sharpness);
+}
+
+// The whole ragdoll takes the root's scale: its box grows with the object, in colour or gray.
+TEST(RagdollTracker, TheBoxFollowsAZoom) {
+  for (bool gray : {false, true}) {
+    RagdollParams p;
+    p.partner_swarm = false;  // the root's scale alone
+    RagdollTracker t(p);
+    t.init(scene(0, 0, 1.0, gray), kBox);
+    const double zoom = 1.25;
+    Estimate e;
+    for (int i = 1; i <= 30; ++i)  // 20 frames of zoom, 10 to settle
+      e = t.update(scene(0, 0, std::pow(zoom, std::min(i, 20) / 20.0), gray));
+    EXPECT_NEAR(e.box.width, kBox.width * zoom, 0.05 * kBox.width * zoom) << "gray " << gray;
+    EXPECT_NEAR(e.box.height, kBox.height * zoom, 0.05 * kBox.height * zoom) << "gray " << gray;
+    EXPECT_NEAR(e.centre.x, 160, 2.0);
+    EXPECT_NEAR(e.centre.y, 120, 2.0);
+    EXPECT_NEAR(t.scale(), zoom, 0.05 * zoom);
+  }
 }
