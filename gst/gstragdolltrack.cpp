@@ -81,6 +81,14 @@ static const NumericProperty numeric[] = {
       "How far apart (in box diagonals) the ragdoll and its partner swarm must be before the "
       "surer one moves the other onto its target; nearer, both are on the object (0: at any "
       "distance)", 0.0, 10.0, false, SWARMTRACK_FIELD (RagdollParams, partner_reach)},
+  {"wait-below", "Wait below",
+      "Below this confidence the ragdoll waits where it is (no motion, no learning) until the "
+      "object is seen again; apart from the reported lost-threshold", 0.0, 1.0, false,
+      SWARMTRACK_FIELD (RagdollParams, wait_below)},
+  {"root-trust", "Root trust",
+      "A root whose first-frame view answers below this (against its first frames) stays "
+      "where it was and leads nobody", 0.0, 1.0, false,
+      SWARMTRACK_FIELD (RagdollParams, root_trust)},
 };
 
 static gboolean

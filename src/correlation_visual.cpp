@@ -53,6 +53,7 @@ void CorrelationVisual::init(const cv::Mat& frame, const cv::Rect2d& box) {
                    cv::getOptimalDFTSize(std::max(4, int(std::lround(box.height * (1 + p.padding) / cell_px)))));
   sigma_ = p.sigma * side / cell_px;
   window_.init(grid_, CellFeatures::channels(colour_));
+  translation_ = canonic_ = scale_ = CorrelationFilter(p.lambda);
 
   // The scale samples keep the box's proportions at about scale_cells^2 cells.
   const double aspect = box.width / box.height;

@@ -46,6 +46,8 @@ void RagdollTracker::setParams(const RagdollParams& params) {
   params_.distractors = std::max(0, params_.distractors);
   params_.colour_weight = std::clamp(params_.colour_weight, 0.0, 1.0);
   params_.partner_reach = std::max(0.0, params_.partner_reach);
+  params_.wait_below = std::clamp(params_.wait_below, 0.0, 1.0);
+  params_.root_trust = std::clamp(params_.root_trust, 0.0, 1.0);
 }
 
 void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
@@ -220,7 +222,7 @@ void RagdollTracker::lead(const cv::Mat& frame, bool learn) {
 // The root's SSD templates: whether its first view still matches the object.
 bool RagdollTracker::rootByTemplates(const cv::Mat& frame, bool learn) {
   const Match best = see(0, frame, false);
-  if (root_confidence_(visuals_[0].first) < loss_.lost_threshold) return false;
+  if (root_confidence_(visuals_[0].first) < params_.root_trust) return false;
   if (learn) this->learn(0, frame, best);  // only views of what it believes is the object
   return true;
 }
@@ -234,7 +236,7 @@ bool RagdollTracker::rootByCorrelation(const cv::Mat& frame, bool learn) {
   v.first = std::max(0.0, m.canonic);
   // Its mass from the peak's sharpness: 0.5 at a peak-to-sidelobe ratio of 10.
   v.quality = v.worst = std::max(0.0, m.sharpness) / (std::max(0.0, m.sharpness) + 10.0);
-  if (root_confidence_(v.first) < loss_.lost_threshold) return false;
+  if (root_confidence_(v.first) < params_.root_trust) return false;
   root.x = Vec2(m.at.x, m.at.y);
   if (learn) {
     root_view_.learn();
@@ -294,51 +296,62 @@ void RagdollTracker::adaptScale() {
   rescale(factor);
 }
 
+// One frame of chapter 5: predict (Verlet), see (the root first, then every particle), weigh,
+// relax, estimate; then the ragdoll and its partner swarm correct each other (7.3).
 Estimate RagdollTracker::update(const cv::Mat& frame) {
   CV_Assert(initialised_ && frame.size() == frame_size_ && frame.type() == CV_8UC3);
   ++now_;
-  // While the evidence is below the lost threshold the ragdoll waits where it is (no inertia,
-  // no move, no scale change), so it does not wander off over the background.
-  const bool doubtful = last_confidence_ < loss_.lost_threshold;
-  // Nor does it learn views of whatever is there instead. (A member, not a local: the
-  // parallel body below then captures two words and std::function does not allocate.)
-  learning_ = !doubtful;
-  if (doubtful)
-    for (auto& p : body_.particles) p.x_prev = p.x;
-  body_.integrate();  // forces: none; Verlet carries each particle's velocity on
-  const int first = rooted_ && body_.particles.size() > 1 ? 1 : 0;
-  if (first) lead(frame, learning_);
-  // The visual processes are independent: one per particle, in parallel.
+  // Doubtful, it waits where it is and learns nothing of whatever is there instead. (A
+  // member, not a local: the parallel body then captures two words, std::function does not
+  // allocate.)
+  learning_ = last_confidence_ >= params_.wait_below;
+  if (!learning_) stop();
+  body_.integrate();   // 5.3: Verlet carries each particle's velocity on (no forces)
+  if (rooted_ && body_.particles.size() > 1) lead(frame, learning_);  // 7.3: the root first
+  seeAll(frame);       // 5.4.2: every other particle's visual process, in parallel
+  if (learning_) {
+    weigh();           // 5.4.5: masses from the match qualities
+    adaptScale();      // 5.5: rest lengths follow a common strain
+  } else {
+    holdStill();       // they looked (their qualities tell when it is back), but stay
+  }
+  body_.relax(params_.iterations);  // 5.3: the distance constraints
+  keepInside();
+  Estimate e = estimate();          // 6.2
+  if (swarm_) couple(frame, e);     // 7.3: the compound tracker
+  return e;
+}
+
+void RagdollTracker::stop() {
+  for (auto& p : body_.particles) p.x_prev = p.x;
+}
+
+void RagdollTracker::holdStill() {
+  for (auto& p : body_.particles) p.x = p.x_prev;
+}
+
+void RagdollTracker::seeAll(const cv::Mat& frame) {
+  const int first = rooted_ && body_.particles.size() > 1 ? 1 : 0;  // the root has looked
   cv::parallel_for_(cv::Range(first, int(body_.particles.size())), [&](const cv::Range& r) {
     for (int i = r.start; i < r.end; ++i) see(size_t(i), frame, learning_);
   });
-  if (doubtful) {  // they still look (the views' qualities tell when it is back), but stay
-    for (auto& p : body_.particles) p.x = p.x_prev;
-  } else {
-    weigh();
-    adaptScale();
+}
+
+// Whichever of the ragdoll and the swarm is clearly surer puts the other back on its target.
+void RagdollTracker::couple(const cv::Mat& frame, Estimate& e) {
+  const Estimate s = swarm_->update(frame);
+  const Vec2 d(s.centre.x - e.centre.x, s.centre.y - e.centre.y);
+  switch (partnerMove(e, s, params_.partner_reach)) {
+    case PartnerMove::SwarmMovesRagdoll:
+      for (auto& p : body_.particles) p.x += d;
+      stop();        // a jump, not a speed
+      keepInside();  // the move may carry some particles past the edge
+      e.centre = s.centre;
+      e.box = boxAt(s.centre);
+      break;
+    case PartnerMove::RagdollMovesSwarm: swarm_->shift(-d); break;
+    case PartnerMove::None: break;
   }
-  body_.relax(params_.iterations);
-  keepInside();
-  Estimate e = estimate();
-  if (swarm_) {  // whichever of the two is clearly surer puts the other back on the target
-    const Estimate s = swarm_->update(frame);
-    const Vec2 d(s.centre.x - e.centre.x, s.centre.y - e.centre.y);
-    switch (partnerMove(e, s, params_.partner_reach)) {
-      case PartnerMove::SwarmMovesRagdoll:
-        for (auto& p : body_.particles) {
-          p.x += d;
-          p.x_prev = p.x;
-        }
-        keepInside();  // the move may carry some particles past the edge
-        e.centre = s.centre;
-        e.box = boxAt(s.centre);
-        break;
-      case PartnerMove::RagdollMovesSwarm: swarm_->shift(-d); break;
-      case PartnerMove::None: break;
-    }
-  }
-  return e;
 }
 
 Estimate RagdollTracker::estimate() {

@@ -33,6 +33,13 @@ struct RagdollParams {
   int template_size = 11;                   // 6.2
   int search_factor = 3;                    // search window side / template side
   bool adapt_scale = true;                  // 5.5: rest lengths follow uniform link strain
+  // Below this confidence the ragdoll waits where it is: no inertia, no move, no scale
+  // change, no new views, so it does not wander off over the background. (A motion decision,
+  // apart from the `lost` the element reports, though by default at the same level.)
+  double wait_below = 0.25;
+  // A root whose canonic view answers below this (against its first frames' level) stays
+  // where it was, leads nobody and learns nothing.
+  double root_trust = 0.25;
   // A compound ragdoll (7.3): particle 0 sees the whole object, is linked to every other
   // particle, searches first, and its motion carries the others before they search. It
   // weighs 4 times all the others together and its place is the ragdoll's centre; the others
@@ -106,6 +113,10 @@ class RagdollTracker : public Tracker {
   void learn(size_t i, const cv::Mat& frame, const Match& best);
   Match matchViews(Visual& v, bool root, size_t* best_index, double* worst_m1);
   void lead(const cv::Mat& frame, bool learn);
+  void seeAll(const cv::Mat& frame);
+  void couple(const cv::Mat& frame, Estimate& e);
+  void stop();       // no particle keeps its velocity
+  void holdStill();  // every particle back where it was before this frame
   bool rootByTemplates(const cv::Mat& frame, bool learn);
   bool rootByCorrelation(const cv::Mat& frame, bool learn);
   void rescale(double factor);
