@@ -241,6 +241,56 @@ def robustness(w, path, margin):
     w("")
 
 
+# Issue 16's validation sequences: never used to choose a setting (tools/experiments/changes.md).
+VALIDATION = {"David", "Jogging1", "MountainBike", "Skiing"}
+
+
+# The rows of issue 16's table, by label (the chapter 6 run has every configuration).
+ISSUE16_ROWS = {"ragdolltrack (default)", "ragdoll, SSD root (the issue 8 default)",
+                "ragdolltrack visual=ssd", "KCF", "CSRT"}
+
+
+def split_means(path):
+    """{label: (AUC, AUC on the tuning sequences, AUC on the validation ones, mean IoU, ms)}
+    over every run of a swarmtrack-evaluate JSON (several starts pooled)."""
+    r = json.load(open(path))
+    runs = {}
+    for x in r["results"]:
+        name = r["sequences"][x["sequence"]]["name"].split("@")[0]
+        runs.setdefault(r["configs"][x["config"]]["label"], []).append((name, x))
+    out = {}
+    for label, xs in runs.items():
+        tune = [x["auc"] for n, x in xs if n not in VALIDATION]
+        val = [x["auc"] for n, x in xs if n in VALIDATION]
+        out[label] = (mean(x["auc"] for _, x in xs), mean(tune) if tune else float("nan"),
+                      mean(val) if val else float("nan"), mean(x["mean_iou"] for _, x in xs),
+                      mean(x["ms_per_frame"] for _, x in xs))
+    return out
+
+
+def issue16(w, runs):
+    """The correlation root against CSRT and KCF: one-pass, gray, several starts."""
+    w("## The ragdoll's visual process against CSRT (issue 16)\n")
+    w("Means over the 12 sequences, and over the 8 tuning and the 4 validation sequences "
+      f"({', '.join(sorted(VALIDATION))}: never used to choose a setting). Costs are ratios "
+      "within one run. `visual=ssd` is the thesis' SSD root (issue 8's default).\n")
+    w("| run | tracker | AUC | tuning | validation | mean IoU | ms/frame | / CSRT | / KCF |")
+    w("|---|---|---|---|---|---|---|---|---|")
+    for name, path in runs:
+        if not path or not os.path.exists(path):
+            continue
+        m = split_means(path)
+        csrt = next((v for k, v in m.items() if k.endswith("CSRT")), None)
+        kcf = next((v for k, v in m.items() if k.endswith("KCF")), None)
+        for label, (auc, tune, val, iou, ms) in m.items():
+            if label not in ISSUE16_ROWS:
+                continue
+            ratio = lambda a: f"{ms / a[4]:.3f}" if a and a[4] > 0 else "–"
+            w(f"| {name} | {label} | {auc:.3f} | {tune:.3f} | {val:.3f} | {iou:.3f} | {ms:.2f} | "
+              f"{ratio(csrt)} | {ratio(kcf)} |")
+    w("")
+
+
 def main():
     path = sys.argv[1]
     out = sys.argv[2] if len(sys.argv) > 2 else "docs"
@@ -327,6 +377,9 @@ def main():
     targets(w, rows, margin)
     if len(sys.argv) > 3:
         robustness(w, sys.argv[3], margin)
+    issue16(w, [("one-pass", path if "ragdolltrack (default)" in [x["label"] for x in rows] else None),
+                ("gray, one-pass", sys.argv[4] if len(sys.argv) > 4 else None),
+                ("10 starts", sys.argv[5] if len(sys.argv) > 5 else None)])
     # The ledger of kept changes: measured when each was made, with more starts than a report
     # run has time for, so it is kept by hand beside the experiment lists.
     changes = os.path.join(os.path.dirname(os.path.abspath(__file__)), "experiments", "changes.md")
