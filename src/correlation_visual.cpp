@@ -10,6 +10,7 @@ namespace swarmtrack {
 namespace {
 
 constexpr int kMaxTaps = 3;  // source pixels averaged per window pixel and axis, at most
+constexpr double kRecentre = 1.0;  // cells off the window's centre that call for a second look
 
 cv::Rect2d rectAround(cv::Point2d centre, cv::Size2d size) {
   return {centre.x - size.width / 2, centre.y - size.height / 2, size.width, size.height};
@@ -69,7 +70,8 @@ void CorrelationVisual::init(const cv::Mat& frame, const cv::Rect2d& box) {
   scale_window_.init(cv::Size(p.scales, 1), dims);
 
   const cv::Point2d centre(box.x + box.width / 2, box.y + box.height / 2);
-  locate(frame, centre, 1.0);  // untrained, it only fills the windows and the targets
+  locate(frame, centre, 1.0);  // untrained, it only fills the scale window and its target
+  window_.gaussian(sampleWindow(frame, centre, 1.0), sigma_, target_);
   translation_.train(window_, target_, 1.0);
   canonic_.train(window_, target_, 1.0);
   scale_.train(scale_window_, scale_target_, 1.0);
@@ -86,6 +88,21 @@ cv::Rect CorrelationVisual::readRegion(cv::Point2d centre, double scale) const {
                        rectAround(centre, box_size_ * ((1 + params_.scale_padding) * largest));
   return {int(std::floor(r.x)) - 1, int(std::floor(r.y)) - 1, int(std::ceil(r.width)) + 3,
           int(std::ceil(r.height)) + 3};
+}
+
+// The window around `centre` at `scale`, its features' spectra, and where `centre` falls on
+// its grid of cells.
+cv::Point2d CorrelationVisual::sampleWindow(const cv::Mat& frame, cv::Point2d centre,
+                                            double scale) {
+  last_window_ = windowAt(centre, scale);
+  sampler_.sample(frame, last_window_,
+                  cv::Size(grid_.width * params_.cell, grid_.height * params_.cell), patch_,
+                  kMaxTaps);
+  features_.compute(patch_, params_.cell, colour_, maps_);
+  window_.transform(maps_);
+  const double cw = double(last_window_.width) / grid_.width;
+  const double ch = double(last_window_.height) / grid_.height;
+  return {(centre.x - last_window_.x) / cw - 0.5, (centre.y - last_window_.y) / ch - 0.5};
 }
 
 cv::Point2d CorrelationVisual::gridToFrame(cv::Point2d cell) const {
@@ -124,41 +141,14 @@ void CorrelationVisual::sampleScales(const cv::Mat& frame, cv::Point2d centre, d
 CorrelationMatch CorrelationVisual::locate(const cv::Mat& frame, cv::Point2d centre,
                                            double scale) {
   CorrelationMatch m;
-  last_window_ = windowAt(centre, scale);
-  sampler_.sample(frame, last_window_,
-                  cv::Size(grid_.width * params_.cell, grid_.height * params_.cell), patch_, kMaxTaps);
-  features_.compute(patch_, params_.cell, colour_, maps_);
-  window_.transform(maps_);
-  const double cw = double(last_window_.width) / grid_.width;
-  const double ch = double(last_window_.height) / grid_.height;
-  cv::Point2d cell((centre.x - last_window_.x) / cw - 0.5, (centre.y - last_window_.y) / ch - 0.5);
   m.at = centre;
   if (translation_.trained()) {
-    translation_.respond(window_, response_);
-    response_.convertTo(surface_, CV_32F, -1.0);  // a surface to minimise, as SSD's
-    const double box_cells = std::min(box_size_.width, box_size_.height) /
-                             (pixel_scale_ * params_.cell);
-    const int exclusion = std::max(2, int(std::lround(0.5 * box_cells)));
-    cv::Point at, at2;
-    double m1, m2;
-    twoBestMinima(surface_, &at, &m1, &m2, exclusion, &at2);
-    m.peak = -m1;
-    m.second = -m2;
-    cell = cv::Point2d(at);
-    if (at.x > 0 && at.x + 1 < grid_.width)
-      cell.x += peakOffset(response_.at<float>(at.y, at.x - 1), m.peak, response_.at<float>(at.y, at.x + 1));
-    if (at.y > 0 && at.y + 1 < grid_.height)
-      cell.y += peakOffset(response_.at<float>(at.y - 1, at.x), m.peak, response_.at<float>(at.y + 1, at.x));
-    m.at = gridToFrame(cell);
-    if (at2.x >= 0) m.at2 = gridToFrame(cv::Point2d(at2));
-    double mean, sd;
-    sidelobe(response_, at, exclusion, &mean, &sd);
-    m.sharpness = (m.peak - mean) / std::max(1e-6, sd);
-    canonic_.respond(window_, surface_);
-    m.canonic = surface_.at<float>(at);
+    m = peakAround(frame, centre, scale);
+    // Far off the window's centre the cosine window fades the object and pulls the peak
+    // inwards: look again with the window centred on what was found.
+    const double cell_px = pixel_scale_ * params_.cell * scale;
+    if (cv::norm(m.at - centre) > kRecentre * cell_px) m = peakAround(frame, m.at, scale);
   }
-  window_.gaussian(cell, sigma_, target_);
-
   sampleScales(frame, m.at, scale);
   double best = (params_.scales - 1) / 2.0;
   if (scale_.trained()) {
@@ -176,7 +166,42 @@ CorrelationMatch CorrelationVisual::locate(const cv::Mat& frame, cv::Point2d cen
   return m;
 }
 
-void CorrelationVisual::learn() {
+// The translation filter's peak in the window around `centre`, with the best other local
+// peak, the peak's sharpness, and the canonic filter's answer there.
+CorrelationMatch CorrelationVisual::peakAround(const cv::Mat& frame, cv::Point2d centre,
+                                               double scale) {
+  CorrelationMatch m;
+  sampleWindow(frame, centre, scale);
+  translation_.respond(window_, response_);
+  response_.convertTo(surface_, CV_32F, -1.0);  // a surface to minimise, as SSD's
+  const double box_cells = std::min(box_size_.width, box_size_.height) /
+                           (pixel_scale_ * params_.cell);
+  const int exclusion = std::max(2, int(std::lround(0.5 * box_cells)));
+  cv::Point at, at2;
+  double m1, m2;
+  twoBestMinima(surface_, &at, &m1, &m2, exclusion, &at2);
+  m.peak = -m1;
+  m.second = -m2;
+  cv::Point2d cell(at);
+  if (at.x > 0 && at.x + 1 < grid_.width)
+    cell.x += peakOffset(response_.at<float>(at.y, at.x - 1), m.peak,
+                         response_.at<float>(at.y, at.x + 1));
+  if (at.y > 0 && at.y + 1 < grid_.height)
+    cell.y += peakOffset(response_.at<float>(at.y - 1, at.x), m.peak,
+                         response_.at<float>(at.y + 1, at.x));
+  m.at = gridToFrame(cell);
+  if (at2.x >= 0) m.at2 = gridToFrame(cv::Point2d(at2));
+  double mean, sd;
+  sidelobe(response_, at, exclusion, &mean, &sd);
+  m.sharpness = (m.peak - mean) / std::max(1e-6, sd);
+  canonic_.respond(window_, surface_);
+  m.canonic = surface_.at<float>(at);
+  return m;
+}
+
+void CorrelationVisual::learn(const cv::Mat& frame, cv::Point2d centre, double scale) {
+  // A window centred on the object again: off centre, the cosine window would fade it.
+  window_.gaussian(sampleWindow(frame, centre, scale), sigma_, target_);
   translation_.train(window_, target_, params_.rate);
   scale_.train(scale_window_, scale_target_, params_.scale_rate);
 }

@@ -239,8 +239,8 @@ bool RagdollTracker::rootByCorrelation(const cv::Mat& frame, bool learn) {
   if (root_confidence_(v.first) < params_.root_trust) return false;
   root.x = Vec2(m.at.x, m.at.y);
   if (learn) {
-    root_view_.learn();
     if (params_.adapt_scale) rescale(m.scale);
+    root_view_.learn(frame, m.at, scale_);
   }
   return true;
 }

@@ -91,10 +91,11 @@ TEST(CorrelationVisual, RecoversAZoom) {
     cv::Point2d at(160, 120);
     for (int step = 1; step <= 12; ++step) {  // six frames of zoom, six to settle
       const double z = std::pow(zoom, std::min(step, 6) / 6.0);
-      const CorrelationMatch m = v.locate(scene(0, 0, z), at, scale);
+      const cv::Mat frame = scene(0, 0, z);
+      const CorrelationMatch m = v.locate(frame, at, scale);
       at = m.at;
       scale *= m.scale;
-      v.learn();
+      v.learn(frame, at, scale);
     }
     EXPECT_NEAR(scale, zoom, 0.03 * zoom) << zoom;
     EXPECT_NEAR(at.x, 160, 1.0);

@@ -54,9 +54,9 @@ class CorrelationVisual {
   // Searches the window around `centre` for the object at `scale` times the first box's size.
   CorrelationMatch locate(const cv::Mat& frame, cv::Point2d centre, double scale);
 
-  // Learns the window of the last locate(), with the object where it was found there (the
-  // filters see every shift alike, so the window need not be taken again around it).
-  void learn();
+  // Learns the object at `centre` and `scale` (where locate() found it): the translation
+  // filter from a window centred there, the scale filter from the last locate()'s samples.
+  void learn(const cv::Mat& frame, cv::Point2d centre, double scale);
 
   // The frame pixels locate() reads around `centre` at `scale`.
   cv::Rect readRegion(cv::Point2d centre, double scale) const;
@@ -66,6 +66,8 @@ class CorrelationVisual {
 
  private:
   cv::Rect2d windowAt(cv::Point2d centre, double scale) const;
+  CorrelationMatch peakAround(const cv::Mat& frame, cv::Point2d centre, double scale);
+  cv::Point2d sampleWindow(const cv::Mat& frame, cv::Point2d centre, double scale);
   cv::Point2d gridToFrame(cv::Point2d cell) const;
   void sampleScales(const cv::Mat& frame, cv::Point2d centre, double scale);
 
