@@ -6,6 +6,7 @@ namespace swarmtrack {
 
 namespace {
 
+// cv::createHanningWindow needs both sides above 1: the scale filter's grid is one row.
 cv::Mat hann(int n) {
   cv::Mat w(1, n, CV_32F);
   for (int i = 0; i < n; ++i)

@@ -34,12 +34,6 @@ void sidelobe(const cv::Mat& response, cv::Point at, int e, double* mean, double
   *sd = n ? std::sqrt(std::max(0.0, s2 / n - *mean * *mean)) : 0.0;
 }
 
-// Vertex of a parabola through (-1, l), (0, c), (1, r) at a maximum c.
-double peakOffset(double l, double c, double r) {
-  const double d = l - 2 * c + r;
-  return d < -1e-12 ? std::clamp(0.5 * (l - r) / d, -0.5, 0.5) : 0.0;
-}
-
 }  // namespace
 
 void CorrelationVisual::init(const cv::Mat& frame, const cv::Rect2d& box) {
@@ -100,9 +94,13 @@ cv::Point2d CorrelationVisual::sampleWindow(const cv::Mat& frame, cv::Point2d ce
                   kMaxTaps);
   features_.compute(patch_, params_.cell, colour_, maps_);
   window_.transform(maps_);
+  return frameToGrid(centre);
+}
+
+cv::Point2d CorrelationVisual::frameToGrid(cv::Point2d at) const {
   const double cw = double(last_window_.width) / grid_.width;
   const double ch = double(last_window_.height) / grid_.height;
-  return {(centre.x - last_window_.x) / cw - 0.5, (centre.y - last_window_.y) / ch - 0.5};
+  return {(at.x - last_window_.x) / cw - 0.5, (at.y - last_window_.y) / ch - 0.5};
 }
 
 cv::Point2d CorrelationVisual::gridToFrame(cv::Point2d cell) const {
@@ -148,18 +146,20 @@ CorrelationMatch CorrelationVisual::locate(const cv::Mat& frame, cv::Point2d cen
     // inwards: look again with the window centred on what was found.
     const double cell_px = pixel_scale_ * params_.cell * scale;
     if (cv::norm(m.at - centre) > kRecentre * cell_px) m = peakAround(frame, m.at, scale);
+    // The canonic filter's answer at the peak, in the window the peak was found in.
+    canonic_.respond(window_, surface_);
+    const cv::Point2d cell = frameToGrid(m.at);
+    m.canonic = surface_.at<float>(std::clamp(int(std::lround(cell.y)), 0, grid_.height - 1),
+                                   std::clamp(int(std::lround(cell.x)), 0, grid_.width - 1));
   }
   sampleScales(frame, m.at, scale);
   double best = (params_.scales - 1) / 2.0;
   if (scale_.trained()) {
     scale_.respond(scale_window_, scale_response_);
+    scale_response_.convertTo(scale_surface_, CV_32F, -1.0);
     cv::Point at;
-    double hi;
-    cv::minMaxLoc(scale_response_, nullptr, &hi, nullptr, &at);
-    best = at.x;
-    if (at.x > 0 && at.x + 1 < params_.scales)
-      best += peakOffset(scale_response_.at<float>(0, at.x - 1), hi,
-                         scale_response_.at<float>(0, at.x + 1));
+    cv::minMaxLoc(scale_surface_, nullptr, nullptr, &at);
+    best = subPixelMinimum(scale_surface_, at).x;
     m.scale = std::pow(params_.scale_step, best - (params_.scales - 1) / 2.0);
   }
   scale_window_.gaussian(cv::Point2d(best, 0), params_.scale_sigma, scale_target_);
@@ -182,20 +182,11 @@ CorrelationMatch CorrelationVisual::peakAround(const cv::Mat& frame, cv::Point2d
   twoBestMinima(surface_, &at, &m1, &m2, exclusion, &at2);
   m.peak = -m1;
   m.second = -m2;
-  cv::Point2d cell(at);
-  if (at.x > 0 && at.x + 1 < grid_.width)
-    cell.x += peakOffset(response_.at<float>(at.y, at.x - 1), m.peak,
-                         response_.at<float>(at.y, at.x + 1));
-  if (at.y > 0 && at.y + 1 < grid_.height)
-    cell.y += peakOffset(response_.at<float>(at.y - 1, at.x), m.peak,
-                         response_.at<float>(at.y + 1, at.x));
-  m.at = gridToFrame(cell);
+  m.at = gridToFrame(subPixelMinimum(surface_, at));
   if (at2.x >= 0) m.at2 = gridToFrame(cv::Point2d(at2));
   double mean, sd;
   sidelobe(response_, at, exclusion, &mean, &sd);
   m.sharpness = (m.peak - mean) / std::max(1e-6, sd);
-  canonic_.respond(window_, surface_);
-  m.canonic = surface_.at<float>(at);
   return m;
 }
 

@@ -102,17 +102,12 @@ void SquareSampler::resample(const cv::Mat& frame, cv::Size size, cv::Mat& out) 
 }
 
 void SquareSampler::sample(const cv::Mat& frame, const cv::Rect& square, int size, cv::Mat& out) {
-  sample(frame, square, cv::Size(size, size), out);
-}
-
-void SquareSampler::sample(const cv::Mat& frame, const cv::Rect& region, cv::Size size,
-                           cv::Mat& out) {
-  CV_Assert(frame.depth() == CV_8U && frame.channels() <= 4 && !frame.empty() &&
-            size.width > 0 && size.height > 0 && region.width > 0 && region.height > 0);
-  x_.build(region.x, region.width, size.width, frame.cols);
-  y_.build(region.y, region.height, size.height, frame.rows);
-  out.create(size, frame.type());
-  resampleAll(frame, size, out);
+  CV_Assert(frame.depth() == CV_8U && frame.channels() <= 4 && !frame.empty() && size > 0 &&
+            square.width > 0 && square.height > 0);
+  x_.build(square.x, square.width, size, frame.cols);
+  y_.build(square.y, square.height, size, frame.rows);
+  out.create(size, size, frame.type());
+  resampleAll(frame, cv::Size(size, size), out);
 }
 
 void SquareSampler::sample(const cv::Mat& frame, const cv::Rect2d& region, cv::Size size,

@@ -109,7 +109,7 @@ TEST(Allocations, SwarmTrackerDefaultsAllocateNothingPerFrame) {
 // cv::hal::DFT2D plans made at the start (cv::dft allocates on every call), and its view banks
 // take their memory at the start: with the default correlation root nothing is allocated per
 // frame, while the banks fill or after, on OpenCV's default worker threads. The SSD root's
-// distractors still take theirs as they come (at most one per slot).
+// distractors still take theirs as they come.
 TEST(Allocations, RagdollTrackerAllocatesNothingPerFrame) {
   SKIP_UNDER_ASAN();
   SyntheticScene scene({320, 240}, {60, 60}, 2);
@@ -133,7 +133,8 @@ TEST(Allocations, SsdRootAllocatesOnlyWhileItsDistractorsFill) {
   p.visual = VisualProcess::Ssd;
   p.layout = Layout::DelaunayGrid;
   RagdollTracker t(p);
-  // A distractor is a patch (two buffers: the Mat and the vector's slot) per slot.
+  // Each distractor slot takes a patch (its pixels and their header) and the list grows:
+  // 11 allocations for 4 slots here.
   EXPECT_LE(allocationsWhileTracking(t, scene, 20, 100), 2 * 2 * p.distractors);
   EXPECT_EQ(allocationsWhileTracking(t, scene, 300, 100), 0) << "once they are full";
 }

@@ -58,5 +58,4 @@ class CorrelationFilter {
   cv::Mat sum_;               // scratch: the response's spectrum
 };
 
-
 }  // namespace swarmtrack

@@ -49,7 +49,6 @@ class CorrelationVisual {
   // Learns both filters on `box` of the first frame (8-bit BGR); colour features only when
   // the box has colour.
   void init(const cv::Mat& frame, const cv::Rect2d& box);
-  bool initialised() const { return translation_.trained(); }
 
   // Searches the window around `centre` for the object at `scale` times the first box's size.
   CorrelationMatch locate(const cv::Mat& frame, cv::Point2d centre, double scale);
@@ -61,14 +60,14 @@ class CorrelationVisual {
   // The frame pixels locate() reads around `centre` at `scale`.
   cv::Rect readRegion(cv::Point2d centre, double scale) const;
 
-  const cv::Mat& response() const { return response_; }
   bool colour() const { return colour_; }
 
  private:
   cv::Rect2d windowAt(cv::Point2d centre, double scale) const;
   CorrelationMatch peakAround(const cv::Mat& frame, cv::Point2d centre, double scale);
   cv::Point2d sampleWindow(const cv::Mat& frame, cv::Point2d centre, double scale);
-  cv::Point2d gridToFrame(cv::Point2d cell) const;
+  cv::Point2d gridToFrame(cv::Point2d cell) const;  // of the last window
+  cv::Point2d frameToGrid(cv::Point2d at) const;
   void sampleScales(const cv::Mat& frame, cv::Point2d centre, double scale);
 
   CorrelationParams params_;
@@ -81,12 +80,12 @@ class CorrelationVisual {
   std::vector<double> scale_factors_;
   SquareSampler sampler_;
   CellFeatures features_, scale_features_;  // apart: each keeps its buffers' sizes
-  cv::Mat patch_, scales_patch_, scale_patch_, response_, surface_, target_, scale_target_, scale_response_;
+  cv::Mat patch_, scales_patch_, scale_patch_, response_, surface_, target_, scale_target_, scale_response_,
+      scale_surface_;
   std::vector<cv::Mat> maps_, scale_maps_, scale_samples_;
   SpectralWindow window_, scale_window_;
   CorrelationFilter translation_, canonic_, scale_;
   cv::Rect2d last_window_;     // the window locate() read last
-  int last_scale_index_ = 0;   // where the scale response peaked last
 };
 
 }  // namespace swarmtrack

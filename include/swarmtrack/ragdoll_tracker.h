@@ -140,7 +140,7 @@ class RagdollTracker : public Tracker {
   bool rooted_ = false;  // particle 0 is a root (set at init)
   bool correlated_ = false;  // ... that sees by correlation filter (set at init)
   CorrelationVisual root_view_;
-  double last_confidence_ = 1.0;     // below the lost threshold the ragdoll waits
+  double last_confidence_ = 1.0;     // below wait_below the ragdoll waits
   bool learning_ = true;             // views may be added this frame
   ConfidenceScale root_confidence_;  // the root's first view against its first frames
   ConfidenceScale confidence_;

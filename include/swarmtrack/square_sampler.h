@@ -14,9 +14,8 @@ class SquareSampler {
   // Fills `out` (size x size, the frame's 8-bit type) from the integer square `square` of the
   // frame; pixels of the square outside the frame repeat the nearest border pixel.
   void sample(const cv::Mat& frame, const cv::Rect& square, int size, cv::Mat& out);
-  // The same for any rectangle of the frame, resampled to `size` (each axis on its own).
-  void sample(const cv::Mat& frame, const cv::Rect& region, cv::Size size, cv::Mat& out);
-  // ... for a rectangle placed and sized to a fraction of a pixel. Where one output pixel
+  // The same for any rectangle of the frame, placed and sized to a fraction of a pixel and
+  // resampled to `size` (each axis on its own). Where one output pixel
   // covers more than `max_taps` source pixels along an axis, it averages `max_taps` evenly
   // spaced ones instead of all of them, so the cost stays flat in the frame's resolution.
   void sample(const cv::Mat& frame, const cv::Rect2d& region, cv::Size size, cv::Mat& out,
