@@ -76,10 +76,14 @@ cv::Rect2d CorrelationVisual::windowAt(cv::Point2d centre, double scale) const {
   return rectAround(centre, cv::Size2d(grid_.width * cell_px, grid_.height * cell_px));
 }
 
+// The peak can lie anywhere in the first window, and the second look, the scale samples and
+// the learning window (at the new scale) are all centred on it: half a window, plus half the
+// largest of those, beyond the prediction each way.
 cv::Rect CorrelationVisual::readRegion(cv::Point2d centre, double scale) const {
-  const double largest = scale * scale_factors_.back();
-  const cv::Rect2d r = windowAt(centre, scale) |
-                       rectAround(centre, box_size_ * ((1 + params_.scale_padding) * largest));
+  const double largest = scale_factors_.back() * params_.scale_step;  // with its sub-step
+  const cv::Size2d window = windowAt(centre, scale).size();
+  const cv::Size2d reach = window * 0.5 + window * (0.5 * largest);
+  const cv::Rect2d r = rectAround(centre, reach * 2.0);
   return {int(std::floor(r.x)) - 1, int(std::floor(r.y)) - 1, int(std::ceil(r.width)) + 3,
           int(std::ceil(r.height)) + 3};
 }

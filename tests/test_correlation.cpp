@@ -103,6 +103,32 @@ TEST(CorrelationVisual, RecoversAZoom) {
   }
 }
 
+// The element converts only the region trackers declare: what lies outside must not matter,
+// even when the object is far off the predicted place (a second look, and learning, there).
+TEST(CorrelationVisual, ReadsNothingOutsideItsRegion) {
+  for (cv::Point2d shift : {cv::Point2d(2, 1), cv::Point2d(14, -10), cv::Point2d(-18, 16)}) {
+    CorrelationVisual clean, masked;
+    clean.init(scene(0, 0), kBox);
+    masked.init(scene(0, 0), kBox);
+    const cv::Point2d predicted(160, 120);
+    const cv::Mat frame = scene(shift.x, shift.y, 1.1);
+    cv::Mat noisy(frame.size(), frame.type());
+    cv::RNG(5).fill(noisy, cv::RNG::UNIFORM, 0, 255);
+    const cv::Rect region = masked.readRegion(predicted, 1.0) & cv::Rect(0, 0, 320, 240);
+    frame(region).copyTo(noisy(region));
+    const CorrelationMatch a = clean.locate(frame, predicted, 1.0);
+    const CorrelationMatch b = masked.locate(noisy, predicted, 1.0);
+    EXPECT_EQ(a.at, b.at) << shift;
+    EXPECT_EQ(a.scale, b.scale) << shift;
+    EXPECT_EQ(a.canonic, b.canonic) << shift;
+    clean.learn(frame, a.at, a.scale);
+    masked.learn(noisy, b.at, b.scale);
+    // What each learnt shows in the next search, on the clean frame.
+    EXPECT_EQ(clean.locate(frame, a.at, a.scale).at, masked.locate(frame, a.at, a.scale).at)
+        << shift;
+  }
+}
+
 TEST(CorrelationVisual, TheCanonicFilterKnowsTheObjectFromTheBackground) {
   CorrelationVisual v;
   v.init(scene(0, 0), kBox);

@@ -57,7 +57,8 @@ class CorrelationVisual {
   // filter from a window centred there, the scale filter from the last locate()'s samples.
   void learn(const cv::Mat& frame, cv::Point2d centre, double scale);
 
-  // The frame pixels locate() reads around `centre` at `scale`.
+  // Every frame pixel locate() around `centre` at `scale`, and learn() where it found the
+  // object, may read (the element converts only these).
   cv::Rect readRegion(cv::Point2d centre, double scale) const;
 
   bool colour() const { return colour_; }
