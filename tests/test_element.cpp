@@ -96,11 +96,38 @@ bool centreInside(GstVideoRegionOfInterestMeta* m, const cv::Rect2d& truth) {
 
 }  // namespace
 
+// Without a target (and with the overlay on, so nothing is skipped for want of drawing), the
+// buffer comes out as it went in: the same pixels, timestamps and flags, and no meta but the
+// GstVideoMeta it came with.
 TEST_P(Element, PassesBuffersUntouchedWithoutATarget) {
-  GstBuffer* out = push(0);
-  EXPECT_EQ(roiMeta(out), nullptr);
-  EXPECT_EQ(gst_buffer_get_swarmtrack_particle_meta(out), nullptr);
-  gst_buffer_unref(out);
+  set("draw", "box+centroid+particles+trails");
+  for (int t = 0; t < 3; ++t) {
+    cv::Mat bgr;
+    scene_.render(t, bgr);
+    GstBuffer* in = makeBuffer(bgr, info_, t * GST_SECOND / 30);
+    GST_BUFFER_DURATION(in) = GST_SECOND / 30;
+    GST_BUFFER_OFFSET(in) = guint64(t);
+    GST_BUFFER_FLAG_SET(in, GST_BUFFER_FLAG_DISCONT);
+    GstMapInfo map;
+    ASSERT_TRUE(gst_buffer_map(in, &map, GST_MAP_READ));
+    const std::vector<guint8> before(map.data, map.data + map.size);
+    gst_buffer_unmap(in, &map);
+    GstBuffer* out = gst_harness_push_and_pull(h_, in);
+    ASSERT_NE(out, nullptr);
+    EXPECT_EQ(GST_BUFFER_PTS(out), GstClockTime(t * GST_SECOND / 30));
+    EXPECT_EQ(GST_BUFFER_DURATION(out), GST_SECOND / 30);
+    EXPECT_EQ(GST_BUFFER_OFFSET(out), guint64(t));
+    EXPECT_TRUE(GST_BUFFER_FLAG_IS_SET(out, GST_BUFFER_FLAG_DISCONT));
+    gpointer state = nullptr;
+    while (GstMeta* m = gst_buffer_iterate_meta(out, &state))
+      EXPECT_EQ(m->info->api, GST_VIDEO_META_API_TYPE)
+          << "only the video meta that came in: " << g_type_name(m->info->api);
+    ASSERT_TRUE(gst_buffer_map(out, &map, GST_MAP_READ));
+    ASSERT_EQ(map.size, before.size());
+    EXPECT_EQ(memcmp(map.data, before.data(), map.size), 0) << "the pixels are untouched";
+    gst_buffer_unmap(out, &map);
+    gst_buffer_unref(out);
+  }
 }
 
 TEST_P(Element, MetadataOnEveryBuffer) {
@@ -548,17 +575,26 @@ TEST_P(Element, TracksSeededFromUpstreamDetections) {
     gst_buffer_unref(out);
   }
   countMessages("");  // drop what is queued
-  // The object leaves; detections stop: its track ends after being lost 5 frames.
-  int ended = 0, last_frame_with_track_1 = -1;
+  // The object leaves; detections stop: its track ends after being lost 5 frames, with
+  // exactly one ended message, posted with its last frame.
+  int ended = 0, ended_at = -1, last_frame_with_track_1 = -1, first_lost = -1;
   for (int t = 30; t < 70; ++t) {
     GstBuffer* out = pushWithDetections(t, {});
-    if (roiMetas(out).count(1)) last_frame_with_track_1 = t;
+    const auto metas = roiMetas(out);
+    if (metas.count(1)) {
+      last_frame_with_track_1 = t;
+      if (first_lost < 0 && roiParam(metas.at(1), "lost")) first_lost = t;
+    }
     gst_buffer_unref(out);
-    ended += countMessages(message("-ended").c_str());
+    const int n = countMessages(message("-ended").c_str());
+    if (n && ended_at < 0) ended_at = t;
+    ended += n;
   }
-  EXPECT_GE(ended, 1) << "an ended message";
-  EXPECT_GT(last_frame_with_track_1, 30);
-  EXPECT_LT(last_frame_with_track_1, 50) << "ended within lost + 5 frames";
+  EXPECT_EQ(ended, 1) << "one ended message";
+  ASSERT_GE(first_lost, 30) << "lost once the object is gone";
+  EXPECT_LE(first_lost, 30 + 6) << "lost within a few frames";
+  EXPECT_EQ(last_frame_with_track_1, first_lost + 4) << "ended after lost-timeout=5 lost frames";
+  EXPECT_EQ(ended_at, last_frame_with_track_1) << "the message comes with the track's last frame";
 }
 
 // Press, drag and release in the video window (navigation events from the display sink)

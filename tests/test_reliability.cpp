@@ -190,25 +190,38 @@ TEST_P(Reliability, RenegotiatesBetweenEveryFormatAndSize) {
   for (const std::string& w : drainWarnings()) ADD_FAILURE() << "unexpected warning: " << w;
 }
 
-// Down to 1x1 and up to 7680x4320: buffers flow; where the target cannot be followed (it is
-// less than a pixel), a warning says so instead of a crash.
+// Down to 1x1 and up to 7680x4320, each reached by renegotiating from 320x240 while tracking:
+// where the scaled box is still at least a pixel the track goes on (no warning); where it is
+// less than a pixel, one warning names the frame and the track is dropped; buffers always flow.
 TEST_P(Reliability, ExtremeSizes) {
-  set("roi", roiOf(truth(0)).c_str());
-  for (int i = 0; i < 3; ++i) pushAndCheck(i);
+  int t = 0;
   for (cv::Size s : {cv::Size(1, 1), cv::Size(2, 2), cv::Size(1, 240), cv::Size(320, 1),
-                     cv::Size(7680, 4320), cv::Size(3, 3), cv::Size(320, 240)}) {
+                     cv::Size(7680, 4320), cv::Size(3, 3), cv::Size(161, 97)}) {
     for (GstVideoFormat f : {GST_VIDEO_FORMAT_BGRx, GST_VIDEO_FORMAT_I420}) {
-      SCOPED_TRACE(cv::format("%s %dx%d", gst_video_format_to_string(f), s.width, s.height));
+      const std::string where = cv::format("%s %dx%d", gst_video_format_to_string(f),
+                                           s.width, s.height);
+      SCOPED_TRACE(where);
+      setFormat(GST_VIDEO_FORMAT_BGRx, 320, 240);
+      set("roi", roiOf(truth(t)).c_str());
+      ASSERT_TRUE(pushAndCheck(t++));
       setFormat(f, s.width, s.height);
+      const cv::Rect2d scaled = truth(t);  // the box the element rescales to
+      const bool followable = scaled.width >= 1 && scaled.height >= 1;
       const int frames = s.area() > 1000000 ? 2 : 4;
-      for (int i = 0; i < frames; ++i) pushAndCheck(3 + i);
+      int tracked = 0;
+      for (int i = 0; i < frames; ++i) tracked += pushAndCheck(t++);
+      const std::vector<std::string> warnings = drainWarnings();
+      if (followable) {
+        EXPECT_EQ(tracked, frames) << "the scaled box is tracked";
+        for (const std::string& w : warnings) ADD_FAILURE() << "unexpected warning: " << w;
+      } else {
+        EXPECT_EQ(tracked, 0) << "a box under a pixel is not tracked";
+        ASSERT_EQ(warnings.size(), 1u) << "one warning, not one per frame";
+        EXPECT_NE(warnings[0].find(cv::format("%dx%d frame", s.width, s.height)),
+                  std::string::npos) << warnings[0];
+      }
     }
-    drainWarnings();
   }
-  // Back at a normal size, a new target is tracked again.
-  set("roi", roiOf(truth(10)).c_str());
-  EXPECT_TRUE(pushAndCheck(10));
-  EXPECT_TRUE(pushAndCheck(11));
 }
 
 // A flush in mid-stream (what a flushing seek does) followed by a segment elsewhere in time
@@ -276,42 +289,69 @@ TEST_P(Reliability, BuffersWithoutTimestampsAndGaps) {
   for (const std::string& w : drainWarnings()) ADD_FAILURE() << "unexpected warning: " << w;
 }
 
-// A box larger than the frame is clipped to it and tracked.
+// A box larger than the frame is clipped to it (no warning: it is still a box in the
+// picture) and tracked from there.
 TEST_P(Reliability, TargetBoxLargerThanTheFrame) {
   set("roi", "-100,-50,1000,800");
-  for (int t = 0; t < 10; ++t) ASSERT_TRUE(pushAndCheck(t)) << t;
-  GstBuffer* out = gst_harness_push_and_pull(h_, frame(10, 0));
-  EXPECT_LE(roiMeta(out)->w, 320u);
+  GstBuffer* out = gst_harness_push_and_pull(h_, frame(0, 0));
+  ASSERT_TRUE(checkMeta(out));
+  GstVideoRegionOfInterestMeta* m = roiMeta(out);
+  EXPECT_EQ(m->x, 0u);
+  EXPECT_EQ(m->y, 0u);
+  EXPECT_EQ(m->w, 320u) << "clipped to the frame's width";
+  EXPECT_EQ(m->h, 240u) << "clipped to the frame's height";
   gst_buffer_unref(out);
+  for (int t = 1; t < 10; ++t) ASSERT_TRUE(pushAndCheck(t)) << t;
+  for (const std::string& w : drainWarnings()) ADD_FAILURE() << "unexpected warning: " << w;
 }
 
 // The object leaves the picture (the frames are a window the object's path crosses) and
-// comes back: the box never leaves the frame, and lost is reported meanwhile.
+// comes back elsewhere: the box never leaves the frame, lost is reported on most frames it is
+// away, and once it is back in full view the box is on it again (or says it is lost).
 TEST_P(Reliability, TargetLeavesTheFrameAndReturns) {
   const cv::Rect window(0, 0, 200, 240);  // the object's path spans x = 30..290
   info_ = makeInfo(GST_VIDEO_FORMAT_BGR, window.width, window.height, false);
   gst_harness_set_src_caps_str(h_, capsString(info_).c_str());
+  auto inView = [&](int t) {
+    return (scene_.box(t) & cv::Rect2d(window)).area() == scene_.box(t).area();
+  };
   int first = -1;
   for (int t = 0; t < 400 && first < 0; ++t)
-    if ((scene_.box(t) & cv::Rect2d(window)).area() == scene_.box(t).area()) first = t;
+    if (inView(t)) first = t;
   ASSERT_GE(first, 0);
   set("roi", roiOf(scene_.box(first)).c_str());
-  int lost = 0, outside = 0;
+  int lost = 0, outside = 0, back = 0, back_on = 0, back_honest = 0;
+  bool has_left = false;
   for (int t = first; t < first + 400; ++t) {
     cv::Mat bgr;
     scene_.render(t, bgr);
     GstBuffer* out =
         gst_harness_push_and_pull(h_, makeBuffer(bgr(window).clone(), info_, GstClockTime(t)));
     ASSERT_NE(out, nullptr);
-    if (checkMeta(out)) {
-      const bool gone = (scene_.box(t) & cv::Rect2d(window)).area() < 1;
-      outside += gone;
-      lost += gone && roiParam(roiMeta(out), "lost");
+    ASSERT_TRUE(checkMeta(out)) << "the track goes on while the object is away " << t;
+    GstVideoRegionOfInterestMeta* m = roiMeta(out);
+    const bool gone = (scene_.box(t) & cv::Rect2d(window)).area() < 1;
+    has_left |= gone;
+    outside += gone;
+    lost += gone && roiParam(m, "lost");
+    if (has_left && inView(t)) {
+      const cv::Rect2d box(m->x, m->y, m->w, m->h);
+      const bool on = (box & scene_.box(t)).area() / (box | scene_.box(t)).area() >= 0.3;
+      ++back;
+      back_on += on;
+      back_honest += on || roiParam(m, "lost");
     }
     gst_buffer_unref(out);
   }
   ASSERT_GT(outside, 10) << "the scene must take the object out of the window";
-  EXPECT_GT(lost, outside / 3) << "lost while the object is away";
+  ASSERT_GT(back, 10) << "the scene must bring the object back into full view";
+  EXPECT_GE(lost, outside * 3 / 4) << "lost while the object is away";
+  EXPECT_GE(back_honest, back * 19 / 20) << "once it is back, on it or saying lost";
+  // The object comes back far from where it left. The ragdoll's waiting search finds it;
+  // the swarm has no search beyond its window yet (re-acquisition: issue 17), so for it only
+  // the honesty above is asserted.
+  if (std::string(GetParam()) == "ragdolltrack")
+    EXPECT_GE(back_on, back * 3 / 4) << "on the object again once it is back";
 }
 
 // Lost within a bounded number of frames after the target disappears, one lost message, one
