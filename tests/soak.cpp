@@ -1,6 +1,8 @@
 // Soak run of one element: N frames at 640x480 through a GstHarness, the target moving, leaving
 // the picture and coming back. Fails (exit 1) on NaN, on a box outside the frame, or when the
-// heap in use grows after the warm-up. Usage: swarmtrack-soak ELEMENT [FRAMES]
+// heap in use grows after the warm-up: by more than a few bytes per frame (the least-squares
+// slope of the heap over the frames, so a GstStructure leaked a frame shows) or by more than
+// 1 MiB in all. Usage: swarmtrack-soak ELEMENT [FRAMES]
 #include <malloc.h>
 
 #include <cmath>
@@ -16,7 +18,31 @@ using namespace swarmtrack::test;
 
 namespace {
 
-size_t heapInUse() { return mallinfo2().uordblks; }
+// Bytes malloc has handed out and not got back: small chunks in every arena, and the large
+// ones it maps on their own.
+size_t heapInUse() {
+  const struct mallinfo2 m = mallinfo2();
+  return m.uordblks + m.hblkhd;
+}
+
+// Least-squares slope of y over x, fed one point at a time.
+class Slope {
+ public:
+  void add(double x, double y) {
+    ++n_, sx_ += x, sy_ += y, sxx_ += x * x, sxy_ += x * y;
+  }
+  double value() const {
+    const double d = n_ * sxx_ - sx_ * sx_;
+    return d > 0 ? (n_ * sxy_ - sx_ * sy_) / d : 0.0;
+  }
+
+ private:
+  double n_ = 0, sx_ = 0, sy_ = 0, sxx_ = 0, sxy_ = 0;
+};
+
+// A leak of a small allocation per frame (a GstStructure is about 460 bytes) is far above
+// this; the bounded things that still settle after the warm-up (trails, view banks) are below.
+constexpr double kMaxBytesPerFrame = 8.0;
 
 size_t residentBytes() {
   std::ifstream statm("/proc/self/statm");
@@ -56,6 +82,7 @@ int main(int argc, char** argv) {
 
   long bad = 0, tracked = 0, lost_frames = 0, away_frames = 0, retargets = 0;
   size_t heap_warm = 0, heap_max = 0, rss_warm = 0, rss_max = 0;
+  Slope growth;
   bool was_in_view = false, lost = false;
   cv::Mat bgr;
   for (long t = 0; t < frames; ++t) {
@@ -101,6 +128,7 @@ int main(int argc, char** argv) {
       rss_warm = residentBytes();
     }
     if (t + 1 >= warm) {
+      growth.add(double(t), double(heapInUse()));
       heap_max = std::max(heap_max, heapInUse());
       rss_max = std::max(rss_max, residentBytes());
     }
@@ -112,14 +140,17 @@ int main(int argc, char** argv) {
       "%s: %ld frames, %ld tracked, %ld bad, object away %ld frames, lost %ld frames, "
       "%ld re-targets\n"
       "heap in use after %ld frames %.2f MiB, at most %.2f MiB after, %.2f MiB at the end\n"
-      "resident after %ld frames %.1f MiB, at most %.1f MiB after, %.1f MiB at the end\n",
+      "resident after %ld frames %.1f MiB, at most %.1f MiB after, %.1f MiB at the end\n"
+      "heap growth after the warm-up %.2f bytes per frame (least squares)\n",
       element.c_str(), frames, tracked, bad, away_frames, lost_frames, retargets, warm,
       mib(heap_warm), mib(heap_max), mib(heap_end), warm, mib(rss_warm), mib(rss_max),
-      mib(rss_end));
-  // Flat: what the heap holds after the warm-up stays within 1 MiB (a swarm rebuilt at
-  // another particle count, trails, the view banks may shift a little), whatever the length.
-  const bool flat = heap_max <= heap_warm + (1u << 20);
-  if (!flat) std::printf("FAIL: the heap grew by %.2f MiB\n", mib(heap_max - heap_warm));
+      mib(rss_end), growth.value());
+  // Flat: no growth per frame after the warm-up, and no more than 1 MiB in all (a swarm
+  // rebuilt at another particle count, trails, the view banks may shift a little).
+  const bool flat = heap_max <= heap_warm + (1u << 20) && growth.value() <= kMaxBytesPerFrame;
+  if (!flat)
+    std::printf("FAIL: the heap grew by %.2f MiB, %.2f bytes per frame (at most %.0f)\n",
+                mib(heap_max - heap_warm), growth.value(), kMaxBytesPerFrame);
   if (bad) std::printf("FAIL: %ld frames with NaN or boxes outside the frame\n", bad);
   if (tracked < frames / 2) std::printf("FAIL: tracked on only %ld frames\n", tracked);
   return flat && !bad && tracked >= frames / 2 ? 0 : 1;

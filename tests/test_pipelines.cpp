@@ -4,6 +4,7 @@
 #include <unistd.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,69 @@ TEST_F(Pipelines, FacesParses) {
 }
 TEST_F(Pipelines, PrintMetadataParses) { expectParses({"print-metadata.sh", clip_, "60,40,30,30"}); }
 
+// A decoded frame of a file, as packed RGB.
+struct RgbFrame {
+  int width = 0, height = 0;
+  std::vector<guint8> rgb;
+  const guint8* at(int x, int y) const { return &rgb[size_t(y * width + x) * 3]; }
+};
+
+std::vector<RgbFrame> decode(const std::string& path) {
+  GError* err = nullptr;
+  GstElement* p = gst_parse_launch(
+      ("filesrc location=" + path + " ! decodebin ! videoconvert ! video/x-raw,format=RGB ! "
+       "appsink name=sink sync=false").c_str(), &err);
+  std::vector<RgbFrame> frames;
+  if (!p || err) {
+    ADD_FAILURE() << (err ? err->message : "no pipeline");
+    if (err) g_error_free(err);
+    return frames;
+  }
+  GstElement* sink = gst_bin_get_by_name(GST_BIN(p), "sink");
+  gst_element_set_state(p, GST_STATE_PLAYING);
+  for (;;) {
+    GstSample* sample = nullptr;
+    g_signal_emit_by_name(sink, "pull-sample", &sample);  // NULL at EOS
+    if (!sample) break;
+    GstStructure* s = gst_caps_get_structure(gst_sample_get_caps(sample), 0);
+    RgbFrame f;
+    gst_structure_get_int(s, "width", &f.width);
+    gst_structure_get_int(s, "height", &f.height);
+    GstMapInfo map;
+    gst_buffer_map(gst_sample_get_buffer(sample), &map, GST_MAP_READ);
+    const size_t stride = (size_t(f.width) * 3 + 3) & ~size_t(3);  // GStreamer's RGB rows
+    for (int y = 0; y < f.height; ++y)
+      f.rgb.insert(f.rgb.end(), map.data + y * stride, map.data + y * stride + f.width * 3);
+    gst_buffer_unmap(gst_sample_get_buffer(sample), &map);
+    gst_sample_unref(sample);
+    frames.push_back(std::move(f));
+  }
+  gst_element_set_state(p, GST_STATE_NULL);
+  gst_object_unref(sink);
+  gst_object_unref(p);
+  return frames;
+}
+
+// The bounding box of the overlay's green (a box being tracked) in a frame; empty if none.
+struct Extent {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1, pixels = 0;
+};
+Extent greenIn(const RgbFrame& f) {
+  Extent e;
+  for (int y = 0; y < f.height; ++y)
+    for (int x = 0; x < f.width; ++x) {
+      const guint8* p = f.at(x, y);
+      if (p[1] > 150 && p[0] < 120 && p[2] < 120) {
+        e.x0 = std::min(e.x0, x), e.y0 = std::min(e.y0, y);
+        e.x1 = std::max(e.x1, x), e.y1 = std::max(e.y1, y);
+        ++e.pixels;
+      }
+    }
+  return e;
+}
+
+// The render decodes to every frame of the clip, each with the tracked box drawn in green
+// (the clip itself has none): on the first frame where the roi put it.
 TEST_F(Pipelines, RenderFileRuns) {
   const std::string out = clip_ + ".out.webm";
   std::string log;
@@ -90,10 +154,24 @@ TEST_F(Pipelines, RenderFileRuns) {
   ASSERT_TRUE(run({"bash", sourceDir() + "/pipelines/render-file.sh", clip_, out, "60,40,30,30"},
                   &log, &status));
   EXPECT_EQ(status, 0) << log;
-  GStatBuf st;
-  ASSERT_EQ(g_stat(out.c_str(), &st), 0);
-  EXPECT_GT(st.st_size, 1000);
+  const std::vector<RgbFrame> rendered = decode(out), clip = decode(clip_);
   g_remove(out.c_str());
+  ASSERT_EQ(rendered.size(), 30u) << "every frame rendered";
+  ASSERT_EQ(clip.size(), 30u);
+  for (const RgbFrame& f : clip) ASSERT_EQ(greenIn(f).pixels, 0) << "no green in the clip";
+  for (size_t i = 0; i < rendered.size(); ++i) {
+    ASSERT_EQ(rendered[i].width, 160);
+    ASSERT_EQ(rendered[i].height, 120);
+    const Extent e = greenIn(rendered[i]);
+    EXPECT_GT(e.pixels, 40) << "a box outline on frame " << i;
+    EXPECT_GE(e.x1 - e.x0, 10) << "frame " << i;
+    EXPECT_GE(e.y1 - e.y0, 10) << "frame " << i;
+  }
+  const Extent first = greenIn(rendered[0]);
+  EXPECT_NEAR(first.x0, 60, 3);
+  EXPECT_NEAR(first.y0, 40, 3);
+  EXPECT_NEAR(first.x1, 60 + 30, 3);
+  EXPECT_NEAR(first.y1, 40 + 30, 3);
 }
 
 TEST_F(Pipelines, PrintMetadataPrintsTheTrack) {
