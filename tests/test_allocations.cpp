@@ -97,33 +97,116 @@ TEST(Allocations, CountingWorks) {
   EXPECT_EQ(allocations.load(), 1);
 }
 
-TEST(Allocations, SwarmTrackerDefaultsAllocateNothingPerFrame) {
+// A named variation of the default parameters, and how many allocations a frame it may make
+// (0 but where an OpenCV function it calls allocates its own kernels or lists on every call).
+template <class P>
+struct Variant {
+  const char* name;
+  void (*apply)(P&);
+  int per_frame = 0;
+};
+
+const Variant<SwarmParams> kSwarmVariants[] = {
+    {"defaults", [](SwarmParams&) {}},
+    {"scent=lbp", [](SwarmParams& p) { p.scent = kScentLbp; }},
+    // cv::Sobel builds its filter engine on every call: 34 allocations.
+    {"scent=gradient", [](SwarmParams& p) { p.scent = kScentGradient; }, 40},
+    // cv::Sobel and cv::Laplacian: 48.
+    {"scent=laplacian", [](SwarmParams& p) { p.scent = kScentLaplacian; }, 50},
+    {"every scent, 3 prey remembered",
+     [](SwarmParams& p) {
+       p.scent = kScentColour | kScentLbp | kScentGradient | kScentLaplacian;
+       p.scent_list_size = 3;
+     },
+     50},
+    {"intensity=gradient", [](SwarmParams& p) { p.intensity = kIntensityGradient; }, 40},
+    {"intensity=inverted-gradient",
+     [](SwarmParams& p) { p.intensity = kIntensityInvertedGradient; }, 40},
+    {"intensity=motion", [](SwarmParams& p) { p.intensity = kIntensityMotion; }},
+    // cv::goodFeaturesToTrack: its eigenvalue maps and corner lists, about 116.
+    {"intensity=salient", [](SwarmParams& p) { p.intensity = kIntensitySalient; }, 130},
+    {"intensity=pheromone", [](SwarmParams& p) { p.intensity = kIntensityPheromone; }},
+    {"every intensity, averaged",
+     [](SwarmParams& p) {
+       p.intensity = kIntensityGradient | kIntensityInvertedGradient | kIntensityMotion |
+                     kIntensitySalient | kIntensityPheromone;
+       p.combination = IntensityCombination::Average;
+     },
+     160},
+    {"static weights", [](SwarmParams& p) { p.weighting = Weighting::Static; }},
+    // cv::GaussianBlur's and cv::bilateralFilter's kernels: 23 and 66.
+    {"preprocess=gaussian", [](SwarmParams& p) { p.preprocess = Preprocess::Gaussian; }, 25},
+    {"preprocess=median", [](SwarmParams& p) { p.preprocess = Preprocess::Median; }},
+    {"preprocess=bilateral", [](SwarmParams& p) { p.preprocess = Preprocess::Bilateral; }, 70},
+    {"weighted windows, tiredness, exploration, pyramid",
+     [](SwarmParams& p) {
+       p.weighted_windows = true;
+       p.tiredness = true;
+       p.exploration = 0.5;
+       p.pyramid_levels = 2;
+     }},
+    {"min-objectness=0", [](SwarmParams& p) { p.min_objectness = 0.0; }},
+};
+
+// Every scent, intensity, weighting, preprocessing and behaviour of chapter 4, alone or
+// together, on OpenCV's default worker threads: nothing allocated per frame but by the OpenCV
+// filters named above, and those within their bound.
+TEST(Allocations, SwarmTrackerAllocatesNothingPerFrame) {
   SKIP_UNDER_ASAN();
   SyntheticScene scene({320, 240}, {40, 40}, 2);
-  SwarmTracker t;
-  EXPECT_EQ(allocationsWhileTracking(t, scene, 20, 100), 0);
+  for (const auto& v : kSwarmVariants) {
+    SwarmParams p;
+    v.apply(p);
+    SwarmTracker t(p);
+    const long n = allocationsWhileTracking(t, scene, 20, 100);
+    if (v.per_frame == 0)
+      EXPECT_EQ(n, 0) << v.name;
+    else
+      EXPECT_LE(n, 100 * v.per_frame) << v.name;
+  }
 }
+
+const Variant<RagdollParams> kRagdollVariants[] = {
+    {"defaults (salient layout, canonic updates)", [](RagdollParams&) {}},
+    {"layout=simple-grid", [](RagdollParams& p) { p.layout = Layout::SimpleGrid; }},
+    {"layout=rigid-grid", [](RagdollParams& p) { p.layout = Layout::RigidGrid; }},
+    {"layout=delaunay-grid", [](RagdollParams& p) { p.layout = Layout::DelaunayGrid; }},
+    {"layout=klt", [](RagdollParams& p) { p.layout = Layout::Klt; }},
+    {"update=none", [](RagdollParams& p) { p.update = UpdatePolicy::None; }},
+    {"update=full", [](RagdollParams& p) { p.update = UpdatePolicy::Full; }},
+    {"mass=matching", [](RagdollParams& p) { p.mass = MassPolicy::Matching; }},
+    {"mass=utility", [](RagdollParams& p) { p.mass = MassPolicy::Utility; }},
+    {"mass=matching-utility", [](RagdollParams& p) { p.mass = MassPolicy::MatchingUtility; }},
+    {"mass=link-stress", [](RagdollParams& p) { p.mass = MassPolicy::LinkStress; }},
+    {"mass=uniform", [](RagdollParams& p) { p.mass = MassPolicy::Uniform; }},
+    {"no root, no partner swarm, no scale",
+     [](RagdollParams& p) {
+       p.root = false;
+       p.partner_swarm = false;
+       p.adapt_scale = false;
+     }},
+    {"no colour weight, no distractors",
+     [](RagdollParams& p) {
+       p.colour_weight = 0.0;
+       p.distractors = 0;
+     }},
+};
 
 // The ragdoll resamples its windows with SquareSampler (cv::resize allocates coefficient
 // tables at every non-integer scale), transforms its correlation root's features with
 // cv::hal::DFT2D plans made at the start (cv::dft allocates on every call), and its view banks
-// take their memory at the start: with the default correlation root nothing is allocated per
-// frame, while the banks fill or after, on OpenCV's default worker threads. The SSD root's
-// distractors still take theirs as they come.
+// take their memory at the start: with the correlation root nothing is allocated per frame,
+// while the banks fill or after, on OpenCV's default worker threads, in every layout, update
+// and mass policy. The SSD root's distractors still take theirs as they come (below).
 TEST(Allocations, RagdollTrackerAllocatesNothingPerFrame) {
   SKIP_UNDER_ASAN();
   SyntheticScene scene({320, 240}, {60, 60}, 2);
-  RagdollParams p;
-  p.layout = Layout::DelaunayGrid;
-  p.update = UpdatePolicy::None;
-  RagdollTracker still(p);
-  EXPECT_EQ(allocationsWhileTracking(still, scene, 20, 100), 0);
-  p.update = UpdatePolicy::Canonic;
-  RagdollTracker updating(p);
-  EXPECT_EQ(allocationsWhileTracking(updating, scene, 20, 100), 0) << "while banks fill";
-  p.layout = Layout::Salient;  // the default layout
-  RagdollTracker salient(p);
-  EXPECT_EQ(allocationsWhileTracking(salient, scene, 20, 100), 0);
+  for (const auto& v : kRagdollVariants) {
+    RagdollParams p;
+    v.apply(p);
+    RagdollTracker t(p);
+    EXPECT_EQ(allocationsWhileTracking(t, scene, 20, 100), 0) << v.name;
+  }
 }
 
 TEST(Allocations, SsdRootAllocatesOnlyWhileItsDistractorsFill) {
