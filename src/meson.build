@@ -23,7 +23,7 @@ core_sources = files(
 # (OpenCV's pool is serialised in the TSan tests), and instrumenting every pixel read of the
 # template matching made the TSan tests some 30 times slower. What the threads share lives in
 # gst/, which is instrumented.
-core_args = get_option('b_sanitize').contains('thread') ? ['-fno-sanitize=thread'] : []
+core_args = []
 
 core_lib = static_library('swarmtrack-core', core_sources,
   include_directories : inc,

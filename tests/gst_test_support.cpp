@@ -1,10 +1,7 @@
 #include "gst_test_support.h"
 
-#include <opencv2/core/utility.hpp>
-
 #include "gstragdolltrack.h"
 #include "gstswarmtrack.h"
-#include "object_lock.h"
 
 namespace swarmtrack::test {
 
@@ -12,12 +9,6 @@ void registerElements() {
   static bool done = false;
   if (done) return;
   gst_init(nullptr, nullptr);
-#ifdef SWARMTRACK_TSAN
-  // OpenCV's TBB pool is not instrumented: under ThreadSanitizer its hand-offs are false
-  // races and its spinning workers crawl. The parallel matching is checked without TSan
-  // (Parallel.SameResultOnOneAndTwoThreads); here OpenCV runs on the calling thread.
-  cv::setNumThreads(1);
-#endif
   gst_element_register(nullptr, "swarmtrack", GST_RANK_NONE, GST_TYPE_SWARMTRACK);
   gst_element_register(nullptr, "ragdolltrack", GST_RANK_NONE, GST_TYPE_RAGDOLLTRACK);
   done = true;

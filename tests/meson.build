@@ -1,4 +1,10 @@
-gtest_dep = dependency('gtest', main : true, required : true)
+gtest_dep = dependency('gtest', main : false, required : true)
+# Test programs get our main (tests/gtest_main.cpp): all skipped exits 77 (meson's SKIP), and
+# SWARMTRACK_NO_SKIPS=1 makes any skip a failure. protocol 'gtest' puts every test case, with
+# its skips, in meson-logs/testlog.junit.xml.
+gtest_main_dep = declare_dependency(dependencies : gtest_dep,
+  link_with : static_library('swarmtrack-gtest-main', 'gtest_main.cpp', 'thread_pool_backend.cpp',
+    dependencies : [gtest_dep, opencv_dep]))
 gstcheck_dep = dependency('gstreamer-check-1.0')
 
 core_tests = {
@@ -11,8 +17,8 @@ core_tests = {
   'correlation' : 'test_correlation.cpp',
 }
 foreach name, src : core_tests
-  exe = executable('test_' + name, src, dependencies : [core_dep, scene_dep, gtest_dep])
-  test(name, exe, suite : 'core', timeout : 120)
+  exe = executable('test_' + name, src, dependencies : [core_dep, scene_dep, gtest_main_dep])
+  test(name, exe, suite : 'core', timeout : 120, protocol : 'gtest')
 endforeach
 
 support_lib = static_library('gst-test-support', 'gst_test_support.cpp',
@@ -20,8 +26,8 @@ support_lib = static_library('gst-test-support', 'gst_test_support.cpp',
 element_test_deps = [shell_dep, scene_dep, gstcheck_dep, gtest_dep]
 foreach name : ['frame_convert', 'element', 'reliability']
   exe = executable('test_' + name, 'test_' + name + '.cpp',
-    link_with : support_lib, dependencies : element_test_deps)
-  test(name, exe, suite : 'element', timeout : 300,
+    link_with : support_lib, dependencies : element_test_deps + [gtest_main_dep])
+  test(name, exe, suite : 'element', timeout : 300, protocol : 'gtest',
     env : ['GST_PLUGIN_SYSTEM_PATH_1_0=', 'GST_REGISTRY_UPDATE=no'])
 endforeach
 
@@ -38,10 +44,11 @@ endforeach
 scripts_tests = get_option('b_sanitize') == 'none'
 
 pipelines_test = executable('test_pipelines', 'test_pipelines.cpp',
-  dependencies : [gst_dep, gtest_dep],
+  dependencies : [gst_dep, gtest_main_dep],
   cpp_args : ['-DSWARMTRACK_SOURCE_DIR="' + meson.project_source_root() + '"'])
 if scripts_tests
 test('pipelines', pipelines_test, suite : 'user', timeout : 300, depends : gstswarmtrack,
+  protocol : 'gtest',
   env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])
 endif
 
@@ -50,8 +57,8 @@ test('main_job', render_test, suite : 'user', timeout : 300,
   args : [swarmtrack_render.full_path()], depends : [gstswarmtrack, swarmtrack_render],
   env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])
 
-metrics_test = executable('test_metrics', 'test_metrics.cpp', dependencies : [eval_dep, gtest_dep])
-test('metrics', metrics_test, suite : 'evaluation')
+metrics_test = executable('test_metrics', 'test_metrics.cpp', dependencies : [eval_dep, gtest_main_dep])
+test('metrics', metrics_test, suite : 'evaluation', protocol : 'gtest')
 make_sequence = executable('make_sequence', 'make_sequence.cpp', dependencies : [scene_dep])
 if scripts_tests
 test('evaluate', find_program('test_evaluate.sh'), suite : 'evaluation', timeout : 300,
@@ -72,12 +79,13 @@ test('python_example', find_program('test_read_tracks.sh'), suite : 'user', time
 endif
 
 facedetect_test = executable('test_facedetect', 'test_facedetect.cpp',
-  dependencies : [gstcheck_dep, gstvideo_dep, opencv_dep, gtest_dep])
+  dependencies : [gstcheck_dep, gstvideo_dep, opencv_dep, gtest_main_dep])
 # GST_REGISTRY_FORK=no: plugins are loaded in this process, not by gst-plugin-scanner (which,
 # uninstrumented, cannot load a sanitizer build's plugin).
 test('facedetect', facedetect_test, suite : 'element', timeout : 120, depends : gstswarmtrack,
+  protocol : 'gtest',
   env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst', 'GST_REGISTRY_FORK=no'])
 
 meta_test = executable('test_meta_transform', 'test_meta_transform.cpp',
-  dependencies : [meta_dep, gstcheck_dep, gtest_dep])
-test('meta_transform', meta_test, suite : 'element')
+  dependencies : [meta_dep, gstcheck_dep, gtest_main_dep])
+test('meta_transform', meta_test, suite : 'element', protocol : 'gtest')
