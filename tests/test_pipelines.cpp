@@ -103,11 +103,25 @@ std::vector<RgbFrame> decode(const std::string& path) {
     return frames;
   }
   GstElement* sink = gst_bin_get_by_name(GST_BIN(p), "sink");
+  GstBus* bus = gst_element_get_bus(p);
   gst_element_set_state(p, GST_STATE_PLAYING);
   for (;;) {
     GstSample* sample = nullptr;
-    g_signal_emit_by_name(sink, "pull-sample", &sample);  // NULL at EOS
-    if (!sample) break;
+    // NULL at EOS, or when nothing came for 10 s (an error stops the stream without EOS).
+    g_signal_emit_by_name(sink, "try-pull-sample", GstClockTime(10 * GST_SECOND), &sample);
+    if (!sample) {
+      gboolean eos = FALSE;
+      g_object_get(sink, "eos", &eos, NULL);
+      if (!eos) {
+        GstMessage* m = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR);
+        GError* e = nullptr;
+        if (m) gst_message_parse_error(m, &e, nullptr);
+        ADD_FAILURE() << "decoding " << path << " stopped: " << (e ? e->message : "timeout");
+        if (e) g_error_free(e);
+        if (m) gst_message_unref(m);
+      }
+      break;
+    }
     GstStructure* s = gst_caps_get_structure(gst_sample_get_caps(sample), 0);
     RgbFrame f;
     gst_structure_get_int(s, "width", &f.width);
@@ -122,30 +136,40 @@ std::vector<RgbFrame> decode(const std::string& path) {
     frames.push_back(std::move(f));
   }
   gst_element_set_state(p, GST_STATE_NULL);
+  gst_object_unref(bus);
   gst_object_unref(sink);
   gst_object_unref(p);
   return frames;
 }
 
-// The bounding box of the overlay's green (a box being tracked) in a frame; empty if none.
-struct Extent {
-  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1, pixels = 0;
+// The overlay's green (a box being tracked; particles are small dots, trails are orange).
+bool green(const guint8* p) { return p[1] > 150 && p[0] < 120 && p[2] < 120; }
+
+// The longest straight run of green pixels along rows (or columns) of a frame: a side of the
+// box (31 px here, where the particles' dots make at most 14 without it).
+struct GreenRun {
+  int length = 0, x = 0, y = 0;  // where it starts
 };
-Extent greenIn(const RgbFrame& f) {
-  Extent e;
-  for (int y = 0; y < f.height; ++y)
-    for (int x = 0; x < f.width; ++x) {
-      const guint8* p = f.at(x, y);
-      if (p[1] > 150 && p[0] < 120 && p[2] < 120) {
-        e.x0 = std::min(e.x0, x), e.y0 = std::min(e.y0, y);
-        e.x1 = std::max(e.x1, x), e.y1 = std::max(e.y1, y);
-        ++e.pixels;
+GreenRun longestGreenRun(const RgbFrame& f, bool along_rows) {
+  GreenRun best;
+  const int lines = along_rows ? f.height : f.width, steps = along_rows ? f.width : f.height;
+  for (int l = 0; l < lines; ++l) {
+    int run = 0;
+    for (int k = 0; k <= steps; ++k) {
+      const int x = along_rows ? k : l, y = along_rows ? l : k;
+      if (k < steps && green(f.at(x, y))) {
+        ++run;
+        continue;
       }
+      if (run > best.length)
+        best = {run, along_rows ? k - run : l, along_rows ? l : k - run};
+      run = 0;
     }
-  return e;
+  }
+  return best;
 }
 
-// The render decodes to every frame of the clip, each with the tracked box drawn in green
+// The render decodes to every frame of the clip, each with the tracked box's green sides
 // (the clip itself has none): on the first frame where the roi put it.
 TEST_F(Pipelines, RenderFileRuns) {
   const std::string out = clip_ + ".out.webm";
@@ -158,20 +182,22 @@ TEST_F(Pipelines, RenderFileRuns) {
   g_remove(out.c_str());
   ASSERT_EQ(rendered.size(), 30u) << "every frame rendered";
   ASSERT_EQ(clip.size(), 30u);
-  for (const RgbFrame& f : clip) ASSERT_EQ(greenIn(f).pixels, 0) << "no green in the clip";
+  for (const RgbFrame& f : clip) {
+    ASSERT_LT(longestGreenRun(f, true).length, 3) << "no green line in the clip";
+    ASSERT_LT(longestGreenRun(f, false).length, 3);
+  }
   for (size_t i = 0; i < rendered.size(); ++i) {
     ASSERT_EQ(rendered[i].width, 160);
     ASSERT_EQ(rendered[i].height, 120);
-    const Extent e = greenIn(rendered[i]);
-    EXPECT_GT(e.pixels, 40) << "a box outline on frame " << i;
-    EXPECT_GE(e.x1 - e.x0, 10) << "frame " << i;
-    EXPECT_GE(e.y1 - e.y0, 10) << "frame " << i;
+    EXPECT_GE(longestGreenRun(rendered[i], true).length, 24) << "a box's side on frame " << i;
+    EXPECT_GE(longestGreenRun(rendered[i], false).length, 24) << "a box's side on frame " << i;
   }
-  const Extent first = greenIn(rendered[0]);
-  EXPECT_NEAR(first.x0, 60, 3);
-  EXPECT_NEAR(first.y0, 40, 3);
-  EXPECT_NEAR(first.x1, 60 + 30, 3);
-  EXPECT_NEAR(first.y1, 40 + 30, 3);
+  // On the first frame the box is the roi's: sides of 30 px from (60, 40).
+  const GreenRun top = longestGreenRun(rendered[0], true), left = longestGreenRun(rendered[0], false);
+  EXPECT_NEAR(top.length, 30, 3);
+  EXPECT_NEAR(top.x, 60, 2);
+  EXPECT_NEAR(left.length, 30, 3);
+  EXPECT_NEAR(left.y, 40, 2);
 }
 
 TEST_F(Pipelines, PrintMetadataPrintsTheTrack) {
