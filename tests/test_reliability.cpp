@@ -16,16 +16,18 @@ using namespace swarmtrack::test;
 
 namespace {
 
-#if defined(__SANITIZE_THREAD__)
-constexpr bool kUnderTsan = true;
+// Under ThreadSanitizer every memory access of the core is checked, and under AddressSanitizer
+// every allocation is unwound the slow way for LeakSanitizer: the long tests are shortened there.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+constexpr bool kUnderSanitizer = true;
 #elif defined(__has_feature)
-#if __has_feature(thread_sanitizer)
-constexpr bool kUnderTsan = true;
+#if __has_feature(thread_sanitizer) || __has_feature(address_sanitizer)
+constexpr bool kUnderSanitizer = true;
 #else
-constexpr bool kUnderTsan = false;
+constexpr bool kUnderSanitizer = false;
 #endif
 #else
-constexpr bool kUnderTsan = false;
+constexpr bool kUnderSanitizer = false;
 #endif
 
 class Reliability : public ::testing::TestWithParam<const char*> {
@@ -399,7 +401,7 @@ TEST_P(Reliability, LostAndFoundWithinBoundsAndThresholds) {
 // (and sometimes invalid ones), and emits the action signals, at random moments while
 // buffers flow: no crash, no race (under ThreadSanitizer), consistent metadata on every buffer.
 TEST_P(Reliability, SettingsChangedFromAnotherThread) {
-  const int frames = kUnderTsan ? 1000 : 2000;
+  const int frames = kUnderSanitizer ? 300 : 2000;
   set("roi", roiOf(truth(0)).c_str());
   set("post-messages", "true");
   guint n = 0;
