@@ -352,8 +352,9 @@ TEST_P(Reliability, TargetLeavesTheFrameAndReturns) {
   // The object comes back far from where it left. The ragdoll's waiting search finds it;
   // the swarm has no search beyond its window yet (re-acquisition: issue 17), so for it only
   // the honesty above is asserted.
-  if (std::string(GetParam()) == "ragdolltrack")
+  if (std::string(GetParam()) == "ragdolltrack") {
     EXPECT_GE(back_on, back * 3 / 4) << "on the object again once it is back";
+  }
 }
 
 // Lost within a bounded number of frames after the target disappears, one lost message, one
