@@ -19,15 +19,8 @@ core_sources = files(
   'view_bank.cpp',
 )
 
-# Under ThreadSanitizer the core stays uninstrumented: it runs on the streaming thread only
-# (OpenCV's pool is serialised in the TSan tests), and instrumenting every pixel read of the
-# template matching made the TSan tests some 30 times slower. What the threads share lives in
-# gst/, which is instrumented.
-core_args = []
-
 core_lib = static_library('swarmtrack-core', core_sources,
   include_directories : inc,
-  cpp_args : core_args,
   dependencies : [opencv_dep, eigen_dep],
   pic : true,
   install : false)
