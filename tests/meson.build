@@ -52,10 +52,16 @@ test('pipelines', pipelines_test, suite : 'user', timeout : 300, depends : gstsw
   env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])
 endif
 
+# Tests that load the built plugin keep their own registry in the build folder, and scan it
+# in their own process: an uninstrumented gst-plugin-scanner cannot load a sanitizer build's
+# plugin, and the user's registry would then remember it as broken for every later test.
+plugin_env = ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst', 'GST_REGISTRY_FORK=no',
+  'GST_REGISTRY=' + meson.project_build_root() / 'tests' / 'registry.bin']
+
 render_test = find_program('test_render.sh')
 test('main_job', render_test, suite : 'user', timeout : 300,
   args : [swarmtrack_render.full_path()], depends : [gstswarmtrack, swarmtrack_render],
-  env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])
+  env : plugin_env)
 
 metrics_test = executable('test_metrics', 'test_metrics.cpp', dependencies : [eval_dep, gtest_main_dep])
 test('metrics', metrics_test, suite : 'evaluation', protocol : 'gtest')
@@ -80,11 +86,9 @@ endif
 
 facedetect_test = executable('test_facedetect', 'test_facedetect.cpp',
   dependencies : [gstcheck_dep, gstvideo_dep, opencv_dep, gtest_main_dep])
-# GST_REGISTRY_FORK=no: plugins are loaded in this process, not by gst-plugin-scanner (which,
-# uninstrumented, cannot load a sanitizer build's plugin).
 test('facedetect', facedetect_test, suite : 'element', timeout : 120, depends : gstswarmtrack,
   protocol : 'gtest',
-  env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst', 'GST_REGISTRY_FORK=no'])
+  env : plugin_env)
 
 meta_test = executable('test_meta_transform', 'test_meta_transform.cpp',
   dependencies : [meta_dep, gstcheck_dep, gtest_main_dep])
