@@ -52,16 +52,16 @@ test('pipelines', pipelines_test, suite : 'user', timeout : 300, depends : gstsw
   env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])
 endif
 
-# Tests that load the built plugin keep their own registry in the build folder, and scan it
-# in their own process: an uninstrumented gst-plugin-scanner cannot load a sanitizer build's
-# plugin, and the user's registry would then remember it as broken for every later test.
-plugin_env = ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst', 'GST_REGISTRY_FORK=no',
-  'GST_REGISTRY=' + meson.project_build_root() / 'tests' / 'registry.bin']
+# Tests that load the built plugin each keep their own registry in the build folder: an
+# uninstrumented gst-plugin-scanner cannot load a sanitizer build's plugin, and a shared
+# registry would then remember it as broken for every later test.
+plugin_path = 'GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'
+registry_dir = meson.project_build_root() / 'tests'
 
 render_test = find_program('test_render.sh')
 test('main_job', render_test, suite : 'user', timeout : 300,
   args : [swarmtrack_render.full_path()], depends : [gstswarmtrack, swarmtrack_render],
-  env : plugin_env)
+  env : [plugin_path, 'GST_REGISTRY=' + registry_dir / 'main_job-registry.bin'])
 
 metrics_test = executable('test_metrics', 'test_metrics.cpp', dependencies : [eval_dep, gtest_main_dep])
 test('metrics', metrics_test, suite : 'evaluation', protocol : 'gtest')
@@ -88,7 +88,9 @@ facedetect_test = executable('test_facedetect', 'test_facedetect.cpp',
   dependencies : [gstcheck_dep, gstvideo_dep, opencv_dep, gtest_main_dep])
 test('facedetect', facedetect_test, suite : 'element', timeout : 120, depends : gstswarmtrack,
   protocol : 'gtest',
-  env : plugin_env)
+  # GST_REGISTRY_FORK=no: it needs the plugin, so the scan runs in this (instrumented) process.
+  env : [plugin_path, 'GST_REGISTRY_FORK=no',
+         'GST_REGISTRY=' + registry_dir / 'facedetect-registry.bin'])
 
 meta_test = executable('test_meta_transform', 'test_meta_transform.cpp',
   dependencies : [meta_dep, gstcheck_dep, gtest_main_dep])
