@@ -433,9 +433,11 @@ TEST_P(Reliability, SettingsChangedFromAnotherThread) {
         const auto* d = G_PARAM_SPEC_DOUBLE(p);
         g_value_set_double(&v, uniform(d->minimum, std::min(d->maximum, d->minimum + 10.0)));
       } else if (t == G_TYPE_PARAM_INT) {
-        // Integers within a few times their default, so particle counts stay affordable.
+        // Integers within a few times their default (half again under a sanitizer), so
+        // particle counts and search windows stay affordable.
         const auto* d = G_PARAM_SPEC_INT(p);
-        const int hi = std::min(d->maximum, std::max(d->minimum + 4, 3 * d->default_value));
+        const int top = kUnderSanitizer ? d->default_value * 3 / 2 : 3 * d->default_value;
+        const int hi = std::min(d->maximum, std::max(d->minimum + 4, top));
         g_value_set_int(&v, d->minimum + int(rng() % unsigned(hi - d->minimum + 1)));
       } else if (t == G_TYPE_PARAM_UINT) {
         g_value_set_uint(&v, guint(rng() % 1000));
