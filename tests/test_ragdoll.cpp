@@ -615,7 +615,8 @@ INSTANTIATE_TEST_SUITE_P(Layouts, RagdollEndToEnd,
                          ::testing::Values(Layout::DelaunayGrid, Layout::Salient));
 
 // The particles' visual processes run in parallel and share nothing: one thread or two give
-// the same ragdoll, frame after frame (ThreadSanitizer cannot see into OpenCV's TBB pool).
+// the same ragdoll, frame after frame. (Under ThreadSanitizer the two threads are the test
+// pool of thread_pool_backend.h, and TSan checks that they share nothing.)
 TEST(Parallel, SameResultOnOneAndTwoThreads) {
   SyntheticScene scene({320, 240}, {60, 60}, 4);
   std::vector<cv::Mat> frames(60);
