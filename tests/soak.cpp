@@ -128,8 +128,9 @@ int main(int argc, char** argv) {
       rss_warm = residentBytes();
     }
     if (t + 1 >= warm) {
-      growth.add(double(t), double(heapInUse()));
-      heap_max = std::max(heap_max, heapInUse());
+      const size_t heap = heapInUse();
+      growth.add(double(t), double(heap));
+      heap_max = std::max(heap_max, heap);
       rss_max = std::max(rss_max, residentBytes());
     }
   }
