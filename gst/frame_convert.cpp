@@ -25,8 +25,22 @@ void packedToBgr(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr) {
 
 // YUV 4:2:0 (I420, NV12): gather the region (grown to even bounds, edges replicated) in the
 // contiguous layout cvtColor expects, convert, keep the requested part.
-void yuv420ToBgr(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr, cv::Mat& scratch,
-                 bool nv12) {
+// BGR from merged 8-bit Y, U, V: the affine map `coding` defines (saturated to 0..255).
+void yuvToBgr(const cv::Mat& yuv, cv::Mat& dst, const YuvCoding& c) {
+  const double kg = 1.0 - c.kr - c.kb;
+  const double ys = 255.0 / c.y_scale, cs = 255.0 / c.c_scale;
+  const double r_v = 2 * (1 - c.kr) * cs, b_u = 2 * (1 - c.kb) * cs;
+  const double g_u = -2 * c.kb * (1 - c.kb) / kg * cs, g_v = -2 * c.kr * (1 - c.kr) / kg * cs;
+  const double y0 = -c.y_offset * ys, c0 = -c.c_offset;
+  const cv::Matx34f m(float(ys), float(b_u), 0.f, float(y0 + b_u * c0),
+                      float(ys), float(g_u), float(g_v), float(y0 + (g_u + g_v) * c0),
+                      float(ys), 0.f, float(r_v), float(y0 + r_v * c0));
+  cv::transform(yuv, dst, m);
+}
+
+void yuv420ToBgr(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
+                 ConvertScratch& s, bool nv12) {
+  cv::Mat& scratch = s.i420;
   const int x0 = r.x & ~1, y0 = r.y & ~1;
   const int w = r.x + r.width - x0, h = r.y + r.height - y0;
   const int w2 = (w + 1) & ~1, h2 = (h + 1) & ~1;
@@ -57,6 +71,30 @@ void yuv420ToBgr(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr, cv
   }
   const int code = nv12 ? cv::COLOR_YUV2BGR_NV12 : cv::COLOR_YUV2BGR_I420;
   const cv::Rect even(x0, y0, w2, h2);
+  const YuvCoding coding = yuvCoding(&frame->info);
+  if (!coding.isBt601Limited()) {
+    // cvtColor knows only BT.601 limited range: upsample the chroma, merge, apply the matrix.
+    cv::Mat uv;  // the gathered chroma, interleaved
+    if (nv12) {
+      uv = cv::Mat(c_want.height, c_want.width, CV_8UC2, chroma);
+    } else {
+      const size_t plane_size = size_t(c_want.width) * c_want.height;
+      const cv::Mat planes[] = {cv::Mat(c_want.height, c_want.width, CV_8UC1, chroma),
+                                cv::Mat(c_want.height, c_want.width, CV_8UC1, chroma + plane_size)};
+      s.uv.create(c_want.height, c_want.width, CV_8UC2);
+      cv::merge(planes, 2, s.uv);
+      uv = s.uv;
+    }
+    cv::resize(uv, s.uv_full, cv::Size(w2, h2), 0, 0, cv::INTER_NEAREST);
+    s.yuv.create(h2, w2, CV_8UC3);
+    const cv::Mat from[] = {y_dst, s.uv_full};
+    const int pairs[] = {0, 0, 1, 1, 2, 2};
+    cv::mixChannels(from, 2, &s.yuv, 1, pairs, 3);
+    const cv::Rect keep(r.x - x0, r.y - y0, r.width, r.height);
+    cv::Mat dst = bgr(r);
+    yuvToBgr(s.yuv(keep), dst, coding);
+    return;
+  }
   if ((even & cv::Rect(0, 0, bgr.cols, bgr.rows)) == even) {
     // Converting the even-aligned superset directly costs less than a temporary.
     cv::Mat dst = bgr(even);
@@ -70,8 +108,32 @@ void yuv420ToBgr(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr, cv
 
 }  // namespace
 
+bool YuvCoding::isBt601Limited() const {
+  return kr == 0.299 && kb == 0.114 && y_offset == 16 && y_scale == 219 && c_offset == 128 &&
+         c_scale == 224;
+}
+
+YuvCoding yuvCoding(const GstVideoInfo* info) {
+  YuvCoding c;
+  const GstVideoColorimetry& cm = info->colorimetry;
+  gdouble kr, kb;
+  if (gst_video_color_matrix_get_Kr_Kb(cm.matrix, &kr, &kb)) {
+    c.kr = kr;
+    c.kb = kb;
+  }
+  if (cm.range == GST_VIDEO_COLOR_RANGE_0_255) {
+    gint offset[GST_VIDEO_MAX_COMPONENTS], scale[GST_VIDEO_MAX_COMPONENTS];
+    gst_video_color_range_offsets(cm.range, info->finfo, offset, scale);
+    c.y_offset = offset[0];
+    c.y_scale = scale[0];
+    c.c_offset = offset[1];
+    c.c_scale = scale[1];
+  }
+  return c;
+}
+
 void frameRegionToBgr(const GstVideoFrame* frame, const cv::Rect& region, cv::Mat& bgr,
-                      cv::Mat& scratch) {
+                      ConvertScratch& scratch) {
   const cv::Rect r = region & cv::Rect(0, 0, GST_VIDEO_FRAME_WIDTH(frame),
                                        GST_VIDEO_FRAME_HEIGHT(frame));
   if (r.empty()) return;

@@ -1,12 +1,12 @@
-/* swarmtrack: tracks an object with a swarm of predator particles (thesis chapter 4). */
+/* swarmtrack: tracks objects with a swarm of predator particles (thesis chapter 4). */
 #pragma once
 
-#include "gsttrackerbase.h"
+#include <gst/gst.h>
 
 G_BEGIN_DECLS
 
+GType gst_swarmtrack_get_type (void);
 #define GST_TYPE_SWARMTRACK (gst_swarmtrack_get_type ())
-G_DECLARE_FINAL_TYPE (GstSwarmtrack, gst_swarmtrack, GST, SWARMTRACK, GstTrackerBase)
 
 GST_ELEMENT_REGISTER_DECLARE (swarmtrack);
 

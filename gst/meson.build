@@ -5,17 +5,24 @@ libm = meson.get_compiler('c').find_library('m', required : false)
 meta_lib = library('gstswarmtrackmeta-1.0', 'particlemeta.c',
   include_directories : inc,
   dependencies : [gst_dep, gstvideo_dep, libm],
-  version : '0.1.0',
+  version : meson.project_version(),
   install : true)
 meta_dep = declare_dependency(link_with : meta_lib, include_directories : inc,
   dependencies : [gst_dep, gstvideo_dep])
 install_headers('../include/gst/swarmtrack/particlemeta.h', subdir : 'gstreamer-1.0/gst/swarmtrack')
 
 gst_shell_sources = files(
-  'frame_convert.cpp',
-  'overlay.cpp',
-  'roi_parse.cpp',
-  'gsttrackerbase.cpp',
+  'roi_parse.cpp',          # the roi property's syntax
+  'target_requests.cpp',    # the user's targets and their ids
+  'track_set.cpp',          # the tracks: follow, associate, rescale, end
+  'frame_convert.cpp',      # frame regions to BGR, in the caps' colorimetry
+  'overlay.cpp',            # shapes drawn on any layout
+  'track_drawing.cpp',      # what a track draws
+  'track_output.cpp',       # meta and messages
+  'base_types.cpp',         # shared enum and flags GTypes
+  'base_interface.cpp',     # the base's properties and signals
+  'base_streaming.cpp',     # the per-frame step
+  'gstswarmtrackbase.cpp',  # the base GObject
   'gstswarmtrack.cpp',
   'gstragdolltrack.cpp',
 )
@@ -28,10 +35,14 @@ shell_dep = declare_dependency(link_whole : shell_lib,
   include_directories : include_directories('.'),
   dependencies : [core_dep, meta_dep, gstbase_dep, gstvideo_dep])
 
+# The plugin finds the meta library beside its own folder wherever it is installed (a
+# staging DESTDIR, any prefix), without ldconfig or LD_LIBRARY_PATH.
 gstswarmtrack = library('gstswarmtrack', 'plugin.cpp',
   dependencies : [shell_dep],
+  cpp_args : ['-DPACKAGE_VERSION="' + meson.project_version() + '"'],
   install : true,
-  install_dir : plugins_install_dir)
+  install_dir : plugins_install_dir,
+  install_rpath : '$ORIGIN/..')
 
 # A GObject-introspection typelib (GstSwarmtrack-1.0), so Python (PyGObject) reads the meta.
 # Not in sanitizer builds: the scanner runs an instrumented program without the runtime.

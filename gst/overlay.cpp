@@ -1,17 +1,23 @@
 #include "overlay.h"
 
+#include <cstring>
 #include <opencv2/imgproc.hpp>
+
+#include "frame_convert.h"
 
 namespace swarmtrack {
 
 namespace {
 
-// BT.601 limited range, as decoders produce for SD and most web video.
-cv::Scalar rgbToYuv(const cv::Scalar& rgb) {
-  const double r = rgb[0], g = rgb[1], b = rgb[2];
-  return {16 + (65.481 * r + 128.553 * g + 24.966 * b) / 255.0,
-          128 + (-37.797 * r - 74.203 * g + 112.0 * b) / 255.0,
-          128 + (112.0 * r - 93.786 * g - 18.214 * b) / 255.0};
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+constexpr double kFontScale = 0.45;
+
+// The 8-bit Y, U, V codes of an RGB colour in the frame's matrix and range.
+cv::Scalar rgbToYuv(const cv::Scalar& rgb, const YuvCoding& c) {
+  const double r = rgb[0] / 255.0, g = rgb[1] / 255.0, b = rgb[2] / 255.0;
+  const double y = c.kr * r + (1 - c.kr - c.kb) * g + c.kb * b;
+  const double pb = (b - y) / (2 * (1 - c.kb)), pr = (r - y) / (2 * (1 - c.kr));
+  return {c.y_offset + c.y_scale * y, c.c_offset + c.c_scale * pb, c.c_offset + c.c_scale * pr};
 }
 
 cv::Mat planeMat(GstVideoFrame* frame, int plane, int comp, int channels) {
@@ -20,52 +26,83 @@ cv::Mat planeMat(GstVideoFrame* frame, int plane, int comp, int channels) {
                  size_t(GST_VIDEO_FRAME_PLANE_STRIDE(frame, plane)));
 }
 
-enum ValueKind { kRgb = 0, kYuv = 1 };
-
 }  // namespace
 
+void Overlay::add(Kind kind, size_t count, float radius, cv::Scalar rgb, int thickness) {
+  shapes_.push_back({kind, points_.size() - count, count, radius, rgb, thickness, {}});
+}
+
 void Overlay::rect(const cv::Rect2d& r, cv::Scalar rgb, int thickness) {
-  shapes_.push_back({OverlayShape::Kind::Rect,
-                     {cv::Point2f(float(r.x), float(r.y)),
-                      cv::Point2f(float(r.x + r.width), float(r.y + r.height))},
-                     0.f, rgb, thickness});
+  points_.emplace_back(float(r.x), float(r.y));
+  points_.emplace_back(float(r.x + r.width), float(r.y + r.height));
+  add(Kind::Rect, 2, 0.f, rgb, thickness);
 }
 
 void Overlay::circle(cv::Point2d c, float radius, cv::Scalar rgb, int thickness) {
-  shapes_.push_back({OverlayShape::Kind::Circle, {cv::Point2f(float(c.x), float(c.y))}, radius,
-                     rgb, thickness});
+  points_.emplace_back(float(c.x), float(c.y));
+  add(Kind::Circle, 1, radius, rgb, thickness);
 }
 
-void Overlay::polyline(const std::vector<cv::Point2f>& path, cv::Scalar rgb, int thickness) {
-  if (path.size() >= 2) shapes_.push_back({OverlayShape::Kind::Polyline, path, 0.f, rgb, thickness});
+void Overlay::line(cv::Point2f a, cv::Point2f b, cv::Scalar rgb, int thickness) {
+  points_.push_back(a);
+  points_.push_back(b);
+  add(Kind::Path, 2, 0.f, rgb, thickness);
+}
+
+void Overlay::beginPath(cv::Scalar rgb, int thickness) { add(Kind::Path, 0, 0.f, rgb, thickness); }
+
+void Overlay::point(cv::Point2f p) {
+  points_.push_back(p);
+  ++shapes_.back().count;
+}
+
+void Overlay::label(const char* text, cv::Point2d at, cv::Scalar rgb) {
+  points_.emplace_back(float(at.x), float(at.y));
+  add(Kind::Label, 1, 0.f, rgb, 1);
+  std::strncpy(shapes_.back().text.data(), text, shapes_.back().text.size() - 1);
+}
+
+int Overlay::labelHeight() {
+  int baseline = 0;
+  return cv::getTextSize("0", kFont, kFontScale, 1, &baseline).height + baseline + 2;
 }
 
 // `offsets[k]` is the channel that receives value k (R,G,B or Y/U/V), or -1; channels not named
 // (alpha, padding) are set to 255 so the drawing is opaque.
-void Overlay::renderPlane(cv::Mat plane, double scale, const int* offsets, int kind) const {
-  std::vector<cv::Point> pts;
-  for (const OverlayShape& s : shapes_) {
-    const cv::Scalar v = kind == kYuv ? rgbToYuv(s.rgb) : s.rgb;
+void Overlay::renderPlane(cv::Mat plane, double scale, const int* offsets, bool yuv,
+                          const GstVideoInfo* info) const {
+  const YuvCoding coding = yuvCoding(info);
+  for (const Shape& s : shapes_) {
+    const cv::Scalar v = yuv ? rgbToYuv(s.rgb, coding) : s.rgb;
     cv::Scalar colour(255, 255, 255, 255);
     for (int k = 0; k < 3; ++k)
       if (offsets[k] >= 0) colour[offsets[k]] = v[k];
     const int thickness =
         s.thickness == cv::FILLED ? cv::FILLED : std::max(1, int(std::lround(s.thickness * scale)));
-    auto at = [&](const cv::Point2f& p) {
+    auto at = [&](size_t i) {
+      const cv::Point2f& p = points_[s.first + i];
       return cv::Point(int(std::lround(p.x * scale)), int(std::lround(p.y * scale)));
     };
     switch (s.kind) {
-      case OverlayShape::Kind::Rect:
-        cv::rectangle(plane, at(s.points[0]), at(s.points[1]), colour, thickness);
+      case Kind::Rect:
+        cv::rectangle(plane, at(0), at(1), colour, thickness);
         break;
-      case OverlayShape::Kind::Circle:
-        cv::circle(plane, at(s.points[0]), std::max(1, int(std::lround(s.radius * scale))), colour,
+      case Kind::Circle:
+        cv::circle(plane, at(0), std::max(1, int(std::lround(s.radius * scale))), colour,
                    thickness);
         break;
-      case OverlayShape::Kind::Polyline:
-        pts.clear();
-        for (const auto& p : s.points) pts.push_back(at(p));
-        cv::polylines(plane, pts, false, colour, thickness);
+      case Kind::Path: {
+        if (s.count < 2) break;
+        pixels_.clear();
+        for (size_t i = 0; i < s.count; ++i) pixels_.push_back(at(i));
+        const cv::Point* path = pixels_.data();
+        const int n = int(pixels_.size());
+        cv::polylines(plane, &path, &n, 1, false, colour, thickness);
+        break;
+      }
+      case Kind::Label:
+        cv::putText(plane, s.text.data(), at(0), kFont, kFontScale * scale, colour,
+                    std::max(1, int(std::lround(scale))));
         break;
     }
   }
@@ -73,18 +110,19 @@ void Overlay::renderPlane(cv::Mat plane, double scale, const int* offsets, int k
 
 void Overlay::render(GstVideoFrame* frame) const {
   if (shapes_.empty()) return;
+  const GstVideoInfo* info = &frame->info;
   switch (GST_VIDEO_FRAME_FORMAT(frame)) {
     case GST_VIDEO_FORMAT_I420: {
       const int y[3] = {0, -1, -1}, u[3] = {-1, 0, -1}, v[3] = {-1, -1, 0};
-      renderPlane(planeMat(frame, 0, 0, 1), 1.0, y, kYuv);
-      renderPlane(planeMat(frame, 1, 1, 1), 0.5, u, kYuv);
-      renderPlane(planeMat(frame, 2, 2, 1), 0.5, v, kYuv);
+      renderPlane(planeMat(frame, 0, 0, 1), 1.0, y, true, info);
+      renderPlane(planeMat(frame, 1, 1, 1), 0.5, u, true, info);
+      renderPlane(planeMat(frame, 2, 2, 1), 0.5, v, true, info);
       break;
     }
     case GST_VIDEO_FORMAT_NV12: {
       const int y[3] = {0, -1, -1}, uv[3] = {-1, 0, 1};
-      renderPlane(planeMat(frame, 0, 0, 1), 1.0, y, kYuv);
-      renderPlane(planeMat(frame, 1, 1, 2), 0.5, uv, kYuv);
+      renderPlane(planeMat(frame, 0, 0, 1), 1.0, y, true, info);
+      renderPlane(planeMat(frame, 1, 1, 2), 0.5, uv, true, info);
       break;
     }
     default: {
@@ -92,7 +130,7 @@ void Overlay::render(GstVideoFrame* frame) const {
       const int rgb[3] = {int(GST_VIDEO_FRAME_COMP_POFFSET(frame, 0)),
                           int(GST_VIDEO_FRAME_COMP_POFFSET(frame, 1)),
                           int(GST_VIDEO_FRAME_COMP_POFFSET(frame, 2))};
-      renderPlane(planeMat(frame, 0, 0, channels), 1.0, rgb, kRgb);
+      renderPlane(planeMat(frame, 0, 0, channels), 1.0, rgb, false, info);
       break;
     }
   }

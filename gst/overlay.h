@@ -1,34 +1,52 @@
 // What an element draws on a frame, kept as shapes so the same drawing lands correctly on
-// every supported layout (packed RGB with any channel order, or the planes of I420/NV12).
+// every supported layout (packed RGB with any channel order, or the planes of I420/NV12, in
+// the caps' colour matrix and range). Shapes and their points live in flat arrays that keep
+// their capacity, so drawing allocates nothing per frame once warm.
 #pragma once
 
+#include <array>
 #include <gst/video/video.h>
 #include <opencv2/core.hpp>
 #include <vector>
 
 namespace swarmtrack {
 
-struct OverlayShape {
-  enum class Kind { Rect, Circle, Polyline } kind;
-  std::vector<cv::Point2f> points;  // Rect: two corners; Circle: centre; Polyline: the path
-  float radius = 0.f;
-  cv::Scalar rgb;
-  int thickness = 1;                // cv::FILLED fills
-};
-
 class Overlay {
  public:
-  void clear() { shapes_.clear(); }
+  void clear() {
+    shapes_.clear();
+    points_.clear();
+  }
   bool empty() const { return shapes_.empty(); }
   void rect(const cv::Rect2d& r, cv::Scalar rgb, int thickness = 2);
   void circle(cv::Point2d c, float radius, cv::Scalar rgb, int thickness = 1);
-  void polyline(const std::vector<cv::Point2f>& path, cv::Scalar rgb, int thickness = 1);
+  void line(cv::Point2f a, cv::Point2f b, cv::Scalar rgb, int thickness = 1);
+  // An open path: add its points with point() after beginPath().
+  void beginPath(cv::Scalar rgb, int thickness = 1);
+  void point(cv::Point2f p);
+  // A short text (up to 15 characters) with its bottom-left corner at `at`.
+  void label(const char* text, cv::Point2d at, cv::Scalar rgb);
+  // Height in pixels of label() text, with its margin.
+  static int labelHeight();
   // Draws every shape into the frame (mapped writable).
   void render(GstVideoFrame* frame) const;
 
  private:
-  void renderPlane(cv::Mat plane, double scale, const int* offsets, int value_kind) const;
-  std::vector<OverlayShape> shapes_;
+  enum class Kind { Rect, Circle, Path, Label };
+  struct Shape {
+    Kind kind;
+    size_t first, count;  // its points in points_
+    float radius;
+    cv::Scalar rgb;
+    int thickness;        // cv::FILLED fills
+    std::array<char, 16> text;
+  };
+  void add(Kind kind, size_t count, float radius, cv::Scalar rgb, int thickness);
+  void renderPlane(cv::Mat plane, double scale, const int* offsets, bool yuv,
+                   const GstVideoInfo* info) const;
+  std::vector<Shape> shapes_;
+  std::vector<cv::Point2f> points_;
+  mutable std::vector<cv::Point> pixels_;  // a path's points, scaled to the plane
 };
 
 }  // namespace swarmtrack

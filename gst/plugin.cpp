@@ -13,5 +13,5 @@ plugin_init (GstPlugin * plugin)
 
 #define PACKAGE "swarmtrack"
 GST_PLUGIN_DEFINE (GST_VERSION_MAJOR, GST_VERSION_MINOR, swarmtrack,
-    "Object trackers built on swarm intelligence", plugin_init, "0.1.0", "LGPL",
+    "Object trackers built on swarm intelligence", plugin_init, PACKAGE_VERSION, "LGPL",
     "swarmtrack", "https://github.com/swarmtrack/swarmtrack")

@@ -5,36 +5,61 @@
 
 namespace swarmtrack {
 
-bool parseRoi(const char* text, cv::Rect2d* box) {
-  if (!text) return false;
+namespace {
+
+bool fail(std::string* why, std::string text) {
+  if (why) *why = std::move(text);
+  return false;
+}
+
+}  // namespace
+
+bool parseRoi(const char* text, cv::Rect2d* box, std::string* why) {
+  if (!text) return fail(why, "no box");
   gchar** parts = g_strsplit(text, ",", -1);
+  const guint n = g_strv_length(parts);
   double v[4];
-  bool ok = g_strv_length(parts) == 4;
-  for (int i = 0; ok && i < 4; ++i) {
-    gchar* field = g_strstrip(parts[i]);
-    gchar* end = nullptr;
-    v[i] = g_ascii_strtod(field, &end);
-    ok = end != field && *end == '\0' && std::isfinite(v[i]) && std::fabs(v[i]) < 1e7;
+  std::string problem;
+  if (n != 4) {
+    problem = "it has " + std::to_string(n) + (n == 1 ? " value" : " values") + ", not 4";
+  } else {
+    static const char* const names[] = {"x", "y", "width", "height"};
+    for (int i = 0; problem.empty() && i < 4; ++i) {
+      gchar* field = g_strstrip(parts[i]);
+      gchar* end = nullptr;
+      v[i] = g_ascii_strtod(field, &end);
+      if (end == field || *end != '\0')
+        problem = std::string(names[i]) + " \"" + field + "\" is not a number";
+      else if (!std::isfinite(v[i]) || std::fabs(v[i]) >= 1e7)
+        problem = std::string(names[i]) + " \"" + field + "\" is not a finite pixel position";
+      else if (i >= 2 && v[i] <= 0.0)
+        problem = std::string("its ") + names[i] + " is not positive";
+    }
   }
   g_strfreev(parts);
-  if (!ok || v[2] <= 0.0 || v[3] <= 0.0) return false;
+  if (!problem.empty()) return fail(why, problem);
   *box = cv::Rect2d(v[0], v[1], v[2], v[3]);
   return true;
 }
 
-bool parseRois(const char* text, std::vector<cv::Rect2d>* boxes) {
-  if (!text) return false;
+bool parseRois(const char* text, std::vector<cv::Rect2d>* boxes, std::string* why) {
+  if (!text || !*text) return fail(why, "no box");
   gchar** parts = g_strsplit(text, ";", -1);
   std::vector<cv::Rect2d> out;
-  bool ok = parts[0] != nullptr;
-  for (gchar** p = parts; ok && *p; ++p) {
+  std::string problem;
+  for (gchar** p = parts; problem.empty() && *p; ++p) {
     cv::Rect2d b;
-    ok = parseRoi(*p, &b);
+    const std::string place = "box " + std::to_string(p - parts + 1);
+    if (!*g_strstrip(*p))
+      problem = place + " is empty (a \";\" with no box after or before it)";
+    else if (!parseRoi(*p, &b, &problem))
+      problem = place + " \"" + *p + "\": " + problem;
     out.push_back(b);
   }
   g_strfreev(parts);
-  if (ok) *boxes = std::move(out);
-  return ok;
+  if (!problem.empty()) return fail(why, problem);
+  *boxes = std::move(out);
+  return true;
 }
 
 }  // namespace swarmtrack

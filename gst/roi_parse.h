@@ -2,16 +2,17 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 namespace swarmtrack {
 
 // Reads "x,y,w,h" (numbers, optional spaces, locale-independent) with w, h > 0.
-// Returns false, leaving *box untouched, on anything else.
-bool parseRoi(const char* text, cv::Rect2d* box);
+// Returns false, leaving *box untouched, on anything else; `why` then says what is wrong.
+bool parseRoi(const char* text, cv::Rect2d* box, std::string* why = nullptr);
 
 // Reads one or more boxes separated by ";" (each as parseRoi). Returns false, leaving *boxes
-// untouched, if any is malformed.
-bool parseRois(const char* text, std::vector<cv::Rect2d>* boxes);
+// untouched, if any is malformed; `why` then names the box and what is wrong with it.
+bool parseRois(const char* text, std::vector<cv::Rect2d>* boxes, std::string* why = nullptr);
 
 }  // namespace swarmtrack

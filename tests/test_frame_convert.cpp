@@ -56,7 +56,8 @@ TEST_P(Layouts, RegionConversionMatchesGStreamer) {
 
   GstVideoFrame frame;
   ASSERT_TRUE(gst_video_frame_map(&frame, &info, buf, GST_MAP_READ));
-  cv::Mat out(c.height, c.width, CV_8UC3, cv::Scalar(0, 0, 0)), scratch;
+  cv::Mat out(c.height, c.width, CV_8UC3, cv::Scalar(0, 0, 0));
+  swarmtrack::ConvertScratch scratch;
   // An odd region touching the right and bottom edges.
   const cv::Rect region(13, 7, c.width - 13, c.height - 7);
   frameRegionToBgr(&frame, region, out, scratch);
@@ -88,7 +89,8 @@ TEST_P(Layouts, FlatColoursExact) {
     GstBuffer* buf = makeBuffer(bgr, info, 0);
     GstVideoFrame frame;
     ASSERT_TRUE(gst_video_frame_map(&frame, &info, buf, GST_MAP_READ));
-    cv::Mat out(c.height, c.width, CV_8UC3, cv::Scalar(0, 0, 0)), scratch;
+    cv::Mat out(c.height, c.width, CV_8UC3, cv::Scalar(0, 0, 0));
+  swarmtrack::ConvertScratch scratch;
     frameRegionToBgr(&frame, cv::Rect(31, 17, 40, 33), out, scratch);
     gst_video_frame_unmap(&frame);
     const cv::Vec3b px = out.at<cv::Vec3b>(30, 50);

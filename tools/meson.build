@@ -1,7 +1,8 @@
 gstapp_dep = dependency('gstreamer-app-1.0')
 swarmtrack_render = executable('swarmtrack-render', 'render.cpp',
   dependencies : [shell_dep, scene_dep, gstapp_dep],
-  install : true)
+  install : true,
+  install_rpath : '$ORIGIN/..' / get_option('libdir'))
 
 eval_lib = static_library('swarmtrack-eval',
   'evaluate/metrics.cpp', 'evaluate/dataset.cpp', 'evaluate/runner.cpp',

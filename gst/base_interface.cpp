@@ -1,0 +1,116 @@
+/* What users see of GstSwarmtrackBase: its properties and action signals, with their
+ * documentation. */
+#include "base_private.h"
+#include "base_types.h"
+
+namespace swarmtrack::base {
+
+void
+install_properties (GObjectClass * gobject_class)
+{
+  const GParamFlags rw = GParamFlags (G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+      GST_PARAM_MUTABLE_PLAYING);
+  g_object_class_install_property (gobject_class, PROP_ROI,
+      g_param_spec_string ("roi", "Region of interest",
+          "The targets as \"x,y,w,h\" in pixels of the incoming frames, several separated by "
+          "\";\". Setting it (also while playing) starts new tracks on the next frame, with "
+          "new ids (see tracks); an empty string stops tracking. A box partly outside the "
+          "frame is clipped; a malformed value is refused with a warning.", "", rw));
+  g_object_class_install_property (gobject_class, PROP_TRACKS,
+      g_param_spec_string ("tracks", "Tracks",
+          "The live tracks as \"id:x,y,w,h\" separated by \";\" (after the last frame), then "
+          "the targets set and not started yet. The id is the ROI meta's id.", "",
+          GParamFlags (G_PARAM_READABLE | G_PARAM_STATIC_STRINGS)));
+  g_object_class_install_property (gobject_class, PROP_POST_MESSAGES,
+      g_param_spec_boolean ("post-messages", "Post messages",
+          "Post an element message (named after the element) with the track on every frame. "
+          "Lost, found and ended messages are always posted.", FALSE, rw));
+  g_object_class_install_property (gobject_class, PROP_LOST_THRESHOLD,
+      g_param_spec_double ("lost-threshold", "Lost threshold",
+          "The target counts as lost after 3 frames with confidence below this", 0.0, 1.0,
+          kDefaultLostThreshold, rw));
+  g_object_class_install_property (gobject_class, PROP_FOUND_THRESHOLD,
+      g_param_spec_double ("found-threshold", "Found threshold",
+          "A lost target counts as found again when confidence reaches this", 0.0, 1.0,
+          kDefaultFoundThreshold, rw));
+  g_object_class_install_property (gobject_class, PROP_MAX_TARGETS,
+      g_param_spec_uint ("max-targets", "Maximum targets",
+          "How many targets are tracked at most (roi boxes beyond are ignored, add-target "
+          "refuses more)", 1, kMaxTargets, kDefaultMaxTargets, rw));
+  g_object_class_install_property (gobject_class, PROP_ROI_FROM,
+      g_param_spec_string ("roi-from", "ROI from",
+          "roi_type of upstream GstVideoRegionOfInterestMeta (e.g. \"face\" from facedetect) "
+          "whose detections start a track where none is; empty: none", "", rw));
+  g_object_class_install_property (gobject_class, PROP_CORRECTION,
+      g_param_spec_enum ("correction", "Correction",
+          "What a roi-from detection does to a track it overlaps",
+          gst_swarmtrack_correction_get_type (), GST_SWARMTRACK_CORRECT_WHEN_LOST, rw));
+  g_object_class_install_property (gobject_class, PROP_LOST_TIMEOUT,
+      g_param_spec_uint ("lost-timeout", "Lost timeout",
+          "A track lost for this many frames in a row ends, with an <element>-ended message "
+          "(0: tracks never end by themselves)", 0, G_MAXUINT, 0, rw));
+  g_object_class_install_property (gobject_class, PROP_MOUSE_SELECT,
+      g_param_spec_boolean ("mouse-select", "Mouse select",
+          "Pressing, dragging and releasing the first mouse button in the video window sets "
+          "the target (GstNavigation events from the display sink)", TRUE, rw));
+}
+
+void
+install_signals (GstSwarmtrackBaseClass * klass)
+{
+  const GType type = G_TYPE_FROM_CLASS (klass);
+  const GSignalFlags action = GSignalFlags (G_SIGNAL_RUN_LAST | G_SIGNAL_ACTION);
+  /**
+   * GstSwarmtrackBase::add-target:
+   * @element: the element
+   * @x: left edge of the box, in pixels of the incoming frames
+   * @y: top edge of the box, in pixels
+   * @width: width of the box, in pixels (positive)
+   * @height: height of the box, in pixels (positive)
+   *
+   * Tracks the box as well, from the next frame on.
+   *
+   * Returns: its track id (the ROI meta's id), or 0 when max-targets are tracked already or
+   * the box is refused (a warning says why).
+   */
+  g_signal_new ("add-target", type, action,
+      G_STRUCT_OFFSET (GstSwarmtrackBaseClass, add_target), NULL, NULL, NULL, G_TYPE_UINT, 4,
+      G_TYPE_DOUBLE, G_TYPE_DOUBLE, G_TYPE_DOUBLE, G_TYPE_DOUBLE);
+  /**
+   * GstSwarmtrackBase::remove-target:
+   * @element: the element
+   * @id: a track id, as add-target returned it, as the ROI meta carries it, or as the
+   *   tracks property lists it (tracks started from upstream detections too)
+   *
+   * Stops that track on the next frame, with an <element>-ended message.
+   *
+   * Returns: whether there was a target or live track with that id.
+   */
+  g_signal_new ("remove-target", type, action,
+      G_STRUCT_OFFSET (GstSwarmtrackBaseClass, remove_target), NULL, NULL, NULL,
+      G_TYPE_BOOLEAN, 1, G_TYPE_UINT);
+  /**
+   * GstSwarmtrackBase::set-target:
+   * @element: the element
+   * @x: left edge of the box, in pixels of the incoming frames
+   * @y: top edge of the box, in pixels
+   * @width: width of the box, in pixels (positive)
+   * @height: height of the box, in pixels (positive)
+   *
+   * Tracks the box from the next frame on, instead of every current user target.
+   */
+  g_signal_new ("set-target", type, action,
+      G_STRUCT_OFFSET (GstSwarmtrackBaseClass, set_target), NULL, NULL, NULL, G_TYPE_NONE, 4,
+      G_TYPE_DOUBLE, G_TYPE_DOUBLE, G_TYPE_DOUBLE, G_TYPE_DOUBLE);
+  /**
+   * GstSwarmtrackBase::reset:
+   * @element: the element
+   *
+   * Ends every track (those from upstream detections too): buffers pass untouched until a
+   * new target is set or detected.
+   */
+  g_signal_new ("reset", type, action,
+      G_STRUCT_OFFSET (GstSwarmtrackBaseClass, reset), NULL, NULL, NULL, G_TYPE_NONE, 0);
+}
+
+}  // namespace swarmtrack::base

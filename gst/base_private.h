@@ -1,0 +1,89 @@
+/* GstSwarmtrackBase's instance data, shared by its two halves: gstswarmtrackbase.cpp (the
+ * GObject: properties, signals, events) and base_streaming.cpp (the per-frame step). */
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "frame_convert.h"
+#include "gstswarmtrackbase.h"
+#include "mouse_selection.h"
+#include "object_lock.h"
+#include "overlay.h"
+#include "target_requests.h"
+#include "track_drawing.h"
+#include "track_set.h"
+
+namespace swarmtrack::base {
+
+constexpr guint kDefaultDraw = kDrawBox | kDrawIds;
+constexpr double kDefaultLostThreshold = 0.25;
+constexpr double kDefaultFoundThreshold = 0.4;
+constexpr guint kDefaultMaxTargets = 16;
+constexpr guint kMaxTargets = 256;
+
+// What the user asked for; read and written under the object lock.
+struct Settings {
+  TargetRequests requests;
+  MouseSelection mouse;
+  guint max_targets = kDefaultMaxTargets;
+  guint draw = kDefaultDraw;
+  gboolean post_messages = FALSE;
+  double lost_threshold = kDefaultLostThreshold;
+  double found_threshold = kDefaultFoundThreshold;
+  bool params_dirty = false;
+  GQuark roi_from = 0;  // roi_type of the upstream detections that seed tracks
+  Correction correction = Correction::WhenLost;
+  guint lost_timeout = 0;        // frames lost after which a track ends (0: never)
+  gboolean mouse_select = TRUE;  // press-drag-release in the video window sets the target
+  std::vector<std::string> pending_warnings;  // for when the element joins a pipeline
+};
+
+// What the stream built; touched only by the streaming thread (and by state changes, when
+// no streaming thread runs).
+struct State {
+  TrackSet tracks;
+  cv::Size size;
+  cv::Mat bgr;
+  ConvertScratch scratch;
+  Overlay overlay;
+  bool new_stream = false;  // a STREAM_START came: restart before the next frame
+  // This frame's snapshot of the settings, and buffers reused from frame to frame.
+  guint draw = 0;
+  gboolean post_messages = FALSE;
+  guint lost_timeout = 0;
+  std::vector<Detection> detections;
+  TargetChanges changes;
+  std::vector<LiveTrack> live;
+  std::vector<unsigned> ended_ids;
+};
+
+struct Private {
+  Settings settings;
+  State state;
+};
+
+Private* priv(GstSwarmtrackBase* self);
+
+// base_interface.cpp: the base's properties (ids below) and action signals.
+enum {
+  PROP_0,
+  PROP_ROI,
+  PROP_TRACKS,
+  PROP_POST_MESSAGES,
+  PROP_LOST_THRESHOLD,
+  PROP_FOUND_THRESHOLD,
+  PROP_MAX_TARGETS,
+  PROP_ROI_FROM,
+  PROP_CORRECTION,
+  PROP_LOST_TIMEOUT,
+  PROP_MOUSE_SELECT,
+};
+void install_properties(GObjectClass* klass);
+void install_signals(GstSwarmtrackBaseClass* klass);
+
+// base_streaming.cpp: the GstBaseTransform steps.
+void beforeTransform(GstBaseTransform* trans, GstBuffer* buf);
+GstFlowReturn transformIp(GstBaseTransform* trans, GstBuffer* buf);
+
+}  // namespace swarmtrack::base

@@ -1,0 +1,217 @@
+/* The per-frame step of both elements: snapshot the settings and sync the tracks (before the
+ * transform, so a buffer with nothing to track passes through untouched), then map, convert,
+ * step every core tracker, publish (meta and messages) and draw. */
+#include <opencv2/core/utility.hpp>
+
+#include "base_private.h"
+#include "track_output.h"
+
+#define GST_CAT_DEFAULT (GST_SWARMTRACK_BASE_GET_CLASS (self)->debug_category)
+
+namespace swarmtrack::base {
+
+namespace {
+
+const char* elementName(GstSwarmtrackBase* self) {
+  GstElementFactory* factory = gst_element_get_factory(GST_ELEMENT(self));
+  return factory ? GST_OBJECT_NAME(factory) : G_OBJECT_TYPE_NAME(self);
+}
+
+// Object lock held. Takes the user's requests and this buffer's detections, then builds or
+// reconfigures each track's core tracker. False, with `error` set, if building failed.
+bool syncTracks(GstSwarmtrackBase* self, GstBuffer* buf, std::string* error) {
+  auto* klass = GST_SWARMTRACK_BASE_GET_CLASS(self);
+  Settings& s = priv(self)->settings;
+  State& st = priv(self)->state;
+  if (st.new_stream) {
+    st.tracks.restart();
+    st.new_stream = false;
+  }
+  if (s.requests.takeChanges(&st.changes)) {
+    if (st.changes.end_all) st.tracks.endAll(EndReason::Reset);
+    for (unsigned id : st.changes.removed) st.tracks.end(id, EndReason::Removed);
+    if (st.changes.targets_changed) st.tracks.follow(st.changes.targets);
+  }
+  readDetections(buf, s.roi_from, st.size, st.detections);
+  st.tracks.associate(st.detections, s.correction, s.max_targets,
+                      [&s] { return s.requests.newId(); });
+  st.tracks.clipStarting(st.size);
+  st.draw = s.draw;
+  st.post_messages = s.post_messages;
+  st.lost_timeout = s.lost_timeout;
+  try {
+    for (Track& t : st.tracks.tracks()) {
+      if (!t.need_init && t.tracker && s.params_dirty &&
+          !klass->configure_tracker(self, t.tracker.get()))
+        t.need_init = true;  // rebuilt from where the target is now
+      if (t.need_init || !t.tracker) t.tracker.reset(klass->create_tracker(self));
+      t.tracker->setLossThresholds(s.lost_threshold, s.found_threshold);
+    }
+  } catch (const std::exception& ex) {
+    *error = ex.what();
+    return false;
+  }
+  s.params_dirty = false;
+  return true;
+}
+
+// Reports every track that ended since the last call: a warning where the user has to act,
+// and an <element>-ended message with the reason.
+void reportEndings(GstSwarmtrackBase* self, GstBuffer* buf) {
+  State& st = priv(self)->state;
+  for (const EndedTrack& e : st.tracks.ended()) {
+    const Track& t = e.track;
+    const std::string box = boxToString(t.box);
+    if (e.reason == EndReason::OutsideFrame && (t.box.width < 1 || t.box.height < 1))
+      GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS,
+          ("The target box %s is smaller than a pixel in the %dx%d frame: not tracking it. "
+           "Set a box at least 1 pixel wide and high.", box.c_str(), st.size.width,
+           st.size.height), (NULL));
+    else if (e.reason == EndReason::OutsideFrame)
+      GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS,
+          ("The target box %s lies outside the %dx%d frame (less than a pixel of it is "
+           "inside): not tracking it. Set a box inside the frame.", box.c_str(),
+           st.size.width, st.size.height), (NULL));
+    else if (e.reason == EndReason::Failed)
+      GST_ELEMENT_WARNING(self, LIBRARY, FAILED,
+          ("Tracking failed on this frame; target %u is dropped and buffers keep flowing.",
+           t.id), ("OpenCV: %s", t.failure.c_str()));
+    GST_INFO_OBJECT(self, "track %u ended: %s", t.id, endReasonName(e.reason));
+    postTrack(GST_BASE_TRANSFORM(self), buf, elementName(self), t, "ended",
+              endReasonName(e.reason));
+    st.ended_ids.push_back(t.id);
+  }
+  st.tracks.clearEnded();
+}
+
+// Tells the user's side which tracks live and which ended (they leave the targets).
+void publishTracks(GstSwarmtrackBase* self) {
+  State& st = priv(self)->state;
+  st.live.clear();
+  for (const Track& t : st.tracks.tracks()) st.live.push_back({t.id, t.box, t.lost});
+  TRACKER_OBJECT_LOCK(self);
+  priv(self)->settings.requests.report(st.live, st.ended_ids);
+  TRACKER_OBJECT_UNLOCK(self);
+  st.ended_ids.clear();
+}
+
+// One track's step on this frame; an OpenCV error is this track's failure, anything else
+// is the element's (`fatal`).
+void stepTrack(Track& t, const cv::Mat& bgr, std::string* fatal) {
+  t.failure.clear();
+  try {
+    if (t.need_init) {
+      t.tracker->init(bgr, t.box);
+      t.need_init = false;
+      t.estimate = Estimate();
+      t.estimate.box = t.box;
+      t.estimate.centre = (t.box.tl() + t.box.br()) * 0.5;
+      t.estimate.confidence = 1.0;
+    } else {
+      t.estimate = t.tracker->update(bgr);
+    }
+  } catch (const cv::Exception& ex) {
+    t.failure = ex.what();
+  } catch (const std::exception& ex) {
+    *fatal = ex.what();
+  } catch (...) {
+    *fatal = "an unknown exception";
+  }
+}
+
+}  // namespace
+
+void beforeTransform(GstBaseTransform* trans, GstBuffer* buf) {
+  GstSwarmtrackBase* self = GST_SWARMTRACK_BASE(trans);
+  State& st = priv(self)->state;
+  std::string error;
+  TRACKER_OBJECT_LOCK(self);
+  const bool ok = syncTracks(self, buf, &error);
+  TRACKER_OBJECT_UNLOCK(self);
+  reportEndings(self, buf);
+  if (!ok) {
+    GST_ELEMENT_ERROR(self, LIBRARY, INIT,
+        ("Could not set up the tracker: %s.", error.c_str()), (NULL));
+    st.tracks.endAll(EndReason::Failed);
+    st.tracks.clearEnded();
+  }
+  // A gap has no picture to track; without tracks there is nothing to do: either way the
+  // buffer passes as it is (not even made writable).
+  const bool idle = st.tracks.empty() || GST_BUFFER_FLAG_IS_SET(buf, GST_BUFFER_FLAG_GAP);
+  if (idle) publishTracks(self);
+  gst_base_transform_set_passthrough(trans, idle);
+}
+
+GstFlowReturn transformIp(GstBaseTransform* trans, GstBuffer* buf) {
+  GstSwarmtrackBase* self = GST_SWARMTRACK_BASE(trans);
+  GstVideoFilter* filter = GST_VIDEO_FILTER(trans);
+  State& st = priv(self)->state;
+  if (!filter->negotiated) return GST_FLOW_NOT_NEGOTIATED;
+  if (st.tracks.empty()) return GST_FLOW_OK;
+
+  GstVideoFrame frame;
+  const bool drawing = st.draw != 0;
+  if (!gst_video_frame_map(&frame, &filter->in_info, buf,
+                           GstMapFlags((drawing ? GST_MAP_READWRITE : GST_MAP_READ) |
+                                       GST_VIDEO_FRAME_MAP_FLAG_NO_REF))) {
+    GST_ELEMENT_WARNING(self, STREAM, FAILED,
+        ("Could not map a video frame: it was passed on without tracking."), (NULL));
+    return GST_FLOW_OK;
+  }
+  // One conversion for every track: the union of what they will read.
+  cv::Rect region;
+  for (const Track& t : st.tracks.tracks()) region |= t.tracker->readRegion(st.size);
+  frameRegionToBgr(&frame, region, st.bgr, st.scratch);
+
+  // The tracks are independent (each only reads the shared picture): in parallel when there
+  // are several. A single one runs on this thread, so that its own parallel work is not made
+  // serial as nested in OpenCV's parallel_for_.
+  std::vector<Track>& tracks = st.tracks.tracks();
+  std::string fatal;
+  if (tracks.size() == 1) {
+    stepTrack(tracks[0], st.bgr, &fatal);
+  } else {
+    std::vector<std::string> fatals(tracks.size());
+    cv::parallel_for_(cv::Range(0, int(tracks.size())), [&](const cv::Range& range) {
+      for (int i = range.start; i < range.end; ++i) stepTrack(tracks[size_t(i)], st.bgr, &fatals[size_t(i)]);
+    });
+    for (const std::string& f : fatals)
+      if (!f.empty()) fatal = f;
+  }
+  if (!fatal.empty()) {
+    gst_video_frame_unmap(&frame);
+    GST_ELEMENT_ERROR(self, LIBRARY, FAILED,
+        ("The tracker failed: %s.", fatal.c_str()),
+        ("an exception other than an OpenCV error came out of the core tracker"));
+    return GST_FLOW_ERROR;
+  }
+
+  const char* name = elementName(self);
+  st.overlay.clear();
+  for (Track& t : tracks) {
+    if (!t.failure.empty()) continue;
+    t.record(t.estimate);
+    t.tracker->particles(t.particles);
+    t.tracker->links(t.links);
+    attachTrackMeta(buf, name, t, st.size);
+    if (drawing) drawTrack(st.overlay, t, st.draw, st.size);
+  }
+  if (drawing) st.overlay.render(&frame);
+  gst_video_frame_unmap(&frame);
+
+  // Messages go out with no lock held.
+  for (const Track& t : tracks) {
+    if (!t.failure.empty()) continue;
+    if (st.post_messages) postTrack(trans, buf, name, t, nullptr);
+    if (t.lost_changed) {
+      GST_INFO_OBJECT(self, "track %u %s", t.id, t.lost ? "lost" : "found again");
+      postTrack(trans, buf, name, t, t.lost ? "lost" : "found");
+    }
+  }
+  st.tracks.endFailedAndTimedOut(st.lost_timeout);
+  reportEndings(self, buf);
+  publishTracks(self);
+  return GST_FLOW_OK;
+}
+
+}  // namespace swarmtrack::base

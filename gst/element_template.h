@@ -1,0 +1,115 @@
+/* The GObject side of a tracker element, written once: given a description `E` of the
+ * element (its core tracker, its property table, its draw flags and its metadata), registers
+ * a GstSwarmtrackBase subclass whose properties set the core's parameters under the object
+ * lock and whose trackers are built from them.
+ *
+ * E provides: `Params` and `Core` (with Core(Params), params(), setParams() and a
+ * needsReinit(Params, Params)), `kName` (the factory and debug category name), `kTypeName`, `kProperties[]` (a Property<Params> table),
+ * `drawFlags()`, `check(Params&)` (fixes a parameter set that cannot work, returning the
+ * warning, or ""), and `describe(GstElementClass*)` (metadata and documentation). */
+#pragma once
+
+#include <iterator>
+#include <new>
+#include <string>
+
+#include "gstswarmtrackbase.h"
+#include "object_lock.h"
+#include "property_table.h"
+
+namespace swarmtrack {
+
+template <class E>
+class TrackerElement {
+ public:
+  static GType type() {
+    static GType type = 0;
+    if (g_once_init_enter(&type)) {
+      const GType t = g_type_register_static_simple(
+          GST_TYPE_SWARMTRACK_BASE, g_intern_static_string(E::kTypeName),
+          sizeof(GstSwarmtrackBaseClass), classInit, sizeof(Instance), instanceInit,
+          GTypeFlags(0));
+      g_once_init_leave(&type, t);
+    }
+    return type;
+  }
+
+ private:
+  using Params = typename E::Params;
+  struct Instance {
+    GstSwarmtrackBase parent;
+    Params params;  // under the object lock
+  };
+  enum : guint { kPropDraw = 1, kPropFirst = 2 };
+  static constexpr guint kCount = guint(std::size(E::kProperties));
+  static inline GObjectClass* parent_class_ = nullptr;
+
+  static Params& params(gpointer instance) { return static_cast<Instance*>(instance)->params; }
+
+  static void instanceInit(GTypeInstance* instance, gpointer) { new (&params(instance)) Params(); }
+
+  static void finalize(GObject* object) {
+    params(object).~Params();
+    parent_class_->finalize(object);
+  }
+
+  static Tracker* create(GstSwarmtrackBase* base) { return new typename E::Core(params(base)); }
+
+  static gboolean configure(GstSwarmtrackBase* base, Tracker* tracker) {
+    auto* core = static_cast<typename E::Core*>(tracker);
+    if (needsReinit(core->params(), params(base))) return FALSE;
+    core->setParams(params(base));
+    return TRUE;
+  }
+
+  static void setProperty(GObject* object, guint id, const GValue* value, GParamSpec* pspec) {
+    GstSwarmtrackBase* base = GST_SWARMTRACK_BASE(object);
+    std::string warning;
+    TRACKER_OBJECT_LOCK(object);
+    if (id == kPropDraw) {
+      gst_swarmtrack_base_set_draw(base, g_value_get_flags(value));
+    } else if (id >= kPropFirst && id < kPropFirst + kCount) {
+      property_set(E::kProperties[id - kPropFirst], params(object), value, &warning);
+      if (warning.empty()) warning = E::check(params(object));
+      gst_swarmtrack_base_settings_changed(base);
+    } else {
+      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
+    }
+    TRACKER_OBJECT_UNLOCK(object);
+    if (!warning.empty()) gst_swarmtrack_base_warn(base, warning.c_str());
+  }
+
+  static void getProperty(GObject* object, guint id, GValue* value, GParamSpec* pspec) {
+    TRACKER_OBJECT_LOCK(object);
+    if (id == kPropDraw)
+      g_value_set_flags(value, gst_swarmtrack_base_get_draw(GST_SWARMTRACK_BASE(object)));
+    else if (id >= kPropFirst && id < kPropFirst + kCount)
+      property_get(E::kProperties[id - kPropFirst], params(object), value);
+    else
+      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
+    TRACKER_OBJECT_UNLOCK(object);
+  }
+
+  static void classInit(gpointer klass, gpointer) {
+    parent_class_ = G_OBJECT_CLASS(g_type_class_peek_parent(klass));
+    GObjectClass* gobject_class = G_OBJECT_CLASS(klass);
+    gobject_class->set_property = setProperty;
+    gobject_class->get_property = getProperty;
+    gobject_class->finalize = finalize;
+    GstSwarmtrackBaseClass* base_class = static_cast<GstSwarmtrackBaseClass*>(klass);
+    base_class->create_tracker = create;
+    base_class->configure_tracker = configure;
+    GST_DEBUG_CATEGORY_INIT(base_class->debug_category, E::kName, 0, E::kTypeName);
+
+    gst_swarmtrack_base_class_install_draw(gobject_class, kPropDraw, E::drawFlags());
+    const Params defaults;
+    const GParamFlags rw = GParamFlags(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+                                       GST_PARAM_MUTABLE_PLAYING);
+    for (guint i = 0; i < kCount; ++i)
+      g_object_class_install_property(gobject_class, kPropFirst + i,
+                                      property_spec(E::kProperties[i], defaults, rw));
+    E::describe(GST_ELEMENT_CLASS(klass));
+  }
+};
+
+}  // namespace swarmtrack

@@ -1,0 +1,388 @@
+/* GstSwarmtrackBase as a GObject: its properties, action signals, events and state changes.
+ * The per-frame step is in base_streaming.cpp. */
+#include "gstswarmtrackbase.h"
+
+#include <new>
+
+#include "base_private.h"
+#include "base_types.h"
+#include "roi_parse.h"
+
+#define GST_CAT_DEFAULT (GST_SWARMTRACK_BASE_GET_CLASS (self)->debug_category)
+
+using namespace swarmtrack;
+using namespace swarmtrack::base;
+
+// GObject's private-data name for the base's instance data.
+struct GstSwarmtrackBasePrivate : Private {};
+
+#define VIDEO_FORMATS \
+  "{ RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, ARGB, ABGR, I420, NV12 }"
+
+G_DEFINE_ABSTRACT_TYPE_WITH_PRIVATE (GstSwarmtrackBase, gst_swarmtrack_base,
+    GST_TYPE_VIDEO_FILTER);
+
+namespace swarmtrack::base {
+Private *
+priv (GstSwarmtrackBase * self)
+{
+  return static_cast < Private * >(gst_swarmtrack_base_get_instance_private (self));
+}
+}  // namespace swarmtrack::base
+
+void
+gst_swarmtrack_base_warn (GstSwarmtrackBase * self, const gchar * text)
+{
+  TRACKER_OBJECT_LOCK (self);
+  const bool in_pipeline = GST_ELEMENT_BUS (self) != NULL;
+  if (!in_pipeline)
+    priv (self)->settings.pending_warnings.push_back (text);
+  TRACKER_OBJECT_UNLOCK (self);
+  GST_WARNING_OBJECT (self, "%s", text);
+  if (in_pipeline)
+    GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS, ("%s", text), (NULL));
+}
+
+void
+gst_swarmtrack_base_settings_changed (GstSwarmtrackBase * self)
+{
+  priv (self)->settings.params_dirty = true;
+}
+
+void
+gst_swarmtrack_base_set_draw (GstSwarmtrackBase * self, guint draw)
+{
+  priv (self)->settings.draw = draw;
+}
+
+guint
+gst_swarmtrack_base_get_draw (GstSwarmtrackBase * self)
+{
+  return priv (self)->settings.draw;
+}
+
+void
+gst_swarmtrack_base_class_install_draw (GObjectClass * klass, guint prop_id, GType flags_type)
+{
+  g_object_class_install_property (klass, prop_id,
+      g_param_spec_flags ("draw", "Draw",
+          "What to draw on the frames. With nothing to draw, frames are only read.",
+          flags_type, kDefaultDraw, GParamFlags (G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+              GST_PARAM_MUTABLE_PLAYING)));
+}
+
+/* Says why a box given to a signal cannot be a target; empty when it can. */
+static std::string
+box_problem (gdouble x, gdouble y, gdouble w, gdouble h)
+{
+  if (!std::isfinite (x) || !std::isfinite (y) || !std::isfinite (w) || !std::isfinite (h))
+    return "its numbers must be finite";
+  if (w <= 0 || h <= 0)
+    return "its width and height must be positive";
+  return "";
+}
+
+static void
+warn_refused (GstSwarmtrackBase * self, const gchar * what, gdouble x, gdouble y, gdouble w,
+    gdouble h, const std::string & why)
+{
+  gchar *text = g_strdup_printf ("Ignored %s %g,%g,%g,%g: %s. The targets are unchanged.",
+      what, x, y, w, h, why.c_str ());
+  gst_swarmtrack_base_warn (self, text);
+  g_free (text);
+}
+
+static void
+gst_swarmtrack_base_set_target (GstSwarmtrackBase * self, gdouble x, gdouble y, gdouble w,
+    gdouble h)
+{
+  const std::string why = box_problem (x, y, w, h);
+  if (!why.empty ())
+    return warn_refused (self, "set-target", x, y, w, h, why);
+  TRACKER_OBJECT_LOCK (self);
+  Settings & s = priv (self)->settings;
+  s.requests.set ({cv::Rect2d (x, y, w, h)}, s.max_targets);
+  TRACKER_OBJECT_UNLOCK (self);
+}
+
+static guint
+gst_swarmtrack_base_add_target (GstSwarmtrackBase * self, gdouble x, gdouble y, gdouble w,
+    gdouble h)
+{
+  const std::string why = box_problem (x, y, w, h);
+  if (!why.empty ()) {
+    warn_refused (self, "add-target", x, y, w, h, why);
+    return 0;
+  }
+  TRACKER_OBJECT_LOCK (self);
+  Settings & s = priv (self)->settings;
+  const guint max = s.max_targets;
+  const guint id = s.requests.add (cv::Rect2d (x, y, w, h), max);
+  TRACKER_OBJECT_UNLOCK (self);
+  if (!id)
+    warn_refused (self, "add-target", x, y, w, h,
+        "already " + std::to_string (max) + " tracks (max-targets)");
+  return id;
+}
+
+static gboolean
+gst_swarmtrack_base_remove_target (GstSwarmtrackBase * self, guint id)
+{
+  TRACKER_OBJECT_LOCK (self);
+  const bool removed = priv (self)->settings.requests.remove (id);
+  TRACKER_OBJECT_UNLOCK (self);
+  return removed;
+}
+
+static void
+gst_swarmtrack_base_reset (GstSwarmtrackBase * self)
+{
+  TRACKER_OBJECT_LOCK (self);
+  priv (self)->settings.requests.clear ();
+  TRACKER_OBJECT_UNLOCK (self);
+}
+
+static void
+set_roi (GstSwarmtrackBase * self, const gchar * text)
+{
+  std::vector < cv::Rect2d > boxes;
+  std::string why;
+  if (text && *text && !parseRois (text, &boxes, &why)) {
+    gchar *msg = g_strdup_printf ("Ignored roi \"%s\": %s. Expected \"x,y,w,h\" in pixels with "
+        "a positive width and height, several separated by \";\". The targets are unchanged.",
+        text, why.c_str ());
+    gst_swarmtrack_base_warn (self, msg);
+    g_free (msg);
+    return;
+  }
+  TRACKER_OBJECT_LOCK (self);
+  Settings & s = priv (self)->settings;
+  const guint max = s.max_targets;
+  if (boxes.empty ())
+    s.requests.clear ();
+  else
+    s.requests.set (boxes, max);
+  TRACKER_OBJECT_UNLOCK (self);
+  if (boxes.size () > max) {
+    gchar *msg = g_strdup_printf ("roi has %zu boxes: only the first %u are tracked "
+        "(max-targets).", boxes.size (), max);
+    gst_swarmtrack_base_warn (self, msg);
+    g_free (msg);
+  }
+}
+
+static void
+gst_swarmtrack_base_set_property (GObject * object, guint prop_id, const GValue * value,
+    GParamSpec * pspec)
+{
+  GstSwarmtrackBase *self = GST_SWARMTRACK_BASE (object);
+  Settings & s = priv (self)->settings;
+  if (prop_id == PROP_ROI)      /* may warn: not under the lock */
+    return set_roi (self, g_value_get_string (value));
+
+  TRACKER_OBJECT_LOCK (self);
+  switch (prop_id) {
+    case PROP_POST_MESSAGES: s.post_messages = g_value_get_boolean (value); break;
+    case PROP_MAX_TARGETS: s.max_targets = g_value_get_uint (value); break;
+    case PROP_ROI_FROM: {
+      const gchar *type = g_value_get_string (value);
+      s.roi_from = type && *type ? g_quark_from_string (type) : 0;
+      break;
+    }
+    case PROP_CORRECTION: s.correction = Correction (g_value_get_enum (value)); break;
+    case PROP_LOST_TIMEOUT: s.lost_timeout = g_value_get_uint (value); break;
+    case PROP_MOUSE_SELECT:
+      s.mouse_select = g_value_get_boolean (value);
+      s.mouse.cancel ();
+      break;
+    case PROP_LOST_THRESHOLD: s.lost_threshold = g_value_get_double (value); break;
+    case PROP_FOUND_THRESHOLD: s.found_threshold = g_value_get_double (value); break;
+    default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec); break;
+  }
+  TRACKER_OBJECT_UNLOCK (self);
+}
+
+static void
+gst_swarmtrack_base_get_property (GObject * object, guint prop_id, GValue * value,
+    GParamSpec * pspec)
+{
+  GstSwarmtrackBase *self = GST_SWARMTRACK_BASE (object);
+  const Settings & s = priv (self)->settings;
+  TRACKER_OBJECT_LOCK (self);
+  switch (prop_id) {
+    case PROP_ROI: g_value_set_string (value, s.requests.roi ().c_str ()); break;
+    case PROP_TRACKS: g_value_set_string (value, s.requests.tracks ().c_str ()); break;
+    case PROP_POST_MESSAGES: g_value_set_boolean (value, s.post_messages); break;
+    case PROP_MAX_TARGETS: g_value_set_uint (value, s.max_targets); break;
+    case PROP_ROI_FROM:
+      g_value_set_string (value, s.roi_from ? g_quark_to_string (s.roi_from) : "");
+      break;
+    case PROP_CORRECTION: g_value_set_enum (value, int (s.correction)); break;
+    case PROP_LOST_TIMEOUT: g_value_set_uint (value, s.lost_timeout); break;
+    case PROP_MOUSE_SELECT: g_value_set_boolean (value, s.mouse_select); break;
+    case PROP_LOST_THRESHOLD: g_value_set_double (value, s.lost_threshold); break;
+    case PROP_FOUND_THRESHOLD: g_value_set_double (value, s.found_threshold); break;
+    default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec); break;
+  }
+  TRACKER_OBJECT_UNLOCK (self);
+}
+
+static gboolean
+gst_swarmtrack_base_set_info (GstVideoFilter * filter, GstCaps *, GstVideoInfo *, GstCaps *,
+    GstVideoInfo * out_info)
+{
+  GstSwarmtrackBase *self = GST_SWARMTRACK_BASE (filter);
+  State & st = priv (self)->state;
+  const cv::Size size (GST_VIDEO_INFO_WIDTH (out_info), GST_VIDEO_INFO_HEIGHT (out_info));
+  if (st.size != size) {
+    if (st.size.area () > 0) {
+      st.tracks.rescale (st.size, size);  // the same place in the picture
+      GST_INFO_OBJECT (self, "resolution %dx%d -> %dx%d: tracking again from the scaled boxes",
+          st.size.width, st.size.height, size.width, size.height);
+    } else {
+      st.tracks.rearm (false);
+    }
+    st.size = size;
+    st.bgr.create (size, CV_8UC3);
+  }
+  return TRUE;
+}
+
+static gboolean
+gst_swarmtrack_base_start (GstBaseTransform * trans)
+{
+  priv (GST_SWARMTRACK_BASE (trans))->state.size = cv::Size ();
+  return TRUE;
+}
+
+static gboolean
+gst_swarmtrack_base_stop (GstBaseTransform * trans)
+{
+  State & st = priv (GST_SWARMTRACK_BASE (trans))->state;
+  st.tracks.rearm (true);       // back to READY: the next run starts from the first boxes
+  st.bgr.release ();
+  st.scratch = ConvertScratch ();
+  st.size = cv::Size ();
+  return TRUE;
+}
+
+static GstStateChangeReturn
+gst_swarmtrack_base_change_state (GstElement * element, GstStateChange transition)
+{
+  GstSwarmtrackBase *self = GST_SWARMTRACK_BASE (element);
+  if (transition == GST_STATE_CHANGE_NULL_TO_READY) {
+    // Warnings about settings given before the element had a bus (gst-launch-1.0 sets
+    // properties first) go out now that it has one.
+    std::vector < std::string > pending;
+    TRACKER_OBJECT_LOCK (self);
+    pending.swap (priv (self)->settings.pending_warnings);
+    TRACKER_OBJECT_UNLOCK (self);
+    for (const std::string & text:pending)
+      GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS, ("%s", text.c_str ()), (NULL));
+  }
+  return GST_ELEMENT_CLASS (gst_swarmtrack_base_parent_class)->change_state (element,
+      transition);
+}
+
+/* Navigation from a display sink: a drag with the first button draws the new target (the
+ * sink and videoscale translate pointer positions to stream pixels). The event goes on
+ * upstream either way. */
+static gboolean
+gst_swarmtrack_base_src_event (GstBaseTransform * trans, GstEvent * event)
+{
+  GstSwarmtrackBase *self = GST_SWARMTRACK_BASE (trans);
+  gint button = 0;
+  gdouble x = 0, y = 0;
+  if (GST_EVENT_TYPE (event) == GST_EVENT_NAVIGATION &&
+      gst_navigation_event_parse_mouse_button_event (event, &button, &x, &y) && button == 1) {
+    const bool press =
+        gst_navigation_event_get_type (event) == GST_NAVIGATION_EVENT_MOUSE_BUTTON_PRESS;
+    TRACKER_OBJECT_LOCK (self);
+    Settings & s = priv (self)->settings;
+    if (s.mouse_select && press) {
+      s.mouse.press (cv::Point2d (x, y));
+    } else if (s.mouse_select) {
+      if (auto box = s.mouse.release (cv::Point2d (x, y))) {
+        GST_INFO_OBJECT (self, "target selected with the mouse: %s",
+            boxToString (*box).c_str ());
+        s.requests.set ({*box}, s.max_targets);
+      }
+    }
+    TRACKER_OBJECT_UNLOCK (self);
+  }
+  return GST_BASE_TRANSFORM_CLASS (gst_swarmtrack_base_parent_class)->src_event (trans, event);
+}
+
+static gboolean
+gst_swarmtrack_base_sink_event (GstBaseTransform * trans, GstEvent * event)
+{
+  GstSwarmtrackBase *self = GST_SWARMTRACK_BASE (trans);
+  State & st = priv (self)->state;
+  if (GST_EVENT_TYPE (event) == GST_EVENT_FLUSH_STOP) {
+    GST_DEBUG_OBJECT (self, "flush: tracking again from the last boxes");
+    st.tracks.rearm (false);
+  } else if (GST_EVENT_TYPE (event) == GST_EVENT_STREAM_START) {
+    GST_DEBUG_OBJECT (self, "new stream: the user's targets start again");
+    st.new_stream = true;
+  }
+  return GST_BASE_TRANSFORM_CLASS (gst_swarmtrack_base_parent_class)->sink_event (trans, event);
+}
+
+static void
+gst_swarmtrack_base_init (GstSwarmtrackBase * self)
+{
+  new (gst_swarmtrack_base_get_instance_private (self)) GstSwarmtrackBasePrivate ();
+  gst_base_transform_set_in_place (GST_BASE_TRANSFORM (self), TRUE);
+  // Velocities and motion models are per frame: a frame dropped for QoS would be a jump the
+  // trackers do not expect. Every frame is tracked (the qos property can turn dropping on).
+  gst_base_transform_set_qos_enabled (GST_BASE_TRANSFORM (self), FALSE);
+}
+
+static void
+gst_swarmtrack_base_finalize (GObject * object)
+{
+  static_cast < GstSwarmtrackBasePrivate * >
+      (gst_swarmtrack_base_get_instance_private (GST_SWARMTRACK_BASE (object)))->
+      ~GstSwarmtrackBasePrivate ();
+  G_OBJECT_CLASS (gst_swarmtrack_base_parent_class)->finalize (object);
+}
+
+static void
+gst_swarmtrack_base_class_init (GstSwarmtrackBaseClass * klass)
+{
+  GObjectClass *gobject_class = G_OBJECT_CLASS (klass);
+  GstElementClass *element_class = GST_ELEMENT_CLASS (klass);
+  GstBaseTransformClass *trans_class = GST_BASE_TRANSFORM_CLASS (klass);
+
+  gobject_class->set_property = gst_swarmtrack_base_set_property;
+  gobject_class->get_property = gst_swarmtrack_base_get_property;
+  gobject_class->finalize = gst_swarmtrack_base_finalize;
+  install_properties (gobject_class);
+
+  klass->set_target = gst_swarmtrack_base_set_target;
+  klass->reset = gst_swarmtrack_base_reset;
+  klass->add_target = gst_swarmtrack_base_add_target;
+  klass->remove_target = gst_swarmtrack_base_remove_target;
+  install_signals (klass);
+
+  GstCaps *caps = gst_caps_from_string (GST_VIDEO_CAPS_MAKE (VIDEO_FORMATS));
+  gst_element_class_add_pad_template (element_class,
+      gst_pad_template_new ("sink", GST_PAD_SINK, GST_PAD_ALWAYS, caps));
+  gst_element_class_add_pad_template (element_class,
+      gst_pad_template_new ("src", GST_PAD_SRC, GST_PAD_ALWAYS, caps));
+  gst_caps_unref (caps);
+
+  element_class->change_state = gst_swarmtrack_base_change_state;
+  trans_class->start = gst_swarmtrack_base_start;
+  trans_class->stop = gst_swarmtrack_base_stop;
+  trans_class->sink_event = gst_swarmtrack_base_sink_event;
+  trans_class->src_event = gst_swarmtrack_base_src_event;
+  trans_class->before_transform = beforeTransform;
+  trans_class->transform_ip = transformIp;
+  trans_class->passthrough_on_same_caps = FALSE;
+  trans_class->transform_ip_on_passthrough = FALSE;
+  GST_VIDEO_FILTER_CLASS (klass)->set_info = gst_swarmtrack_base_set_info;
+
+  gst_type_mark_as_plugin_api (GST_TYPE_SWARMTRACK_BASE, GstPluginAPIFlags (0));
+  gst_type_mark_as_plugin_api (gst_swarmtrack_correction_get_type (), GstPluginAPIFlags (0));
+}

@@ -1,0 +1,108 @@
+#include "target_requests.h"
+
+#include <algorithm>
+#include <glib.h>
+
+namespace swarmtrack {
+
+std::string boxToString(const cv::Rect2d& b) {
+  gchar buf[4][G_ASCII_DTOSTR_BUF_SIZE];
+  std::string out = g_ascii_formatd(buf[0], sizeof buf[0], "%.6g", b.x);
+  out += ',';
+  out += g_ascii_formatd(buf[1], sizeof buf[1], "%.6g", b.y);
+  out += ',';
+  out += g_ascii_formatd(buf[2], sizeof buf[2], "%.6g", b.width);
+  out += ',';
+  out += g_ascii_formatd(buf[3], sizeof buf[3], "%.6g", b.height);
+  return out;
+}
+
+std::vector<unsigned> TargetRequests::set(const std::vector<cv::Rect2d>& boxes, size_t max) {
+  targets_.clear();
+  std::vector<unsigned> ids;
+  for (size_t i = 0; i < boxes.size() && i < max; ++i) {
+    targets_.push_back({next_id_++, boxes[i]});
+    ids.push_back(targets_.back().id);
+  }
+  targets_changed_ = true;
+  return ids;
+}
+
+void TargetRequests::clear() {
+  targets_.clear();
+  removed_.clear();
+  targets_changed_ = true;
+  end_all_ = true;
+}
+
+unsigned TargetRequests::add(const cv::Rect2d& box, size_t max) {
+  // Live tracks not among the targets (detection-seeded ones) count against the maximum too.
+  size_t running = targets_.size();
+  for (const LiveTrack& t : live_)
+    if (std::none_of(targets_.begin(), targets_.end(),
+                     [&](const TargetRequest& r) { return r.id == t.id; }))
+      ++running;
+  if (running >= max) return 0;
+  targets_.push_back({next_id_++, box});
+  targets_changed_ = true;
+  return targets_.back().id;
+}
+
+bool TargetRequests::remove(unsigned id) {
+  auto it = std::find_if(targets_.begin(), targets_.end(),
+                         [id](const TargetRequest& r) { return r.id == id; });
+  if (it != targets_.end()) {
+    targets_.erase(it);
+    targets_changed_ = true;
+    return true;
+  }
+  const bool live = std::any_of(live_.begin(), live_.end(),
+                                [id](const LiveTrack& t) { return t.id == id; });
+  if (live && std::find(removed_.begin(), removed_.end(), id) == removed_.end())
+    removed_.push_back(id);
+  return live;
+}
+
+bool TargetRequests::takeChanges(TargetChanges* out) {
+  if (!targets_changed_ && !end_all_ && removed_.empty()) return false;
+  out->targets_changed = targets_changed_;
+  if (targets_changed_) out->targets = targets_;
+  out->end_all = end_all_;
+  out->removed.swap(removed_);
+  removed_.clear();
+  targets_changed_ = end_all_ = false;
+  return true;
+}
+
+void TargetRequests::report(const std::vector<LiveTrack>& live,
+                            const std::vector<unsigned>& ended) {
+  live_.assign(live.begin(), live.end());  // keeps its capacity: no allocation per frame
+  if (ended.empty()) return;
+  targets_.erase(std::remove_if(targets_.begin(), targets_.end(),
+                                [&](const TargetRequest& r) {
+                                  return std::find(ended.begin(), ended.end(), r.id) !=
+                                         ended.end();
+                                }),
+                 targets_.end());
+}
+
+std::string TargetRequests::roi() const {
+  std::string out;
+  for (const TargetRequest& t : targets_) out += (out.empty() ? "" : ";") + boxToString(t.box);
+  return out;
+}
+
+std::string TargetRequests::tracks() const {
+  std::string out;
+  auto append = [&](unsigned id, const cv::Rect2d& box) {
+    out += (out.empty() ? "" : ";") + std::to_string(id) + ":" + boxToString(box);
+  };
+  for (const LiveTrack& t : live_) append(t.id, t.box);
+  for (const TargetRequest& r : targets_)
+    if (std::none_of(live_.begin(), live_.end(),
+                     [&](const LiveTrack& t) { return t.id == r.id; }))
+      append(r.id, r.box);
+  return out;
+}
+
+}  // namespace swarmtrack

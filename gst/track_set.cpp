@@ -1,0 +1,150 @@
+#include "track_set.h"
+
+#include <algorithm>
+
+namespace swarmtrack {
+
+namespace {
+constexpr double kDetectionOverlap = 0.2;  // IoU above which a detection is of a track
+}
+
+const char* endReasonName(EndReason reason) {
+  switch (reason) {
+    case EndReason::Removed: return "removed";
+    case EndReason::Reset: return "reset";
+    case EndReason::LostTimeout: return "lost-timeout";
+    case EndReason::OutsideFrame: return "outside-frame";
+    case EndReason::Failed: return "failed";
+    case EndReason::NewStream: return "new-stream";
+  }
+  return "unknown";
+}
+
+double overlap(const cv::Rect2d& a, const cv::Rect2d& b) {
+  const double inter = (a & b).area();
+  return inter > 0 ? inter / (a.area() + b.area() - inter) : 0.0;
+}
+
+void Track::rearm(const cv::Rect2d& from) {
+  tracker.reset();
+  box = from;
+  need_init = true;
+  lost = false;
+  lost_for = 0;
+  trail.clear();
+}
+
+void Track::record(const Estimate& e) {
+  estimate = e;
+  box = e.box;
+  lost_changed = e.lost != lost;
+  lost = e.lost;
+  lost_for = e.lost ? lost_for + 1 : 0;
+  trail.push(cv::Point2f(float(e.centre.x), float(e.centre.y)));
+}
+
+void TrackSet::end(unsigned id, EndReason reason) {
+  auto it = std::find_if(tracks_.begin(), tracks_.end(),
+                         [id](const Track& t) { return t.id == id; });
+  if (it == tracks_.end()) return;
+  ended_.push_back({std::move(*it), reason});
+  tracks_.erase(it);
+}
+
+void TrackSet::endAll(EndReason reason) {
+  for (Track& t : tracks_) ended_.push_back({std::move(t), reason});
+  tracks_.clear();
+}
+
+void TrackSet::follow(const std::vector<TargetRequest>& targets) {
+  auto wanted = [&](unsigned id) {
+    return std::any_of(targets.begin(), targets.end(),
+                       [id](const TargetRequest& r) { return r.id == id; });
+  };
+  for (size_t i = tracks_.size(); i-- > 0;)
+    if (!tracks_[i].seeded && !wanted(tracks_[i].id)) end(tracks_[i].id, EndReason::Removed);
+  for (const TargetRequest& r : targets) {
+    if (std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) { return t.id == r.id; }))
+      continue;
+    Track t;
+    t.id = r.id;
+    t.target_box = t.box = r.box;
+    tracks_.push_back(std::move(t));
+  }
+}
+
+void TrackSet::restart() {
+  for (size_t i = tracks_.size(); i-- > 0;)
+    if (tracks_[i].seeded) end(tracks_[i].id, EndReason::NewStream);
+  rearm(true);
+}
+
+void TrackSet::rearm(bool from_start) {
+  for (Track& t : tracks_) t.rearm(from_start ? t.target_box : t.box);
+}
+
+void TrackSet::rescale(cv::Size from, cv::Size to) {
+  const double sx = double(to.width) / from.width, sy = double(to.height) / from.height;
+  auto scale = [&](const cv::Rect2d& b) {
+    return cv::Rect2d(b.x * sx, b.y * sy, b.width * sx, b.height * sy);
+  };
+  for (Track& t : tracks_) {
+    t.target_box = scale(t.target_box);
+    t.rearm(scale(t.box));
+  }
+}
+
+void TrackSet::associate(const std::vector<Detection>& detections, Correction correction,
+                         size_t max_tracks, const std::function<unsigned()>& new_id) {
+  for (const Detection& d : detections) {
+    Track* best = nullptr;
+    double best_overlap = kDetectionOverlap;
+    for (Track& t : tracks_) {
+      const double o = overlap(t.box, d.box);
+      if (o > best_overlap) {
+        best_overlap = o;
+        best = &t;
+      }
+    }
+    if (best) {
+      if (correction == Correction::Always || (correction == Correction::WhenLost && best->lost)) {
+        best->rearm(d.box);
+        best->parent_id = d.id;
+      }
+      continue;
+    }
+    if (tracks_.size() >= max_tracks) continue;
+    Track t;
+    t.id = new_id();
+    t.target_box = t.box = d.box;
+    t.parent_id = d.id;
+    t.seeded = true;
+    tracks_.push_back(std::move(t));
+  }
+}
+
+void TrackSet::clipStarting(cv::Size frame) {
+  const cv::Rect2d frame_rect(0, 0, frame.width, frame.height);
+  for (size_t i = tracks_.size(); i-- > 0;) {
+    Track& t = tracks_[i];
+    if (!t.need_init) continue;
+    const cv::Rect2d clipped = t.box & frame_rect;
+    if (clipped.width < 1 || clipped.height < 1) {
+      t.estimate = Estimate();
+      t.estimate.box = t.box;
+      end(t.id, EndReason::OutsideFrame);
+      continue;
+    }
+    t.box = clipped;
+  }
+}
+
+void TrackSet::endFailedAndTimedOut(unsigned timeout) {
+  for (size_t i = tracks_.size(); i-- > 0;) {
+    const Track& t = tracks_[i];
+    if (!t.failure.empty()) end(t.id, EndReason::Failed);
+    else if (timeout > 0 && t.lost_for >= timeout) end(t.id, EndReason::LostTimeout);
+  }
+}
+
+}  // namespace swarmtrack

@@ -1,0 +1,122 @@
+// The tracks an element runs, one core tracker each: they follow the user's targets, start
+// from upstream detections, rescale with the picture, and end. Every ending goes through
+// end(), which keeps the ended track (with its last estimate) and why, for the element to
+// report. Plain C++, without GStreamer.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "swarmtrack/tracker.h"
+#include "target_requests.h"
+
+namespace swarmtrack {
+
+enum class EndReason {
+  Removed,       // the user removed it (remove-target, a new roi or set-target)
+  Reset,         // the reset signal
+  LostTimeout,   // lost for lost-timeout frames in a row
+  OutsideFrame,  // its box has no pixel in the frame
+  Failed,        // the core tracker failed (OpenCV raised an error)
+  NewStream,     // a new stream started (STREAM_START): detection-seeded tracks end
+};
+const char* endReasonName(EndReason reason);
+
+// What a detection from upstream (roi-from) does to a track it overlaps.
+enum class Correction { Never, WhenLost, Always };
+
+struct Detection {
+  int id = -1;  // the upstream meta's id
+  cv::Rect2d box;
+};
+
+// The centroid's recent path, oldest first, in a fixed ring (no allocation per frame).
+class Trail {
+ public:
+  static constexpr size_t kLength = 64;
+  void clear() { size_ = 0; }
+  void push(cv::Point2f p) {
+    points_[(head_ + size_) % kLength] = p;
+    if (size_ < kLength) ++size_;
+    else head_ = (head_ + 1) % kLength;
+  }
+  size_t size() const { return size_; }
+  cv::Point2f operator[](size_t i) const { return points_[(head_ + i) % kLength]; }
+
+ private:
+  std::array<cv::Point2f, kLength> points_;
+  size_t head_ = 0, size_ = 0;
+};
+
+struct Track {
+  unsigned id = 0;
+  std::unique_ptr<Tracker> tracker;
+  bool need_init = true;
+  cv::Rect2d target_box;  // where it started (the user's box, or the detection's)
+  cv::Rect2d box;         // where the target is now
+  bool lost = false;
+  bool lost_changed = false;  // on the last frame
+  unsigned lost_for = 0;      // frames in a row
+  int parent_id = -1;         // the upstream detection it comes from, or -1
+  bool seeded = false;        // started by a detection rather than by the user
+  Estimate estimate;          // the last frame's
+  Trail trail;
+  std::vector<ParticleSample> particles;
+  std::vector<LinkSample> links;
+  std::string failure;        // what the core said when it failed on this frame
+
+  // Starts again on the next frame from `from`.
+  void rearm(const cv::Rect2d& from);
+  // Takes the core tracker's estimate of this frame.
+  void record(const Estimate& e);
+};
+
+struct EndedTrack {
+  Track track;
+  EndReason reason;
+};
+
+class TrackSet {
+ public:
+  std::vector<Track>& tracks() { return tracks_; }
+  const std::vector<Track>& tracks() const { return tracks_; }
+  bool empty() const { return tracks_.empty(); }
+
+  // The user's targets as they now stand: user tracks whose id is gone end (Removed), new
+  // targets start. Detection-seeded tracks are kept.
+  void follow(const std::vector<TargetRequest>& targets);
+  // Ends the track with this id, if there is one.
+  void end(unsigned id, EndReason reason);
+  void endAll(EndReason reason);
+  // A new stream: detection-seeded tracks end, user tracks start again from their boxes.
+  void restart();
+  // Every track starts again on the next frame, from its first box or from where it is.
+  void rearm(bool from_start);
+  // The picture changed size: boxes keep their place in it, and tracks start again there.
+  void rescale(cv::Size from, cv::Size to);
+  // Upstream detections start tracks where none is (up to `max_tracks`, ids from `new_id`)
+  // and, as `correction` says, restart the tracks they overlap.
+  void associate(const std::vector<Detection>& detections, Correction correction,
+                 size_t max_tracks, const std::function<unsigned()>& new_id);
+  // Tracks about to start get their box clipped to the frame; those with no pixel in it end.
+  void clipStarting(cv::Size frame);
+  // Tracks whose core failed on the last frame end (Failed), and tracks lost for `timeout`
+  // frames in a row end (LostTimeout; 0: never).
+  void endFailedAndTimedOut(unsigned timeout);
+
+  // The tracks ended since clearEnded(), in order.
+  const std::vector<EndedTrack>& ended() const { return ended_; }
+  void clearEnded() { ended_.clear(); }
+
+ private:
+  std::vector<Track> tracks_;
+  std::vector<EndedTrack> ended_;
+};
+
+// Intersection over union of two boxes (0 when they do not meet).
+double overlap(const cv::Rect2d& a, const cv::Rect2d& b);
+
+}  // namespace swarmtrack
