@@ -32,9 +32,11 @@ bool parseRoi(const char* text, cv::Rect2d* box, std::string* why) {
         problem = std::string(names[i]) + " \"" + field + "\" is not a number";
       else if (!std::isfinite(v[i]) || std::fabs(v[i]) >= 1e7)
         problem = std::string(names[i]) + " \"" + field + "\" is not a finite pixel position";
-      else if (i >= 2 && v[i] <= 0.0)
-        problem = std::string("its ") + names[i] + " is not positive";
     }
+    if (problem.empty() && (v[2] <= 0.0 || v[3] <= 0.0))
+      problem = v[2] <= 0.0 && v[3] <= 0.0 ? "its width and height are not positive"
+                : v[2] <= 0.0              ? "its width is not positive"
+                                           : "its height is not positive";
   }
   g_strfreev(parts);
   if (!problem.empty()) return fail(why, problem);
@@ -49,11 +51,13 @@ bool parseRois(const char* text, std::vector<cv::Rect2d>* boxes, std::string* wh
   std::string problem;
   for (gchar** p = parts; problem.empty() && *p; ++p) {
     cv::Rect2d b;
-    const std::string place = "box " + std::to_string(p - parts + 1);
+    // Name the box only when there are several.
+    const bool several = g_strv_length(parts) > 1;
+    const std::string place = several ? "box " + std::to_string(p - parts + 1) : "the box";
     if (!*g_strstrip(*p))
       problem = place + " is empty (a \";\" with no box after or before it)";
     else if (!parseRoi(*p, &b, &problem))
-      problem = place + " \"" + *p + "\": " + problem;
+      problem = several ? place + " \"" + *p + "\": " + problem : problem;
     out.push_back(b);
   }
   g_strfreev(parts);

@@ -22,11 +22,14 @@ bool isYuv(GstVideoFormat f) { return f == GST_VIDEO_FORMAT_I420 || f == GST_VID
 struct Case {
   GstVideoFormat format;
   int width, height;
+  const char* colorimetry = nullptr;  // as caps give it; none: GStreamer's default for SD
+  const char* label = "";
 };
 
 std::string name(const ::testing::TestParamInfo<Case>& info) {
   return std::string(gst_video_format_to_string(info.param.format)) + "_" +
-         std::to_string(info.param.width) + "x" + std::to_string(info.param.height);
+         std::to_string(info.param.width) + "x" + std::to_string(info.param.height) +
+         info.param.label;
 }
 
 std::vector<Case> cases() {
@@ -34,8 +37,20 @@ std::vector<Case> cases() {
   for (GstVideoFormat f : kFormats) {
     out.push_back({f, 150, 100});  // width not a multiple of 4, padded strides
     out.push_back({f, 151, 99});   // odd sizes
+    if (isYuv(f)) {                // every matrix and range the caps may name
+      out.push_back({f, 151, 99, "bt709", "_bt709"});
+      out.push_back({f, 150, 100, "bt2020", "_bt2020"});
+      out.push_back({f, 150, 100, "1:4:0:0", "_bt601_full"});
+      out.push_back({f, 151, 99, "1:3:5:1", "_bt709_full"});
+    }
   }
   return out;
+}
+
+GstVideoInfo infoFor(const Case& c) {
+  GstVideoInfo info = makeInfo(c.format, c.width, c.height, true);
+  if (c.colorimetry) EXPECT_TRUE(gst_video_colorimetry_from_string(&info.colorimetry, c.colorimetry));
+  return info;
 }
 
 class Layouts : public ::testing::TestWithParam<Case> {
@@ -50,7 +65,7 @@ TEST_P(Layouts, RegionConversionMatchesGStreamer) {
   SyntheticScene scene({c.width, c.height}, {30, 30}, 2);
   cv::Mat bgr;
   scene.render(0, bgr);
-  const GstVideoInfo info = makeInfo(c.format, c.width, c.height, true);
+  const GstVideoInfo info = infoFor(c);
   GstBuffer* buf = makeBuffer(bgr, info, 0);
   const cv::Mat reference = toBgr(buf, info);  // GStreamer's view of the same buffer
 
@@ -85,7 +100,7 @@ TEST_P(Layouts, FlatColoursExact) {
   const Case c = GetParam();
   for (const cv::Scalar& colour : {cv::Scalar(200, 30, 60), cv::Scalar(20, 220, 90)}) {
     cv::Mat bgr(c.height, c.width, CV_8UC3, colour);
-    const GstVideoInfo info = makeInfo(c.format, c.width, c.height, true);
+    const GstVideoInfo info = infoFor(c);
     GstBuffer* buf = makeBuffer(bgr, info, 0);
     GstVideoFrame frame;
     ASSERT_TRUE(gst_video_frame_map(&frame, &info, buf, GST_MAP_READ));
@@ -102,7 +117,7 @@ TEST_P(Layouts, FlatColoursExact) {
 TEST_P(Layouts, OverlayDrawsInTheRightColour) {
   const Case c = GetParam();
   cv::Mat grey(c.height, c.width, CV_8UC3, cv::Scalar(128, 128, 128));
-  const GstVideoInfo info = makeInfo(c.format, c.width, c.height, true);
+  const GstVideoInfo info = infoFor(c);
   GstBuffer* buf = makeBuffer(grey, info, 0);
   Overlay overlay;
   overlay.rect(cv::Rect2d(20, 20, 60, 40), cv::Scalar(0, 255, 0), 4);   // green (RGB)
@@ -114,12 +129,15 @@ TEST_P(Layouts, OverlayDrawsInTheRightColour) {
   const cv::Mat out = toBgr(buf, info);
   const cv::Vec3b edge = out.at<cv::Vec3b>(21, 50), inside = out.at<cv::Vec3b>(40, 50),
                   dot = out.at<cv::Vec3b>(60, 110);
-  EXPECT_GT(edge[1], 200) << "green on the box edge";
-  EXPECT_LT(edge[2], 60);
-  EXPECT_LT(edge[0], 60);
+  // In the frame's own matrix and range: a colour coded for another matrix decodes well off.
+  const int tolerance = isYuv(c.format) ? 6 : 0;
+  EXPECT_NEAR(edge[1], 255, tolerance) << "green on the box edge";
+  EXPECT_NEAR(edge[2], 0, tolerance);
+  EXPECT_NEAR(edge[0], 0, tolerance);
   EXPECT_NEAR(inside[1], 128, 3) << "untouched inside the box";
-  EXPECT_GT(dot[2], 200) << "red in the dot";
-  EXPECT_LT(dot[1], 60);
+  EXPECT_NEAR(dot[2], 255, tolerance) << "red in the dot";
+  EXPECT_NEAR(dot[1], 0, tolerance);
+  EXPECT_NEAR(dot[0], 0, tolerance);
   gst_buffer_unref(buf);
 }
 
