@@ -21,10 +21,14 @@ foreach name, src : core_tests
   test(name, exe, suite : 'core', timeout : 120, protocol : 'gtest')
 endforeach
 
+# The plugin's plain C++ parts, without GStreamer running.
+test('track_set', executable('test_track_set', 'test_track_set.cpp',
+    dependencies : [shell_dep, gtest_main_dep]), suite : 'element', protocol : 'gtest')
+
 support_lib = static_library('gst-test-support', 'gst_test_support.cpp',
   dependencies : [shell_dep, gstcheck_dep, gtest_dep])
 element_test_deps = [shell_dep, scene_dep, gstcheck_dep, gtest_dep]
-foreach name : ['frame_convert', 'element', 'reliability']
+foreach name : ['frame_convert', 'element', 'element_rules', 'reliability']
   exe = executable('test_' + name, 'test_' + name + '.cpp',
     link_with : support_lib, dependencies : element_test_deps + [gtest_main_dep])
   test(name, exe, suite : 'element', timeout : 300, protocol : 'gtest',

@@ -2,99 +2,10 @@
 // particular to each.
 #include <map>
 
-#include "gst_test_support.h"
-#include "synthetic_scene.h"
+#include "element_fixture.h"
 
 using namespace swarmtrack;
 using namespace swarmtrack::test;
-
-namespace {
-
-class ElementTest : public ::testing::Test {
- protected:
-  virtual std::string factory() const = 0;
-  void SetUp() override {
-    registerElements();
-    name_ = factory();
-    h_ = gst_harness_new(name_.c_str());
-    bus_ = gst_bus_new();
-    gst_element_set_bus(h_->element, bus_);
-    setFormat(GST_VIDEO_FORMAT_BGRx, 320, 240);
-  }
-  void TearDown() override {
-    gst_harness_teardown(h_);
-    gst_object_unref(bus_);
-  }
-  void setFormat(GstVideoFormat f, int w, int ht, bool padded = false) {
-    info_ = makeInfo(f, w, ht, padded);
-    scene_ = SyntheticScene({w, ht}, {40, 40}, 1);
-    gst_harness_set_src_caps_str(h_, capsString(info_).c_str());
-  }
-  // Pushes frame t of the scene and returns what comes out (owned by the caller).
-  GstBuffer* push(int t) {
-    cv::Mat bgr;
-    scene_.render(t, bgr);
-    return gst_harness_push_and_pull(h_, makeBuffer(bgr, info_, t * GST_SECOND / 30));
-  }
-  void set(const char* prop, const char* value) {
-    gst_util_set_object_arg(G_OBJECT(h_->element), prop, value);
-  }
-  std::string roiOf(int t) {
-    const cv::Rect2d b = scene_.box(t);
-    return std::to_string(b.x) + "," + std::to_string(b.y) + "," + std::to_string(b.width) +
-           "," + std::to_string(b.height);
-  }
-  // Element messages named `name` waiting on the bus.
-  int countMessages(const char* name) {
-    int n = 0;
-    while (GstMessage* m = gst_bus_pop_filtered(bus_, GST_MESSAGE_ELEMENT)) {
-      if (gst_structure_has_name(gst_message_get_structure(m), name)) ++n;
-      gst_message_unref(m);
-    }
-    return n;
-  }
-  bool popWarning(std::string* text) {
-    GstMessage* m = gst_bus_pop_filtered(bus_, GST_MESSAGE_WARNING);
-    if (!m) return false;
-    GError* err = nullptr;
-    gst_message_parse_warning(m, &err, nullptr);
-    *text = err->message;
-    g_error_free(err);
-    gst_message_unref(m);
-    return true;
-  }
-
-  std::string message(const char* suffix = "") const { return name_ + suffix; }
-  bool isSwarm() const { return name_ == "swarmtrack"; }
-
-  std::string name_;
-  GstHarness* h_ = nullptr;
-  GstBus* bus_ = nullptr;
-  GstVideoInfo info_;
-  SyntheticScene scene_;
-};
-
-// Tests every element must pass, run for each.
-class Element : public ElementTest, public ::testing::WithParamInterface<const char*> {
- protected:
-  std::string factory() const override { return GetParam(); }
-};
-
-class SwarmElement : public ElementTest {
- protected:
-  std::string factory() const override { return "swarmtrack"; }
-};
-
-class RagdollElement : public ElementTest {
- protected:
-  std::string factory() const override { return "ragdolltrack"; }
-};
-
-bool centreInside(GstVideoRegionOfInterestMeta* m, const cv::Rect2d& truth) {
-  return truth.contains(cv::Point2d(roiParam(m, "centre-x"), roiParam(m, "centre-y")));
-}
-
-}  // namespace
 
 // Without a target (and with the overlay on, so nothing is skipped for want of drawing), the
 // buffer comes out as it went in: the same pixels, timestamps and flags, and no meta but the
@@ -462,16 +373,6 @@ TEST_F(RagdollElement, DrawsLinksAndMasses) {
   gst_buffer_unref(out);
 }
 
-// Every ROI meta of a buffer, by track id.
-std::map<int, GstVideoRegionOfInterestMeta*> roiMetas(GstBuffer* buf) {
-  std::map<int, GstVideoRegionOfInterestMeta*> out;
-  gpointer state = nullptr;
-  while (GstMeta* m = gst_buffer_iterate_meta_filtered(buf, &state,
-                                                       GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE))
-    out[reinterpret_cast<GstVideoRegionOfInterestMeta*>(m)->id] =
-        reinterpret_cast<GstVideoRegionOfInterestMeta*>(m);
-  return out;
-}
 
 // Two targets from one roi string: the moving object and a patch of the still background.
 // Each gets its own ROI meta and particle meta; the object's track follows it, the other

@@ -1,0 +1,336 @@
+// GStreamer's rules, for both elements: passthrough without targets, GAP buffers, a new
+// stream, exceptions out of the core, refusals the user sees, ids on the overlay and in the
+// tracks property, and removing a detection-seeded track.
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "element_fixture.h"
+#include "base_types.h"
+#include "element_template.h"
+#include "swarmtrack/tracker.h"
+
+using namespace swarmtrack;
+using namespace swarmtrack::test;
+
+namespace {
+
+class Rules : public ElementTest, public ::testing::WithParamInterface<const char*> {
+ protected:
+  std::string factory() const override { return GetParam(); }
+
+  // Pushes `in` not writable (another reference held) and with a twin sharing its memory
+  // (so any write would have to copy it); true when the very same buffer came out with that
+  // memory, i.e. was neither copied nor written.
+  bool passesUncopied(GstBuffer* in, GstBuffer** out) {
+    GstBuffer* twin = gst_buffer_copy(in);
+    GstMemory* shared = gst_buffer_peek_memory(twin, 0);
+    gst_buffer_ref(in);
+    *out = gst_harness_push_and_pull(h_, in);
+    const bool same = *out == in && gst_buffer_peek_memory(*out, 0) == shared;
+    gst_buffer_unref(in);
+    gst_buffer_unref(twin);
+    return same;
+  }
+  GstBuffer* frame(int t) {
+    cv::Mat bgr;
+    scene_.render(t, bgr);
+    return makeBuffer(bgr, info_, GstClockTime(t) * GST_SECOND / 30);
+  }
+  std::string endedReason() {
+    std::string reason;
+    while (GstMessage* m = gst_bus_pop_filtered(bus_, GST_MESSAGE_ELEMENT)) {
+      const GstStructure* s = gst_message_get_structure(m);
+      if (gst_structure_has_name(s, message("-ended").c_str()))
+        reason = gst_structure_get_string(s, "reason");
+      gst_message_unref(m);
+    }
+    return reason;
+  }
+  // This element's ROI metas (not the detections that came in), by track id.
+  std::map<int, GstVideoRegionOfInterestMeta*> ours(GstBuffer* buf) {
+    std::map<int, GstVideoRegionOfInterestMeta*> out;
+    for (const auto& [id, m] : roiMetas(buf))
+      if (g_quark_to_string(m->roi_type) == name_) out[id] = m;
+    return out;
+  }
+  std::string tracks() {
+    gchar* text = nullptr;
+    g_object_get(h_->element, "tracks", &text, NULL);
+    std::string out = text ? text : "";
+    g_free(text);
+    return out;
+  }
+};
+
+}  // namespace
+
+TEST_P(Rules, PassthroughWithoutATarget) {
+  set("draw", "box+ids+centroid+particles+trails");
+  GstBuffer* out = nullptr;
+  EXPECT_TRUE(passesUncopied(frame(0), &out)) << "no target: not even made writable";
+  gst_buffer_unref(out);
+  set("roi", roiOf(1).c_str());
+  EXPECT_FALSE(passesUncopied(frame(1), &out)) << "tracking and drawing: written";
+  EXPECT_NE(roiMeta(out), nullptr);
+  gst_buffer_unref(out);
+  g_signal_emit_by_name(h_->element, "reset");
+  EXPECT_TRUE(passesUncopied(frame(2), &out)) << "passthrough again after reset";
+  EXPECT_EQ(roiMeta(out), nullptr);
+  gst_buffer_unref(out);
+  EXPECT_FALSE(gst_base_transform_is_qos_enabled(GST_BASE_TRANSFORM(h_->element)))
+      << "every frame is tracked: no QoS dropping";
+}
+
+TEST_P(Rules, GapBuffersPassWithoutTracking) {
+  set("roi", roiOf(0).c_str());
+  for (int t = 0; t < 3; ++t) gst_buffer_unref(push(t));
+  GstBuffer* gap = frame(3);
+  GST_BUFFER_FLAG_SET(gap, GST_BUFFER_FLAG_GAP);
+  GstBuffer* out = nullptr;
+  EXPECT_TRUE(passesUncopied(gap, &out)) << "a gap is neither drawn on nor copied";
+  EXPECT_EQ(roiMeta(out), nullptr) << "no track meta on a gap";
+  EXPECT_TRUE(GST_BUFFER_FLAG_IS_SET(out, GST_BUFFER_FLAG_GAP));
+  gst_buffer_unref(out);
+  out = push(4);
+  ASSERT_NE(roiMeta(out), nullptr) << "the track goes on after the gap";
+  EXPECT_EQ(roiMeta(out)->id, 1);
+  EXPECT_TRUE(centreInside(roiMeta(out), scene_.box(4)));
+  gst_buffer_unref(out);
+}
+
+TEST_P(Rules, NewStreamStartsTheTargetsAgain) {
+  set("roi", roiOf(0).c_str());
+  set("roi-from", "face");
+  scene_.setSpeed(1.0);
+  for (int t = 0; t < 10; ++t) {
+    GstBuffer* in = frame(t);
+    if (t == 0) gst_buffer_add_video_region_of_interest_meta(in, "face", 250, 180, 40, 40);
+    GstBuffer* out = gst_harness_push_and_pull(h_, in);
+    EXPECT_EQ(ours(out).size(), 2u) << "the user's target and a detection's, frame " << t;
+    gst_buffer_unref(out);
+  }
+  endedReason();
+  ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_stream_start("the-next-file")));
+  GstBuffer* out = push(10);
+  const auto metas = roiMetas(out);
+  ASSERT_EQ(metas.size(), 1u) << "the detection's track belonged to the last stream";
+  const GstVideoRegionOfInterestMeta* m = metas.begin()->second;
+  EXPECT_EQ(m->id, 1);
+  const cv::Rect2d first = scene_.box(0);
+  EXPECT_NEAR(m->x, first.x, 1.0) << "the user's target starts again from its box";
+  EXPECT_NEAR(m->y, first.y, 1.0);
+  gst_buffer_unref(out);
+  EXPECT_EQ(endedReason(), "new-stream");
+}
+
+TEST_P(Rules, RemoveTargetEndsADetectionSeededTrack) {
+  set("roi-from", "face");
+  GstBuffer* in = frame(0);
+  const cv::Rect2d b = scene_.box(0);
+  gst_buffer_add_video_region_of_interest_meta(in, "face", guint(b.x), guint(b.y),
+                                               guint(b.width), guint(b.height));
+  GstBuffer* out = gst_harness_push_and_pull(h_, in);
+  ASSERT_EQ(ours(out).size(), 1u);
+  const guint id = guint(ours(out).begin()->first);
+  gst_buffer_unref(out);
+  gst_buffer_unref(push(1));
+  EXPECT_EQ(tracks().rfind(std::to_string(id) + ":", 0), 0u) << tracks();
+  gboolean removed = FALSE;
+  g_signal_emit_by_name(h_->element, "remove-target", id, &removed);
+  EXPECT_TRUE(removed);
+  g_signal_emit_by_name(h_->element, "remove-target", 99u, &removed);
+  EXPECT_FALSE(removed) << "no such track";
+  endedReason();
+  out = push(2);
+  EXPECT_EQ(roiMeta(out), nullptr) << "the seeded track ended";
+  gst_buffer_unref(out);
+  EXPECT_EQ(endedReason(), "removed");
+  EXPECT_EQ(tracks(), "");
+}
+
+TEST_P(Rules, TracksPropertyListsIdsAndBoxes) {
+  set("roi", "10,20,30,40;200,100,20,20");
+  EXPECT_EQ(tracks(), "1:10,20,30,40;2:200,100,20,20") << "ids known before the first frame";
+  gst_buffer_unref(push(0));
+  guint id = 0;
+  g_signal_emit_by_name(h_->element, "add-target", 50.0, 50.0, 10.0, 10.0, &id);
+  EXPECT_EQ(id, 3u);
+  EXPECT_EQ(tracks(), "1:10,20,30,40;2:200,100,20,20;3:50,50,10,10");
+}
+
+// draw=ids alone: what changes is the track ids' digits, just above each box.
+TEST_P(Rules, IdsAreWrittenBesideTheBoxes) {
+  const cv::Rect a(60, 60, 40, 40), b(200, 150, 40, 40);
+  set("draw", "ids");
+  set("roi", "60,60,40,40;200,150,40,40");
+  cv::Mat bgr(240, 320, CV_8UC3, cv::Scalar(90, 90, 90));
+  cv::rectangle(bgr, a, cv::Scalar(0, 0, 255), cv::FILLED);
+  cv::rectangle(bgr, b, cv::Scalar(255, 0, 0), cv::FILLED);
+  GstBuffer* out = gst_harness_push_and_pull(h_, makeBuffer(bgr, info_, 0));
+  const cv::Mat drawn = toBgr(out, info_);
+  gst_buffer_unref(out);
+  cv::Mat changed;
+  cv::compare(drawn, bgr, changed, cv::CMP_NE);
+  cv::Mat any = changed.reshape(1, changed.rows * changed.cols);
+  cv::reduce(any, any, 1, cv::REDUCE_MAX);
+  any = any.reshape(1, changed.rows);
+  const cv::Rect label_a(a.x, a.y - 16, 20, 16), label_b(b.x, b.y - 16, 20, 16);
+  const int in_a = cv::countNonZero(any(label_a)), in_b = cv::countNonZero(any(label_b));
+  EXPECT_GT(in_a, 5) << "id 1 above the first box";
+  EXPECT_GT(in_b, 5) << "id 2 above the second box";
+  EXPECT_EQ(cv::countNonZero(any), in_a + in_b) << "nothing drawn elsewhere";
+  EXPECT_GT(cv::countNonZero(any(label_a) != any(label_b)), 5) << "different digits";
+}
+
+TEST_P(Rules, RefusedSettingsWarnWhenTheElementJoinsAPipeline) {
+  GstElement* e = gst_element_factory_make(name_.c_str(), nullptr);
+  gst_util_set_object_arg(G_OBJECT(e), "roi", "10,10,20");  // as gst-launch-1.0 would, first
+  GstElement* pipeline = gst_pipeline_new(nullptr);
+  gst_bin_add(GST_BIN(pipeline), e);
+  GstBus* bus = gst_pipeline_get_bus(GST_PIPELINE(pipeline));
+  ASSERT_EQ(gst_element_set_state(pipeline, GST_STATE_READY), GST_STATE_CHANGE_SUCCESS);
+  GstMessage* m = gst_bus_pop_filtered(bus, GST_MESSAGE_WARNING);
+  ASSERT_NE(m, nullptr) << "the warning reaches the pipeline's bus";
+  GError* err = nullptr;
+  gst_message_parse_warning(m, &err, nullptr);
+  EXPECT_NE(std::string(err->message).find("Ignored roi \"10,10,20\": it has 3 values, not 4"),
+            std::string::npos) << err->message;
+  g_error_free(err);
+  gst_message_unref(m);
+  gst_element_set_state(pipeline, GST_STATE_NULL);
+  gst_object_unref(bus);
+  gst_object_unref(pipeline);
+}
+
+TEST_P(Rules, RefusedAddTargetWarns) {
+  set("max-targets", "1");
+  guint id = 1;
+  g_signal_emit_by_name(h_->element, "add-target", 10.0, 10.0, 0.0, 10.0, &id);
+  EXPECT_EQ(id, 0u);
+  std::string text;
+  ASSERT_TRUE(popWarning(&text));
+  EXPECT_NE(text.find("width and height must be positive"), std::string::npos) << text;
+  g_signal_emit_by_name(h_->element, "add-target", 10.0, 10.0, 10.0, 10.0, &id);
+  EXPECT_EQ(id, 1u);
+  g_signal_emit_by_name(h_->element, "add-target", 30.0, 10.0, 10.0, 10.0, &id);
+  EXPECT_EQ(id, 0u);
+  ASSERT_TRUE(popWarning(&text));
+  EXPECT_NE(text.find("already 1 tracks (max-targets)"), std::string::npos) << text;
+}
+
+TEST_P(Rules, EvenSizesAreRoundedToOddWithAWarning) {
+  const char* prop = isSwarm() ? "window" : "template-size";
+  set(prop, "8");
+  gint value = 0;
+  g_object_get(h_->element, prop, &value, NULL);
+  EXPECT_EQ(value, 9);
+  std::string text;
+  ASSERT_TRUE(popWarning(&text));
+  EXPECT_NE(text.find(std::string(prop) + " must be odd"), std::string::npos) << text;
+  set(prop, "7");
+  EXPECT_FALSE(popWarning(&text)) << "an odd size is taken as it is";
+}
+
+TEST_P(Rules, DrawFlagsAreOnlyWhatTheElementDraws) {
+  GParamSpec* spec = g_object_class_find_property(G_OBJECT_GET_CLASS(h_->element), "draw");
+  ASSERT_NE(spec, nullptr);
+  GFlagsClass* flags = G_PARAM_SPEC_FLAGS(spec)->flags_class;
+  EXPECT_NE(g_flags_get_value_by_nick(flags, "ids"), nullptr);
+  EXPECT_EQ(g_flags_get_value_by_nick(flags, "links") != nullptr, !isSwarm());
+  EXPECT_EQ(g_flags_get_value_by_nick(flags, "masses") != nullptr, !isSwarm());
+}
+
+INSTANTIATE_TEST_SUITE_P(Both, Rules, ::testing::Values("swarmtrack", "ragdolltrack"));
+
+// ---- What comes out of the core when it throws ----
+
+namespace swarmtrack::test {
+
+struct ThrowingParams {
+  bool opencv = false;  // throw a cv::Exception (a failure of this frame) or a std::exception
+};
+bool needsReinit(const ThrowingParams&, const ThrowingParams&) { return false; }
+
+// Starts fine, then throws on the first update.
+class ThrowingTracker : public Tracker {
+ public:
+  explicit ThrowingTracker(const ThrowingParams& p) : p_(p) {}
+  void init(const cv::Mat&, const cv::Rect2d&) override {}
+  Estimate update(const cv::Mat&) override {
+    if (p_.opencv) CV_Error(cv::Error::StsInternal, "the core could not go on");
+    throw std::runtime_error("the core ran out of something");
+  }
+  cv::Rect readRegion(const cv::Size& size) const override { return cv::Rect(cv::Point(), size); }
+  void particles(std::vector<ParticleSample>& out) const override { out.clear(); }
+  const ThrowingParams& params() const { return p_; }
+  void setParams(const ThrowingParams& p) { p_ = p; }
+
+ private:
+  ThrowingParams p_;
+};
+
+struct ThrowingElement {
+  using Params = ThrowingParams;
+  using Core = ThrowingTracker;
+  static constexpr const char* kName = "throwingtrack";
+  static constexpr const char* kTypeName = "GstThrowingtrack";
+  static inline const Property<Params> kProperties[] = {
+      {PropertyKind::Boolean, "opencv", "OpenCV", "Throw a cv::Exception", 0, 0, nullptr,
+       SWARMTRACK_FIELD(ThrowingParams, opencv)},
+  };
+  static GType drawFlags() { return gst_swarmtrack_draw_flags_get_type(); }
+  static std::string check(Params&) { return ""; }
+  static void describe(GstElementClass* klass) {
+    gst_element_class_set_static_metadata(klass, "Throwing tracker", "Filter/Video",
+                                          "A core that throws", "tests");
+  }
+};
+
+}  // namespace swarmtrack::test
+
+class Throwing : public ElementTest {
+ protected:
+  std::string factory() const override {
+    static const bool registered = gst_element_register(
+        nullptr, ThrowingElement::kName, GST_RANK_NONE, TrackerElement<ThrowingElement>::type());
+    EXPECT_TRUE(registered);
+    return ThrowingElement::kName;
+  }
+};
+
+TEST_F(Throwing, AnExceptionBecomesAnElementError) {
+  set("roi", "10,10,40,40");
+  gst_buffer_unref(push(0));
+  cv::Mat bgr;
+  scene_.render(1, bgr);
+  EXPECT_EQ(gst_harness_push(h_, makeBuffer(bgr, info_, 1)), GST_FLOW_ERROR);
+  GstMessage* m = gst_bus_pop_filtered(bus_, GST_MESSAGE_ERROR);
+  ASSERT_NE(m, nullptr) << "an error on the bus, not a terminate";
+  GError* err = nullptr;
+  gst_message_parse_error(m, &err, nullptr);
+  EXPECT_NE(std::string(err->message).find("the core ran out of something"), std::string::npos)
+      << err->message;
+  g_error_free(err);
+  gst_message_unref(m);
+}
+
+TEST_F(Throwing, AnOpenCvErrorEndsTheTrackAndBuffersFlow) {
+  set("opencv", "true");
+  set("roi", "10,10,40,40");
+  gst_buffer_unref(push(0));
+  GstBuffer* out = push(1);
+  ASSERT_NE(out, nullptr);
+  EXPECT_EQ(roiMeta(out), nullptr);
+  gst_buffer_unref(out);
+  std::string text;
+  ASSERT_TRUE(popWarning(&text));
+  EXPECT_NE(text.find("target 1 is dropped"), std::string::npos) << text;
+  gchar* roi = nullptr;
+  g_object_get(h_->element, "roi", &roi, NULL);
+  EXPECT_STREQ(roi, "") << "a failed target leaves the targets: it does not come back";
+  g_free(roi);
+  out = push(2);
+  EXPECT_EQ(roiMeta(out), nullptr);
+  gst_buffer_unref(out);
+  EXPECT_FALSE(popWarning(&text)) << "warned once";
+}

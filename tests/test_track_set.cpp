@@ -1,0 +1,178 @@
+// The plugin's plain C++ parts, without a harness: the set of tracks, the user's target
+// requests and their ids, the mouse selection, and the roi syntax's refusals.
+#include <gtest/gtest.h>
+
+#include "mouse_selection.h"
+#include "roi_parse.h"
+#include "target_requests.h"
+#include "track_set.h"
+
+using namespace swarmtrack;
+
+namespace {
+
+std::vector<unsigned> ids(const TrackSet& set) {
+  std::vector<unsigned> out;
+  for (const Track& t : set.tracks()) out.push_back(t.id);
+  return out;
+}
+
+std::vector<std::pair<unsigned, EndReason>> endings(TrackSet& set) {
+  std::vector<std::pair<unsigned, EndReason>> out;
+  for (const EndedTrack& e : set.ended()) out.emplace_back(e.track.id, e.reason);
+  set.clearEnded();
+  return out;
+}
+
+using Ends = std::vector<std::pair<unsigned, EndReason>>;
+
+}  // namespace
+
+TEST(TrackSet, FollowsTheTargetsAndEndsTheOnesRemoved) {
+  TrackSet set;
+  set.follow({{1, {10, 10, 20, 20}}, {2, {50, 50, 20, 20}}});
+  EXPECT_EQ(ids(set), (std::vector<unsigned>{1, 2}));
+  set.tracks()[0].need_init = false;  // running
+  set.follow({{1, {10, 10, 20, 20}}, {3, {90, 90, 5, 5}}});
+  EXPECT_EQ(ids(set), (std::vector<unsigned>{1, 3}));
+  EXPECT_FALSE(set.tracks()[0].need_init) << "a kept track is not restarted";
+  EXPECT_EQ(endings(set), (Ends{{2, EndReason::Removed}}));
+}
+
+TEST(TrackSet, DetectionsSeedTracksAndCorrectLostOnes) {
+  TrackSet set;
+  unsigned next = 10;
+  auto new_id = [&] { return next++; };
+  set.follow({{1, {0, 0, 20, 20}}});
+  set.tracks()[0].need_init = false;
+  // One detection over the user's track, one elsewhere: only the second starts a track.
+  set.associate({{7, {2, 2, 20, 20}}, {8, {100, 100, 30, 30}}}, Correction::WhenLost, 16, new_id);
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1, 10}));
+  EXPECT_FALSE(set.tracks()[0].need_init) << "not lost: not corrected";
+  EXPECT_TRUE(set.tracks()[1].seeded);
+  EXPECT_EQ(set.tracks()[1].parent_id, 8);
+  // Lost: the overlapping detection restarts it from its box.
+  set.tracks()[0].lost = true;
+  set.associate({{9, {3, 3, 20, 20}}}, Correction::WhenLost, 16, new_id);
+  EXPECT_TRUE(set.tracks()[0].need_init);
+  EXPECT_EQ(set.tracks()[0].box, cv::Rect2d(3, 3, 20, 20));
+  EXPECT_EQ(set.tracks()[0].parent_id, 9);
+  // Never more than the maximum.
+  set.associate({{11, {200, 0, 10, 10}}}, Correction::Never, 2, new_id);
+  EXPECT_EQ(set.tracks().size(), 2u);
+  // Seeded tracks stay when the user's targets change, and end on a new stream.
+  set.follow({});
+  EXPECT_EQ(ids(set), (std::vector<unsigned>{10}));
+  set.restart();
+  EXPECT_TRUE(set.empty());
+  EXPECT_EQ(endings(set), (Ends{{1, EndReason::Removed}, {10, EndReason::NewStream}}));
+}
+
+TEST(TrackSet, RescaleKeepsThePlaceInThePicture) {
+  TrackSet set;
+  set.follow({{1, {32, 24, 64, 48}}});
+  set.tracks()[0].need_init = false;
+  set.tracks()[0].box = cv::Rect2d(40, 30, 64, 48);  // it moved
+  set.rescale({320, 240}, {640, 120});
+  const Track& t = set.tracks()[0];
+  EXPECT_EQ(t.box, cv::Rect2d(80, 15, 128, 24));
+  EXPECT_EQ(t.target_box, cv::Rect2d(64, 12, 128, 24));
+  EXPECT_TRUE(t.need_init);
+}
+
+TEST(TrackSet, StartingBoxesAreClippedOrEnded) {
+  TrackSet set;
+  set.follow({{1, {-10, -10, 30, 30}}, {2, {400, 10, 20, 20}}, {3, {5, 5, 0.5, 0.5}}});
+  set.clipStarting({320, 240});
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1}));
+  EXPECT_EQ(set.tracks()[0].box, cv::Rect2d(0, 0, 20, 20));
+  EXPECT_EQ(endings(set), (Ends{{3, EndReason::OutsideFrame}, {2, EndReason::OutsideFrame}}));
+}
+
+TEST(TrackSet, FailedAndTimedOutTracksEnd) {
+  TrackSet set;
+  set.follow({{1, {0, 0, 10, 10}}, {2, {20, 0, 10, 10}}, {3, {40, 0, 10, 10}}});
+  Estimate lost;
+  lost.lost = true;
+  for (int i = 0; i < 5; ++i) set.tracks()[1].record(lost);
+  set.tracks()[2].failure = "OpenCV said no";
+  set.endFailedAndTimedOut(6);
+  EXPECT_EQ(endings(set), (Ends{{3, EndReason::Failed}}));
+  set.tracks()[1].record(lost);
+  set.endFailedAndTimedOut(6);
+  EXPECT_EQ(endings(set), (Ends{{2, EndReason::LostTimeout}}));
+  set.endFailedAndTimedOut(0);
+  EXPECT_EQ(ids(set), (std::vector<unsigned>{1}));
+}
+
+TEST(TrackSet, TrailKeepsTheLastPointsInOrder) {
+  Trail trail;
+  for (int i = 0; i < 100; ++i) trail.push(cv::Point2f(float(i), 0));
+  ASSERT_EQ(trail.size(), Trail::kLength);
+  EXPECT_EQ(trail[0].x, 100 - float(Trail::kLength));
+  EXPECT_EQ(trail[Trail::kLength - 1].x, 99);
+}
+
+TEST(TargetRequests, IdsRoiAndTracks) {
+  TargetRequests r;
+  EXPECT_EQ(r.set({{1, 2, 3, 4}, {5, 6, 7, 8}, {9, 9, 9, 9}}, 2), (std::vector<unsigned>{1, 2}));
+  EXPECT_EQ(r.roi(), "1,2,3,4;5,6,7,8");
+  EXPECT_EQ(r.tracks(), "1:1,2,3,4;2:5,6,7,8") << "asked for, not started yet";
+  TargetChanges c;
+  ASSERT_TRUE(r.takeChanges(&c));
+  EXPECT_TRUE(c.targets_changed);
+  EXPECT_EQ(c.targets.size(), 2u);
+  EXPECT_FALSE(r.takeChanges(&c)) << "nothing new";
+
+  // The stream reports track 1 moved, a detection-seeded track 7, and track 2 ended.
+  r.report({{1, {1.5, 2, 3, 4}, false}, {7, {50, 50, 10, 10}, true}}, {2});
+  EXPECT_EQ(r.roi(), "1,2,3,4") << "an ended target does not come back";
+  EXPECT_EQ(r.tracks(), "1:1.5,2,3,4;7:50,50,10,10");
+  EXPECT_FALSE(r.takeChanges(&c)) << "an ending is not a change to follow";
+
+  EXPECT_EQ(r.add({0, 0, 1, 1}, 3), 3u);
+  EXPECT_EQ(r.add({0, 0, 1, 1}, 3), 0u) << "targets 1, 3 and seeded track 7 make 3";
+  EXPECT_TRUE(r.remove(7)) << "a detection-seeded track can be removed by id";
+  EXPECT_FALSE(r.remove(42));
+  ASSERT_TRUE(r.takeChanges(&c));
+  EXPECT_EQ(c.removed, (std::vector<unsigned>{7}));
+  EXPECT_TRUE(r.remove(3));
+  r.clear();
+  ASSERT_TRUE(r.takeChanges(&c));
+  EXPECT_TRUE(c.end_all);
+  EXPECT_TRUE(c.targets.empty());
+  EXPECT_EQ(r.roi(), "");
+}
+
+TEST(MouseSelection, ADragIsABoxAndAClickIsNot) {
+  MouseSelection m;
+  EXPECT_FALSE(m.release({10, 10})) << "no press";
+  m.press({50, 40});
+  EXPECT_EQ(*m.release({20, 10}), cv::Rect2d(20, 10, 30, 30));
+  m.press({50, 40});
+  EXPECT_FALSE(m.release({52, 42})) << "a click";
+  m.press({50, 40});
+  m.cancel();
+  EXPECT_FALSE(m.release({0, 0}));
+}
+
+TEST(RoiParse, RefusalsSayWhatIsWrong) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"abc", "it has 1 value, not 4"},
+      {"NaN,1,2,3", "x \"NaN\" is not a finite pixel position"},
+      {"10,10,20", "it has 3 values, not 4"},
+      {"10,10,0,0", "its width and height are not positive"},
+      {"10,10,5,-1", "its height is not positive"},
+      {"1,2,3,4;", "box 2 is empty"},
+      {"1,2,3,4;5,x,7,8", "box 2 \"5,x,7,8\": y \"x\" is not a number"},
+  };
+  for (const auto& [text, expected] : cases) {
+    std::vector<cv::Rect2d> boxes;
+    std::string why;
+    EXPECT_FALSE(parseRois(text, &boxes, &why)) << text;
+    EXPECT_NE(why.find(expected), std::string::npos) << text << ": " << why;
+  }
+  std::vector<cv::Rect2d> boxes;
+  ASSERT_TRUE(parseRois(" 1, 2 ,3,4 ; 5,6,7.5,8", &boxes));
+  EXPECT_EQ(boxes[1], cv::Rect2d(5, 6, 7.5, 8));
+}
