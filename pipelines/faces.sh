@@ -4,7 +4,7 @@
 source "$(dirname "$0")/common.sh"
 in="${1:-/dev/video0}"
 if [[ "$in" == /dev/video* ]]; then src="v4l2src device=$in"; else src="filesrc location=$in ! decodebin"; fi
-run_pipeline $src ! videoconvert ! video/x-raw,width=640,height=480 ! \
+run_pipeline $src ! videoconvert ! videoscale ! video/x-raw,width=640,height=480 ! \
   facedetect display=false updates=every_frame ! videoconvert ! \
-  $tracker roi-from=face lost-timeout=30 max-targets=8 draw=box+trails ! \
+  $tracker roi-from=face lost-timeout=30 max-targets=8 draw=box+ids+trails ! \
   videoconvert ! autovideosink sync=false

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # The track printed to the terminal, one element message per frame (box, centre, confidence,
-# running-time), no video output. Usage: print-metadata.sh [--print] IN x,y,w,h
+# running-time) and one when it is lost, found again or ends; no video output. Usage: print-metadata.sh [--print] IN x,y,w,h
 source "$(dirname "$0")/common.sh"
 in="${1:?input video}"; roi="${2:?x,y,w,h of the target}"
 if [ "${PRINT_ONLY:-0}" = 1 ]; then
-  run_pipeline filesrc location="$in" ! decodebin ! $tracker roi="$roi" draw=0 post-messages=true ! fakesink
+  run_pipeline filesrc location="$in" ! decodebin ! videoconvert ! $tracker roi="$roi" draw=0 post-messages=true ! fakesink
 else
-  gst-launch-1.0 -m filesrc location="$in" ! decodebin ! \
-    $tracker roi="$roi" draw=0 post-messages=true ! fakesink | grep --line-buffered 'track, timestamp'
+  gst-launch-1.0 -m filesrc location="$in" ! decodebin ! videoconvert ! \
+    $tracker roi="$roi" draw=0 post-messages=true ! fakesink | grep --line-buffered -E 'track(-lost|-found|-ended)?, timestamp'
 fi

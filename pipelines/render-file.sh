@@ -3,5 +3,5 @@
 source "$(dirname "$0")/common.sh"
 in="${1:?input video}"; out="${2:?output .webm}"; roi="${3:?x,y,w,h of the target}"
 run_pipeline filesrc location="$in" ! decodebin ! videoconvert ! \
-  $tracker roi="$roi" draw=box+centroid+particles+trails ! videoconvert ! \
+  $tracker roi="$roi" draw=box+ids+centroid+particles+trails ! videoconvert ! \
   vp8enc deadline=1 ! webmmux ! filesink location="$out"

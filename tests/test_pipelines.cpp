@@ -51,19 +51,49 @@ class Pipelines : public ::testing::Test {
   }
   static void TearDownTestSuite() { g_remove(clip_.c_str()); }
 
-  void expectParses(const std::vector<std::string>& script_args) {
-    std::vector<std::string> args = {"bash", sourceDir() + "/pipelines/" + script_args[0],
-                                     "--print"};
+  // The pipeline a script prints with --print (put last, to show it works anywhere).
+  static std::string printed(const std::vector<std::string>& script_args) {
+    std::vector<std::string> args = {"bash", sourceDir() + "/pipelines/" + script_args[0]};
     args.insert(args.end(), script_args.begin() + 1, script_args.end());
+    args.push_back("--print");
     std::string desc;
     int status = -1;
-    ASSERT_TRUE(run(args, &desc, &status));
-    ASSERT_EQ(status, 0) << desc;
+    EXPECT_TRUE(run(args, &desc, &status));
+    EXPECT_EQ(status, 0) << desc;
+    return desc;
+  }
+  void expectParses(const std::vector<std::string>& script_args) {
+    const std::string desc = printed(script_args);
     GError* err = nullptr;
     GstElement* p = gst_parse_launch(desc.c_str(), &err);
     EXPECT_EQ(err, nullptr) << script_args[0] << ": " << (err ? err->message : "") << "\n" << desc;
     if (p) gst_object_unref(p);
     if (err) g_error_free(err);
+  }
+  // Runs a script's pipeline on the clip with the display sink swapped for a fakesink: it
+  // must reach the end of the stream (a 160x120 clip, where the scripts force 640x480).
+  void expectRunsToTheEnd(const std::vector<std::string>& script_args) {
+    std::string desc = printed(script_args);
+    const std::string display = "autovideosink sync=false";
+    const size_t at = desc.find(display);
+    ASSERT_NE(at, std::string::npos) << desc;
+    desc.replace(at, display.size(), "fakesink");
+    GError* err = nullptr;
+    GstElement* p = gst_parse_launch(desc.c_str(), &err);
+    ASSERT_TRUE(p && !err) << (err ? err->message : "");
+    gst_element_set_state(p, GST_STATE_PLAYING);
+    GstBus* bus = gst_element_get_bus(p);
+    GstMessage* m = gst_bus_timed_pop_filtered(bus, 60 * GST_SECOND,
+                                               GstMessageType(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
+    ASSERT_NE(m, nullptr);
+    GError* error = nullptr;
+    if (GST_MESSAGE_TYPE(m) == GST_MESSAGE_ERROR) gst_message_parse_error(m, &error, nullptr);
+    EXPECT_EQ(GST_MESSAGE_TYPE(m), GST_MESSAGE_EOS) << (error ? error->message : "") << "\n" << desc;
+    if (error) g_error_free(error);
+    gst_message_unref(m);
+    gst_object_unref(bus);
+    gst_element_set_state(p, GST_STATE_NULL);
+    gst_object_unref(p);
   }
   static std::string clip_;
 };
@@ -76,11 +106,13 @@ TEST_F(Pipelines, RenderFileParses) {
   expectParses({"render-file.sh", clip_, "/tmp/out.webm", "60,40,30,30"});
 }
 TEST_F(Pipelines, SelectWithMouseParses) { expectParses({"select-with-mouse.sh", clip_}); }
+TEST_F(Pipelines, SelectWithMouseRunsOnAnySize) { expectRunsToTheEnd({"select-with-mouse.sh", clip_}); }
 TEST_F(Pipelines, FacesParses) {
   GstElementFactory* f = gst_element_factory_find("facedetect");
   if (!f) GTEST_SKIP() << "no facedetect (gstreamer1.0-opencv) here";
   gst_object_unref(f);
   expectParses({"faces.sh", clip_});
+  expectRunsToTheEnd({"faces.sh", clip_});
 }
 TEST_F(Pipelines, PrintMetadataParses) { expectParses({"print-metadata.sh", clip_, "60,40,30,30"}); }
 
@@ -210,6 +242,18 @@ TEST_F(Pipelines, PrintMetadataPrintsTheTrack) {
   for (size_t pos = 0; (pos = log.find("track, timestamp", pos)) != std::string::npos; ++pos)
     ++lines;
   EXPECT_EQ(lines, 30) << log.substr(0, 2000);
+}
+
+// Lost, found and ended messages are printed too (a lost-threshold no confidence reaches
+// makes the track lost after 3 frames).
+TEST_F(Pipelines, PrintMetadataPrintsLostMessages) {
+  std::string log;
+  int status = -1;
+  ASSERT_TRUE(run({"env", "TRACKER=swarmtrack lost-threshold=1", "bash",
+                   sourceDir() + "/pipelines/print-metadata.sh", clip_, "60,40,30,30"},
+                  &log, &status));
+  EXPECT_EQ(status, 0) << log;
+  EXPECT_NE(log.find("swarmtrack-lost, timestamp"), std::string::npos) << log.substr(0, 2000);
 }
 
 TEST_F(Pipelines, PrintMetadataWithTheRagdoll) {
