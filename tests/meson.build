@@ -63,8 +63,13 @@ plugin_path = 'GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'
 registry_dir = meson.project_build_root() / 'tests'
 
 render_test = find_program('test_render.sh')
+# scripts/main-job runs build/'s render: it is tested where that is this build.
+main_job_args = [swarmtrack_render.full_path()]
+if scripts_tests and meson.current_build_dir() == meson.project_source_root() / 'build' / 'tests'
+  main_job_args += [meson.project_source_root() / 'scripts' / 'main-job']
+endif
 test('main_job', render_test, suite : 'user', timeout : 300,
-  args : [swarmtrack_render.full_path()], depends : [gstswarmtrack, swarmtrack_render],
+  args : main_job_args, depends : [gstswarmtrack, swarmtrack_render],
   env : [plugin_path, 'GST_REGISTRY=' + registry_dir / 'main_job-registry.bin'])
 
 metrics_test = executable('test_metrics', 'test_metrics.cpp', dependencies : [eval_dep, gtest_main_dep])

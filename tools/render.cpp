@@ -4,6 +4,7 @@
 #include <gst/gst.h>
 #include <gst/video/video.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 
 #include "gstragdolltrack.h"
 #include "gstswarmtrack.h"
+#include "roi_parse.h"
 #include "synthetic_scene.h"
 
 namespace {
@@ -248,7 +250,7 @@ int main(int argc, char** argv) {
   const std::string output = o.output ? o.output : "out/render.webm";
   const std::string track = o.track ? o.track : "out/track.csv";
   const std::string tracker = o.tracker ? o.tracker
-                                        : "swarmtrack draw=box+centroid+particles+trails";
+                                        : "swarmtrack draw=box+ids+centroid+particles+trails";
   for (const std::string& p : {output, track}) {
     gchar* dir = g_path_get_dirname(p.c_str());
     g_mkdir_with_parents(dir, 0755);
@@ -256,6 +258,13 @@ int main(int argc, char** argv) {
   }
 
   std::string roi = o.roi ? o.roi : "";
+  std::vector<cv::Rect2d> boxes;
+  std::string why;
+  if (!roi.empty() && !swarmtrack::parseRois(roi.c_str(), &boxes, &why)) {
+    g_printerr("--roi \"%s\": %s. Give the target as x,y,w,h in pixels (several separated "
+               "by \";\").\n", roi.c_str(), why.c_str());
+    return 2;
+  }
   std::string source;
   if (o.input) {
     source = sourceFor(o.input);
@@ -321,8 +330,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   g_printerr("\r%" G_GUINT64_FORMAT " frames in %.1f s -> %s, %s\n", job.frames.load(), seconds,
-             output.c_str(),
-             track.c_str());
+             output.c_str(), track.c_str());
+  const bool tracked = std::any_of(job.rows.begin(), job.rows.end(),
+                                   [](const Row& r) { return r.has_track; });
+  if (!tracked) {
+    g_printerr("nothing was tracked: the target box %s never held a track in %s (see the "
+               "warnings above).\n", roi.c_str(), o.input ? o.input : "the generated clip");
+    return 3;
+  }
   if (job.scene) {  // the generated clip has a ground truth: say how it went
     int inside = 0, scored = 0;
     double error = 0.0;
