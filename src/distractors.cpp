@@ -5,9 +5,8 @@
 namespace swarmtrack {
 
 namespace {
-// How much a distractor's likeness counts against a place. Mean AUC over 3 starts of the 12
-// development sequences with 4 distractors: weights 0.5, 1, 2, 3, 4, 5, 6, 8 gave 0.424,
-// 0.425, 0.436, 0.446, 0.448, 0.433, 0.435, 0.422; without distractors 0.404.
+// How much a distractor's likeness counts against a place (measured in
+// tools/experiments/changes.md, "distractor weight").
 constexpr float kDistractorWeight = 4.0f;
 // An SSD of this much (10 levels RMS) in the denominator keeps flat places comparable.
 constexpr float kFloor = 100.0f;

@@ -108,8 +108,8 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   swarm_.reset();
   if (params_.partner_swarm) {
     // The partner is there for what templates lose (fast motion, deformation): when
-    // uncomfortable it searches wider (4.7.3). Measured over 3 starts, 12 sequences: hand
-    // 0.21 -> 0.39 AUC, the mean 0.397 -> 0.402; the swarm element itself keeps 0 levels.
+    // uncomfortable it searches wider (4.7.3); measured in tools/experiments/changes.md
+    // ("partner swarm's pyramid"). The swarm element itself keeps 0 levels.
     SwarmParams wide;
     wide.pyramid_levels = 2;
     swarm_ = std::make_unique<SwarmTracker>(wide);
@@ -370,8 +370,8 @@ Estimate RagdollTracker::estimate() {
   velocity = rooted_ ? Vec2(root.x - root.x_prev) : Vec2(velocity / n);
   double spread = 0.0;
   for (const auto& p : body_.particles) spread += (p.x - centre).squaredNorm();
-  // The box keeps the first box's proportions, scaled as the links (5.5). Measured against
-  // 6.2's furthest particle (one stray inflates that): 0.247 -> 0.262 mean AUC, 3 starts.
+  // The box keeps the first box's proportions, scaled as the links (5.5), rather than 6.2's
+  // furthest particle, which one stray inflates (tools/experiments/changes.md, "box").
   e.centre = toCv(centre);
   e.velocity = toCv(velocity);
   e.dispersion = std::sqrt(spread / n);

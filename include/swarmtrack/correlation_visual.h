@@ -15,9 +15,8 @@
 namespace swarmtrack {
 
 struct CorrelationParams {
-  // The window is (1 + padding) times the box on each side. KCF's 1.5 measured worse here:
-  // 3 starts of the 8 tuning sequences, mean AUC 0.560 at 1.0, 0.571 at 1.5, 0.599 and 0.588
-  // (two runs) at 2.0, 0.582 at 2.5, 0.561 at 3.0; 10 starts of all 12, 0.582 -> 0.586.
+  // The window is (1 + padding) times the box on each side. KCF's 1.5 measured worse here
+  // (tools/experiments/changes.md, "correlation padding").
   double padding = 2.0;
   int cell = 4;             // model pixels per cell
   int cells = 24;           // the window is about cells x cells cells (its area kept)

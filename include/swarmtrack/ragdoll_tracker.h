@@ -52,8 +52,8 @@ struct RagdollParams {
   bool partner_swarm = true;
   // ... but only when the two are more than this many of the ragdoll's box diagonals apart.
   // Nearer, both are on the same object, and there the templates place it better than the
-  // swarm's centroid does. 0: whenever one is clearly surer. Mean AUC over 10 starts of the
-  // 12 development sequences: 0.500 at 0, 0.513 at 0.5 (0.25 to 0.75 a plateau).
+  // swarm's centroid does. 0: whenever one is clearly surer (measured in
+  // tools/experiments/changes.md, "partner reach").
   double partner_reach = 0.5;
   // Look-alikes the root remembers and searches against (7.3, features chosen against the
   // context): 0 searches by likeness to its views alone, as in chapter 5.
