@@ -56,6 +56,7 @@ struct State {
   TargetChanges changes;
   std::vector<LiveTrack> live;
   std::vector<unsigned> ended_ids;
+  std::vector<std::string> fatals;  // per track, when several are stepped in parallel
 };
 
 struct Private {

@@ -171,12 +171,13 @@ GstFlowReturn transformIp(GstBaseTransform* trans, GstBuffer* buf) {
   if (tracks.size() == 1) {
     stepTrack(tracks[0], st.bgr, &fatal);
   } else {
-    std::vector<std::string> fatals(tracks.size());
+    st.fatals.resize(tracks.size());
     cv::parallel_for_(cv::Range(0, int(tracks.size())), [&](const cv::Range& range) {
-      for (int i = range.start; i < range.end; ++i) stepTrack(tracks[size_t(i)], st.bgr, &fatals[size_t(i)]);
+      for (int i = range.start; i < range.end; ++i)
+        stepTrack(tracks[size_t(i)], st.bgr, &st.fatals[size_t(i)]);
     });
-    for (const std::string& f : fatals)
-      if (!f.empty()) fatal = f;
+    for (std::string& f : st.fatals)
+      if (!f.empty()) fatal.swap(f);
   }
   if (!fatal.empty()) {
     gst_video_frame_unmap(&frame);

@@ -91,15 +91,10 @@ void Overlay::renderPlane(cv::Mat plane, double scale, const int* offsets, bool 
         cv::circle(plane, at(0), std::max(1, int(std::lround(s.radius * scale))), colour,
                    thickness);
         break;
-      case Kind::Path: {
-        if (s.count < 2) break;
-        pixels_.clear();
-        for (size_t i = 0; i < s.count; ++i) pixels_.push_back(at(i));
-        const cv::Point* path = pixels_.data();
-        const int n = int(pixels_.size());
-        cv::polylines(plane, &path, &n, 1, false, colour, thickness);
+      case Kind::Path:
+        // Segment by segment: cv::polylines copies its points into a new vector every call.
+        for (size_t i = 1; i < s.count; ++i) cv::line(plane, at(i - 1), at(i), colour, thickness);
         break;
-      }
       case Kind::Label:
         cv::putText(plane, s.text.data(), at(0), kFont, kFontScale * scale, colour,
                     std::max(1, int(std::lround(scale))));

@@ -46,7 +46,6 @@ class Overlay {
                    const GstVideoInfo* info) const;
   std::vector<Shape> shapes_;
   std::vector<cv::Point2f> points_;
-  mutable std::vector<cv::Point> pixels_;  // a path's points, scaled to the plane
 };
 
 }  // namespace swarmtrack

@@ -13,7 +13,6 @@ core_tests = {
   'feature_maps' : 'test_feature_maps.cpp',
   'swarm_tracker' : 'test_swarm_tracker.cpp',
   'ragdoll' : 'test_ragdoll.cpp',
-  'allocations' : 'test_allocations.cpp',
   'correlation' : 'test_correlation.cpp',
 }
 foreach name, src : core_tests
@@ -24,6 +23,11 @@ endforeach
 # The plugin's plain C++ parts, without GStreamer running.
 test('track_set', executable('test_track_set', 'test_track_set.cpp',
     dependencies : [shell_dep, gtest_main_dep]), suite : 'element', protocol : 'gtest')
+
+# The cores' per-frame allocations, and the elements' drawing.
+test('allocations', executable('test_allocations', 'test_allocations.cpp',
+    dependencies : [shell_dep, scene_dep, gtest_main_dep]), suite : 'core', timeout : 120,
+  protocol : 'gtest')
 
 support_lib = static_library('gst-test-support', 'gst_test_support.cpp',
   dependencies : [shell_dep, gstcheck_dep, gtest_dep])

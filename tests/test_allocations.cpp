@@ -5,9 +5,11 @@
 #include <atomic>
 #include <cstdlib>
 
+#include "overlay.h"
 #include "swarmtrack/ragdoll_tracker.h"
 #include "swarmtrack/swarm_tracker.h"
 #include "synthetic_scene.h"
+#include "track_drawing.h"
 
 // AddressSanitizer owns malloc: under it this test has nothing to count and is skipped.
 #if defined(__SANITIZE_ADDRESS__)
@@ -220,4 +222,46 @@ TEST(Allocations, SsdRootAllocatesOnlyWhileItsDistractorsFill) {
   // 11 allocations for 4 slots here.
   EXPECT_LE(allocationsWhileTracking(t, scene, 20, 100), 2 * 2 * p.distractors);
   EXPECT_EQ(allocationsWhileTracking(t, scene, 300, 100), 0) << "once they are full";
+}
+
+// The elements' drawing: shapes in flat arrays, trails in a ring, segments drawn one by one.
+// Once warm nothing is allocated, except by cv::putText for the ids (once per plane drawn).
+TEST(Allocations, DrawingAllocatesNothingOnceWarm) {
+  SKIP_UNDER_ASAN();
+  gst_init(nullptr, nullptr);
+  Track t;
+  t.id = 12;
+  t.estimate.box = cv::Rect2d(50, 50, 40, 40);
+  t.estimate.centre = cv::Point2d(70, 70);
+  for (int i = 0; i < 100; ++i) t.trail.push(cv::Point2f(float(i), float(i)));
+  t.particles.assign(200, ParticleSample{60, 60, 0.5f, 1.f});
+  for (unsigned i = 0; i + 1 < 200; i += 2) t.links.push_back({i, i + 1, 5.f, 0.1f});
+  const unsigned everything_but_ids =
+      kDrawBox | kDrawCentroid | kDrawParticles | kDrawTrails | kDrawLinks | kDrawMasses;
+  for (GstVideoFormat format : {GST_VIDEO_FORMAT_BGRx, GST_VIDEO_FORMAT_I420}) {
+    GstVideoInfo info;
+    gst_video_info_set_format(&info, format, 320, 240);
+    GstBuffer* buf = gst_buffer_new_allocate(nullptr, info.size, nullptr);
+    Overlay overlay;
+    auto drawn = [&](unsigned draw) {
+      GstVideoFrame frame;
+      EXPECT_TRUE(gst_video_frame_map(&frame, &info, buf, GST_MAP_READWRITE));
+      overlay.clear();
+      counting = true;
+      const long before = allocations.load();
+      drawTrack(overlay, t, draw, cv::Size(320, 240));
+      overlay.render(&frame);
+      const long n = allocations.load() - before;
+      counting = false;
+      gst_video_frame_unmap(&frame);
+      return n;
+    };
+    drawn(everything_but_ids | kDrawIds);  // warm
+    const int planes = int(GST_VIDEO_INFO_N_PLANES(&info));
+    for (int frame = 0; frame < 5; ++frame) {
+      EXPECT_EQ(drawn(everything_but_ids), 0) << gst_video_format_to_string(format);
+      EXPECT_LE(drawn(everything_but_ids | kDrawIds), planes) << "putText, once per plane";
+    }
+    gst_buffer_unref(buf);
+  }
 }
