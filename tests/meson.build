@@ -76,6 +76,13 @@ test('main_job', render_test, suite : 'user', timeout : 300,
   args : main_job_args, depends : [gstswarmtrack, swarmtrack_render],
   env : [plugin_path, 'GST_REGISTRY=' + registry_dir / 'main_job-registry.bin'])
 
+# meson install into a scratch folder, and the plugin loaded from there (the plain build: an
+# uninstrumented gst-inspect-1.0 cannot load a sanitizer build's plugin).
+if scripts_tests
+test('install', find_program('test_install.sh'), suite : 'user', timeout : 120,
+  args : [meson.project_build_root()], depends : [gstswarmtrack, swarmtrack_render])
+endif
+
 metrics_test = executable('test_metrics', 'test_metrics.cpp', dependencies : [eval_dep, gtest_main_dep])
 test('metrics', metrics_test, suite : 'evaluation', protocol : 'gtest')
 make_sequence = executable('make_sequence', 'make_sequence.cpp', dependencies : [scene_dep])
