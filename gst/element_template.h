@@ -1,12 +1,9 @@
-/* The GObject side of a tracker element, written once: given a description `E` of the
- * element (its core tracker, its property table, its draw flags and its metadata), registers
- * a GstSwarmtrackBase subclass whose properties set the core's parameters under the object
- * lock and whose trackers are built from them.
- *
- * E provides: `Params` and `Core` (with Core(Params), params(), setParams() and a
- * needsReinit(Params, Params)), `kName` (the factory and debug category name), `kTypeName`, `kProperties[]` (a Property<Params> table),
- * `drawFlags()`, `check(Params&)` (fixes a parameter set that cannot work, returning the
- * warning, or ""), and `describe(GstElementClass*)` (metadata and documentation). */
+/* The GObject side of a tracker element, written once: given the element's core tracker
+ * (`Core`, built from `Params`, with params(), setParams() and a needsReinit(Params, Params)),
+ * its ElementInfo and its Property table, registers a GstSwarmtrackBase subclass whose
+ * properties set the core's parameters under the object lock and whose trackers are built
+ * from them. An element file is then its enum types, its table, its info and one
+ * SWARMTRACK_TRACKER_ELEMENT line. */
 #pragma once
 
 #include <iterator>
@@ -19,14 +16,27 @@
 
 namespace swarmtrack {
 
-template <class E>
+// What an element says about itself.
+template <class Params>
+struct ElementInfo {
+  const char* name;         // factory and debug category name
+  const char* type_name;    // GType name
+  const char* long_name;    // metadata
+  const char* description;
+  GType (*draw_flags)(void);
+  GType (*api_types[6])(void);  // its own enum and flags types, for the documentation
+  // Fixes a parameter set that cannot work, and says how; "" when it can (nullptr: always).
+  std::string (*check)(Params&);
+};
+
+template <class Core, class Params, const ElementInfo<Params>& kInfo, const auto& kProperties>
 class TrackerElement {
  public:
   static GType type() {
     static GType type = 0;
     if (g_once_init_enter(&type)) {
       const GType t = g_type_register_static_simple(
-          GST_TYPE_SWARMTRACK_BASE, g_intern_static_string(E::kTypeName),
+          GST_TYPE_SWARMTRACK_BASE, g_intern_static_string(kInfo.type_name),
           sizeof(GstSwarmtrackBaseClass), classInit, sizeof(Instance), instanceInit,
           GTypeFlags(0));
       g_once_init_leave(&type, t);
@@ -35,13 +45,12 @@ class TrackerElement {
   }
 
  private:
-  using Params = typename E::Params;
   struct Instance {
     GstSwarmtrackBase parent;
     Params params;  // under the object lock
   };
   enum : guint { kPropDraw = 1, kPropFirst = 2 };
-  static constexpr guint kCount = guint(std::size(E::kProperties));
+  static constexpr guint kCount = guint(std::size(kProperties));
   static inline GObjectClass* parent_class_ = nullptr;
 
   static Params& params(gpointer instance) { return static_cast<Instance*>(instance)->params; }
@@ -53,10 +62,10 @@ class TrackerElement {
     parent_class_->finalize(object);
   }
 
-  static Tracker* create(GstSwarmtrackBase* base) { return new typename E::Core(params(base)); }
+  static Tracker* create(GstSwarmtrackBase* base) { return new Core(params(base)); }
 
   static gboolean configure(GstSwarmtrackBase* base, Tracker* tracker) {
-    auto* core = static_cast<typename E::Core*>(tracker);
+    auto* core = static_cast<Core*>(tracker);
     if (needsReinit(core->params(), params(base))) return FALSE;
     core->setParams(params(base));
     return TRUE;
@@ -69,8 +78,8 @@ class TrackerElement {
     if (id == kPropDraw) {
       gst_swarmtrack_base_set_draw(base, g_value_get_flags(value));
     } else if (id >= kPropFirst && id < kPropFirst + kCount) {
-      property_set(E::kProperties[id - kPropFirst], params(object), value, &warning);
-      if (warning.empty()) warning = E::check(params(object));
+      property_set(kProperties[id - kPropFirst], params(object), value, &warning);
+      if (warning.empty() && kInfo.check) warning = kInfo.check(params(object));
       gst_swarmtrack_base_settings_changed(base);
     } else {
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
@@ -84,7 +93,7 @@ class TrackerElement {
     if (id == kPropDraw)
       g_value_set_flags(value, gst_swarmtrack_base_get_draw(GST_SWARMTRACK_BASE(object)));
     else if (id >= kPropFirst && id < kPropFirst + kCount)
-      property_get(E::kProperties[id - kPropFirst], params(object), value);
+      property_get(kProperties[id - kPropFirst], params(object), value);
     else
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
     TRACKER_OBJECT_UNLOCK(object);
@@ -99,17 +108,30 @@ class TrackerElement {
     GstSwarmtrackBaseClass* base_class = static_cast<GstSwarmtrackBaseClass*>(klass);
     base_class->create_tracker = create;
     base_class->configure_tracker = configure;
-    GST_DEBUG_CATEGORY_INIT(base_class->debug_category, E::kName, 0, E::kTypeName);
+    GST_DEBUG_CATEGORY_INIT(base_class->debug_category, kInfo.name, 0, kInfo.long_name);
 
-    gst_swarmtrack_base_class_install_draw(gobject_class, kPropDraw, E::drawFlags());
+    gst_swarmtrack_base_class_install_draw(gobject_class, kPropDraw, kInfo.draw_flags());
     const Params defaults;
     const GParamFlags rw = GParamFlags(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
                                        GST_PARAM_MUTABLE_PLAYING);
     for (guint i = 0; i < kCount; ++i)
       g_object_class_install_property(gobject_class, kPropFirst + i,
-                                      property_spec(E::kProperties[i], defaults, rw));
-    E::describe(GST_ELEMENT_CLASS(klass));
+                                      property_spec(kProperties[i], defaults, rw));
+    gst_element_class_set_static_metadata(GST_ELEMENT_CLASS(klass), kInfo.long_name,
+                                          "Filter/Analyzer/Video", kInfo.description,
+                                          "swarmtrack developers");
+    gst_type_mark_as_plugin_api(kInfo.draw_flags(), GstPluginAPIFlags(0));
+    for (auto type : kInfo.api_types)
+      if (type) gst_type_mark_as_plugin_api(type(), GstPluginAPIFlags(0));
   }
 };
 
 }  // namespace swarmtrack
+
+/* Defines gst_<element>_get_type() and the element's registration, for plugin_init. */
+#define SWARMTRACK_TRACKER_ELEMENT(element, Core, Params, info, properties) \
+  GType gst_##element##_get_type (void) \
+  { \
+    return swarmtrack::TrackerElement < Core, Params, info, properties >::type (); \
+  } \
+  GST_ELEMENT_REGISTER_DEFINE (element, info.name, GST_RANK_NONE, gst_##element##_get_type ())

@@ -58,12 +58,7 @@ static SWARMTRACK_DEFINE_GTYPE (visual_get_type, enum, Enum, "GstRagdolltrackVis
 
 namespace {
 
-struct RagdollElement {
-  using Params = RagdollParams;
-  using Core = RagdollTracker;
-  static constexpr const char *kName = "ragdolltrack";
-  static constexpr const char *kTypeName = "GstRagdolltrack";
-  static inline const Property < Params > kProperties[] = {
+const Property < RagdollParams > kProperties[] = {
   {PropertyKind::Int, "iterations", "Iterations", "Relaxation passes per frame: more is stiffer", 0, 100, nullptr,
       SWARMTRACK_FIELD (RagdollParams, iterations)},
   {PropertyKind::Int, "view-bank-size", "View bank size", "Views each particle remembers", 1, 16, nullptr,
@@ -110,29 +105,18 @@ struct RagdollElement {
       "A tracking swarm runs beside the ragdoll; when one of the two is clearly more "
       "confident, it moves the other onto its target", 0, 0, nullptr,
       SWARMTRACK_FIELD (RagdollParams, partner_swarm)},
-  };
+};
 
-  static GType drawFlags () { return gst_ragdolltrack_draw_flags_get_type (); }
-
-  static std::string check (Params &) { return ""; }
-
-  static void describe (GstElementClass * klass) {
-    gst_element_class_set_static_metadata (klass, "Ragdoll tracker", "Filter/Analyzer/Video",
-        "Tracks objects with a sentient ragdoll: template-matching particles held together by "
-        "distance constraints; attaches ROI and particle (with links) metadata and can draw "
-        "the tracks", "swarmtrack developers");
-    for (GType t : {layout_get_type (), update_get_type (), mass_get_type (), visual_get_type (),
-          gst_ragdolltrack_draw_flags_get_type ()})
-      gst_type_mark_as_plugin_api (t, GstPluginAPIFlags (0));
-  }
+const ElementInfo < RagdollParams > kInfo = {
+  "ragdolltrack", "GstRagdolltrack", "Ragdoll tracker",
+  "Tracks objects with a sentient ragdoll: template-matching particles held together by "
+      "distance constraints; attaches ROI and particle (with links) metadata and can draw "
+      "the tracks",
+  gst_ragdolltrack_draw_flags_get_type,
+  {layout_get_type, update_get_type, mass_get_type, visual_get_type},
+  nullptr,
 };
 
 }  // namespace
 
-GType
-gst_ragdolltrack_get_type (void)
-{
-  return TrackerElement < RagdollElement >::type ();
-}
-
-GST_ELEMENT_REGISTER_DEFINE (ragdolltrack, RagdollElement::kName, GST_RANK_NONE, GST_TYPE_RAGDOLLTRACK);
+SWARMTRACK_TRACKER_ELEMENT (ragdolltrack, RagdollTracker, RagdollParams, kInfo, kProperties);

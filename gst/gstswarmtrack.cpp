@@ -52,12 +52,7 @@ static SWARMTRACK_DEFINE_GTYPE (preprocess_get_type, enum, Enum, "GstSwarmtrackP
 
 namespace {
 
-struct SwarmElement {
-  using Params = SwarmParams;
-  using Core = SwarmTracker;
-  static constexpr const char *kName = "swarmtrack";
-  static constexpr const char *kTypeName = "GstSwarmtrack";
-  static inline const Property < Params > kProperties[] = {
+const Property < SwarmParams > kProperties[] = {
   {PropertyKind::Int, "particles", "Particles", "About how many particles make the swarm", 1, 20000, nullptr,
       SWARMTRACK_FIELD (SwarmParams, particles)},
   {PropertyKind::OddInt, "window", "Window", "Side n of each particle's hunting window, pixels (odd)", 3, 101, nullptr,
@@ -108,34 +103,27 @@ struct SwarmElement {
       SWARMTRACK_FIELD (SwarmParams, tiredness)},
   {PropertyKind::UInt, "seed", "Seed", "Seed of the random generators (runs are reproducible)",
       0, G_MAXUINT, nullptr, SWARMTRACK_FIELD (SwarmParams, seed)},
-  };
+};
 
-  static GType drawFlags () { return gst_swarmtrack_draw_flags_get_type (); }
+std::string
+check (SwarmParams & p)
+{
+  if (p.scent)
+    return "";
+  p.scent = kScentColour;
+  return "scent is empty, which leaves the particles nothing to hunt: colour is used.";
+}
 
-  static std::string check (Params & p) {
-    if (p.scent)
-      return "";
-    p.scent = kScentColour;
-    return "scent is empty, which leaves the particles nothing to hunt: colour is used.";
-  }
-
-  static void describe (GstElementClass * klass) {
-    gst_element_class_set_static_metadata (klass, "Swarm tracker", "Filter/Analyzer/Video",
-        "Tracks objects with a swarm of predator particles (boids) that hunt their colours and "
-        "textures; attaches ROI and particle metadata and can draw the tracks",
-        "swarmtrack developers");
-    for (GType t : {scent_flags_get_type (), intensity_flags_get_type (), combination_get_type (),
-          weighting_get_type (), preprocess_get_type (), gst_swarmtrack_draw_flags_get_type ()})
-      gst_type_mark_as_plugin_api (t, GstPluginAPIFlags (0));
-  }
+const ElementInfo < SwarmParams > kInfo = {
+  "swarmtrack", "GstSwarmtrack", "Swarm tracker",
+  "Tracks objects with a swarm of predator particles (boids) that hunt their colours and "
+      "textures; attaches ROI and particle metadata and can draw the tracks",
+  gst_swarmtrack_draw_flags_get_type,
+  {scent_flags_get_type, intensity_flags_get_type, combination_get_type, weighting_get_type,
+      preprocess_get_type},
+  check,
 };
 
 }  // namespace
 
-GType
-gst_swarmtrack_get_type (void)
-{
-  return TrackerElement < SwarmElement >::type ();
-}
-
-GST_ELEMENT_REGISTER_DEFINE (swarmtrack, SwarmElement::kName, GST_RANK_NONE, GST_TYPE_SWARMTRACK);
+SWARMTRACK_TRACKER_ELEMENT (swarmtrack, SwarmTracker, SwarmParams, kInfo, kProperties);

@@ -269,32 +269,25 @@ class ThrowingTracker : public Tracker {
   ThrowingParams p_;
 };
 
-struct ThrowingElement {
-  using Params = ThrowingParams;
-  using Core = ThrowingTracker;
-  static constexpr const char* kName = "throwingtrack";
-  static constexpr const char* kTypeName = "GstThrowingtrack";
-  static inline const Property<Params> kProperties[] = {
-      {PropertyKind::Boolean, "opencv", "OpenCV", "Throw a cv::Exception", 0, 0, nullptr,
-       SWARMTRACK_FIELD(ThrowingParams, opencv)},
-  };
-  static GType drawFlags() { return gst_swarmtrack_draw_flags_get_type(); }
-  static std::string check(Params&) { return ""; }
-  static void describe(GstElementClass* klass) {
-    gst_element_class_set_static_metadata(klass, "Throwing tracker", "Filter/Video",
-                                          "A core that throws", "tests");
-  }
+const Property<ThrowingParams> kThrowingProperties[] = {
+    {PropertyKind::Boolean, "opencv", "OpenCV", "Throw a cv::Exception", 0, 0, nullptr,
+     SWARMTRACK_FIELD(ThrowingParams, opencv)},
 };
+const ElementInfo<ThrowingParams> kThrowingInfo = {
+    "throwingtrack", "GstThrowingtrack", "Throwing tracker", "A core that throws",
+    gst_swarmtrack_draw_flags_get_type, {}, nullptr};
+using ThrowingElement =
+    TrackerElement<ThrowingTracker, ThrowingParams, kThrowingInfo, kThrowingProperties>;
 
 }  // namespace swarmtrack::test
 
 class Throwing : public ElementTest {
  protected:
   std::string factory() const override {
-    static const bool registered = gst_element_register(
-        nullptr, ThrowingElement::kName, GST_RANK_NONE, TrackerElement<ThrowingElement>::type());
+    static const bool registered = gst_element_register(nullptr, kThrowingInfo.name,
+                                                        GST_RANK_NONE, ThrowingElement::type());
     EXPECT_TRUE(registered);
-    return ThrowingElement::kName;
+    return kThrowingInfo.name;
   }
 };
 
