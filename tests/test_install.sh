@@ -28,10 +28,10 @@ gst-launch-1.0 -q videotestsrc num-buffers=5 pattern=ball ! video/x-raw,width=16
   swarmtrack roi=60,40,30,30 ! fakesink || { echo "a pipeline through the installed plugin"; exit 1; }
 "$render" --help > /dev/null || { echo "the installed swarmtrack-render"; exit 1; }
 typelib=$(find "$dir/stage" -name 'GstSwarmtrack-1.0.typelib')
-if [ -n "$typelib" ] && python3 -c "import gi" 2> /dev/null; then
+if [ -n "$typelib" ] && /usr/bin/python3 -c "import gi" 2> /dev/null; then
   # In a scratch folder the loader needs telling where the library is; under /usr it finds it.
   GI_TYPELIB_PATH="$(dirname "$typelib")" LD_LIBRARY_PATH="$(dirname "$(dirname "$plugin")")" \
-    python3 -c "import gi; gi.require_version('GstSwarmtrack', '1.0'); from gi.repository import GstSwarmtrack" ||
+    /usr/bin/python3 -c "import gi; gi.require_version('GstSwarmtrack', '1.0'); from gi.repository import GstSwarmtrack" ||
     { echo "the installed typelib"; exit 1; }
 fi
 echo ok
