@@ -119,6 +119,65 @@ void stepTrack(Track& t, const cv::Mat& bgr, std::string* fatal) {
   }
 }
 
+// One conversion for every track: the union of what they will read.
+void convertRegion(State& st, const GstVideoFrame* frame) {
+  cv::Rect region;
+  for (const Track& t : st.tracks.tracks()) region |= t.tracker->readRegion(st.size);
+  frameRegionToBgr(frame, region, st.bgr, st.scratch);
+}
+
+// Steps every track on the converted frame; what went fatally wrong, or "". The tracks are
+// independent (each only reads the shared picture): in parallel when there are several. A
+// single one runs on this thread, so that its own parallel work is not made serial as nested
+// in OpenCV's parallel_for_.
+std::string stepTracks(State& st) {
+  std::vector<Track>& tracks = st.tracks.tracks();
+  std::string fatal;
+  if (tracks.size() == 1) {
+    stepTrack(tracks[0], st.bgr, &fatal);
+    return fatal;
+  }
+  st.fatals.resize(tracks.size());
+  cv::parallel_for_(cv::Range(0, int(tracks.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i)
+      stepTrack(tracks[size_t(i)], st.bgr, &st.fatals[size_t(i)]);
+  });
+  for (std::string& f : st.fatals)
+    if (!f.empty()) fatal.swap(f);
+  return fatal;
+}
+
+// Each track that stepped takes its estimate and leaves its meta on the buffer, and is drawn
+// on `frame` (mapped writable) unless that is null.
+void publishFrame(GstSwarmtrackBase* self, GstBuffer* buf, GstVideoFrame* frame) {
+  State& st = priv(self)->state;
+  const char* name = elementName(self);
+  st.overlay.clear();
+  for (Track& t : st.tracks.tracks()) {
+    if (!t.failure.empty()) continue;
+    t.record(t.estimate);
+    t.tracker->particles(t.particles);
+    t.tracker->links(t.links);
+    attachTrackMeta(buf, name, t, st.size);
+    if (frame) drawTrack(st.overlay, t, st.draw, st.size);
+  }
+  if (frame) st.overlay.render(frame);
+}
+
+// The per-frame messages (post-messages), and lost and found; with no lock held.
+void postMessages(GstSwarmtrackBase* self, GstBuffer* buf) {
+  State& st = priv(self)->state;
+  const char* name = elementName(self);
+  for (const Track& t : st.tracks.tracks()) {
+    if (!t.failure.empty()) continue;
+    if (st.post_messages) postTrack(GST_BASE_TRANSFORM(self), buf, name, t, nullptr);
+    if (t.lost_changed) {
+      GST_INFO_OBJECT(self, "track %u %s", t.id, t.lost ? "lost" : "found again");
+      postTrack(GST_BASE_TRANSFORM(self), buf, name, t, t.lost ? "lost" : "found");
+    }
+  }
+}
+
 }  // namespace
 
 void beforeTransform(GstBaseTransform* trans, GstBuffer* buf) {
@@ -158,57 +217,17 @@ GstFlowReturn transformIp(GstBaseTransform* trans, GstBuffer* buf) {
         ("Could not map a video frame: it was passed on without tracking."), (NULL));
     return GST_FLOW_OK;
   }
-  // One conversion for every track: the union of what they will read.
-  cv::Rect region;
-  for (const Track& t : st.tracks.tracks()) region |= t.tracker->readRegion(st.size);
-  frameRegionToBgr(&frame, region, st.bgr, st.scratch);
-
-  // The tracks are independent (each only reads the shared picture): in parallel when there
-  // are several. A single one runs on this thread, so that its own parallel work is not made
-  // serial as nested in OpenCV's parallel_for_.
-  std::vector<Track>& tracks = st.tracks.tracks();
-  std::string fatal;
-  if (tracks.size() == 1) {
-    stepTrack(tracks[0], st.bgr, &fatal);
-  } else {
-    st.fatals.resize(tracks.size());
-    cv::parallel_for_(cv::Range(0, int(tracks.size())), [&](const cv::Range& range) {
-      for (int i = range.start; i < range.end; ++i)
-        stepTrack(tracks[size_t(i)], st.bgr, &st.fatals[size_t(i)]);
-    });
-    for (std::string& f : st.fatals)
-      if (!f.empty()) fatal.swap(f);
-  }
+  convertRegion(st, &frame);
+  const std::string fatal = stepTracks(st);
   if (!fatal.empty()) {
     gst_video_frame_unmap(&frame);
-    GST_ELEMENT_ERROR(self, LIBRARY, FAILED,
-        ("The tracker failed: %s.", fatal.c_str()),
+    GST_ELEMENT_ERROR(self, LIBRARY, FAILED, ("The tracker failed: %s.", fatal.c_str()),
         ("an exception other than an OpenCV error came out of the core tracker"));
     return GST_FLOW_ERROR;
   }
-
-  const char* name = elementName(self);
-  st.overlay.clear();
-  for (Track& t : tracks) {
-    if (!t.failure.empty()) continue;
-    t.record(t.estimate);
-    t.tracker->particles(t.particles);
-    t.tracker->links(t.links);
-    attachTrackMeta(buf, name, t, st.size);
-    if (drawing) drawTrack(st.overlay, t, st.draw, st.size);
-  }
-  if (drawing) st.overlay.render(&frame);
+  publishFrame(self, buf, drawing ? &frame : nullptr);
   gst_video_frame_unmap(&frame);
-
-  // Messages go out with no lock held.
-  for (const Track& t : tracks) {
-    if (!t.failure.empty()) continue;
-    if (st.post_messages) postTrack(trans, buf, name, t, nullptr);
-    if (t.lost_changed) {
-      GST_INFO_OBJECT(self, "track %u %s", t.id, t.lost ? "lost" : "found again");
-      postTrack(trans, buf, name, t, t.lost ? "lost" : "found");
-    }
-  }
+  postMessages(self, buf);
   st.tracks.endFailedAndTimedOut(st.lost_timeout);
   reportEndings(self, buf);
   publishTracks(self);

@@ -56,15 +56,17 @@ void Overlay::point(cv::Point2f p) {
   ++shapes_.back().count;
 }
 
-void Overlay::label(const char* text, cv::Point2d at, cv::Scalar rgb) {
+void Overlay::label(const char* text, cv::Point2d at, cv::Scalar rgb, double size) {
   points_.emplace_back(float(at.x), float(at.y));
-  add(Kind::Label, 1, 0.f, rgb, 1);
+  add(Kind::Label, 1, float(size), rgb, std::max(1, int(std::lround(size))));
   std::strncpy(shapes_.back().text.data(), text, shapes_.back().text.size() - 1);
 }
 
-int Overlay::labelHeight() {
+int Overlay::labelHeight(double size) {
   int baseline = 0;
-  return cv::getTextSize("0", kFont, kFontScale, 1, &baseline).height + baseline + 2;
+  const int thickness = std::max(1, int(std::lround(size)));
+  return cv::getTextSize("0", kFont, kFontScale * size, thickness, &baseline).height + baseline +
+         2;
 }
 
 // `offsets[k]` is the channel that receives value k (R,G,B or Y/U/V), or -1; channels not named
@@ -96,8 +98,8 @@ void Overlay::renderPlane(cv::Mat plane, double scale, const int* offsets, bool 
         for (size_t i = 1; i < s.count; ++i) cv::line(plane, at(i - 1), at(i), colour, thickness);
         break;
       case Kind::Label:
-        cv::putText(plane, s.text.data(), at(0), kFont, kFontScale * scale, colour,
-                    std::max(1, int(std::lround(scale))));
+        cv::putText(plane, s.text.data(), at(0), kFont, kFontScale * s.radius * scale, colour,
+                    std::max(1, int(std::lround(s.thickness * scale))));
         break;
     }
   }

@@ -24,10 +24,11 @@ class Overlay {
   // An open path: add its points with point() after beginPath().
   void beginPath(cv::Scalar rgb, int thickness = 1);
   void point(cv::Point2f p);
-  // A short text (up to 15 characters) with its bottom-left corner at `at`.
-  void label(const char* text, cv::Point2d at, cv::Scalar rgb);
-  // Height in pixels of label() text, with its margin.
-  static int labelHeight();
+  // A short text (up to 15 characters) with its bottom-left corner at `at`, `size` times the
+  // base size (about 10 pixels high).
+  void label(const char* text, cv::Point2d at, cv::Scalar rgb, double size = 1.0);
+  // Height in pixels of label() text of that size, with its margin.
+  static int labelHeight(double size = 1.0);
   // Draws every shape into the frame (mapped writable).
   void render(GstVideoFrame* frame) const;
 
@@ -36,7 +37,7 @@ class Overlay {
   struct Shape {
     Kind kind;
     size_t first, count;  // its points in points_
-    float radius;
+    float radius;         // Circle: its radius; Label: its size
     cv::Scalar rgb;
     int thickness;        // cv::FILLED fills
     std::array<char, 16> text;

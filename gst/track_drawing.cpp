@@ -43,13 +43,15 @@ void drawTrack(Overlay& o, const Track& t, unsigned draw, cv::Size frame) {
   const cv::Scalar colour = e.lost ? kLost : kOnTarget;
   if (draw & kDrawBox) o.rect(e.box, colour, 2);
   if (draw & kDrawIds) {
-    // Above the box's top-left corner, or just inside it when the box touches the top.
+    // Above the box's top-left corner, or just inside it when the box touches the top; as
+    // large on a 4K frame as on a 480-line one.
     char text[16];
     std::snprintf(text, sizeof text, "%u", t.id);
-    const double h = Overlay::labelHeight();
+    const double size = std::max(1.0, frame.height / 480.0);
+    const double h = Overlay::labelHeight(size);
     const double x = std::clamp(e.box.x, 0.0, std::max(0.0, frame.width - 2 * h));
     const double y = e.box.y >= h ? e.box.y - 3 : std::min(e.box.y + h, double(frame.height));
-    o.label(text, cv::Point2d(x + 1, y), colour);
+    o.label(text, cv::Point2d(x + 1, y), colour, size);
   }
   if (draw & kDrawCentroid) o.circle(e.centre, 3.f, cv::Scalar(255, 255, 0), cv::FILLED);
 }

@@ -49,7 +49,9 @@ std::vector<Case> cases() {
 
 GstVideoInfo infoFor(const Case& c) {
   GstVideoInfo info = makeInfo(c.format, c.width, c.height, true);
-  if (c.colorimetry) EXPECT_TRUE(gst_video_colorimetry_from_string(&info.colorimetry, c.colorimetry));
+  if (c.colorimetry) {
+    EXPECT_TRUE(gst_video_colorimetry_from_string(&info.colorimetry, c.colorimetry));
+  }
   return info;
 }
 
