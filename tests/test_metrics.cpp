@@ -69,3 +69,55 @@ TEST(Dataset, GroundTruthFormats) {
   EXPECT_NEAR(t[3].x, 291.83, 1e-9);
   EXPECT_FALSE(parseGroundTruth("", &t));
 }
+
+TEST(Metrics, RocAucCountsOrderedPairsAndHalfTies) {
+  EXPECT_DOUBLE_EQ(rocAuc({0.9, 0.8}, {0.1, 0.2}), 1.0);
+  EXPECT_DOUBLE_EQ(rocAuc({0.1, 0.2}, {0.9, 0.8}), 0.0);
+  EXPECT_DOUBLE_EQ(rocAuc({0.5}, {0.5}), 0.5);
+  // Pairs (0.9 > 0.5, 0.9 > 0.1, 0.5 = 0.5, 0.5 > 0.1): (3 + 0.5) / 4.
+  EXPECT_DOUBLE_EQ(rocAuc({0.9, 0.5}, {0.5, 0.1}), 3.5 / 4.0);
+  EXPECT_TRUE(std::isnan(rocAuc({}, {0.3})));
+}
+
+// Frames on target (IoU >= 0.5), off target (IoU < 0.1, or no target) and in between, with
+// the tracker's own lost flag and confidence.
+TEST(Metrics, TrustInLostAndConfidence) {
+  const double nan = std::nan("");
+  const cv::Rect2d t(0, 0, 10, 10);
+  std::vector<cv::Rect2d> truth = {t, t, t, t, t, t, {nan, nan, nan, nan}};
+  auto report = [](cv::Rect2d box, bool lost, double confidence) {
+    Report r;
+    r.box = box;
+    r.centre = (box.tl() + box.br()) * 0.5;
+    r.reported = true;
+    r.lost = lost;
+    r.confidence = confidence;
+    return r;
+  };
+  const std::vector<Report> reports = {
+      report(t, false, 1.0),
+      report(t, false, 0.9),                  // on, not flagged
+      report(t, true, 0.6),                   // on, flagged: a false alarm
+      report({3, 0, 10, 10}, false, 0.5),     // IoU 7/13: on
+      report({6, 0, 10, 10}, true, 0.4),      // IoU 4/16: in between, counts for neither
+      report({50, 50, 10, 10}, true, 0.2),    // off, flagged
+      report({50, 50, 10, 10}, false, 0.7)};  // target absent: off, missed
+  const FrameScores f = scoreFrames(truth, reports);
+  EXPECT_EQ(f.trust.on, 3);
+  EXPECT_EQ(f.trust.off, 2);
+  EXPECT_EQ(f.trust.on_flagged, 1);
+  EXPECT_EQ(f.trust.off_flagged, 1);
+  const TrustScore s = summariseTrust(f.trust);
+  EXPECT_DOUBLE_EQ(s.lost_precision, 0.5);
+  EXPECT_DOUBLE_EQ(s.lost_recall, 0.5);
+  EXPECT_DOUBLE_EQ(s.lost_f1, 0.5);
+  EXPECT_DOUBLE_EQ(s.on_flagged, 1.0 / 3.0);
+  // On: 0.9, 0.6, 0.5; off: 0.2, 0.7. Above: 0.9 twice, 0.6 and 0.5 over 0.2 only: 4 of 6.
+  EXPECT_DOUBLE_EQ(s.confidence_auc, 4.0 / 6.0);
+  EXPECT_EQ(f.confidence.size(), f.iou.size());
+  TrustFrames pooled;
+  pooled.pool(f.trust);
+  pooled.pool(f.trust);
+  EXPECT_EQ(pooled.off_flagged, 2);
+  EXPECT_EQ(pooled.confidence_on.size(), 6u);
+}

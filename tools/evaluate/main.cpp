@@ -3,6 +3,7 @@
 #include <gst/gst.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -39,10 +40,29 @@ bool readExperiments(const char* path, std::vector<Config>* out) {
   return true;
 }
 
+// NaN (no value) is written as null.
 void jsonArray(FILE* f, const char* name, const std::vector<double>& v) {
   fprintf(f, "\"%s\": [", name);
-  for (size_t i = 0; i < v.size(); ++i) fprintf(f, "%s%.4g", i ? "," : "", v[i]);
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (std::isnan(v[i])) fprintf(f, "%snull", i ? "," : "");
+    else fprintf(f, "%s%.4g", i ? "," : "", v[i]);
+  }
   fprintf(f, "]");
+}
+
+std::string jsonNumber(double v) {
+  if (std::isnan(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4f", v);
+  return buf;
+}
+
+// The trust row of a tracker: how its own lost flag and confidence hold against the truth.
+void printTrust(const std::string& seq, const std::string& label, const TrustFrames& f) {
+  const TrustScore t = summariseTrust(f);
+  printf("%-16s %-34.34s %6d %6d %9.3f %9.3f %7.3f %9.3f %8.3f\n", seq.c_str(), label.c_str(),
+         f.on, f.off, t.lost_precision, t.lost_recall, t.lost_f1, t.on_flagged,
+         t.confidence_auc);
 }
 
 std::string jsonString(const std::string& s) {
@@ -196,6 +216,17 @@ int main(int argc, char** argv) {
     printRow("MEAN", configs[c].label, m);
   }
 
+  // Frames pooled over every sequence (on target: IoU >= 0.5; off: IoU < 0.1 or absent).
+  printf("\ntrust in the tracker's own lost flag and confidence, frames pooled\n");
+  printf("%-16s %-34s %6s %6s %9s %9s %7s %9s %8s\n", "sequences", "tracker", "on", "off",
+         "lost_prec", "lost_rec", "lost_F1", "on_lost", "conf_AUC");
+  for (size_t c = 0; c < configs.size(); ++c) {
+    TrustFrames pooled;
+    for (const Result& r : results)
+      if (r.config == c) pooled.pool(r.frames.trust);
+    if (pooled.on + pooled.off) printTrust("POOLED", configs[c].label, pooled);
+  }
+
   if (json) {
     FILE* f = fopen(json, "w");
     if (!f) {
@@ -222,6 +253,19 @@ int main(int argc, char** argv) {
               "\"ms_per_frame\": %.4f, ", i ? ",\n" : "", r.sequence, r.config, s.frames, s.auc,
               s.precision20, s.mean_iou, s.mean_error, s.median_eps_s, s.median_eps_a,
               s.lost_fraction, s.ms_per_frame);
+      const TrustScore t = summariseTrust(r.frames.trust);
+      fprintf(f, "\"trust\": {\"on\": %d, \"off\": %d, \"on_flagged\": %d, \"off_flagged\": %d, "
+              "\"lost_precision\": %.4f, \"lost_recall\": %.4f, \"lost_f1\": %.4f, "
+              "\"on_flagged_share\": %.4f, \"confidence_auc\": %s}, ", r.frames.trust.on,
+              r.frames.trust.off, r.frames.trust.on_flagged, r.frames.trust.off_flagged,
+              t.lost_precision, t.lost_recall, t.lost_f1, t.on_flagged,
+              jsonNumber(t.confidence_auc).c_str());
+      jsonArray(f, "confidence_on", r.frames.trust.confidence_on);
+      fprintf(f, ", ");
+      jsonArray(f, "confidence_off", r.frames.trust.confidence_off);
+      fprintf(f, ", ");
+      jsonArray(f, "confidence", r.frames.confidence);
+      fprintf(f, ", ");
       jsonArray(f, "costs", r.costs);
       fprintf(f, ", ");
       jsonArray(f, "iou", r.frames.iou);

@@ -2,6 +2,7 @@
 // sequence (success AUC, precision at 20 px, medians, fraction lost).
 #pragma once
 
+#include <limits>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -31,11 +32,36 @@ struct Report {
   double size = 0.0;    // for epsilon(A); the box's enclosing radius when there are no particles
   bool reported = false;
   bool lost = false;
+  double confidence = std::numeric_limits<double>::quiet_NaN();  // NaN: the tracker gives none
 };
+
+// How far a tracker's own `lost` flag and `confidence` can be trusted. A frame is on target
+// at IoU >= 0.5, off target at IoU < 0.1 or where the target is absent; frames in between
+// count for neither. A frame without a report counts as flagged lost.
+struct TrustFrames {
+  int on = 0, off = 0;                  // frames on and off target
+  int on_flagged = 0, off_flagged = 0;  // of those, the ones flagged lost
+  std::vector<double> confidence_on, confidence_off;  // where the tracker gave a confidence
+  void pool(const TrustFrames& other);
+};
+
+struct TrustScore {
+  double lost_precision = 0, lost_recall = 0, lost_f1 = 0;  // of `lost` against off target
+  double on_flagged = 0;                                    // share of on-target frames flagged
+  double confidence_auc = std::numeric_limits<double>::quiet_NaN();  // ROC AUC, on vs off
+};
+TrustScore summariseTrust(const TrustFrames& frames);
+
+// Area under the ROC curve of a score separating `positives` from `negatives`: the
+// probability that a positive scores above a negative (ties count half). NaN if either is
+// empty.
+double rocAuc(const std::vector<double>& positives, const std::vector<double>& negatives);
 
 struct FrameScores {
   std::vector<double> iou, error, eps_s, eps_a;
+  std::vector<double> confidence;  // with `iou`: the confidence reported (NaN: none)
   int lost = 0;  // frames reported lost or not reported at all
+  TrustFrames trust;
 };
 
 struct SequenceScore {

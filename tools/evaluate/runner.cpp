@@ -65,6 +65,7 @@ Report reportOf(GstBuffer* buf) {
     gst_structure_get_double(s, "centre-x", &r.centre.x);
     gst_structure_get_double(s, "centre-y", &r.centre.y);
     gst_structure_get_boolean(s, "lost", &lost);
+    gst_structure_get_double(s, "confidence", &r.confidence);
     r.lost = lost;
   }
   r.size = enclosingRadius(r.box);
@@ -170,6 +171,7 @@ Run runCamShift(const Sequence& seq, bool gray) {
       r.box = e.box;
       r.centre = e.centre;
       r.lost = e.lost;
+      r.confidence = e.confidence;
     }
     busy_us += double(g_get_monotonic_time() - start);
     r.size = enclosingRadius(r.box);
