@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Writes docs/RESULTS.md and its plots from the JSON of swarmtrack-evaluate.
 
-Usage: tools/report.py RESULTS.json [OUT_DIR=docs [ROBUSTNESS.json]]. Every number in the report
+Usage: tools/report.py RESULTS.json [OUT_DIR=docs [ROBUSTNESS.json [GRAY.json [STARTS10.json
+[TRUST.json]]]]]. Every number in the report
 comes from the JSON files (the second one from `--starts 3`), so `scripts/report` (evaluation +
 this) reproduces all of it.
 """
@@ -291,6 +292,85 @@ def issue16(w, runs):
     w("")
 
 
+def roc_auc(pos, neg):
+    """P(a positive scores above a negative), ties counted half (Mann-Whitney)."""
+    if not pos or not neg:
+        return float("nan")
+    values = sorted([(v, True) for v in pos] + [(v, False) for v in neg], key=lambda t: t[0])
+    rank_sum, i = 0.0, 0
+    while i < len(values):
+        j = i
+        while j < len(values) and values[j][0] == values[i][0]:
+            j += 1
+        rank_sum += (i + 1 + j) / 2 * sum(1 for k in range(i, j) if values[k][1])
+        i = j
+    return (rank_sum - len(pos) * (len(pos) + 1) / 2) / (len(pos) * len(neg))
+
+
+def trust_scores(t, on_conf, off_conf):
+    """Lost precision, recall, F1, on-target share flagged, confidence AUC (NaN: undefined)."""
+    nan = float("nan")
+    flagged = t["on_flagged"] + t["off_flagged"]
+    p = t["off_flagged"] / flagged if flagged else nan
+    rec = t["off_flagged"] / t["off"] if t["off"] else nan
+    f1 = 2 * p * rec / (p + rec) if flagged and t["off"] and p + rec else (0.0 if t["off"] else nan)
+    on_lost = t["on_flagged"] / t["on"] if t["on"] else nan
+    return p, rec, f1, on_lost, roc_auc(on_conf, off_conf)
+
+
+def num(v, form="{:.2f}"):
+    return "–" if v != v else form.format(v)
+
+
+def trust(w, path, plots):
+    """Issue 17: each element's own lost flag and confidence against the truth."""
+    r = json.load(open(path))
+    w("## Can an application trust `lost` and `confidence`? (issue 17)\n")
+    w("Each element at its defaults, one-pass. A frame is *on target* at IoU ≥ 0.5 and *off "
+      "target* at IoU < 0.1 or where the target is absent; frames in between count for "
+      "neither. `lost` precision: the share of frames flagged lost that are off target; recall: "
+      "the share of off-target frames flagged lost; *on, lost*: the share of on-target frames "
+      "flagged lost (false alarms). Confidence AUC: the probability that an on-target frame's "
+      "confidence is above an off-target frame's (ROC AUC). Issue 17's targets: F1 ≥ 0.8, "
+      "on, lost ≤ 5%, AUC ≥ 0.95, with frames pooled over the sequences.\n")
+    w("| tracker | sequence | on | off | lost precision | lost recall | lost F1 | on, lost | confidence AUC |")
+    w("|---|---|---|---|---|---|---|---|---|")
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for c, cfg in enumerate(r["configs"]):
+        xs = [(r["sequences"][x["sequence"]]["name"], x) for x in r["results"] if x["config"] == c]
+        pooled = {"on": 0, "off": 0, "on_flagged": 0, "off_flagged": 0}
+        on_all, off_all, pairs = [], [], []
+        for name, x in xs:
+            t = x["trust"]
+            for k in pooled:
+                pooled[k] += t[k]
+            on_all += x["confidence_on"]
+            off_all += x["confidence_off"]
+            pairs += [(cf, iou) for cf, iou in zip(x["confidence"], x["iou"]) if cf is not None]
+            p, rec, f1, on_lost, auc = trust_scores(t, x["confidence_on"], x["confidence_off"])
+            w(f"| {cfg['label']} | {name} | {t['on']} | {t['off']} | {num(p)} | {num(rec)} | "
+              f"{num(f1)} | {num(on_lost, '{:.1%}')} | {num(auc, '{:.3f}')} |")
+        p, rec, f1, on_lost, auc = trust_scores(pooled, on_all, off_all)
+        w(f"| **{cfg['label']}** | **pooled** | {pooled['on']} | {pooled['off']} | {num(p)} | "
+          f"{num(rec)} | **{num(f1)}** | **{num(on_lost, '{:.1%}')}** | **{num(auc, '{:.3f}')}** |")
+        bins = [[] for _ in range(10)]
+        for cf, iou in pairs:
+            bins[min(9, max(0, int(cf * 10)))].append(iou)
+        centres = [(b + 0.5) / 10 for b in range(10) if bins[b]]
+        ax.plot(centres, [mean(v) for v in bins if v], marker="o", label=cfg["label"])
+    w("")
+    ax.plot([0, 1], [0, 1], color="grey", linestyle=":", label="confidence = IoU")
+    ax.set_xlabel("reported confidence (bins of 0.1)")
+    ax.set_ylabel("mean IoU with the truth")
+    ax.set_xlim(0, 1), ax.set_ylim(0, 1), ax.legend(), ax.grid(alpha=0.3)
+    ax.set_title("Reliability: overlap against confidence")
+    fig.tight_layout()
+    fig.savefig(os.path.join(plots, "reliability.png"), dpi=90)
+    plt.close(fig)
+    w("![reliability](results/reliability.png)\n")
+    w("A confidence that means overlap follows the dotted line.\n")
+
+
 def main():
     path = sys.argv[1]
     out = sys.argv[2] if len(sys.argv) > 2 else "docs"
@@ -380,6 +460,8 @@ def main():
     issue16(w, [("one-pass", path if "ragdolltrack (default)" in [x["label"] for x in rows] else None),
                 ("gray, one-pass", sys.argv[4] if len(sys.argv) > 4 else None),
                 ("10 starts", sys.argv[5] if len(sys.argv) > 5 else None)])
+    if len(sys.argv) > 6 and os.path.exists(sys.argv[6]):
+        trust(w, sys.argv[6], plots)
     # The ledger of kept changes: measured when each was made, with more starts than a report
     # run has time for, so it is kept by hand beside the experiment lists.
     changes = os.path.join(os.path.dirname(os.path.abspath(__file__)), "experiments", "changes.md")
