@@ -101,12 +101,18 @@ void stepTrack(Track& t, const cv::Mat& bgr, std::string* fatal) {
   t.failure.clear();
   try {
     if (t.need_init) {
-      t.tracker->init(bgr, t.box);
-      t.need_init = false;
+      // Nothing to follow in the box it was given (a black or fading-in picture): report the
+      // box as lost, with no confidence, and try again on the next frame rather than drift.
+      t.waiting = !t.started && isFeatureless(bgr, t.box);
       t.estimate = Estimate();
       t.estimate.box = t.box;
       t.estimate.centre = (t.box.tl() + t.box.br()) * 0.5;
-      t.estimate.confidence = 1.0;
+      t.estimate.confidence = t.waiting ? 0.0 : 1.0;
+      t.estimate.lost = t.waiting;
+      if (t.waiting) return;
+      t.tracker->init(bgr, t.box);
+      t.need_init = false;
+      t.started = true;
     } else {
       t.estimate = t.tracker->update(bgr);
     }
@@ -164,12 +170,20 @@ void publishFrame(GstSwarmtrackBase* self, GstBuffer* buf, GstVideoFrame* frame)
   if (frame) st.overlay.render(frame);
 }
 
-// The per-frame messages (post-messages), and lost and found; with no lock held.
+// The per-frame messages (post-messages), lost and found, and a warning for a box with
+// nothing to track; with no lock held.
 void postMessages(GstSwarmtrackBase* self, GstBuffer* buf) {
   State& st = priv(self)->state;
   const char* name = elementName(self);
-  for (const Track& t : st.tracks.tracks()) {
+  for (Track& t : st.tracks.tracks()) {
     if (!t.failure.empty()) continue;
+    if (t.waiting && !t.warned_waiting) {
+      t.warned_waiting = true;
+      GST_ELEMENT_WARNING(self, STREAM, FAILED,
+          ("There is nothing to track in the target box %s: it is flat (black or uniform). "
+           "Track %u waits, reported lost, until the picture there has some texture.",
+           boxToString(t.box).c_str(), t.id), (NULL));
+    }
     if (st.post_messages) postTrack(GST_BASE_TRANSFORM(self), buf, name, t, nullptr);
     if (t.lost_changed) {
       GST_INFO_OBJECT(self, "track %u %s", t.id, t.lost ? "lost" : "found again");

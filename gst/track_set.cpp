@@ -25,12 +25,23 @@ double overlap(const cv::Rect2d& a, const cv::Rect2d& b) {
   return inter > 0 ? inter / (a.area() + b.area() - inter) : 0.0;
 }
 
-void Track::rearm(const cv::Rect2d& from) {
+bool isFeatureless(const cv::Mat& bgr, const cv::Rect2d& box) {
+  constexpr double kFlat = 3.0;  // standard deviation in levels; sensor noise on a flat wall
+  const cv::Rect r = cv::Rect(box) & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (r.empty()) return true;
+  cv::Scalar mean, sd;
+  cv::meanStdDev(bgr(r), mean, sd);
+  return sd[0] <= kFlat && sd[1] <= kFlat && sd[2] <= kFlat;
+}
+
+void Track::rearm(const cv::Rect2d& from, bool fresh) {
   tracker.reset();
   box = from;
   need_init = true;
   lost = false;
   lost_for = 0;
+  waiting = false;
+  if (fresh) started = false;
   trail.clear();
 }
 
@@ -80,7 +91,7 @@ void TrackSet::restart() {
 }
 
 void TrackSet::rearm(bool from_start) {
-  for (Track& t : tracks_) t.rearm(from_start ? t.target_box : t.box);
+  for (Track& t : tracks_) t.rearm(from_start ? t.target_box : t.box, from_start);
 }
 
 void TrackSet::rescale(cv::Size from, cv::Size to) {
@@ -108,7 +119,7 @@ void TrackSet::associate(const std::vector<Detection>& detections, Correction co
     }
     if (best) {
       if (correction == Correction::Always || (correction == Correction::WhenLost && best->lost)) {
-        best->rearm(d.box);
+        best->rearm(d.box, true);
         best->parent_id = d.id;
       }
       continue;

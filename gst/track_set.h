@@ -67,9 +67,14 @@ struct Track {
   std::vector<ParticleSample> particles;
   std::vector<LinkSample> links;
   std::string failure;        // what the core said when it failed on this frame
+  bool started = false;       // its core has been initialised from the box it was given
+  bool waiting = false;       // that box is featureless: it waits for something to track
+  bool warned_waiting = false;
 
-  // Starts again on the next frame from `from`.
-  void rearm(const cv::Rect2d& from);
+  // Starts again on the next frame from `from`: as a new track from a box it was given
+  // (`fresh`: the user's or a detection's), or going on from where it is (a new picture size,
+  // a flush, new settings).
+  void rearm(const cv::Rect2d& from, bool fresh = false);
   // Takes the core tracker's estimate of this frame.
   void record(const Estimate& e);
 };
@@ -118,5 +123,9 @@ class TrackSet {
 
 // Intersection over union of two boxes (0 when they do not meet).
 double overlap(const cv::Rect2d& a, const cv::Rect2d& b);
+
+// Whether `box` of the 8-bit BGR frame holds nothing a tracker could follow: every channel
+// flat to within a few levels (a black, uniform or fading-in picture).
+bool isFeatureless(const cv::Mat& bgr, const cv::Rect2d& box);
 
 }  // namespace swarmtrack

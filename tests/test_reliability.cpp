@@ -115,7 +115,11 @@ class Reliability : public ::testing::TestWithParam<const char*> {
       EXPECT_EQ(pm->estimate.confidence, conf) << "the same estimate in both metas";
       EXPECT_EQ(pm->estimate.centre_x, roiParam(roi, "centre-x"));
       EXPECT_EQ(bool(pm->estimate.lost), bool(roiParam(roi, "lost")));
-      EXPECT_GT(pm->n_particles, 0u);
+      // No particles only while a track waits on a featureless box: lost, with no confidence.
+      if (pm->n_particles == 0) {
+        EXPECT_TRUE(pm->estimate.lost) << "a tracked box without particles";
+        EXPECT_EQ(conf, 0.0);
+      }
       for (guint i = 0; i < pm->n_particles; ++i) {
         const auto& p = pm->particles[i];
         EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.weight) &&

@@ -1,6 +1,7 @@
 // The plugin's plain C++ parts, without a harness: the set of tracks, the user's target
 // requests and their ids, the mouse selection, and the roi syntax's refusals.
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "mouse_selection.h"
 #include "roi_parse.h"
@@ -175,4 +176,20 @@ TEST(RoiParse, RefusalsSayWhatIsWrong) {
   std::vector<cv::Rect2d> boxes;
   ASSERT_TRUE(parseRois(" 1, 2 ,3,4 ; 5,6,7.5,8", &boxes));
   EXPECT_EQ(boxes[1], cv::Rect2d(5, 6, 7.5, 8));
+}
+
+TEST(TrackSet, FeaturelessBoxesAndFreshStarts) {
+  cv::Mat bgr(100, 100, CV_8UC3, cv::Scalar(40, 40, 40));
+  EXPECT_TRUE(isFeatureless(bgr, {10, 10, 30, 30})) << "uniform";
+  cv::randn(bgr, cv::Scalar::all(128), cv::Scalar::all(1.5));
+  EXPECT_TRUE(isFeatureless(bgr, {10, 10, 30, 30})) << "sensor noise on a flat wall";
+  cv::rectangle(bgr, cv::Rect(20, 20, 10, 10), cv::Scalar(200, 30, 30), cv::FILLED);
+  EXPECT_FALSE(isFeatureless(bgr, {10, 10, 30, 30})) << "an object in the box";
+  EXPECT_TRUE(isFeatureless(bgr, {500, 500, 10, 10})) << "no pixel of the frame";
+  Track t;
+  t.started = true;
+  t.rearm({0, 0, 5, 5});
+  EXPECT_TRUE(t.started) << "going on from where it is";
+  t.rearm({0, 0, 5, 5}, true);
+  EXPECT_FALSE(t.started) << "a box given anew";
 }
