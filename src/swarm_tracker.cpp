@@ -260,27 +260,40 @@ void SwarmTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   confidence_.reset();
 }
 
+// One frame of chapter 4, as box2d-lite's World::Step: every step below is a named method.
 Estimate SwarmTracker::update(const cv::Mat& frame) {
   CV_Assert(initialised_ && frame.size() == frame_size_ && frame.type() == CV_8UC3);
-  computeMaps(frame);
+  computeMaps(frame);                 // 4.3: scents and intensities around the swarm
   const bool pheromones = params_.intensity & kIntensityPheromone;
-  if (pheromones) pheromones_.tick();
-  const int n = params_.window;
-  const int levels = std::clamp(params_.pyramid_levels, 0, 4);
+  if (pheromones) pheromones_.tick();  // 4.6: evaporation
+  huntAll();                          // rule 1 (4.3, 4.4): hunt vectors and this frame's comfort
+  const SwarmSums sums = flockSums();  // rules 2-4: the comfort-weighted sums, the separations
+  for (size_t i = 0; i < swarm_.size(); ++i) {
+    Particle& p = swarm_[i];
+    const double speed = move(p, steer(p, i, sums));  // eq. 4.8, then the step
+    if (params_.tiredness) tire(p, speed);
+    if (pheromones) deposit(p);
+  }
+  return estimate();                  // 4.1, 4.2
+}
 
-  // Rule 1 first for every particle: it also gives this frame's comfort, which weighs the
-  // flocking rules of everyone else.
+// Rule 1 first for every particle: it also gives this frame's comfort, which weighs the
+// flocking rules of everyone else. Lower comfort searches a coarser, wider window (4.7.3).
+void SwarmTracker::huntAll() {
+  const int levels = std::clamp(params_.pyramid_levels, 0, 4);
   hunt_vectors_.resize(swarm_.size());
   for (size_t i = 0; i < swarm_.size(); ++i) {
     Particle& p = swarm_[i];
-    // Lower comfort searches a coarser, wider window (4.7.3).
     const int level = std::min(levels, int((1.0 - std::min(1.0, p.comfort)) * (levels + 1)));
-    const int stride = 1 << level;
-    const HuntResult h = huntAt(p, stride, true);
+    const HuntResult h = huntAt(p, 1 << level, true);
     hunt_vectors_[i] = h.vector;
     p.comfort = h.comfort;
   }
+}
 
+// The sums every particle's cohesion and alignment derive from, and every separation vector
+// (one sweep for the whole swarm).
+SwarmSums SwarmTracker::flockSums() {
   SwarmSums sums;
   positions_.resize(swarm_.size());
   for (size_t i = 0; i < swarm_.size(); ++i) {
@@ -291,37 +304,51 @@ Estimate SwarmTracker::update(const cv::Mat& frame) {
     sums.weight += c;
     positions_[i] = p.x;
   }
-  sweep_.compute(positions_, n, separations_);
+  sweep_.compute(positions_, params_.window, separations_);
+  return sums;
+}
 
-  std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
-  const double max_speed = double(n) * (1 << levels);
-  for (size_t i = 0; i < swarm_.size(); ++i) {
-    Particle& p = swarm_[i];
-    double w[kRules] = {params_.hunt, params_.cohesion, params_.alignment, params_.separation};
-    if (params_.weighting == Weighting::NoiseWave)
-      for (int k = 0; k < kRules; ++k) w[k] *= 2.0 * p.waves[k].next(rng_);  // mean w_k
-    const double c = leadership(p);
-    Vec2 v = params_.momentum * p.v + w[0] * hunt_vectors_[i] +
-             w[1] * cohesion(p.x, p.v, c, sums) + w[2] * alignment(p.x, p.v, c, sums) +
-             w[3] * separations_[i];
-    if (params_.exploration > 0.0) {
-      const double a = angle(rng_);
-      v += params_.exploration * (1.0 - std::min(1.0, p.comfort)) * (n * 0.5) *
-           Vec2(std::cos(a), std::sin(a));
-    }
-    // A particle cannot move further than it can see.
-    const double speed = v.norm();
-    if (speed > max_speed) v *= max_speed / speed;
-    p.v = v;
-    p.x += v;
-    clampToFrame(p.x, frame_size_.width, frame_size_.height);
-    if (params_.tiredness)
-      p.tiredness = speed > n * kTiringJump ? std::min(1.0, p.tiredness + kTiring)
-                                            : std::max(0.0, p.tiredness - kRecovery);
-    if (pheromones) pheromones_.deposit(int(std::lround(p.x.x())), int(std::lround(p.x.y())),
-                                        std::min(1.0, p.comfort));
+// Equation 4.8: momentum plus the weighted rules (static weights, or noise waves with the set
+// weights as means), and a random step for particles without comfort (exploration).
+Vec2 SwarmTracker::steer(Particle& p, size_t i, const SwarmSums& sums) {
+  double w[kRules] = {params_.hunt, params_.cohesion, params_.alignment, params_.separation};
+  if (params_.weighting == Weighting::NoiseWave)
+    for (int k = 0; k < kRules; ++k) w[k] *= 2.0 * p.waves[k].next(rng_);  // mean w_k
+  const double c = leadership(p);
+  Vec2 v = params_.momentum * p.v + w[0] * hunt_vectors_[i] + w[1] * cohesion(p.x, p.v, c, sums) +
+           w[2] * alignment(p.x, p.v, c, sums) + w[3] * separations_[i];
+  if (params_.exploration > 0.0) {
+    std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
+    const double a = angle(rng_);
+    v += params_.exploration * (1.0 - std::min(1.0, p.comfort)) * (params_.window * 0.5) *
+         Vec2(std::cos(a), std::sin(a));
   }
-  return estimate();
+  return v;
+}
+
+// The step: no further than the particle can see (its widest window), kept on the frame.
+// Returns the speed asked for.
+double SwarmTracker::move(Particle& p, Vec2 v) {
+  const int levels = std::clamp(params_.pyramid_levels, 0, 4);
+  const double max_speed = double(params_.window) * (1 << levels);
+  const double speed = v.norm();
+  if (speed > max_speed) v *= max_speed / speed;
+  p.v = v;
+  p.x += v;
+  clampToFrame(p.x, frame_size_.width, frame_size_.height);
+  return speed;
+}
+
+// Long jumps tire a particle; it leads less until it recovers.
+void SwarmTracker::tire(Particle& p, double speed) const {
+  p.tiredness = speed > params_.window * kTiringJump ? std::min(1.0, p.tiredness + kTiring)
+                                                     : std::max(0.0, p.tiredness - kRecovery);
+}
+
+// A comfortable particle marks where it is (4.6).
+void SwarmTracker::deposit(const Particle& p) {
+  pheromones_.deposit(int(std::lround(p.x.x())), int(std::lround(p.x.y())),
+                      std::min(1.0, p.comfort));
 }
 
 Estimate SwarmTracker::estimate() {

@@ -124,7 +124,14 @@ class SwarmTracker : public Tracker {
   Scent scentAt(int x, int y) const;
   double leadership(const Particle& p) const;
   double interest(const Particle& p, int qx, int qy, int stride) const;
+  // The steps of update(), in order.
   void computeMaps(const cv::Mat& frame);
+  void huntAll();
+  SwarmSums flockSums();
+  Vec2 steer(Particle& p, size_t i, const SwarmSums& sums);
+  double move(Particle& p, Vec2 v);
+  void tire(Particle& p, double speed) const;
+  void deposit(const Particle& p);
   Estimate estimate();
 
   SwarmParams params_;
