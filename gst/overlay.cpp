@@ -69,6 +69,12 @@ int Overlay::labelHeight(double size) {
          2;
 }
 
+int Overlay::labelWidth(const char* text, double size) {
+  int baseline = 0;
+  const int thickness = std::max(1, int(std::lround(size)));
+  return cv::getTextSize(text, kFont, kFontScale * size, thickness, &baseline).width;
+}
+
 // `offsets[k]` is the channel that receives value k (R,G,B or Y/U/V), or -1; channels not named
 // (alpha, padding) are set to 255 so the drawing is opaque.
 void Overlay::renderPlane(cv::Mat plane, double scale, const int* offsets, bool yuv,

@@ -29,6 +29,8 @@ class Overlay {
   void label(const char* text, cv::Point2d at, cv::Scalar rgb, double size = 1.0);
   // Height in pixels of label() text of that size, with its margin.
   static int labelHeight(double size = 1.0);
+  // Width in pixels of `text` drawn by label() at that size.
+  static int labelWidth(const char* text, double size = 1.0);
   // Draws every shape into the frame (mapped writable).
   void render(GstVideoFrame* frame) const;
 

@@ -51,7 +51,11 @@ void drawTrack(Overlay& o, const Track& t, unsigned draw, cv::Size frame) {
     const double h = Overlay::labelHeight(size);
     const double x = std::clamp(e.box.x, 0.0, std::max(0.0, frame.width - 2 * h));
     const double y = e.box.y >= h ? e.box.y - 3 : std::min(e.box.y + h, double(frame.height));
-    o.label(text, cv::Point2d(x + 1, y), colour, size);
+    // On a dark plate, so that it reads on any background (green on green, too).
+    const double margin = std::max(1.0, size);
+    o.rect(cv::Rect2d(x, y - h + margin, Overlay::labelWidth(text, size) + 2 * margin, h),
+           cv::Scalar(0, 0, 0), cv::FILLED);
+    o.label(text, cv::Point2d(x + margin, y), colour, size);
   }
   if (draw & kDrawCentroid) o.circle(e.centre, 3.f, cv::Scalar(255, 255, 0), cv::FILLED);
 }

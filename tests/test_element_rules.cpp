@@ -158,14 +158,16 @@ TEST_P(Rules, TracksPropertyListsIdsAndBoxes) {
   EXPECT_EQ(tracks(), "1:10,20,30,40;2:200,100,20,20;3:50,50,10,10");
 }
 
-// draw=ids alone: what changes is the track ids' digits, just above each box.
+// draw=ids alone: what changes is each track's id, on a dark plate just above its box, in the
+// box's colour (green: not lost), with different digits for different ids.
 TEST_P(Rules, IdsAreWrittenBesideTheBoxes) {
   const cv::Rect a(60, 60, 40, 40), b(200, 150, 40, 40);
   set("draw", "ids");
   set("roi", "60,60,40,40;200,150,40,40");
   cv::Mat bgr(240, 320, CV_8UC3, cv::Scalar(90, 90, 90));
-  cv::rectangle(bgr, a, cv::Scalar(0, 0, 255), cv::FILLED);
-  cv::rectangle(bgr, b, cv::Scalar(255, 0, 0), cv::FILLED);
+  cv::RNG rng(7);  // textured targets (a flat box would wait, drawn as lost)
+  rng.fill(bgr(a), cv::RNG::UNIFORM, 0, 256);
+  rng.fill(bgr(b), cv::RNG::UNIFORM, 0, 256);
   GstBuffer* out = gst_harness_push_and_pull(h_, makeBuffer(bgr, info_, 0));
   const cv::Mat drawn = toBgr(out, info_);
   gst_buffer_unref(out);
@@ -174,12 +176,21 @@ TEST_P(Rules, IdsAreWrittenBesideTheBoxes) {
   cv::Mat any = changed.reshape(1, changed.rows * changed.cols);
   cv::reduce(any, any, 1, cv::REDUCE_MAX);
   any = any.reshape(1, changed.rows);
-  const cv::Rect label_a(a.x, a.y - 16, 20, 16), label_b(b.x, b.y - 16, 20, 16);
+  const cv::Rect label_a(a.x, a.y - 20, 24, 20), label_b(b.x, b.y - 20, 24, 20);
   const int in_a = cv::countNonZero(any(label_a)), in_b = cv::countNonZero(any(label_b));
   EXPECT_GT(in_a, 5) << "id 1 above the first box";
   EXPECT_GT(in_b, 5) << "id 2 above the second box";
   EXPECT_EQ(cv::countNonZero(any), in_a + in_b) << "nothing drawn elsewhere";
-  EXPECT_GT(cv::countNonZero(any(label_a) != any(label_b)), 5) << "different digits";
+  // The digits: green strokes on the dark plate.
+  std::vector<cv::Mat> channels;
+  cv::split(drawn, channels);
+  const cv::Mat text = (channels[1] > 150) & (channels[2] < 120);
+  const int digits_a = cv::countNonZero(text(label_a)), digits_b = cv::countNonZero(text(label_b));
+  EXPECT_GT(digits_a, 5);
+  EXPECT_GT(digits_b, 5);
+  EXPECT_GT(cv::countNonZero(text(label_a) != text(label_b)), 5) << "different digits";
+  const cv::Mat plate = (channels[0] < 30) & (channels[1] < 30) & (channels[2] < 30);
+  EXPECT_GT(cv::countNonZero(plate(label_a)), 20) << "a dark plate behind the digits";
 }
 
 TEST_P(Rules, RefusedSettingsWarnWhenTheElementJoinsAPipeline) {
