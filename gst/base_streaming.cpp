@@ -41,10 +41,14 @@ bool syncTracks(GstSwarmtrackBase* self, GstBuffer* buf, std::string* error) {
   st.lost_timeout = s.lost_timeout;
   try {
     for (Track& t : st.tracks.tracks()) {
-      if (!t.need_init && t.tracker && s.params_dirty &&
-          !klass->configure_tracker(self, t.tracker.get()))
-        t.need_init = true;  // rebuilt from where the target is now
-      if (t.need_init || !t.tracker) t.tracker.reset(klass->create_tracker(self));
+      // New settings: a running core takes them in place if it can; otherwise, and for a
+      // core not started yet, it is rebuilt (from where the target is now).
+      if (t.tracker && s.params_dirty &&
+          (t.need_init || !klass->configure_tracker(self, t.tracker.get()))) {
+        t.tracker.reset();
+        t.need_init = true;
+      }
+      if (!t.tracker) t.tracker.reset(klass->create_tracker(self));
       t.tracker->setLossThresholds(s.lost_threshold, s.found_threshold);
     }
   } catch (const std::exception& ex) {
@@ -101,9 +105,8 @@ void stepTrack(Track& t, const cv::Mat& bgr, std::string* fatal) {
   t.failure.clear();
   try {
     if (t.need_init) {
-      // Nothing to follow in the box it was given (a black or fading-in picture): report the
-      // box as lost, with no confidence, and try again on the next frame rather than drift.
-      t.waiting = !t.started && isFeatureless(bgr, t.box);
+      // A waiting track (see prepareFrame) reports its box as lost, with no confidence, and
+      // tries again on the next frame rather than drift.
       t.estimate = Estimate();
       t.estimate.box = t.box;
       t.estimate.centre = (t.box.tl() + t.box.br()) * 0.5;
@@ -125,10 +128,19 @@ void stepTrack(Track& t, const cv::Mat& bgr, std::string* fatal) {
   }
 }
 
-// One conversion for every track: the union of what they will read.
-void convertRegion(State& st, const GstVideoFrame* frame) {
+// One conversion for every track: the union of what they will read. A track about to start
+// from a box it was given looks at that box first: with nothing to follow there (a black or
+// fading-in picture) it waits, and the rest of the frame is not converted for it.
+void prepareFrame(State& st, const GstVideoFrame* frame) {
   cv::Rect region;
-  for (const Track& t : st.tracks.tracks()) region |= t.tracker->readRegion(st.size);
+  for (Track& t : st.tracks.tracks()) {
+    t.waiting = false;
+    if (t.need_init && !t.started) {
+      frameRegionToBgr(frame, cv::Rect(t.box), st.bgr, st.scratch);
+      t.waiting = isFeatureless(st.bgr, t.box);
+    }
+    if (!t.waiting) region |= t.tracker->readRegion(st.size);
+  }
   frameRegionToBgr(frame, region, st.bgr, st.scratch);
 }
 
@@ -231,7 +243,7 @@ GstFlowReturn transformIp(GstBaseTransform* trans, GstBuffer* buf) {
         ("Could not map a video frame: it was passed on without tracking."), (NULL));
     return GST_FLOW_OK;
   }
-  convertRegion(st, &frame);
+  prepareFrame(st, &frame);
   const std::string fatal = stepTracks(st);
   if (!fatal.empty()) {
     gst_video_frame_unmap(&frame);

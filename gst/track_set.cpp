@@ -41,7 +41,7 @@ void Track::rearm(const cv::Rect2d& from, bool fresh) {
   lost = false;
   lost_for = 0;
   waiting = false;
-  if (fresh) started = false;
+  if (fresh) started = warned_waiting = false;
   trail.clear();
 }
 

@@ -265,7 +265,8 @@ bool needsReinit(const ThrowingParams&, const ThrowingParams&) { return false; }
 // Starts fine, then throws on the first update.
 class ThrowingTracker : public Tracker {
  public:
-  explicit ThrowingTracker(const ThrowingParams& p) : p_(p) {}
+  explicit ThrowingTracker(const ThrowingParams& p) : p_(p) { ++built; }
+  static inline int built = 0;  // cores built so far
   void init(const cv::Mat&, const cv::Rect2d&) override {}
   Estimate update(const cv::Mat&) override {
     if (p_.opencv) CV_Error(cv::Error::StsInternal, "the core could not go on");
@@ -316,6 +317,22 @@ TEST_F(Throwing, AnExceptionBecomesAnElementError) {
       << err->message;
   g_error_free(err);
   gst_message_unref(m);
+}
+
+// While its box is flat the track waits: its core is built once, not once a frame, and it
+// neither starts nor steps (this core would throw).
+TEST_F(Throwing, AWaitingTrackBuildsItsCoreOnce) {
+  set("roi", "10,10,40,40");
+  const int before = ThrowingTracker::built;
+  const cv::Mat black(240, 320, CV_8UC3, cv::Scalar::all(0));
+  for (int t = 0; t < 10; ++t) {
+    GstFlowReturn flow = GST_FLOW_ERROR;
+    GstBuffer* in = makeBuffer(black, info_, GstClockTime(t) * GST_SECOND / 30);
+    flow = gst_harness_push(h_, in);
+    EXPECT_EQ(flow, GST_FLOW_OK) << t;
+    gst_buffer_unref(gst_harness_pull(h_));
+  }
+  EXPECT_EQ(ThrowingTracker::built - before, 1);
 }
 
 TEST_F(Throwing, AnOpenCvErrorEndsTheTrackAndBuffersFlow) {
