@@ -71,17 +71,6 @@ gst_swarmtrack_base_class_install_draw (GObjectClass * klass, guint prop_id, GTy
               GST_PARAM_MUTABLE_PLAYING)));
 }
 
-/* Says why a box given to a signal cannot be a target; empty when it can. */
-static std::string
-box_problem (gdouble x, gdouble y, gdouble w, gdouble h)
-{
-  if (!std::isfinite (x) || !std::isfinite (y) || !std::isfinite (w) || !std::isfinite (h))
-    return "its numbers must be finite";
-  if (w <= 0 || h <= 0)
-    return "its width and height must be positive";
-  return "";
-}
-
 static void
 warn_refused (GstSwarmtrackBase * self, const gchar * what, gdouble x, gdouble y, gdouble w,
     gdouble h, const std::string & why)
@@ -96,7 +85,7 @@ static void
 gst_swarmtrack_base_set_target (GstSwarmtrackBase * self, gdouble x, gdouble y, gdouble w,
     gdouble h)
 {
-  const std::string why = box_problem (x, y, w, h);
+  const std::string why = boxProblem (x, y, w, h);
   if (!why.empty ())
     return warn_refused (self, "set-target", x, y, w, h, why);
   TRACKER_OBJECT_LOCK (self);
@@ -109,7 +98,7 @@ static guint
 gst_swarmtrack_base_add_target (GstSwarmtrackBase * self, gdouble x, gdouble y, gdouble w,
     gdouble h)
 {
-  const std::string why = box_problem (x, y, w, h);
+  const std::string why = boxProblem (x, y, w, h);
   if (!why.empty ()) {
     warn_refused (self, "add-target", x, y, w, h, why);
     return 0;

@@ -14,6 +14,21 @@ bool fail(std::string* why, std::string text) {
 
 }  // namespace
 
+std::string boxProblem(double x, double y, double w, double h) {
+  static const char* const names[] = {"x", "y", "width", "height"};
+  const double v[4] = {x, y, w, h};
+  for (int i = 0; i < 4; ++i)
+    if (!std::isfinite(v[i]) || std::fabs(v[i]) >= 1e7) {
+      gchar buf[G_ASCII_DTOSTR_BUF_SIZE];
+      return std::string(names[i]) + " " + g_ascii_formatd(buf, sizeof buf, "%g", v[i]) +
+             " is not a finite pixel position";
+    }
+  if (w <= 0.0 && h <= 0.0) return "its width and height are not positive";
+  if (w <= 0.0) return "its width is not positive";
+  if (h <= 0.0) return "its height is not positive";
+  return "";
+}
+
 bool parseRoi(const char* text, cv::Rect2d* box, std::string* why) {
   if (!text) return fail(why, "no box");
   gchar** parts = g_strsplit(text, ",", -1);
@@ -30,13 +45,8 @@ bool parseRoi(const char* text, cv::Rect2d* box, std::string* why) {
       v[i] = g_ascii_strtod(field, &end);
       if (end == field || *end != '\0')
         problem = std::string(names[i]) + " \"" + field + "\" is not a number";
-      else if (!std::isfinite(v[i]) || std::fabs(v[i]) >= 1e7)
-        problem = std::string(names[i]) + " \"" + field + "\" is not a finite pixel position";
     }
-    if (problem.empty() && (v[2] <= 0.0 || v[3] <= 0.0))
-      problem = v[2] <= 0.0 && v[3] <= 0.0 ? "its width and height are not positive"
-                : v[2] <= 0.0              ? "its width is not positive"
-                                           : "its height is not positive";
+    if (problem.empty()) problem = boxProblem(v[0], v[1], v[2], v[3]);
   }
   g_strfreev(parts);
   if (!problem.empty()) return fail(why, problem);

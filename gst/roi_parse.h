@@ -7,6 +7,10 @@
 
 namespace swarmtrack {
 
+// What keeps a box from being a target (a coordinate not finite or beyond 1e7 pixels, a
+// width or height not positive), or "" when it can be one.
+std::string boxProblem(double x, double y, double w, double h);
+
 // Reads "x,y,w,h" (numbers, optional spaces, locale-independent) with w, h > 0.
 // Returns false, leaving *box untouched, on anything else; `why` then says what is wrong.
 bool parseRoi(const char* text, cv::Rect2d* box, std::string* why = nullptr);

@@ -220,7 +220,7 @@ TEST_P(Rules, RefusedAddTargetWarns) {
   EXPECT_EQ(id, 0u);
   std::string text;
   ASSERT_TRUE(popWarning(&text));
-  EXPECT_NE(text.find("width and height must be positive"), std::string::npos) << text;
+  EXPECT_NE(text.find("its width is not positive"), std::string::npos) << text;
   g_signal_emit_by_name(h_->element, "add-target", 10.0, 10.0, 10.0, 10.0, &id);
   EXPECT_EQ(id, 1u);
   g_signal_emit_by_name(h_->element, "add-target", 30.0, 10.0, 10.0, 10.0, &id);

@@ -160,7 +160,8 @@ TEST(MouseSelection, ADragIsABoxAndAClickIsNot) {
 TEST(RoiParse, RefusalsSayWhatIsWrong) {
   const std::pair<const char*, const char*> cases[] = {
       {"abc", "it has 1 value, not 4"},
-      {"NaN,1,2,3", "x \"NaN\" is not a finite pixel position"},
+      {"NaN,1,2,3", "x nan is not a finite pixel position"},
+      {"1,2,3e7,4", "width 3e+07 is not a finite pixel position"},
       {"10,10,20", "it has 3 values, not 4"},
       {"10,10,0,0", "its width and height are not positive"},
       {"10,10,5,-1", "its height is not positive"},
