@@ -232,39 +232,36 @@ TEST_F(Pipelines, RenderFileRuns) {
   EXPECT_NEAR(left.y, 40, 2);
 }
 
-TEST_F(Pipelines, PrintMetadataPrintsTheTrack) {
+// What print-metadata.sh prints on the clip with TRACKER=`tracker`; it must exit 0.
+std::string printMetadata(const std::string& clip, const std::string& tracker) {
   std::string log;
   int status = -1;
-  ASSERT_TRUE(run({"bash", sourceDir() + "/pipelines/print-metadata.sh", clip_, "60,40,30,30"},
+  EXPECT_TRUE(run({"env", "TRACKER=" + tracker, "bash", sourceDir() + "/pipelines/print-metadata.sh",
+                   clip, "60,40,30,30"},
                   &log, &status));
   EXPECT_EQ(status, 0) << log;
-  int lines = 0;
-  for (size_t pos = 0; (pos = log.find("track, timestamp", pos)) != std::string::npos; ++pos)
-    ++lines;
-  EXPECT_EQ(lines, 30) << log.substr(0, 2000);
+  return log;
 }
 
-// Lost, found and ended messages are printed too (a lost-threshold no confidence reaches
-// makes the track lost after 3 frames).
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t pos = 0; (pos = text.find(what, pos)) != std::string::npos; ++pos) ++n;
+  return n;
+}
+
+TEST_F(Pipelines, PrintMetadataPrintsTheTrack) {
+  const std::string log = printMetadata(clip_, "swarmtrack");
+  EXPECT_EQ(count(log, "swarmtrack, timestamp"), 30) << log.substr(0, 2000);
+}
+
+// Lost, found and ended messages are printed too (a lost-threshold of 1 makes the track lost
+// after 3 frames below a perfect confidence).
 TEST_F(Pipelines, PrintMetadataPrintsLostMessages) {
-  std::string log;
-  int status = -1;
-  ASSERT_TRUE(run({"env", "TRACKER=swarmtrack lost-threshold=1", "bash",
-                   sourceDir() + "/pipelines/print-metadata.sh", clip_, "60,40,30,30"},
-                  &log, &status));
-  EXPECT_EQ(status, 0) << log;
-  EXPECT_NE(log.find("swarmtrack-lost, timestamp"), std::string::npos) << log.substr(0, 2000);
+  const std::string log = printMetadata(clip_, "swarmtrack lost-threshold=1");
+  EXPECT_GE(count(log, "swarmtrack-lost, timestamp"), 1) << log.substr(0, 2000);
 }
 
 TEST_F(Pipelines, PrintMetadataWithTheRagdoll) {
-  std::string log;
-  int status = -1;
-  ASSERT_TRUE(run({"env", "TRACKER=ragdolltrack", "bash",
-                   sourceDir() + "/pipelines/print-metadata.sh", clip_, "60,40,30,30"},
-                  &log, &status));
-  EXPECT_EQ(status, 0) << log;
-  int lines = 0;
-  for (size_t pos = 0; (pos = log.find("ragdolltrack, timestamp", pos)) != std::string::npos; ++pos)
-    ++lines;
-  EXPECT_EQ(lines, 30) << log.substr(0, 2000);
+  const std::string log = printMetadata(clip_, "ragdolltrack");
+  EXPECT_EQ(count(log, "ragdolltrack, timestamp"), 30) << log.substr(0, 2000);
 }
