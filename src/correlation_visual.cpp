@@ -48,27 +48,22 @@ void CorrelationVisual::init(const cv::Mat& frame, const cv::Rect2d& box) {
                    cv::getOptimalDFTSize(std::max(4, int(std::lround(box.height * (1 + p.padding) / cell_px)))));
   sigma_ = p.sigma * side / cell_px;
   window_.init(grid_, CellFeatures::channels(colour_));
-  translation_ = canonic_ = scale_ = CorrelationFilter(p.lambda);
-
-  // The scale samples keep the box's proportions at about scale_cells^2 cells.
-  const double aspect = box.width / box.height;
-  scale_model_ = cv::Size(p.cell * std::max(2, int(std::lround(p.scale_cells * std::sqrt(aspect)))),
-                          p.cell * std::max(2, int(std::lround(p.scale_cells / std::sqrt(aspect)))));
-  const int dims = (scale_model_.width / p.cell) * (scale_model_.height / p.cell) *
-                   CellFeatures::channels(colour_);
-  scale_factors_.resize(size_t(p.scales));
-  for (int n = 0; n < p.scales; ++n)
-    scale_factors_[size_t(n)] = std::pow(p.scale_step, n - (p.scales - 1) / 2.0);
-  scale_samples_.resize(size_t(dims));
-  for (auto& s : scale_samples_) s.create(1, p.scales, CV_32F);
-  scale_window_.init(cv::Size(p.scales, 1), dims);
+  translation_ = canonic_ = CorrelationFilter(p.lambda);
+  ScaleFilterParams sp;
+  sp.scales = p.scales;
+  sp.step = p.scale_step;
+  sp.sigma = p.scale_sigma;
+  sp.rate = p.scale_rate;
+  sp.cells = p.scale_cells;
+  sp.padding = p.scale_padding;
+  sp.cell = p.cell;
+  sp.lambda = p.lambda;
+  scale_.init(frame, box, colour_, sp);
 
   const cv::Point2d centre(box.x + box.width / 2, box.y + box.height / 2);
-  locate(frame, centre, 1.0);  // untrained, it only fills the scale window and its target
   window_.gaussian(sampleWindow(frame, centre, 1.0), sigma_, target_);
   translation_.train(window_, target_, 1.0);
   canonic_.train(window_, target_, 1.0);
-  scale_.train(scale_window_, scale_target_, 1.0);
 }
 
 cv::Rect2d CorrelationVisual::windowAt(cv::Point2d centre, double scale) const {
@@ -80,7 +75,7 @@ cv::Rect2d CorrelationVisual::windowAt(cv::Point2d centre, double scale) const {
 // the learning window (at the new scale) are all centred on it: half a window, plus half the
 // largest of those, beyond the prediction each way.
 cv::Rect CorrelationVisual::readRegion(cv::Point2d centre, double scale) const {
-  const double largest = scale_factors_.back() * params_.scale_step;  // with its sub-step
+  const double largest = std::pow(params_.scale_step, (params_.scales - 1) / 2.0 + 1);  // with its sub-step
   const cv::Size2d window = windowAt(centre, scale).size();
   const cv::Size2d reach = window * 0.5 + window * (0.5 * largest);
   const cv::Rect2d r = rectAround(centre, reach * 2.0);
@@ -113,33 +108,6 @@ cv::Point2d CorrelationVisual::gridToFrame(cv::Point2d cell) const {
   return {last_window_.x + (cell.x + 0.5) * cw, last_window_.y + (cell.y + 0.5) * ch};
 }
 
-// The scale samples come from one patch of the largest one, sampled once from the frame at
-// the smallest one's resolution: one read of the frame instead of one per scale.
-void CorrelationVisual::sampleScales(const cv::Mat& frame, cv::Point2d centre, double scale) {
-  const double lo = scale_factors_.front(), hi = scale_factors_.back();
-  const cv::Size all(int(std::ceil(scale_model_.width * hi / lo)),
-                     int(std::ceil(scale_model_.height * hi / lo)));
-  const cv::Size2d largest = box_size_ * ((1 + params_.scale_padding) * scale * hi);
-  // The patch's exact frame size, so its pixels are the smallest sample's.
-  const cv::Size2d exact(largest.width * all.width / (scale_model_.width * hi / lo),
-                         largest.height * all.height / (scale_model_.height * hi / lo));
-  sampler_.sample(frame, rectAround(centre, exact), all, scales_patch_, kMaxTaps);
-  const cv::Point2d middle(all.width / 2.0, all.height / 2.0);
-  for (size_t n = 0; n < scale_factors_.size(); ++n) {
-    const double f = scale_factors_[n] / lo;
-    sampler_.sample(scales_patch_, rectAround(middle, cv::Size2d(scale_model_) * f),
-                    scale_model_, scale_patch_, kMaxTaps);
-    scale_features_.compute(scale_patch_, params_.cell, colour_, scale_maps_);
-    size_t d = 0;
-    for (const cv::Mat& map : scale_maps_)
-      for (int y = 0; y < map.rows; ++y) {
-        const float* m = map.ptr<float>(y);
-        for (int x = 0; x < map.cols; ++x) scale_samples_[d++].at<float>(0, int(n)) = m[x];
-      }
-  }
-  scale_window_.transform(scale_samples_);
-}
-
 CorrelationMatch CorrelationVisual::locate(const cv::Mat& frame, cv::Point2d centre,
                                            double scale) {
   CorrelationMatch m;
@@ -156,17 +124,7 @@ CorrelationMatch CorrelationVisual::locate(const cv::Mat& frame, cv::Point2d cen
     m.canonic = surface_.at<float>(std::clamp(int(std::lround(cell.y)), 0, grid_.height - 1),
                                    std::clamp(int(std::lround(cell.x)), 0, grid_.width - 1));
   }
-  sampleScales(frame, m.at, scale);
-  double best = (params_.scales - 1) / 2.0;
-  if (scale_.trained()) {
-    scale_.respond(scale_window_, scale_response_);
-    scale_response_.convertTo(scale_surface_, CV_32F, -1.0);
-    cv::Point at;
-    cv::minMaxLoc(scale_surface_, nullptr, nullptr, &at);
-    best = subPixelMinimum(scale_surface_, at).x;
-    m.scale = std::pow(params_.scale_step, best - (params_.scales - 1) / 2.0);
-  }
-  scale_window_.gaussian(cv::Point2d(best, 0), params_.scale_sigma, scale_target_);
+  m.scale = scale_.estimate(frame, m.at, scale);
   return m;
 }
 
@@ -198,7 +156,7 @@ void CorrelationVisual::learn(const cv::Mat& frame, cv::Point2d centre, double s
   // A window centred on the object again: off centre, the cosine window would fade it.
   window_.gaussian(sampleWindow(frame, centre, scale), sigma_, target_);
   translation_.train(window_, target_, params_.rate);
-  scale_.train(scale_window_, scale_target_, params_.scale_rate);
+  scale_.learn();
 }
 
 }  // namespace swarmtrack

@@ -2,6 +2,7 @@ core_sources = files(
   'camshift_tracker.cpp',
   'cell_features.cpp',
   'colour_contrast.cpp',
+  'scale_filter.cpp',
   'correlation_filter.cpp',
   'correlation_visual.cpp',
   'distractors.cpp',

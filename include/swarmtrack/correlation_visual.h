@@ -10,6 +10,7 @@
 
 #include "swarmtrack/cell_features.h"
 #include "swarmtrack/correlation_filter.h"
+#include "swarmtrack/scale_filter.h"
 #include "swarmtrack/square_sampler.h"
 
 namespace swarmtrack {
@@ -68,7 +69,6 @@ class CorrelationVisual {
   cv::Point2d sampleWindow(const cv::Mat& frame, cv::Point2d centre, double scale);
   cv::Point2d gridToFrame(cv::Point2d cell) const;  // of the last window
   cv::Point2d frameToGrid(cv::Point2d at) const;
-  void sampleScales(const cv::Mat& frame, cv::Point2d centre, double scale);
 
   CorrelationParams params_;
   bool colour_ = true;
@@ -76,15 +76,13 @@ class CorrelationVisual {
   double pixel_scale_ = 1.0;   // frame pixels per model pixel at scale 1
   double sigma_ = 1.0;         // cells
   cv::Size grid_;              // the translation filter's cells
-  cv::Size scale_model_;       // model pixels of each scale sample
-  std::vector<double> scale_factors_;
   SquareSampler sampler_;
-  CellFeatures features_, scale_features_;  // apart: each keeps its buffers' sizes
-  cv::Mat patch_, scales_patch_, scale_patch_, response_, surface_, target_, scale_target_, scale_response_,
-      scale_surface_;
-  std::vector<cv::Mat> maps_, scale_maps_, scale_samples_;
-  SpectralWindow window_, scale_window_;
-  CorrelationFilter translation_, canonic_, scale_;
+  CellFeatures features_;
+  cv::Mat patch_, response_, surface_, target_;
+  std::vector<cv::Mat> maps_;
+  SpectralWindow window_;
+  CorrelationFilter translation_, canonic_;
+  ScaleFilter scale_;
   cv::Rect2d last_window_;     // the window locate() read last
 };
 

@@ -275,6 +275,8 @@ int main(int argc, char** argv) {
       jsonArray(f, "eps_s", r.frames.eps_s);
       fprintf(f, ", ");
       jsonArray(f, "eps_a", r.frames.eps_a);
+      fprintf(f, ", ");
+      jsonArray(f, "size_ratio", r.frames.size_ratio);
       fprintf(f, "}");
     }
     fprintf(f, "\n]\n}\n");

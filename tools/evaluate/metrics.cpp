@@ -124,6 +124,7 @@ FrameScores scoreFrames(const std::vector<cv::Rect2d>& truth, const std::vector<
     s.error.push_back(centreError(t, last.centre));
     s.eps_s.push_back(epsilonS(t, last.centre));
     s.eps_a.push_back(epsilonA(t, last.centre, last.size));
+    s.size_ratio.push_back(std::sqrt(last.box.area() / t.area()));
     s.lost += !have || reports[i].lost;
   }
   return s;

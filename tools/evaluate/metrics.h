@@ -59,6 +59,7 @@ double rocAuc(const std::vector<double>& positives, const std::vector<double>& n
 
 struct FrameScores {
   std::vector<double> iou, error, eps_s, eps_a;
+  std::vector<double> size_ratio;  // sqrt(reported box area / true area): does size follow?
   std::vector<double> confidence;  // with `iou`: the confidence reported (NaN: none)
   int lost = 0;  // frames reported lost or not reported at all
   TrustFrames trust;
