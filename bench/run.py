@@ -193,6 +193,19 @@ def main():
     plt.tight_layout(), plt.savefig(os.path.join(plots, "targets.png"), dpi=90), plt.close()
     w("![cost against targets](performance/targets.png)\n")
 
+    # 3c. Memory: many targets on large frames (each track's maps are sized to its swarm's
+    # region and to the features it uses, not to the frame).
+    every = ("swarmtrack scent=colour+gradient+lbp+laplacian "
+             "intensity=gradient+motion+salient+pheromone")
+    mem = {t: bench(t, width=3840, height=2160, frames=40, targets=16 if t != "identity" else 1)
+           for t in ("identity", "swarmtrack", every, "ragdolltrack")}
+    w("## Memory: 16 targets on 3840×2160 frames (peak resident MiB of the whole process)\n")
+    w("| element | peak MiB | over identity (one 4K passthrough) |")
+    w("|---|---|---|")
+    for t, r in mem.items():
+        w(f"| {t} | {r['rss_mib']:.0f} | {r['rss_mib'] - mem['identity']['rss_mib']:.0f} |")
+    w("")
+
     # 4. Threads.
     line = "ragdolltrack layout=delaunay-grid particle-size=0.05 max-particles=200"
     threads = interleaved({j: (lambda j=j: bench(line, target=240, threads=j)) for j in (1, 2)}, a.repeat)

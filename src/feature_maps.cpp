@@ -30,98 +30,111 @@ bool isZeroCrossing(const cv::Mat& laplacian16s, const cv::Mat& gradient32f, int
   return right || below;
 }
 
-void FeatureMaps::allocate(const cv::Size& size) {
-  if (size == size_) return;
-  size_ = size;
-  colour_.create(size, CV_8UC3);
-  grey_.create(size, CV_8UC1);
-  previous_grey_.create(size, CV_8UC1);
-  dx_.create(size, CV_32FC1);
-  dy_.create(size, CV_32FC1);
-  raw_gradient_.create(size, CV_32FC1);
-  gradient_.create(size, CV_32FC1);
-  laplacian_.create(size, CV_16SC1);
-  zero_crossing_.create(size, CV_8UC1);
-  lbp_.create(size, CV_8UC1);
-  motion_.create(size, CV_32FC1);
-  difference_.create(size, CV_8UC1);
-  salient_.create(size, CV_8UC1);
-  have_previous_ = false;
+namespace {
+// A view of `size` into `storage`, which grows (to twice the size asked on each side, up to
+// `limit`: a swarm spreading over the frame reallocates a few times, not every frame) but
+// never shrinks.
+cv::Mat fit(cv::Mat& storage, cv::Size size, int type, cv::Size limit) {
+  if (storage.type() != type || storage.cols < size.width || storage.rows < size.height) {
+    const bool same = storage.type() == type;
+    storage.create(std::max(same ? storage.rows : 0, std::min(size.height * 2, limit.height)),
+                   std::max(same ? storage.cols : 0, std::min(size.width * 2, limit.width)), type);
+  }
+  // A header of its own rather than a ROI of the storage: filters and detectors treat its
+  // edge as the image's, and never read the storage beyond it.
+  return cv::Mat(size, type, storage.data, storage.step);
+}
+}  // namespace
+
+size_t FeatureMaps::bytes() const {
+  size_t n = previous_storage_.total() * previous_storage_.elemSize();
+  for (const cv::Mat& m : storage_) n += m.total() * m.elemSize();
+  return n;
 }
 
 void FeatureMaps::compute(const cv::Mat& frame, const cv::Rect& requested, const FeatureSet& set,
                           Preprocess preprocess, int gaussian_aperture, double salient_radius) {
-  allocate(frame.size());
   const cv::Rect frame_rect(0, 0, frame.cols, frame.rows);
   region_ = requested & frame_rect;
   if (region_.empty()) return;
+  storage_.resize(12);
+  cv::Mat* store = storage_.data();
 
-  // Filters read beyond the region: work on a padded copy and keep the inner part.
+  // Filters read beyond the region: work on a padded area and read only its inner part.
   const int aperture = gaussian_aperture | 1;
   const int pad = std::max(2, aperture / 2 + 1);
-  const cv::Rect padded =
-      cv::Rect(region_.x - pad, region_.y - pad, region_.width + 2 * pad,
-               region_.height + 2 * pad) & frame_rect;
+  padded_ = cv::Rect(region_.x - pad, region_.y - pad, region_.width + 2 * pad,
+                     region_.height + 2 * pad) & frame_rect;
+  o_ = padded_.tl();
+  const cv::Size size = padded_.size(), limit = frame.size();
+  const cv::Mat src = frame(padded_);
   // Unfiltered colours are read from the frame itself: no copy.
-  colour_view_ = preprocess == Preprocess::None ? frame : colour_;
-  cv::Mat src = frame(padded), colour = colour_view_(padded);
-  switch (preprocess) {
-    case Preprocess::None: break;
-    case Preprocess::Gaussian: cv::GaussianBlur(src, colour, {aperture, aperture}, 0); break;
-    case Preprocess::Median: cv::medianBlur(src, colour, 5); break;
-    case Preprocess::Bilateral: cv::bilateralFilter(src, colour, 5, 64, 3); break;
+  if (preprocess == Preprocess::None) {
+    colour_ = src;
+  } else {
+    filtered_ = fit(store[0], size, CV_8UC3, limit);
+    switch (preprocess) {
+      case Preprocess::None: break;
+      case Preprocess::Gaussian: cv::GaussianBlur(src, filtered_, {aperture, aperture}, 0); break;
+      case Preprocess::Median: cv::medianBlur(src, filtered_, 5); break;
+      case Preprocess::Bilateral: cv::bilateralFilter(src, filtered_, 5, 64, 3); break;
+    }
+    colour_ = filtered_;
   }
 
   const bool need_grey = set.gradient || set.laplacian || set.lbp || set.motion || set.salient;
   if (!need_grey) return;
-  cv::Mat grey = grey_(padded);
-  cv::cvtColor(colour, grey, cv::COLOR_BGR2GRAY);
-  const cv::Rect inner = region_ - padded.tl();  // region in padded coordinates
+  grey_ = fit(store[1], size, CV_8UC1, limit);
+  cv::cvtColor(colour_, grey_, cv::COLOR_BGR2GRAY);
+  const cv::Rect inner = region_ - o_;  // region in padded coordinates
 
-  const bool need_gradient = set.gradient || set.laplacian;
-  if (need_gradient) {
-    cv::Mat dx = dx_(padded), dy = dy_(padded), raw = raw_gradient_(padded);
-    cv::Sobel(grey, dx, CV_32F, 1, 0);
-    cv::Sobel(grey, dy, CV_32F, 0, 1);
-    cv::magnitude(dx, dy, raw);
-    cv::Mat normalised = gradient_(region_);
-    raw(inner).convertTo(normalised, CV_32F, 1.0 / 255.0);
-    cv::min(normalised, 1.0, normalised);
+  if (set.gradient || set.laplacian) {
+    dx_ = fit(store[2], size, CV_32FC1, limit);
+    dy_ = fit(store[3], size, CV_32FC1, limit);
+    raw_gradient_ = fit(store[4], size, CV_32FC1, limit);
+    gradient_ = fit(store[5], size, CV_32FC1, limit);
+    cv::Sobel(grey_, dx_, CV_32F, 1, 0);
+    cv::Sobel(grey_, dy_, CV_32F, 0, 1);
+    cv::magnitude(dx_, dy_, raw_gradient_);
+    raw_gradient_.convertTo(gradient_, CV_32F, 1.0 / 255.0);
+    cv::min(gradient_, 1.0, gradient_);
   }
   if (set.laplacian) {
-    cv::Mat lap = laplacian_(padded), raw = raw_gradient_(padded);
-    cv::Laplacian(grey, lap, CV_16S);
-    cv::Mat out = zero_crossing_(region_);
-    for (int y = 0; y < inner.height; ++y)
-      for (int x = 0; x < inner.width; ++x)
-        out.at<uint8_t>(y, x) =
-            isZeroCrossing(lap, raw, x + inner.x, y + inner.y, kMinZeroCrossingGradient);
+    laplacian_ = fit(store[6], size, CV_16SC1, limit);
+    zero_crossing_ = fit(store[7], size, CV_8UC1, limit);
+    cv::Laplacian(grey_, laplacian_, CV_16S);
+    for (int y = inner.y; y < inner.y + inner.height; ++y)
+      for (int x = inner.x; x < inner.x + inner.width; ++x)
+        zero_crossing_.at<uint8_t>(y, x) =
+            isZeroCrossing(laplacian_, raw_gradient_, x, y, kMinZeroCrossingGradient);
   }
   if (set.lbp) {
-    cv::Mat out = lbp_(region_);
-    for (int y = 0; y < inner.height; ++y)
-      for (int x = 0; x < inner.width; ++x)
-        out.at<uint8_t>(y, x) = lbpCode(grey, x + inner.x, y + inner.y);
+    lbp_ = fit(store[8], size, CV_8UC1, limit);
+    for (int y = inner.y; y < inner.y + inner.height; ++y)
+      for (int x = inner.x; x < inner.x + inner.width; ++x)
+        lbp_.at<uint8_t>(y, x) = lbpCode(grey_, x, y);
   }
   if (set.motion) {
-    cv::Mat out = motion_(region_);
-    if (have_previous_) {
-      cv::Mat diff = difference_(region_);
-      cv::absdiff(grey_(region_), previous_grey_(region_), diff);
-      diff.convertTo(out, CV_32F, 1.0 / 255.0);
-    } else {
-      out.setTo(0.0f);
+    motion_ = fit(store[9], size, CV_32FC1, limit);
+    motion_.setTo(0.0f);
+    // Motion only where the previous frame was read too.
+    const cv::Rect both = previous_rect_ & padded_;
+    if (!both.empty()) {
+      difference_ = fit(store[10], both.size(), CV_8UC1, limit);
+      cv::absdiff(grey_(both - o_), previous_grey_(both - previous_rect_.tl()), difference_);
+      difference_.convertTo(motion_(both - o_), CV_32F, 1.0 / 255.0);
     }
-    // Keep this frame's grey levels (the padded area too, for a region that moves).
-    grey.copyTo(previous_grey_(padded));
-    have_previous_ = true;
+    previous_grey_ = fit(previous_storage_, size, CV_8UC1, limit);
+    grey_.copyTo(previous_grey_);
+    previous_rect_ = padded_;
   }
   if (set.salient) {
-    cv::Mat mask = salient_(region_);
-    mask.setTo(0);
+    salient_ = fit(store[11], size, CV_8UC1, limit);
+    salient_.setTo(0);
     const int max_corners = std::max(16, region_.area() / 64);
-    cv::goodFeaturesToTrack(grey(inner), corners_, max_corners, 0.01, 3.0);
+    cv::goodFeaturesToTrack(grey_(inner), corners_, max_corners, 0.01, 3.0);
     const int radius = std::max(1, int(std::lround(salient_radius)));
+    cv::Mat mask = salient_(inner);
     for (const auto& c : corners_)
       cv::circle(mask, cv::Point(cvRound(c.x), cvRound(c.y)), radius, cv::Scalar(1), cv::FILLED);
   }

@@ -160,12 +160,12 @@ HuntResult SwarmTracker::huntAt(const Particle& p, int stride, bool allow_fast) 
   for (int j = -half; j <= half; ++j) {
     const int qy = cy + j * stride;
     if (qy < region.y || qy >= region.y + region.height) continue;
-    const cv::Vec3b* row = &maps_.colour(0, qy);
+    const cv::Vec3b* row = maps_.colourRow(qy);  // row[0] is (region.x, qy)
     double row_sum = 0.0, row_sx = 0.0;
     for (int i = -half; i <= half; ++i) {
       const int qx = cx + i * stride;
       if (qx < region.x || qx >= region.x + region.width) continue;
-      const cv::Vec3b c = row[qx];
+      const cv::Vec3b c = row[qx - region.x];
       int d = AttractionTable::kMaxDistance;
       for (const Scent& s : p.scents)
         d = std::min(d, std::abs(int(c[0]) - s.colour[0]) + std::abs(int(c[1]) - s.colour[1]) +

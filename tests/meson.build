@@ -11,6 +11,7 @@ core_tests = {
   'noise_wave' : 'test_noise_wave.cpp',
   'steering' : 'test_steering.cpp',
   'feature_maps' : 'test_feature_maps.cpp',
+  'pheromone_map' : 'test_pheromone_map.cpp',
   'swarm_tracker' : 'test_swarm_tracker.cpp',
   'ragdoll' : 'test_ragdoll.cpp',
   'correlation' : 'test_correlation.cpp',

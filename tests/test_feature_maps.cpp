@@ -90,3 +90,75 @@ TEST(FeatureMaps, PreprocessingSmoothsNoise) {
   EXPECT_LT(spread(Preprocess::Median), raw / 1.5);
   EXPECT_LT(spread(Preprocess::Bilateral), raw);
 }
+
+// Memory follows the work (issue 20): maps the size of the region, only those asked for, and
+// none at all for colour scents on unfiltered frames.
+TEST(FeatureMaps, BuffersAreSizedToTheRegionAndTheFeatures) {
+  cv::Mat frame(2160, 3840, CV_8UC3, cv::Scalar(40, 80, 120));
+  const cv::Rect region(1000, 800, 100, 60);
+  FeatureMaps maps;
+  maps.compute(frame, region, {}, Preprocess::None, 11, 3.0);
+  EXPECT_EQ(maps.bytes(), 0u);  // colours are read from the frame itself
+  EXPECT_EQ(maps.colour(1050, 830), cv::Vec3b(40, 80, 120));
+
+  FeatureSet all;
+  all.gradient = all.laplacian = all.lbp = all.motion = all.salient = true;
+  maps.compute(frame, region, all, Preprocess::Gaussian, 11, 3.0);
+  maps.compute(frame, region, all, Preprocess::Gaussian, 11, 3.0);
+  // Every map over the padded region, with room to double on each side: far below one
+  // full-frame map (8.3 million floats).
+  const size_t padded = size_t(100 + 12) * (60 + 12);
+  EXPECT_GT(maps.bytes(), padded * 20);
+  EXPECT_LT(maps.bytes(), padded * 40 * 4);
+  FeatureSet gradient;
+  gradient.gradient = true;
+  FeatureMaps only_gradient;
+  only_gradient.compute(frame, region, gradient, Preprocess::None, 11, 3.0);
+  EXPECT_LT(only_gradient.bytes(), maps.bytes() * 3 / 5);  // grey and 4 float maps of 13
+}
+
+// The maps agree with whole-frame filtering inside the region, wherever the region lies
+// (the accessors take frame coordinates), and a steady region reuses its buffers.
+TEST(FeatureMaps, RegionMapsMatchWholeFrameFiltering) {
+  cv::Mat frame(120, 160, CV_8UC3);
+  cv::randu(frame, 0, 255);
+  cv::GaussianBlur(frame, frame, {5, 5}, 0);
+  cv::Mat grey, dx, dy, magnitude;
+  cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+  cv::Sobel(grey, dx, CV_32F, 1, 0);
+  cv::Sobel(grey, dy, CV_32F, 0, 1);
+  cv::magnitude(dx, dy, magnitude);
+  FeatureSet set;
+  set.gradient = set.lbp = true;
+  FeatureMaps maps;
+  for (const cv::Rect region : {cv::Rect(50, 40, 30, 20), cv::Rect(0, 0, 20, 20),
+                                cv::Rect(140, 100, 40, 40), cv::Rect(51, 41, 30, 20)}) {
+    maps.compute(frame, region, set, Preprocess::None, 11, 3.0);
+    const cv::Rect r = maps.region();
+    EXPECT_EQ(r, region & cv::Rect(0, 0, 160, 120));
+    for (int y = r.y; y < r.br().y; ++y)
+      for (int x = r.x; x < r.br().x; ++x) {
+        ASSERT_NEAR(maps.gradient(x, y), std::min(1.0f, magnitude.at<float>(y, x) / 255.f), 1e-5)
+            << x << "," << y;
+        ASSERT_EQ(maps.lbp(x, y), lbpCode(grey, x, y)) << x << "," << y;
+        ASSERT_EQ(maps.colour(x, y), frame.at<cv::Vec3b>(y, x));
+        ASSERT_EQ(maps.colourRow(y)[x - r.x], frame.at<cv::Vec3b>(y, x));
+      }
+  }
+  const size_t held = maps.bytes();
+  maps.compute(frame, cv::Rect(52, 42, 30, 20), set, Preprocess::None, 11, 3.0);
+  EXPECT_EQ(maps.bytes(), held);
+}
+
+// Motion needs the previous frame under the pixel: where the region moved onto pixels not
+// read last frame, there is no motion yet (not a difference with stale memory).
+TEST(FeatureMaps, MotionOnlyWhereThePreviousFrameWasRead) {
+  cv::Mat a(60, 80, CV_8UC3, cv::Scalar(50, 50, 50)), b(60, 80, CV_8UC3, cv::Scalar(90, 90, 90));
+  FeatureSet set;
+  set.motion = true;
+  FeatureMaps maps;
+  maps.compute(a, cv::Rect(10, 10, 20, 20), set, Preprocess::None, 3, 3.0);
+  maps.compute(b, cv::Rect(20, 10, 30, 20), set, Preprocess::None, 3, 3.0);
+  EXPECT_NEAR(maps.motion(25, 20), 40.0 / 255.0, 1e-6);  // read both times
+  EXPECT_FLOAT_EQ(maps.motion(45, 20), 0.0f);            // new this frame
+}

@@ -20,34 +20,45 @@ struct FeatureSet {
 
 class FeatureMaps {
  public:
-  // Buffers are allocated once per frame size so that later frames allocate nothing.
-  void allocate(const cv::Size& frame_size);
   // Builds the requested maps over `region` (clipped to the frame) of an 8-bit BGR frame,
   // which must outlive the reads of this frame's maps (unfiltered colours come from it).
+  // Only the maps asked for are kept, each the size of the region with a small pad: memory
+  // follows the work, not the frame. Buffers grow with the region and never shrink, so a
+  // swarm of steady size allocates nothing per frame.
   void compute(const cv::Mat& frame, const cv::Rect& region, const FeatureSet& set,
                Preprocess preprocess, int gaussian_aperture, double salient_radius);
   // Forgets the previous frame (motion starts again from zero).
-  void resetMotion() { have_previous_ = false; }
+  void resetMotion() { previous_rect_ = cv::Rect(); }
 
   const cv::Rect& region() const { return region_; }
   bool contains(int x, int y) const { return region_.contains(cv::Point(x, y)); }
 
   // Accessors in frame coordinates; (x, y) must lie inside region().
-  const cv::Vec3b& colour(int x, int y) const { return colour_view_.at<cv::Vec3b>(y, x); }
-  float gradient(int x, int y) const { return gradient_.at<float>(y, x); }
-  uint8_t zeroCrossing(int x, int y) const { return zero_crossing_.at<uint8_t>(y, x); }
-  uint8_t lbp(int x, int y) const { return lbp_.at<uint8_t>(y, x); }
-  float motion(int x, int y) const { return motion_.at<float>(y, x); }
-  uint8_t salient(int x, int y) const { return salient_.at<uint8_t>(y, x); }
+  const cv::Vec3b& colour(int x, int y) const { return colour_.at<cv::Vec3b>(y - o_.y, x - o_.x); }
+  // Row y of the colours from the region's left edge: [0] is (region().x, y).
+  const cv::Vec3b* colourRow(int y) const {
+    return colour_.ptr<cv::Vec3b>(y - o_.y) + (region_.x - o_.x);
+  }
+  float gradient(int x, int y) const { return gradient_.at<float>(y - o_.y, x - o_.x); }
+  uint8_t zeroCrossing(int x, int y) const { return zero_crossing_.at<uint8_t>(y - o_.y, x - o_.x); }
+  uint8_t lbp(int x, int y) const { return lbp_.at<uint8_t>(y - o_.y, x - o_.x); }
+  float motion(int x, int y) const { return motion_.at<float>(y - o_.y, x - o_.x); }
+  uint8_t salient(int x, int y) const { return salient_.at<uint8_t>(y - o_.y, x - o_.x); }
+
+  // Bytes held by the buffers (for the memory test).
+  size_t bytes() const;
 
  private:
-  cv::Rect region_;
-  bool have_previous_ = false;
-  cv::Size size_;
-  // Full-frame buffers; only the current region is valid.
-  cv::Mat colour_view_;  // the frame, or colour_ when it was filtered
-  cv::Mat colour_, grey_, previous_grey_, dx_, dy_, raw_gradient_, gradient_, laplacian_,
-      zero_crossing_, lbp_, motion_, difference_, salient_;
+  cv::Rect region_, padded_;
+  cv::Point o_;  // the padded region's top-left: buffers start there
+  // Views of this frame's padded region into kept storage.
+  cv::Mat colour_;  // the frame itself when unfiltered, else filtered_
+  cv::Mat filtered_, grey_, dx_, dy_, raw_gradient_, gradient_, laplacian_, zero_crossing_,
+      lbp_, motion_, difference_, salient_;
+  std::vector<cv::Mat> storage_;  // one per view above but colour_, in that order
+  // The previous frame's grey levels, over previous_rect_ (empty: none).
+  cv::Mat previous_grey_, previous_storage_;
+  cv::Rect previous_rect_;
   std::vector<cv::Point2f> corners_;
 };
 

@@ -1,13 +1,18 @@
 // Pheromone map (thesis 4.7.4): particles deposit, the map evaporates with time. Evaporation is
 // applied lazily per pixel (value * (1 - rate)^age) so a frame costs only what is deposited or read.
+// The map is sparse: square tiles, made where the swarm first deposits, so memory follows
+// where the swarm has been rather than the frame's size.
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace swarmtrack {
 
 class PheromoneMap {
  public:
+  static constexpr int kTile = 32;  // pixels per tile side
+
   void reset(const cv::Size& size, double evaporation);
   void setEvaporation(double evaporation) { keep_ = 1.0 - evaporation; }
   // Advances time by one frame.
@@ -16,11 +21,18 @@ class PheromoneMap {
   void deposit(int x, int y, double amount);
   // Concentration at (x, y) now, 0..1.
   float at(int x, int y) const;
+  size_t tiles() const { return tiles_.size(); }
 
  private:
-  float decayed(int x, int y) const;
-  cv::Mat value_;  // CV_32F
-  cv::Mat stamp_;  // CV_32S, frame of the last write
+  struct Tile {
+    float value[kTile * kTile];
+    int stamp[kTile * kTile];  // frame of the last write
+  };
+  int tileOf(int x, int y) const { return index_[size_t(y / kTile) * columns_ + size_t(x / kTile)]; }
+  cv::Size size_;
+  int columns_ = 0;
+  std::vector<int> index_;   // per tile position: its tile in tiles_, or -1 (all zero)
+  std::vector<Tile> tiles_;  // kept capacity: a reset allocates nothing
   int now_ = 0;
   double keep_ = 0.9;
 };
