@@ -156,16 +156,19 @@ HuntResult SwarmTracker::huntAt(const Particle& p, int stride, bool allow_fast) 
   const int half = params_.window / 2;
   const int cx = int(std::lround(p.x.x())), cy = int(std::lround(p.x.y()));
   const cv::Rect& region = maps_.region();
+  // The window's columns inside the region, the same for every row.
+  int first = half + 1, last = -half - 1;
+  for (int i = -half; i <= half; ++i)
+    if (const int qx = cx + i * stride; qx >= region.x && qx < region.x + region.width)
+      first = std::min(first, i), last = std::max(last, i);
   double sum = 0.0, sx = 0.0, sy = 0.0;
-  for (int j = -half; j <= half; ++j) {
+  for (int j = -half; j <= half && first <= last; ++j) {
     const int qy = cy + j * stride;
     if (qy < region.y || qy >= region.y + region.height) continue;
-    const cv::Vec3b* row = maps_.colourRow(qy);  // row[0] is (region.x, qy)
+    const cv::Vec3b* q = maps_.colourRow(qy) + (cx + first * stride - region.x);
     double row_sum = 0.0, row_sx = 0.0;
-    for (int i = -half; i <= half; ++i) {
-      const int qx = cx + i * stride;
-      if (qx < region.x || qx >= region.x + region.width) continue;
-      const cv::Vec3b c = row[qx - region.x];
+    for (int i = first; i <= last; ++i, q += stride) {
+      const cv::Vec3b c = *q;
       int d = AttractionTable::kMaxDistance;
       for (const Scent& s : p.scents)
         d = std::min(d, std::abs(int(c[0]) - s.colour[0]) + std::abs(int(c[1]) - s.colour[1]) +
@@ -173,7 +176,7 @@ HuntResult SwarmTracker::huntAt(const Particle& p, int stride, bool allow_fast) 
       const double beta = attraction_.whole(d);
       if (beta <= 0.0) continue;  // underflow, for a tiny delta
       row_sum += beta;
-      row_sx += (qx - p.x.x()) * beta;
+      row_sx += (cx + i * stride - p.x.x()) * beta;
       if (beta > r.comfort) r.comfort = beta;
     }
     sum += row_sum;
