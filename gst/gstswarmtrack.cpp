@@ -57,7 +57,8 @@ const Property < SwarmParams > kProperties[] = {
       "About how many particles make the swarm", 1, 20000, nullptr,
       SWARMTRACK_FIELD (SwarmParams, particles)},
   {PropertyKind::OddInt, "window", "Window",
-      "Side n of each particle's hunting window, pixels (odd)", 3, 101, nullptr,
+      "Side n of each particle's hunting window, pixels (odd); 0: three quarters of the "
+      "first box's mean side, 11 to 61 (the thesis used 11)", 0, 101, nullptr,
       SWARMTRACK_FIELD (SwarmParams, window)},
   {PropertyKind::Int, "scent-list-size", "Scent list size",
       "Scents each particle remembers", 1, 16, nullptr,

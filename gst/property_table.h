@@ -83,7 +83,8 @@ property_spec (const Property < Params > &p, const Params & defaults, GParamFlag
 }
 
 /* Sets the field from `value`. An even value of an OddInt property is rounded up to the next
- * odd one (within its range), and `warning` then says so. */
+ * odd one (within its range), and `warning` then says so; 0, where the range allows it, is
+ * kept (it means "automatic"). */
 template <class Params>
 void
 property_set (const Property < Params > &p, Params & params, const GValue * value,
@@ -95,7 +96,7 @@ property_set (const Property < Params > &p, Params & params, const GValue * valu
       break;
     case PropertyKind::OddInt: {
       int v = g_value_get_int (value);
-      if (v % 2 == 0) {
+      if (v % 2 == 0 && v != 0) {  // 0 may mean "automatic" (within the range)
         const int odd = v + 1 <= int (p.max) ? v + 1 : v - 1;
         *warning = std::string (p.name) + " must be odd (the patch needs a centre pixel): " +
             std::to_string (v) + " is used as " + std::to_string (odd) + ".";

@@ -112,6 +112,8 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
     // ("partner swarm's pyramid"). The swarm element itself keeps 0 levels.
     SwarmParams wide;
     wide.pyramid_levels = 2;
+    wide.particles = 150;  // the thesis' swarm, as measured for the partner
+    wide.window = 11;
     swarm_ = std::make_unique<SwarmTracker>(wide);
     swarm_->init(frame, box);
   }

@@ -11,7 +11,14 @@ namespace {
 constexpr int kRules = 4;              // hunt, cohesion, alignment, separation
 constexpr double kTiringJump = 0.5;    // a jump longer than n * this tires the particle
 constexpr double kTiring = 0.25, kRecovery = 0.1;
+constexpr double kWindowPerSide = 0.75;  // window side over the box's mean side
+constexpr int kMinWindow = 11, kMaxWindow = 61;
 }  // namespace
+
+int windowFor(const cv::Size2d& box) {
+  const int n = int(std::lround(kWindowPerSide * std::sqrt(std::max(0.0, box.area()))));
+  return std::clamp(n, kMinWindow, kMaxWindow) | 1;
+}
 
 void AttractionTable::setBandwidth(double delta) {
   if (delta == delta_) return;
@@ -34,10 +41,16 @@ SwarmTracker::SwarmTracker(const SwarmParams& params) : params_(params), rng_(pa
 
 void SwarmTracker::setParams(const SwarmParams& params) {
   params_ = params;
-  params_.window = std::max(3, params_.window | 1);
+  if (params_.window > 0) params_.window = std::max(3, params_.window | 1);
   attraction_.setBandwidth(params_.delta);
   pheromones_.setEvaporation(params_.evaporation);
-  const int n = params_.window, half = n / 2;
+  setWindow(params_.window > 0 ? params_.window
+                               : box_size_.area() > 0 ? windowFor(box_size_) : kMinWindow);
+}
+
+void SwarmTracker::setWindow(int n) {
+  window_ = n;
+  const int half = n / 2;
   window_weights_.assign(size_t(n) * n, 1.0f);
   const double sigma = n / 4.0;
   for (int j = -half; j <= half; ++j)
@@ -58,7 +71,7 @@ FeatureSet SwarmTracker::requiredFeatures() const {
 }
 
 int SwarmTracker::margin() const {
-  return (params_.window / 2) * (1 << std::clamp(params_.pyramid_levels, 0, 4)) + 2;
+  return (window_ / 2) * (1 << std::clamp(params_.pyramid_levels, 0, 4)) + 2;
 }
 
 cv::Rect SwarmTracker::swarmBounds() const {
@@ -135,7 +148,7 @@ double SwarmTracker::interest(const Particle& p, int qx, int qy, int stride) con
   if (!maps_.contains(qx, qy)) return -1.0;
   double beta = attraction(p, qx, qy) * intensity(qx, qy);
   if (params_.weighted_windows) {
-    const int n = params_.window, half = n / 2;
+    const int n = window_, half = n / 2;
     const int i = (qx - int(std::lround(p.x.x()))) / stride + half;
     const int j = (qy - int(std::lround(p.x.y()))) / stride + half;
     beta *= window_weights_[size_t(j) * n + i];
@@ -147,13 +160,13 @@ HuntResult SwarmTracker::huntAt(const Particle& p, int stride, bool allow_fast) 
   const bool plain = params_.scent == kScentColour && !params_.intensity &&
                      !params_.weighted_windows;
   if (!(plain && allow_fast))
-    return hunt(p.x, params_.window, stride, [&](int qx, int qy) {
+    return hunt(p.x, window_, stride, [&](int qx, int qy) {
       return interest(p, qx, qy, stride);
     });
   // The default case (colour scents, no intensities, plain windows): the same sums as the
   // generic rule, reading the colour map row by row, with whole distances looked up.
   HuntResult r;
-  const int half = params_.window / 2;
+  const int half = window_ / 2;
   const int cx = int(std::lround(p.x.x())), cy = int(std::lround(p.x.y()));
   const cv::Rect& region = maps_.region();
   // The window's columns inside the region, the same for every row.
@@ -193,17 +206,17 @@ double SwarmTracker::leadership(const Particle& p) const {
 
 void SwarmTracker::computeMaps(const cv::Mat& frame) {
   maps_.compute(frame, readRegion(frame.size()), requiredFeatures(), params_.preprocess,
-                params_.window, params_.salient_radius);
+                window_, params_.salient_radius);
 }
 
 void SwarmTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   CV_Assert(frame.type() == CV_8UC3);
-  setParams(params_);
   rng_.seed(params_.seed);
   frame_size_ = frame.size();
   const cv::Rect2d box = box_in & cv::Rect2d(0, 0, frame.cols, frame.rows);
   CV_Assert(box.width > 0 && box.height > 0);
   box_size_ = box.size();
+  setParams(params_);  // an automatic window follows this box
 
   // Lay the swarm out as a regular grid over the box, about `particles` of them.
   const int wanted = std::max(1, params_.particles);
@@ -224,7 +237,7 @@ void SwarmTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
 
   // Scents: the prey under the particle, plus (for longer lists) preys of its window that
   // lie on the target.
-  const int half = params_.window / 2;
+  const int half = window_ / 2;
   std::uniform_int_distribution<int> offset(-half, half);
   const cv::Rect inside = cv::Rect(box) & maps_.region();
   const double least = params_.min_objectness;
@@ -307,7 +320,7 @@ SwarmSums SwarmTracker::flockSums() {
     sums.weight += c;
     positions_[i] = p.x;
   }
-  sweep_.compute(positions_, params_.window, separations_);
+  sweep_.compute(positions_, window_, separations_);
   return sums;
 }
 
@@ -323,7 +336,7 @@ Vec2 SwarmTracker::steer(Particle& p, size_t i, const SwarmSums& sums) {
   if (params_.exploration > 0.0) {
     std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
     const double a = angle(rng_);
-    v += params_.exploration * (1.0 - std::min(1.0, p.comfort)) * (params_.window * 0.5) *
+    v += params_.exploration * (1.0 - std::min(1.0, p.comfort)) * (window_ * 0.5) *
          Vec2(std::cos(a), std::sin(a));
   }
   return v;
@@ -333,7 +346,7 @@ Vec2 SwarmTracker::steer(Particle& p, size_t i, const SwarmSums& sums) {
 // Returns the speed asked for.
 double SwarmTracker::move(Particle& p, Vec2 v) {
   const int levels = std::clamp(params_.pyramid_levels, 0, 4);
-  const double max_speed = double(params_.window) * (1 << levels);
+  const double max_speed = double(window_) * (1 << levels);
   const double speed = v.norm();
   if (speed > max_speed) v *= max_speed / speed;
   p.v = v;
@@ -344,7 +357,7 @@ double SwarmTracker::move(Particle& p, Vec2 v) {
 
 // Long jumps tire a particle; it leads less until it recovers.
 void SwarmTracker::tire(Particle& p, double speed) const {
-  p.tiredness = speed > params_.window * kTiringJump ? std::min(1.0, p.tiredness + kTiring)
+  p.tiredness = speed > window_ * kTiringJump ? std::min(1.0, p.tiredness + kTiring)
                                                      : std::max(0.0, p.tiredness - kRecovery);
 }
 

@@ -1,5 +1,6 @@
 // Once tracking has started the cores allocate nothing per frame: checked by counting every
 // malloc-family call made from this process while frames are tracked.
+#include <string>
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -108,8 +109,11 @@ struct Variant {
   int per_frame = 0;
 };
 
+// The variants change the thesis' swarm (150 particles, n = 11: the bounds on OpenCV's own
+// allocations grow with the region its filters see); "defaults" is the element's.
 const Variant<SwarmParams> kSwarmVariants[] = {
     {"defaults", [](SwarmParams&) {}},
+    {"the thesis' swarm", [](SwarmParams&) {}},
     {"scent=lbp", [](SwarmParams& p) { p.scent = kScentLbp; }},
     // cv::Sobel builds its filter engine on every call: 34 allocations.
     {"scent=gradient", [](SwarmParams& p) { p.scent = kScentGradient; }, 40},
@@ -158,6 +162,7 @@ TEST(Allocations, SwarmTrackerAllocatesNothingPerFrame) {
   SyntheticScene scene({320, 240}, {40, 40}, 2);
   for (const auto& v : kSwarmVariants) {
     SwarmParams p;
+    if (v.name != std::string("defaults")) p.particles = 150, p.window = 11;
     v.apply(p);
     SwarmTracker t(p);
     const long n = allocationsWhileTracking(t, scene, 20, 100);

@@ -59,7 +59,7 @@ TEST_P(Element, MetadataOnEveryBuffer) {
     ASSERT_NE(pm, nullptr);
     EXPECT_EQ(pm->track_id, 1u);
     if (isSwarm()) {
-      EXPECT_NEAR(pm->n_particles, 150, 15);
+      EXPECT_NEAR(pm->n_particles, 15, 3);
       EXPECT_EQ(pm->n_links, 0u);
     } else {  // a ragdoll: particles with masses, and links between them
       EXPECT_GE(pm->n_particles, 3u);
@@ -317,7 +317,7 @@ TEST_F(SwarmElement, PropertiesChangeWhilePlaying) {
   // A weight applies in place: same particles, same track.
   set("cohesion", "0.5");
   GstBuffer* out = push(5);
-  EXPECT_NEAR(gst_buffer_get_swarmtrack_particle_meta(out)->n_particles, 150, 15);
+  EXPECT_NEAR(gst_buffer_get_swarmtrack_particle_meta(out)->n_particles, 15, 3);
   EXPECT_NE(roiParam(roiMeta(out), "velocity-x"), 0.0);  // not re-initialised
   gst_buffer_unref(out);
   // The particle count rebuilds the swarm from the current box, on the same track.

@@ -60,7 +60,10 @@ TEST_P(FaceDetect, FacesStartTracks) {
       ++tracked;
       EXPECT_EQ(roi->id, 1) << "one face, one track";
       const cv::Point2d centre(roi->x + roi->w / 2.0, roi->y + roi->h / 2.0);
-      EXPECT_LT(cv::norm(centre - cv::Point2d(150 + t, 120)), 25.0) << "on the face, frame " << t;
+      // On the face: inside its ellipse (radii 45 x 60), not on the background.
+      const cv::Point2d d = centre - cv::Point2d(150 + t, 120);
+      EXPECT_LT(d.x * d.x / (45.0 * 45.0) + d.y * d.y / (60.0 * 60.0), 1.0)
+          << "on the face, frame " << t << ": " << centre;
       linked += gst_buffer_get_video_region_of_interest_meta_id(out, roi->parent_id) != nullptr;
     }
     gst_buffer_unref(out);

@@ -125,6 +125,8 @@ TEST(SwarmTracker, ParticlesHuntObjectLikeColours) {
 TEST(SwarmTracker, LaysOutAboutTheRequestedParticlesInsideTheBox) {
   cv::Mat img(100, 100, CV_8UC3, cv::Scalar(1, 2, 3));
   SwarmParams p;
+  p.particles = 150;  // the thesis' swarm
+  p.window = 11;
   SwarmTracker t(p);
   t.init(img, cv::Rect2d(10, 20, 40, 30));
   EXPECT_NEAR(double(t.swarm().size()), 150.0, 15.0);
@@ -254,3 +256,28 @@ TEST_P(EndToEnd, CentreStaysOnTheObject) {
 
 INSTANTIATE_TEST_SUITE_P(Weights, EndToEnd,
                          ::testing::Values(Weighting::Static, Weighting::NoiseWave));
+
+// The automatic window (window = 0) is three quarters of the first box's mean side, odd, within
+// the thesis' 11 and 61; a set window stays as set.
+TEST(SwarmTracker, AutomaticWindowFollowsTheFirstBox) {
+  EXPECT_EQ(windowFor({40, 40}), 31);
+  EXPECT_EQ(windowFor({17, 50}), 23);
+  EXPECT_EQ(windowFor({5, 5}), 11);
+  EXPECT_EQ(windowFor({400, 300}), 61);
+  cv::Mat img(240, 320, CV_8UC3, cv::Scalar(1, 2, 3));
+  SwarmParams p;
+  ASSERT_EQ(p.window, 0);
+  SwarmTracker t(p);
+  t.init(img, cv::Rect2d(100, 100, 40, 40));
+  // The swarm reads its window's half plus 2 pixels beyond its leftmost particle.
+  auto leftmost = [&] {
+    double x = 1e9;
+    for (const auto& q : t.swarm()) x = std::min(x, q.x.x());
+    return int(std::floor(x));
+  };
+  EXPECT_EQ(t.readRegion(img.size()).x, leftmost() - (31 / 2 + 2));
+  p.window = 11;
+  t.setParams(p);
+  t.init(img, cv::Rect2d(100, 100, 40, 40));
+  EXPECT_EQ(t.readRegion(img.size()).x, leftmost() - (11 / 2 + 2));
+}

@@ -33,8 +33,11 @@ enum class IntensityCombination { Product, Average };  // equations 4.11, 4.12
 enum class Weighting { Static, NoiseWave };            // 4.5.1, 4.5.2
 
 struct SwarmParams {
-  int particles = 150;                  // 6.1.1: "about 150"
-  int window = 11;                      // n, hunt window side (4.5)
+  // Fewer particles seeing further than the thesis' 150 with n = 11 (6.1.1): measured in
+  // tools/experiments/changes.md ("issue 20: prey that survive").
+  int particles = 15;
+  // n, hunt window side (4.5); 0: from the first box, windowFor() (the thesis used 11).
+  int window = 0;
   double delta = 5.0;                   // scent bandwidth on the RGB scale (4.6)
   unsigned scent = kScentColour;
   int scent_list_size = 1;              // ||sl_p|| (4.5)
@@ -61,6 +64,10 @@ struct SwarmParams {
   double min_objectness = 0.8;
   unsigned seed = 0;
 };
+
+// The hunt window side for `box` when `window` is 0: three quarters of the box's mean side,
+// odd, between the thesis' 11 and 61 (the cost of rule 1 grows with its square).
+int windowFor(const cv::Size2d& box);
 
 // Changes to these need a new init(): the particles and their scents are built from them.
 bool needsReinit(const SwarmParams& a, const SwarmParams& b);
@@ -120,6 +127,7 @@ class SwarmTracker : public Tracker {
  private:
   FeatureSet requiredFeatures() const;
   int margin() const;
+  void setWindow(int n);  // the window in use, and its weights
   cv::Rect swarmBounds() const;
   Scent scentAt(int x, int y) const;
   double leadership(const Particle& p) const;
@@ -144,6 +152,7 @@ class SwarmTracker : public Tracker {
   std::vector<Vec2> separations_;  // rule 4 of every particle this frame
   std::vector<Vec2> positions_, velocities_, hunt_vectors_;
   std::vector<double> weights_;
+  int window_ = 11;  // the side in use: params_.window, or windowFor() the first box
   std::vector<float> window_weights_;
   cv::Size frame_size_;
   cv::Size2d box_size_;
