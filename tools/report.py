@@ -292,6 +292,31 @@ def issue16(w, runs):
     w("")
 
 
+ISSUE20_ROWS = ["swarmtrack (default)", "swarmtrack, thesis' swarm (the issue 8 default)", "MOSSE",
+                "KCF", "MedianFlow", "Boosting"]
+
+
+def issue20(w, runs):
+    """The swarm (15 particles, windows from the box) against the thesis' swarm and the anchors."""
+    w("## The swarm against the trackers people use (issue 20)\n")
+    w("Means over the 12 sequences, and over the tuning and the validation sequences "
+      f"({', '.join(sorted(VALIDATION))}). Costs are ratios within one run.\n")
+    w("| run | tracker | AUC | tuning | validation | mean IoU | ms/frame | / MOSSE |")
+    w("|---|---|---|---|---|---|---|---|")
+    for name, path in runs:
+        if not path or not os.path.exists(path):
+            continue
+        m = split_means(path)
+        mosse = next((v for k, v in m.items() if k.endswith("MOSSE")), None)
+        for label in ISSUE20_ROWS:
+            if label not in m:
+                continue
+            auc, tune, val, iou, ms = m[label]
+            ratio = f"{ms / mosse[4]:.2f}" if mosse and mosse[4] > 0 else "–"
+            w(f"| {name} | {label} | {auc:.3f} | {tune:.3f} | {val:.3f} | {iou:.3f} | {ms:.3f} | {ratio} |")
+    w("")
+
+
 def roc_auc(pos, neg):
     """P(a positive scores above a negative), ties counted half (Mann-Whitney)."""
     if not pos or not neg:
@@ -458,6 +483,9 @@ def main():
     if len(sys.argv) > 3:
         robustness(w, sys.argv[3], margin)
     issue16(w, [("one-pass", path if "ragdolltrack (default)" in [x["label"] for x in rows] else None),
+                ("gray, one-pass", sys.argv[4] if len(sys.argv) > 4 else None),
+                ("10 starts", sys.argv[5] if len(sys.argv) > 5 else None)])
+    issue20(w, [("one-pass", path),
                 ("gray, one-pass", sys.argv[4] if len(sys.argv) > 4 else None),
                 ("10 starts", sys.argv[5] if len(sys.argv) > 5 else None)])
     if len(sys.argv) > 6 and os.path.exists(sys.argv[6]):
