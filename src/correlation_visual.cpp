@@ -75,7 +75,7 @@ cv::Rect2d CorrelationVisual::windowAt(cv::Point2d centre, double scale) const {
 // the learning window (at the new scale) are all centred on it: half a window, plus half the
 // largest of those, beyond the prediction each way.
 cv::Rect CorrelationVisual::readRegion(cv::Point2d centre, double scale) const {
-  const double largest = std::pow(params_.scale_step, (params_.scales - 1) / 2.0 + 1);  // with its sub-step
+  const double largest = scale_.largest() * params_.scale_step;  // with its sub-step
   const cv::Size2d window = windowAt(centre, scale).size();
   const cv::Size2d reach = window * 0.5 + window * (0.5 * largest);
   const cv::Rect2d r = rectAround(centre, reach * 2.0);

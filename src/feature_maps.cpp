@@ -57,8 +57,9 @@ void FeatureMaps::compute(const cv::Mat& frame, const cv::Rect& requested, const
   const cv::Rect frame_rect(0, 0, frame.cols, frame.rows);
   region_ = requested & frame_rect;
   if (region_.empty()) return;
-  storage_.resize(12);
-  cv::Mat* store = storage_.data();
+  auto store = [&](Store which, cv::Size size, int type) {
+    return fit(storage_[which], size, type, frame.size());
+  };
 
   // Filters read beyond the region: work on a padded area and read only its inner part.
   const int aperture = gaussian_aperture | 1;
@@ -66,13 +67,13 @@ void FeatureMaps::compute(const cv::Mat& frame, const cv::Rect& requested, const
   padded_ = cv::Rect(region_.x - pad, region_.y - pad, region_.width + 2 * pad,
                      region_.height + 2 * pad) & frame_rect;
   o_ = padded_.tl();
-  const cv::Size size = padded_.size(), limit = frame.size();
+  const cv::Size size = padded_.size();
   const cv::Mat src = frame(padded_);
   // Unfiltered colours are read from the frame itself: no copy.
   if (preprocess == Preprocess::None) {
     colour_ = src;
   } else {
-    filtered_ = fit(store[0], size, CV_8UC3, limit);
+    filtered_ = store(kFiltered, size, CV_8UC3);
     switch (preprocess) {
       case Preprocess::None: break;
       case Preprocess::Gaussian: cv::GaussianBlur(src, filtered_, {aperture, aperture}, 0); break;
@@ -84,15 +85,15 @@ void FeatureMaps::compute(const cv::Mat& frame, const cv::Rect& requested, const
 
   const bool need_grey = set.gradient || set.laplacian || set.lbp || set.motion || set.salient;
   if (!need_grey) return;
-  grey_ = fit(store[1], size, CV_8UC1, limit);
+  grey_ = store(kGrey, size, CV_8UC1);
   cv::cvtColor(colour_, grey_, cv::COLOR_BGR2GRAY);
   const cv::Rect inner = region_ - o_;  // region in padded coordinates
 
   if (set.gradient || set.laplacian) {
-    dx_ = fit(store[2], size, CV_32FC1, limit);
-    dy_ = fit(store[3], size, CV_32FC1, limit);
-    raw_gradient_ = fit(store[4], size, CV_32FC1, limit);
-    gradient_ = fit(store[5], size, CV_32FC1, limit);
+    dx_ = store(kDx, size, CV_32FC1);
+    dy_ = store(kDy, size, CV_32FC1);
+    raw_gradient_ = store(kRawGradient, size, CV_32FC1);
+    gradient_ = store(kGradient, size, CV_32FC1);
     cv::Sobel(grey_, dx_, CV_32F, 1, 0);
     cv::Sobel(grey_, dy_, CV_32F, 0, 1);
     cv::magnitude(dx_, dy_, raw_gradient_);
@@ -100,8 +101,8 @@ void FeatureMaps::compute(const cv::Mat& frame, const cv::Rect& requested, const
     cv::min(gradient_, 1.0, gradient_);
   }
   if (set.laplacian) {
-    laplacian_ = fit(store[6], size, CV_16SC1, limit);
-    zero_crossing_ = fit(store[7], size, CV_8UC1, limit);
+    laplacian_ = store(kLaplacian, size, CV_16SC1);
+    zero_crossing_ = store(kZeroCrossing, size, CV_8UC1);
     cv::Laplacian(grey_, laplacian_, CV_16S);
     for (int y = inner.y; y < inner.y + inner.height; ++y)
       for (int x = inner.x; x < inner.x + inner.width; ++x)
@@ -109,27 +110,27 @@ void FeatureMaps::compute(const cv::Mat& frame, const cv::Rect& requested, const
             isZeroCrossing(laplacian_, raw_gradient_, x, y, kMinZeroCrossingGradient);
   }
   if (set.lbp) {
-    lbp_ = fit(store[8], size, CV_8UC1, limit);
+    lbp_ = store(kLbp, size, CV_8UC1);
     for (int y = inner.y; y < inner.y + inner.height; ++y)
       for (int x = inner.x; x < inner.x + inner.width; ++x)
         lbp_.at<uint8_t>(y, x) = lbpCode(grey_, x, y);
   }
   if (set.motion) {
-    motion_ = fit(store[9], size, CV_32FC1, limit);
+    motion_ = store(kMotion, size, CV_32FC1);
     motion_.setTo(0.0f);
     // Motion only where the previous frame was read too.
     const cv::Rect both = previous_rect_ & padded_;
     if (!both.empty()) {
-      difference_ = fit(store[10], both.size(), CV_8UC1, limit);
+      difference_ = store(kDifference, both.size(), CV_8UC1);
       cv::absdiff(grey_(both - o_), previous_grey_(both - previous_rect_.tl()), difference_);
       difference_.convertTo(motion_(both - o_), CV_32F, 1.0 / 255.0);
     }
-    previous_grey_ = fit(previous_storage_, size, CV_8UC1, limit);
+    previous_grey_ = fit(previous_storage_, size, CV_8UC1, frame.size());
     grey_.copyTo(previous_grey_);
     previous_rect_ = padded_;
   }
   if (set.salient) {
-    salient_ = fit(store[11], size, CV_8UC1, limit);
+    salient_ = store(kSalient, size, CV_8UC1);
     salient_.setTo(0);
     const int max_corners = std::max(16, region_.area() / 64);
     cv::goodFeaturesToTrack(grey_(inner), corners_, max_corners, 0.01, 3.0);

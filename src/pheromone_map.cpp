@@ -21,7 +21,7 @@ void PheromoneMap::reset(const cv::Size& size, double evaporation) {
 
 float PheromoneMap::at(int x, int y) const {
   if (x < 0 || y < 0 || x >= size_.width || y >= size_.height) return 0.0f;
-  const int t = tileOf(x, y);
+  const int t = index_[slot(x, y)];
   if (t < 0) return 0.0f;
   const size_t i = size_t(y % kTile) * kTile + size_t(x % kTile);
   const Tile& tile = tiles_[size_t(t)];
@@ -33,7 +33,7 @@ float PheromoneMap::at(int x, int y) const {
 void PheromoneMap::deposit(int x, int y, double amount) {
   if (x < 0 || y < 0 || x >= size_.width || y >= size_.height) return;
   const float before = at(x, y);
-  int& t = index_[size_t(y / kTile) * columns_ + size_t(x / kTile)];
+  int& t = index_[slot(x, y)];
   if (t < 0) {
     t = int(tiles_.size());
     tiles_.emplace_back();

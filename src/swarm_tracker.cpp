@@ -358,7 +358,7 @@ double SwarmTracker::move(Particle& p, Vec2 v) {
 // Long jumps tire a particle; it leads less until it recovers.
 void SwarmTracker::tire(Particle& p, double speed) const {
   p.tiredness = speed > window_ * kTiringJump ? std::min(1.0, p.tiredness + kTiring)
-                                                     : std::max(0.0, p.tiredness - kRecovery);
+                                              : std::max(0.0, p.tiredness - kRecovery);
 }
 
 // A comfortable particle marks where it is (4.6).

@@ -247,10 +247,6 @@ VALIDATION = {"David", "Jogging1", "MountainBike", "Skiing"}
 
 
 # The rows of issue 16's table, by label (the chapter 6 run has every configuration).
-ISSUE16_ROWS = {"ragdolltrack (default)", "ragdoll, SSD root (the issue 8 default)",
-                "ragdolltrack visual=ssd", "KCF", "CSRT"}
-
-
 def split_means(path):
     """{label: (AUC, AUC on the tuning sequences, AUC on the validation ones, mean IoU, ms)}
     over every run of a swarmtrack-evaluate JSON (several starts pooled)."""
@@ -269,27 +265,38 @@ def split_means(path):
     return out
 
 
+def comparison(w, runs, labels, anchors):
+    """One row per run and tracker of `labels` (in that order): AUC overall, on the tuning and
+    the validation sequences, mean IoU, cost, and the cost as a ratio to each of `anchors`
+    measured in the same run."""
+    w("| run | tracker | AUC | tuning | validation | mean IoU | ms/frame | " +
+      " | ".join(f"/ {a}" for a in anchors) + " |")
+    w("|---|---|---|---|---|---|---|" + "---|" * len(anchors))
+    for name, path in runs:
+        if not path or not os.path.exists(path):
+            continue
+        m = split_means(path)
+        costs = [next((v[4] for k, v in m.items() if k.endswith(a)), None) for a in anchors]
+        for label in labels:
+            if label not in m:
+                continue
+            auc, tune, val, iou, ms = m[label]
+            ratios = " | ".join(f"{ms / c:.3f}" if c else "–" for c in costs)
+            w(f"| {name} | {label} | {auc:.3f} | {tune:.3f} | {val:.3f} | {iou:.3f} | {ms:.3f} | {ratios} |")
+    w("")
+
+
+ISSUE16_ROWS = ["ragdolltrack (default)", "ragdoll, SSD root (the issue 8 default)",
+                "ragdolltrack visual=ssd", "KCF", "CSRT"]
+
+
 def issue16(w, runs):
     """The correlation root against CSRT and KCF: one-pass, gray, several starts."""
     w("## The ragdoll's visual process against CSRT (issue 16)\n")
     w("Means over the 12 sequences, and over the 8 tuning and the 4 validation sequences "
       f"({', '.join(sorted(VALIDATION))}: never used to choose a setting). Costs are ratios "
       "within one run. `visual=ssd` is the thesis' SSD root (issue 8's default).\n")
-    w("| run | tracker | AUC | tuning | validation | mean IoU | ms/frame | / CSRT | / KCF |")
-    w("|---|---|---|---|---|---|---|---|---|")
-    for name, path in runs:
-        if not path or not os.path.exists(path):
-            continue
-        m = split_means(path)
-        csrt = next((v for k, v in m.items() if k.endswith("CSRT")), None)
-        kcf = next((v for k, v in m.items() if k.endswith("KCF")), None)
-        for label, (auc, tune, val, iou, ms) in m.items():
-            if label not in ISSUE16_ROWS:
-                continue
-            ratio = lambda a: f"{ms / a[4]:.3f}" if a and a[4] > 0 else "–"
-            w(f"| {name} | {label} | {auc:.3f} | {tune:.3f} | {val:.3f} | {iou:.3f} | {ms:.2f} | "
-              f"{ratio(csrt)} | {ratio(kcf)} |")
-    w("")
+    comparison(w, runs, ISSUE16_ROWS, ["CSRT", "KCF"])
 
 
 ISSUE20_ROWS = ["swarmtrack (default)", "swarmtrack, thesis' swarm (the issue 8 default)", "MOSSE",
@@ -301,20 +308,7 @@ def issue20(w, runs):
     w("## The swarm against the trackers people use (issue 20)\n")
     w("Means over the 12 sequences, and over the tuning and the validation sequences "
       f"({', '.join(sorted(VALIDATION))}). Costs are ratios within one run.\n")
-    w("| run | tracker | AUC | tuning | validation | mean IoU | ms/frame | / MOSSE |")
-    w("|---|---|---|---|---|---|---|---|")
-    for name, path in runs:
-        if not path or not os.path.exists(path):
-            continue
-        m = split_means(path)
-        mosse = next((v for k, v in m.items() if k.endswith("MOSSE")), None)
-        for label in ISSUE20_ROWS:
-            if label not in m:
-                continue
-            auc, tune, val, iou, ms = m[label]
-            ratio = f"{ms / mosse[4]:.2f}" if mosse and mosse[4] > 0 else "–"
-            w(f"| {name} | {label} | {auc:.3f} | {tune:.3f} | {val:.3f} | {iou:.3f} | {ms:.3f} | {ratio} |")
-    w("")
+    comparison(w, runs, ISSUE20_ROWS, ["MOSSE"])
 
 
 def roc_auc(pos, neg):

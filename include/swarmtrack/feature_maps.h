@@ -3,6 +3,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <array>
 #include <vector>
 
 namespace swarmtrack {
@@ -55,7 +56,10 @@ class FeatureMaps {
   cv::Mat colour_;  // the frame itself when unfiltered, else filtered_
   cv::Mat filtered_, grey_, dx_, dy_, raw_gradient_, gradient_, laplacian_, zero_crossing_,
       lbp_, motion_, difference_, salient_;
-  std::vector<cv::Mat> storage_;  // one per view above but colour_, in that order
+  // Kept storage behind each view but colour_.
+  enum Store { kFiltered, kGrey, kDx, kDy, kRawGradient, kGradient, kLaplacian,
+               kZeroCrossing, kLbp, kMotion, kDifference, kSalient, kStores };
+  std::array<cv::Mat, kStores> storage_;
   // The previous frame's grey levels, over previous_rect_ (empty: none).
   cv::Mat previous_grey_, previous_storage_;
   cv::Rect previous_rect_;

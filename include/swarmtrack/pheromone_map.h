@@ -28,7 +28,8 @@ class PheromoneMap {
     float value[kTile * kTile];
     int stamp[kTile * kTile];  // frame of the last write
   };
-  int tileOf(int x, int y) const { return index_[size_t(y / kTile) * columns_ + size_t(x / kTile)]; }
+  // Where (x, y)'s tile is listed in index_.
+  size_t slot(int x, int y) const { return size_t(y / kTile) * columns_ + size_t(x / kTile); }
   cv::Size size_;
   int columns_ = 0;
   std::vector<int> index_;   // per tile position: its tile in tiles_, or -1 (all zero)

@@ -28,7 +28,6 @@ class ScaleFilter {
   // Learns the object of `box` (8-bit BGR frame); colour features only when `colour`.
   void init(const cv::Mat& frame, const cv::Rect2d& box, bool colour,
             const ScaleFilterParams& params);
-  bool ready() const { return filter_.trained(); }
 
   // The object's size around `centre` against `scale` times the first box's (1: unchanged).
   // The samples read stay for learn().
@@ -36,8 +35,8 @@ class ScaleFilter {
   // Learns the last estimate()'s samples, with their peak as the object's scale.
   void learn() { filter_.train(window_, target_, params_.rate); }
 
-  // The largest sample's size, in first boxes, at scale 1 (what estimate() may read).
-  double reach() const { return factors_.back() * (1 + params_.padding); }
+  // The largest scale sampled, against the one searched at.
+  double largest() const { return factors_.back(); }
 
  private:
   void sample(const cv::Mat& frame, cv::Point2d centre, double scale);
