@@ -53,6 +53,13 @@ install_properties (GObjectClass * gobject_class)
       g_param_spec_boolean ("mouse-select", "Mouse select",
           "Pressing, dragging and releasing the first mouse button in the video window sets "
           "the target (GstNavigation events from the display sink)", TRUE, rw));
+  g_object_class_install_property (gobject_class, PROP_REACQUIRE,
+      g_param_spec_boolean ("reacquire", "Re-acquire",
+          "While a track is lost, search the whole frame for the target's first look (a band "
+          "of rows per frame, no more pixels than tracking reads), and put the tracker there "
+          "when it answers clearly better than any look-alike of the first frame did; the "
+          "track then goes on with the same id, and an <element>-found message once its "
+          "confidence is back", TRUE, rw));
 }
 
 void

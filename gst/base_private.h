@@ -36,6 +36,7 @@ struct Settings {
   Correction correction = Correction::WhenLost;
   guint lost_timeout = 0;        // frames lost after which a track ends (0: never)
   gboolean mouse_select = TRUE;  // press-drag-release in the video window sets the target
+  gboolean reacquire = TRUE;     // a lost track searches the whole frame
   std::vector<std::string> pending_warnings;  // for when the element joins a pipeline
 };
 
@@ -52,6 +53,7 @@ struct State {
   guint draw = 0;
   gboolean post_messages = FALSE;
   guint lost_timeout = 0;
+  gboolean reacquire = TRUE;
   std::vector<Detection> detections;
   TargetChanges changes;
   std::vector<LiveTrack> live;
@@ -79,6 +81,7 @@ enum {
   PROP_CORRECTION,
   PROP_LOST_TIMEOUT,
   PROP_MOUSE_SELECT,
+  PROP_REACQUIRE,
 };
 void install_properties(GObjectClass* klass);
 void install_signals(GstSwarmtrackBaseClass* klass);

@@ -39,6 +39,7 @@ bool syncTracks(GstSwarmtrackBase* self, GstBuffer* buf, std::string* error) {
   st.draw = s.draw;
   st.post_messages = s.post_messages;
   st.lost_timeout = s.lost_timeout;
+  st.reacquire = s.reacquire;
   try {
     for (Track& t : st.tracks.tracks()) {
       // New settings: a running core takes them in place if it can; otherwise, and for a
@@ -101,8 +102,9 @@ void publishTracks(GstSwarmtrackBase* self) {
 
 // One track's step on this frame; an OpenCV error is this track's failure, anything else
 // is the element's (`fatal`).
-void stepTrack(Track& t, const cv::Mat& bgr, std::string* fatal) {
+void stepTrack(Track& t, const cv::Mat& bgr, bool reacquire, std::string* fatal) {
   t.failure.clear();
+  t.relocated = false;
   try {
     if (t.need_init) {
       // A waiting track (see prepareFrame) reports its box as lost, with no confidence, and
@@ -114,10 +116,17 @@ void stepTrack(Track& t, const cv::Mat& bgr, std::string* fatal) {
       t.estimate.lost = t.waiting;
       if (t.waiting) return;
       t.tracker->init(bgr, t.box);
+      t.reacquisition.learn(bgr, t.box);  // the whole first frame is converted
       t.need_init = false;
       t.started = true;
     } else {
       t.estimate = t.tracker->update(bgr);
+      if (!reacquire) {
+        t.reacquisition.stop();
+      } else if (const auto found = t.reacquisition.step(bgr, t.estimate.lost)) {
+        t.tracker->relocate(*found & cv::Rect2d(0, 0, bgr.cols, bgr.rows));
+        t.relocated = true;
+      }
     }
   } catch (const cv::Exception& ex) {
     t.failure = ex.what();
@@ -139,7 +148,11 @@ void prepareFrame(State& st, const GstVideoFrame* frame) {
       frameRegionToBgr(frame, cv::Rect(t.box), st.bgr, st.scratch);
       t.waiting = isFeatureless(st.bgr, t.box);
     }
-    if (!t.waiting) region |= t.tracker->readRegion(st.size);
+    if (t.waiting) continue;
+    const cv::Rect own = t.tracker->readRegion(st.size);
+    region |= own;
+    // A lost track also reads this frame's band of its search.
+    if (st.reacquire && !t.need_init) region |= t.reacquisition.plan(st.size, own, t.box.size());
   }
   frameRegionToBgr(frame, region, st.bgr, st.scratch);
 }
@@ -152,13 +165,13 @@ std::string stepTracks(State& st) {
   std::vector<Track>& tracks = st.tracks.tracks();
   std::string fatal;
   if (tracks.size() == 1) {
-    stepTrack(tracks[0], st.bgr, &fatal);
+    stepTrack(tracks[0], st.bgr, st.reacquire, &fatal);
     return fatal;
   }
   st.fatals.resize(tracks.size());
   cv::parallel_for_(cv::Range(0, int(tracks.size())), [&](const cv::Range& range) {
     for (int i = range.start; i < range.end; ++i)
-      stepTrack(tracks[size_t(i)], st.bgr, &st.fatals[size_t(i)]);
+      stepTrack(tracks[size_t(i)], st.bgr, st.reacquire, &st.fatals[size_t(i)]);
   });
   for (std::string& f : st.fatals)
     if (!f.empty()) fatal.swap(f);
@@ -196,6 +209,9 @@ void postMessages(GstSwarmtrackBase* self, GstBuffer* buf) {
            "Track %u waits, reported lost, until the picture there has some texture.",
            boxToString(t.box).c_str(), t.id), (NULL));
     }
+    if (t.relocated)
+      GST_INFO_OBJECT(self, "track %u: its search found the target elsewhere; the tracker "
+                      "goes on from there", t.id);
     if (st.post_messages) postTrack(GST_BASE_TRANSFORM(self), buf, name, t, nullptr);
     if (t.lost_changed) {
       GST_INFO_OBJECT(self, "track %u %s", t.id, t.lost ? "lost" : "found again");

@@ -180,6 +180,7 @@ gst_swarmtrack_base_set_property (GObject * object, guint prop_id, const GValue 
     }
     case PROP_CORRECTION: s.correction = Correction (g_value_get_enum (value)); break;
     case PROP_LOST_TIMEOUT: s.lost_timeout = g_value_get_uint (value); break;
+    case PROP_REACQUIRE: s.reacquire = g_value_get_boolean (value); break;
     case PROP_MOUSE_SELECT:
       s.mouse_select = g_value_get_boolean (value);
       s.mouse.cancel ();
@@ -208,6 +209,7 @@ gst_swarmtrack_base_get_property (GObject * object, guint prop_id, GValue * valu
       break;
     case PROP_CORRECTION: g_value_set_enum (value, int (s.correction)); break;
     case PROP_LOST_TIMEOUT: g_value_set_uint (value, s.lost_timeout); break;
+    case PROP_REACQUIRE: g_value_set_boolean (value, s.reacquire); break;
     case PROP_MOUSE_SELECT: g_value_set_boolean (value, s.mouse_select); break;
     case PROP_LOST_THRESHOLD: g_value_set_double (value, s.lost_threshold); break;
     case PROP_FOUND_THRESHOLD: g_value_set_double (value, s.found_threshold); break;

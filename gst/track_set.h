@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "swarmtrack/reacquisition.h"
 #include "swarmtrack/tracker.h"
 #include "target_requests.h"
 
@@ -54,6 +55,8 @@ class Trail {
 struct Track {
   unsigned id = 0;
   std::unique_ptr<Tracker> tracker;
+  Reacquisition reacquisition;  // searches the whole frame for it while it is lost
+  bool relocated = false;       // re-acquisition put the tracker somewhere else this frame
   bool need_init = true;
   cv::Rect2d target_box;  // where it started (the user's box, or the detection's)
   cv::Rect2d box;         // where the target is now

@@ -57,4 +57,9 @@ Estimate CamShiftTracker::update(const cv::Mat& frame) {
   return e;
 }
 
+void CamShiftTracker::relocate(const cv::Rect2d& box) {
+  window_ = cv::Rect(box);
+  last_centre_ = (box.tl() + box.br()) * 0.5;
+}
+
 }  // namespace swarmtrack

@@ -14,6 +14,7 @@ core_sources = files(
   'pheromone_map.cpp',
   'ragdoll.cpp',
   'ragdoll_tracker.cpp',
+  'reacquisition.cpp',
   'steering.cpp',
   'swarm_tracker.cpp',
   'tracker.cpp',

@@ -324,6 +324,16 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
   return e;
 }
 
+// The whole body, and its partner swarm, jump onto the box; the body keeps its shape and scale.
+void RagdollTracker::relocate(const cv::Rect2d& box) {
+  const cv::Point2d to = (box.tl() + box.br()) * 0.5;
+  const Vec2 d = Vec2(to.x, to.y) - centre();
+  for (auto& p : body_.particles) p.x += d;
+  stop();
+  keepInside();
+  if (swarm_) swarm_->relocate(box);
+}
+
 void RagdollTracker::stop() {
   for (auto& p : body_.particles) p.x_prev = p.x;
 }
@@ -356,19 +366,25 @@ void RagdollTracker::couple(const cv::Mat& frame, Estimate& e) {
   }
 }
 
+Vec2 RagdollTracker::centre() const {
+  // The root is the whole object: where it is, the object is.
+  if (rooted_) return body_.particles[0].x;
+  Vec2 sum = Vec2::Zero();
+  for (const auto& p : body_.particles) sum += p.x;
+  return sum / double(body_.particles.size());
+}
+
 Estimate RagdollTracker::estimate() {
   Estimate e;
-  Vec2 centre = Vec2::Zero(), velocity = Vec2::Zero();
+  Vec2 velocity = Vec2::Zero();
   double quality = 0.0;
   for (size_t i = 0; i < body_.particles.size(); ++i) {
-    centre += body_.particles[i].x;
     velocity += body_.particles[i].x - body_.particles[i].x_prev;
     quality += visuals_[i].first;
   }
   const double n = double(body_.particles.size());
-  // The root is the whole object: where it is, the object is. Without one, the mean (6.2).
   const BodyParticle& root = body_.particles[0];
-  centre = rooted_ ? root.x : Vec2(centre / n);
+  const Vec2 centre = this->centre();
   velocity = rooted_ ? Vec2(root.x - root.x_prev) : Vec2(velocity / n);
   double spread = 0.0;
   for (const auto& p : body_.particles) spread += (p.x - centre).squaredNorm();

@@ -216,6 +216,7 @@ void SwarmTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   const cv::Rect2d box = box_in & cv::Rect2d(0, 0, frame.cols, frame.rows);
   CV_Assert(box.width > 0 && box.height > 0);
   box_size_ = box.size();
+  centre_ = Vec2(box.x + box.width / 2, box.y + box.height / 2);
   setParams(params_);  // an automatic window follows this box
 
   // Lay the swarm out as a regular grid over the box, about `particles` of them.
@@ -381,6 +382,7 @@ Estimate SwarmTracker::estimate() {
   }
   const SwarmCentre c = weightedCentre(positions_, velocities_, weights_);
   const Vec2 centre = c.position;
+  centre_ = centre;
   e.centre = {centre.x(), centre.y()};
   e.velocity = {c.velocity.x(), c.velocity.y()};
   e.dispersion = c.dispersion;
@@ -399,6 +401,13 @@ void SwarmTracker::shift(const Vec2& d) {
     p.x += d;
     clampToFrame(p.x, frame_size_.width, frame_size_.height);
   }
+}
+
+void SwarmTracker::relocate(const cv::Rect2d& box) {
+  const cv::Point2d to = (box.tl() + box.br()) * 0.5;
+  shift(Vec2(to.x - centre_.x(), to.y - centre_.y()));
+  centre_ = Vec2(to.x, to.y);
+  for (Particle& p : swarm_) p.v = Vec2::Zero();  // a jump, not a speed
 }
 
 void SwarmTracker::particles(std::vector<ParticleSample>& out) const {

@@ -33,7 +33,8 @@ test('allocations', executable('test_allocations', 'test_allocations.cpp',
 support_lib = static_library('gst-test-support', 'gst_test_support.cpp',
   dependencies : [shell_dep, gstcheck_dep, gtest_dep])
 element_test_deps = [shell_dep, scene_dep, gstcheck_dep, gtest_dep]
-foreach name : ['frame_convert', 'element', 'element_rules', 'confidence', 'reliability']
+foreach name : ['frame_convert', 'element', 'element_rules', 'confidence', 'reliability',
+    'reacquisition']
   exe = executable('test_' + name, 'test_' + name + '.cpp',
     link_with : support_lib, dependencies : element_test_deps + [gtest_main_dep])
   test(name, exe, suite : 'element', timeout : 300, protocol : 'gtest',

@@ -273,6 +273,7 @@ class ThrowingTracker : public Tracker {
     throw std::runtime_error("the core ran out of something");
   }
   cv::Rect readRegion(const cv::Size& size) const override { return cv::Rect(cv::Point(), size); }
+  void relocate(const cv::Rect2d&) override {}
   void particles(std::vector<ParticleSample>& out) const override { out.clear(); }
   const ThrowingParams& params() const { return p_; }
   void setParams(const ThrowingParams& p) { p_ = p; }

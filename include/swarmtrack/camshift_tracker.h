@@ -13,6 +13,7 @@ class CamShiftTracker : public Tracker {
   cv::Rect readRegion(const cv::Size& frame_size) const override {
     return {0, 0, frame_size.width, frame_size.height};  // the back-projection is global
   }
+  void relocate(const cv::Rect2d& box) override;
   void particles(std::vector<ParticleSample>& out) const override { out.clear(); }
 
  private:

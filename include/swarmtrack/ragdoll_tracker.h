@@ -83,6 +83,7 @@ class RagdollTracker : public Tracker {
   void init(const cv::Mat& frame, const cv::Rect2d& box) override;
   Estimate update(const cv::Mat& frame) override;
   cv::Rect readRegion(const cv::Size& frame_size) const override;
+  void relocate(const cv::Rect2d& box) override;
   void particles(std::vector<ParticleSample>& out) const override;
   void links(std::vector<LinkSample>& out) const override;
 
@@ -126,6 +127,8 @@ class RagdollTracker : public Tracker {
   void keepInside();  // every particle inside the frame
   // The first box's proportions at the ragdoll's scale, centred there (inside the frame).
   cv::Rect2d boxAt(cv::Point2d centre) const;
+  // Where the object is: the root, or without one the particles' mean (6.2).
+  Vec2 centre() const;
 
   RagdollParams params_;
   Body body_;

@@ -99,6 +99,7 @@ class SwarmTracker : public Tracker {
   void particles(std::vector<ParticleSample>& out) const override;
   // Moves every particle by `d` (a partner tracker knows better where the target is).
   void shift(const Vec2& d);
+  void relocate(const cv::Rect2d& box) override;
 
   struct Scent {
     cv::Vec3b colour;
@@ -156,6 +157,7 @@ class SwarmTracker : public Tracker {
   std::vector<float> window_weights_;
   cv::Size frame_size_;
   cv::Size2d box_size_;
+  Vec2 centre_ = Vec2::Zero();  // the last estimate's
   ConfidenceScale confidence_;
   bool initialised_ = false;
 };

@@ -76,6 +76,11 @@ class Tracker {
   // (e.g. convert colour) instead of the whole frame. Before init: the whole frame.
   virtual cv::Rect readRegion(const cv::Size& frame_size) const = 0;
 
+  // Puts the tracker onto `box` (a search beyond its window found the target there),
+  // keeping what it knows of the target's look; its confidence on the next frames says
+  // whether it is on it.
+  virtual void relocate(const cv::Rect2d& box) = 0;
+
   // The particles after the last init/update.
   virtual void particles(std::vector<ParticleSample>& out) const = 0;
   // The links between particles (none for trackers without structure).

@@ -1,0 +1,163 @@
+// Re-acquisition (issue 17): a lost track searches the whole frame for the target's first look
+// and goes on from where it finds it, with the same id; it never settles on background.
+#include <opencv2/imgproc.hpp>
+
+#include "element_fixture.h"
+#include "swarmtrack/reacquisition.h"
+
+using namespace swarmtrack;
+using namespace swarmtrack::test;
+
+namespace {
+
+constexpr int kSeeds = 10;
+
+// Sweeps `frame` with a lost search until it finds something or `frames` pass; the frames
+// read only the bands planned for them (the rest of the picture is black).
+std::optional<cv::Rect2d> sweep(Reacquisition& r, const cv::Mat& frame, int frames,
+                                int* taken, const cv::Rect& tracked = {0, 0, 60, 60}) {
+  r.step(frame, true);  // lost: the sweep starts on the next frame
+  cv::Mat seen(frame.size(), frame.type());
+  for (*taken = 1; *taken <= frames; ++*taken) {
+    const cv::Rect band = r.plan(frame.size(), tracked, {40, 40});
+    EXPECT_FALSE(band.empty());
+    // At the largest zoom tried (1.25), two target heights are 100 rows.
+    EXPECT_LE(band.area(), std::max(tracked.area(), 100 * frame.cols))
+        << "no more pixels than tracking reads, or two target heights of rows";
+    seen.setTo(cv::Scalar::all(0));
+    frame(band).copyTo(seen(band));
+    if (auto found = r.step(seen, true)) return found;
+  }
+  return std::nullopt;
+}
+
+double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
+  return (a & b).area() / (a | b).area();
+}
+
+}  // namespace
+
+TEST(Reacquisition, FindsTheTargetWhereverItReturns) {
+  int found = 0;
+  for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+    SyntheticScene scene({320, 240}, {40, 40}, seed);
+    cv::Mat first, later;
+    scene.render(0, first);
+    Reacquisition r;
+    r.learn(first, scene.box(0));
+    ASSERT_TRUE(r.ready());
+    EXPECT_GE(r.fineLevel(), 0.6);
+    const int t = 60 + int(seed) * 7;  // far along its path
+    scene.render(t, later);
+    int taken = 0;
+    const auto box = sweep(r, later, 40, &taken);
+    if (box && iou(*box, scene.box(t)) >= 0.5) ++found;
+    if (box) EXPECT_GE(iou(*box, scene.box(t)), 0.5) << "seed " << seed << ": not elsewhere";
+    EXPECT_LE(taken, 20) << "seed " << seed << ": within one sweep of the 320x240 frame";
+  }
+  EXPECT_GE(found, kSeeds * 9 / 10);
+}
+
+TEST(Reacquisition, NeverSettlesOnBackground) {
+  for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+    SyntheticScene scene({320, 240}, {40, 40}, seed);
+    scene.hide(1, 1000);
+    cv::Mat frame;
+    scene.render(0, frame);
+    Reacquisition r;
+    r.learn(frame, scene.box(0));
+    for (int t = 1; t < 60; t += 20) {
+      scene.render(t, frame);
+      int taken = 0;
+      EXPECT_FALSE(sweep(r, frame, 30, &taken)) << "seed " << seed << ", frame " << t;
+    }
+  }
+}
+
+TEST(Reacquisition, AFlatFirstLookIsNotSearched) {
+  const cv::Mat grey(240, 320, CV_8UC3, cv::Scalar::all(90));
+  Reacquisition r;
+  r.learn(grey, cv::Rect2d(100, 100, 40, 40));
+  EXPECT_FALSE(r.ready());
+  EXPECT_TRUE(r.plan(grey.size(), {0, 0, 60, 60}, {40, 40}).empty());
+  EXPECT_FALSE(r.step(grey, true));
+}
+
+namespace {
+
+class Reacquiring : public ElementTest, public ::testing::WithParamInterface<const char*> {
+ protected:
+  std::string factory() const override { return GetParam(); }
+  struct Run {
+    int found_at = -1;     // first frame on the object, and not lost, after its return
+    int found_messages = 0;
+    int lost_messages = 0;
+    unsigned ids = 0;      // ids seen other than the first
+  };
+  // Tracks the scene of `seed` from frame 0, with the object away over [kAway, back).
+  Run run(unsigned seed, int back, int frames) {
+    scene_ = SyntheticScene({320, 240}, {40, 40}, seed);
+    scene_.hide(kAway, back);
+    g_signal_emit_by_name(h_->element, "reset");
+    set("roi", roiOf(0).c_str());
+    Run r;
+    unsigned first_id = 0;
+    for (int t = 0; t < frames; ++t) {
+      GstBuffer* out = push(t);
+      GstVideoRegionOfInterestMeta* m = roiMeta(out);
+      EXPECT_NE(m, nullptr);
+      if (m) {
+        if (t == 0) first_id = m->id;
+        r.ids += m->id != first_id;
+        const cv::Rect2d box(m->x, m->y, m->w, m->h);
+        if (t >= back && r.found_at < 0 && !roiParam(m, "lost") &&
+            iou(box, scene_.box(t)) >= 0.3)
+          r.found_at = t;
+      }
+      gst_buffer_unref(out);
+      while (GstMessage* msg = gst_bus_pop_filtered(bus_, GST_MESSAGE_ELEMENT)) {
+        const GstStructure* s = gst_message_get_structure(msg);
+        r.found_messages += gst_structure_has_name(s, message("-found").c_str());
+        r.lost_messages += gst_structure_has_name(s, message("-lost").c_str());
+        gst_message_unref(msg);
+      }
+    }
+    return r;
+  }
+  static constexpr int kAway = 20, kBack = 70;
+};
+
+}  // namespace
+
+// Away for 50 frames, the object comes back more than 100 pixels from where it left.
+TEST_P(Reacquiring, FoundWithinThirtyFramesOfItsReturn) {
+  int found = 0;
+  for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+    const Run r = run(seed, kBack, kBack + 40);
+    EXPECT_EQ(r.ids, 0u) << "seed " << seed << ": the same track goes on";
+    EXPECT_GE(r.lost_messages, 1) << "seed " << seed << ": lost while it was away";
+    const bool in_time = r.found_at >= 0 && r.found_at < kBack + 30;
+    found += in_time;
+    if (in_time) EXPECT_GE(r.found_messages, 1) << "seed " << seed;
+  }
+  EXPECT_GE(found, kSeeds * 9 / 10) << "found again in at least 90% of the runs";
+}
+
+TEST_P(Reacquiring, NoTrackOnTheBackgroundWhenItNeverReturns) {
+  for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+    const Run r = run(seed, 100000, 150);
+    EXPECT_EQ(r.found_messages, 0) << "seed " << seed << ": found on background";
+  }
+}
+
+TEST_P(Reacquiring, CanBeTurnedOff) {
+  set("reacquire", "false");
+  int found = 0;
+  for (unsigned seed = 1; seed <= 3; ++seed) found += run(seed, kBack, kBack + 40).found_at >= 0;
+  set("reacquire", "true");
+  int found_on = 0;
+  for (unsigned seed = 1; seed <= 3; ++seed) found_on += run(seed, kBack, kBack + 40).found_at >= 0;
+  EXPECT_GT(found_on, found) << "the search is what finds it";
+}
+
+INSTANTIATE_TEST_SUITE_P(Both, Reacquiring, ::testing::Values("swarmtrack", "ragdolltrack"));
