@@ -57,7 +57,7 @@ GstPadProbeReturn leave(GstPad*, GstPadProbeInfo*, gpointer data) {
 
 int main(int argc, char** argv) {
   gchar* tracker = nullptr;
-  gint width = 640, height = 480, target = 64, frames = 150, threads = 0, targets = 1;
+  gint width = 640, height = 480, target = 64, frames = 150, threads = 0, targets = 1, away = -1;
   GOptionEntry entries[] = {
       {"tracker", 't', 0, G_OPTION_ARG_STRING, &tracker, "Element line (default swarmtrack)", "E"},
       {"width", 'w', 0, G_OPTION_ARG_INT, &width, "Frame width (640)", "W"},
@@ -67,6 +67,9 @@ int main(int argc, char** argv) {
       {"threads", 'j', 0, G_OPTION_ARG_INT, &threads, "OpenCV threads (0: all cores)", "J"},
       {"targets", 'k', 0, G_OPTION_ARG_INT, &targets,
        "Targets: the moving object, then patches of the background on a grid (1)", "K"},
+      {"away", 'a', 0, G_OPTION_ARG_INT, &away,
+       "The object leaves at this frame for good, and only frames from 20 after are timed: "
+       "the cost of a lost track (-1: it stays)", "A"},
       {nullptr, 0, 0, G_OPTION_ARG_NONE, nullptr, nullptr, nullptr}};
   GOptionContext* ctx = g_option_context_new("- cost per frame of a tracker element");
   g_option_context_add_main_entries(ctx, entries, nullptr);
@@ -83,6 +86,8 @@ int main(int argc, char** argv) {
   scene.setNoise(0.0);  // rendering time is not what is measured; keep it short
   // The same motion in pixels at every frame size (the path's amplitude grows with the frame).
   scene.setSpeed(std::max(1.0, 640.0 - target) / std::max(1.0, double(width - target)));
+  if (away >= 0) scene.hide(away, 1 << 30);
+  const size_t untimed = away >= 0 ? size_t(away) + 20 : 10;
   Bench bench;
   bench.scene = &scene;
   bench.frames = frames;
@@ -123,18 +128,18 @@ int main(int argc, char** argv) {
   const bool ok = GST_MESSAGE_TYPE(msg) == GST_MESSAGE_EOS;
   gst_message_unref(msg);
   gst_element_set_state(pipeline, GST_STATE_NULL);
-  if (!ok || bench.costs_us.size() <= 10) {
+  if (!ok || bench.costs_us.size() <= untimed) {
     g_printerr("\"%s\" did not run\n", line.c_str());
     return 1;
   }
-  std::vector<double> timed(bench.costs_us.begin() + 10, bench.costs_us.end());
+  std::vector<double> timed(bench.costs_us.begin() + long(untimed), bench.costs_us.end());
   std::sort(timed.begin(), timed.end());
   double mean = 0;
   for (double v : timed) mean += v / timed.size();
   printf("{\"tracker\": \"%s\", \"width\": %d, \"height\": %d, \"target\": %d, \"threads\": %d, "
-         "\"targets\": %d, \"frames\": %zu, \"median_ms\": %.4f, \"mean_ms\": %.4f, \"p90_ms\": %.4f}\n",
+         "\"targets\": %d, \"away\": %d, \"frames\": %zu, \"median_ms\": %.4f, \"mean_ms\": %.4f, \"p90_ms\": %.4f}\n",
          line.c_str(), width, height, target, threads ? threads : cv::getNumberOfCPUs(), targets,
-         timed.size(), timed[timed.size() / 2] / 1000.0, mean / 1000.0,
+         away, timed.size(), timed[timed.size() / 2] / 1000.0, mean / 1000.0,
          timed[timed.size() * 9 / 10] / 1000.0);
   return 0;
 }

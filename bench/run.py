@@ -36,10 +36,10 @@ def run(cmd):
     return out, usage.ru_maxrss / 1024.0
 
 
-def bench(tracker, width=640, height=480, target=64, frames=120, threads=0, targets=1):
+def bench(tracker, width=640, height=480, target=64, frames=120, threads=0, targets=1, away=-1):
     out, rss = run([os.path.join(BUILD, "bench", "swarmtrack-bench"), "-t", tracker, "-w", str(width),
                     "-h", str(height), "-s", str(target), "-n", str(frames), "-j", str(threads),
-                    "-k", str(targets)])
+                    "-k", str(targets), "-a", str(away)])
     r = json.loads(out.strip().splitlines()[-1])
     r["rss_mib"] = rss
     return r
@@ -204,6 +204,28 @@ def main():
     w("|---|---|---|")
     for t, r in mem.items():
         w(f"| {t} | {r['rss_mib']:.0f} | {r['rss_mib'] - mem['identity']['rss_mib']:.0f} |")
+    w("")
+
+    # 3d. A lost track: the object leaves for good at frame 10; frames from 30 on are timed,
+    # while the track is lost and (by default) searches the frame for it.
+    lost_sizes = [(640, 480), (3840, 2160)]
+    jobs = {}
+    for t in OURS:
+        for wd, ht in lost_sizes:
+            n = 80 if wd > 2000 else 120
+            jobs[(t, wd, "tracked")] = lambda t=t, wd=wd, ht=ht, n=n: bench(t, wd, ht, frames=n)
+            jobs[(t, wd, "lost")] = lambda t=t, wd=wd, ht=ht, n=n: bench(t, wd, ht, frames=n, away=10)
+            jobs[(t, wd, "off")] = lambda t=t, wd=wd, ht=ht, n=n: bench(
+                t + " reacquire=false", wd, ht, frames=n, away=10)
+    lost = interleaved(jobs, a.repeat)
+    w("## A lost track (64×64 target that leaves for good; re-acquisition searching)\n")
+    w("| tracker | frame | tracked | lost, searching | lost, reacquire=false | searching / tracked |")
+    w("|---|---|---|---|---|---|")
+    for t in OURS:
+        for wd, ht in lost_sizes:
+            tr, lo, off = (lost[(t, wd, k)] for k in ("tracked", "lost", "off"))
+            w(f"| {t} | {wd}×{ht} | {spread(tr)} | {spread(lo)} | {spread(off)} | "
+              f"{lo['ms'] / tr['ms']:.2f} |")
     w("")
 
     # 4. Threads.

@@ -59,6 +59,7 @@ struct State {
   std::vector<LiveTrack> live;
   std::vector<unsigned> ended_ids;
   std::vector<std::string> fatals;  // per track, when several are stepped in parallel
+  std::vector<cv::Rect> search_tiles;  // this frame's, of the lost tracks
 };
 
 struct Private {

@@ -139,9 +139,11 @@ void stepTrack(Track& t, const cv::Mat& bgr, bool reacquire, std::string* fatal)
 
 // One conversion for every track: the union of what they will read. A track about to start
 // from a box it was given looks at that box first: with nothing to follow there (a black or
-// fading-in picture) it waits, and the rest of the frame is not converted for it.
+// fading-in picture) it waits, and the rest of the frame is not converted for it. The tiles
+// lost tracks search are converted on their own (they may lie anywhere in the frame).
 void prepareFrame(State& st, const GstVideoFrame* frame) {
   cv::Rect region;
+  st.search_tiles.clear();
   for (Track& t : st.tracks.tracks()) {
     t.waiting = false;
     if (t.need_init && !t.started) {
@@ -151,10 +153,14 @@ void prepareFrame(State& st, const GstVideoFrame* frame) {
     if (t.waiting) continue;
     const cv::Rect own = t.tracker->readRegion(st.size);
     region |= own;
-    // A lost track also reads this frame's band of its search.
-    if (st.reacquire && !t.need_init) region |= t.reacquisition.plan(st.size, own, t.box.size());
+    if (st.reacquire && !t.need_init) {
+      const cv::Rect tile = t.reacquisition.plan(st.size, own, t.box.size());
+      if (!tile.empty()) st.search_tiles.push_back(tile);
+    }
   }
   frameRegionToBgr(frame, region, st.bgr, st.scratch);
+  for (const cv::Rect& tile : st.search_tiles)
+    if ((tile & region) != tile) frameRegionToBgr(frame, tile, st.bgr, st.scratch);
 }
 
 // Steps every track on the converted frame; what went fatally wrong, or "". The tracks are

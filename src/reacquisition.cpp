@@ -8,13 +8,17 @@
 namespace swarmtrack {
 
 namespace {
-constexpr double kCoarseSide = 12;  // the coarse look's shorter side, pixels
-constexpr double kFineSide = 32;    // the fine look's
+// The looks' areas in pixels (as an 8 x 8 and a 20 x 20 square): a tall or wide target
+// costs the search no more than a square one. matchTemplate's cost is places x look pixels.
+constexpr double kCoarseArea = 8 * 8, kFineArea = 20 * 20;
 constexpr double kLeastCoarse = 0.4, kLeastFine = 0.6;  // whatever the background did
 // A find must close this share of the gap between the best look-alike of the first frame
 // and a perfect match.
 constexpr double kMargin = 0.5;
-constexpr int kCandidates = 3;  // coarse peaks checked per band
+constexpr int kCandidates = 2;  // coarse peaks checked per tile
+// Up to this many pixels a tile's search costs about the same (matchTemplate's and resize's
+// overheads dominate): about 0.1 ms, one tracked swarm frame.
+constexpr double kTilePixels = 256 * 256;
 constexpr double kZooms[] = {1.0, 0.8, 1.25};  // one per sweep, in turn
 constexpr double kFlat = 3.0;   // a first look flatter than this (levels) cannot be searched
 
@@ -25,23 +29,38 @@ cv::Size scaled(const cv::Size2d& s, double f) {
 }
 }  // namespace
 
+// INTER_AREA at a fraction like 0.19 costs six times its exact halvings (measured: 144 us
+// against 24 us for 256 x 256): halve while the size allows, then interpolate the rest.
+void Reacquisition::shrink(const cv::Mat& src, cv::Mat& dst, cv::Size size) {
+  const cv::Mat* from = &src;
+  cv::Mat* to = &halves_[0];
+  while (from->cols >= 2 * size.width && from->rows >= 2 * size.height &&
+         from->cols >= 2 && from->rows >= 2) {
+    const cv::Mat even = (*from)(cv::Rect(0, 0, from->cols & ~1, from->rows & ~1));
+    cv::resize(even, *to, cv::Size(even.cols / 2, even.rows / 2), 0, 0, cv::INTER_AREA);
+    from = to;
+    to = to == &halves_[0] ? &halves_[1] : &halves_[0];
+  }
+  cv::resize(*from, dst, size, 0, 0, cv::INTER_LINEAR);
+}
+
 void Reacquisition::learn(const cv::Mat& frame, const cv::Rect2d& box) {
   CV_Assert(frame.type() == CV_8UC3);
   coarse_.release();
   fine_.release();
+  looks_zoom_ = 0.0;
   searching_ = false;
-  band_ = {};
+  tile_ = {};
   const cv::Rect r = inside(cv::Rect(box), frame.size());
   cv::Scalar mean, sd;
   if (r.width < 3 || r.height < 3) return;
   cv::meanStdDev(frame(r), mean, sd);
   if (std::max({sd[0], sd[1], sd[2]}) <= kFlat) return;  // nothing to know it by
   first_size_ = r.size();
-  const double side = std::min(r.width, r.height);
-  coarse_scale_ = std::min(1.0, kCoarseSide / side);
-  fine_scale_ = std::min(1.0, kFineSide / side);
-  cv::resize(frame(r), coarse_, scaled(first_size_, coarse_scale_), 0, 0, cv::INTER_AREA);
-  cv::resize(frame(r), fine_, scaled(first_size_, fine_scale_), 0, 0, cv::INTER_AREA);
+  coarse_scale_ = std::min(1.0, std::sqrt(kCoarseArea / r.area()));
+  fine_scale_ = std::min(1.0, std::sqrt(kFineArea / r.area()));
+  shrink(frame(r), coarse_, scaled(first_size_, coarse_scale_));
+  shrink(frame(r), fine_, scaled(first_size_, fine_scale_));
   // The best look-alike elsewhere in the first frame: what the background can do.
   const cv::Rect2d away(r.x - r.width, r.y - r.height, 3.0 * r.width, 3.0 * r.height);
   const cv::Rect whole(0, 0, frame.cols, frame.rows);
@@ -54,19 +73,30 @@ void Reacquisition::learn(const cv::Mat& frame, const cv::Rect2d& box) {
 
 cv::Rect Reacquisition::plan(const cv::Size& frame_size, const cv::Rect& tracked,
                              const cv::Size2d& size) {
-  band_ = {};
-  if (!searching_ || !ready()) return band_;
+  tile_ = {};
+  if (!searching_ || !ready()) return tile_;
   zoom_ = std::clamp(std::sqrt(size.area() / first_size_.area()), 0.25, 4.0) *
           kZooms[sweep_ % std::size(kZooms)];
-  // The band holds the target whole: at least twice its height, and bands overlap by one.
-  const int object = int(std::ceil(first_size_.height * zoom_));
-  const int rows = std::max(2 * object, int(tracked.area() / std::max(1, frame_size.width)));
-  if (next_row_ >= frame_size.height - object) next_row_ = 0;
-  band_ = inside({0, next_row_, frame_size.width, rows}, frame_size);
-  const bool last = band_.br().y >= frame_size.height;
-  next_row_ = last ? 0 : band_.br().y - object;
+  // Tiles overlap by one target, so that each holds it whole somewhere; row by row over the
+  // frame. Four targets each way, unless that reads more than the tracker does or kTilePixels
+  // (a search's cost is mostly per call up to there); never less than two.
+  const cv::Size object = scaled(first_size_, zoom_);
+  const double most = std::max(double(tracked.area()), kTilePixels);
+  const double shrink = std::clamp(std::sqrt(most / (16.0 * object.area())), 0.5, 1.0);
+  const int rows = std::min(frame_size.height, int(4 * shrink * object.height));
+  const int cols = std::min(frame_size.width, int(4 * shrink * object.width));
+  if (next_.x >= frame_size.width - object.width) next_ = {0, next_.y + rows - object.height};
+  if (next_.y >= frame_size.height - object.height) next_ = {0, 0};
+  // The last of a row or column ends at the frame's edge rather than being cut by it.
+  const cv::Point at(std::min(next_.x, frame_size.width - cols),
+                     std::min(next_.y, frame_size.height - rows));
+  tile_ = inside({at, cv::Size(cols, rows)}, frame_size);
+  next_.y = tile_.y;
+  next_.x = tile_.br().x - object.width;
+  const bool last = tile_.br().x >= frame_size.width && tile_.br().y >= frame_size.height;
+  if (tile_.br().x >= frame_size.width) next_ = {frame_size.width, next_.y};  // row done
   sweep_ += last;
-  return band_;
+  return tile_;
 }
 
 std::optional<cv::Rect2d> Reacquisition::step(const cv::Mat& frame, bool lost) {
@@ -75,17 +105,17 @@ std::optional<cv::Rect2d> Reacquisition::step(const cv::Mat& frame, bool lost) {
     searching_ = false;
     return std::nullopt;
   }
-  if (!searching_) {  // the sweep starts on the next frame, with a band planned for it
+  if (!searching_) {  // the sweep starts on the next frame, with a tile planned for it
     searching_ = true;
-    next_row_ = 0;
+    next_ = {0, 0};
     sweep_ = 0;
     return std::nullopt;
   }
-  if (band_.empty()) return std::nullopt;
-  coarseSearch(frame, band_, zoom_);
+  if (tile_.empty()) return std::nullopt;
+  coarseSearch(frame, tile_, zoom_);
   const cv::Size2d size = first_size_ * zoom_;
   for (int k = 0; k < kCandidates; ++k) {
-    const Candidate c = nextPeak(band_);
+    const Candidate c = nextPeak(tile_);
     if (c.score < coarse_level_) break;
     const Candidate f = fineCheck(frame, c.centre, zoom_);
     if (f.score >= fine_level_)
@@ -95,11 +125,19 @@ std::optional<cv::Rect2d> Reacquisition::step(const cv::Mat& frame, bool lost) {
   return std::nullopt;
 }
 
-void Reacquisition::coarseSearch(const cv::Mat& frame, const cv::Rect& area, double zoom,
-                                 const cv::Rect2d& skip) {
+void Reacquisition::zoomLooks(double zoom) {
+  if (zoom == looks_zoom_) return;
+  looks_zoom_ = zoom;
   cv::resize(coarse_, coarse_zoomed_, scaled(first_size_, coarse_scale_ * zoom), 0, 0,
              cv::INTER_LINEAR);
-  cv::resize(frame(area), small_, scaled(area.size(), coarse_scale_), 0, 0, cv::INTER_AREA);
+  cv::resize(fine_, fine_zoomed_, scaled(first_size_, fine_scale_ * zoom), 0, 0,
+             cv::INTER_LINEAR);
+}
+
+void Reacquisition::coarseSearch(const cv::Mat& frame, const cv::Rect& area, double zoom,
+                                 const cv::Rect2d& skip) {
+  zoomLooks(zoom);
+  shrink(frame(area), small_, scaled(area.size(), coarse_scale_));
   if (small_.cols < coarse_zoomed_.cols || small_.rows < coarse_zoomed_.rows) {
     response_.release();
     return;
@@ -136,19 +174,17 @@ Reacquisition::Candidate Reacquisition::fineCheck(const cv::Mat& frame, cv::Poin
                                                   double zoom) {
   Candidate best;
   const cv::Size2d size = first_size_ * zoom;
-  // A coarse pixel's worth of play around the coarse place, and then some.
-  const double play_x = 0.25 * size.width + 2 / coarse_scale_;
-  const double play_y = 0.25 * size.height + 2 / coarse_scale_;
+  // Two coarse pixels of play around the coarse place.
+  const double play_x = 2 / coarse_scale_, play_y = 2 / coarse_scale_;
   const cv::Rect area = inside(cv::Rect(cv::Rect2d(near.x - size.width / 2 - play_x,
                                                    near.y - size.height / 2 - play_y,
                                                    size.width + 2 * play_x,
                                                    size.height + 2 * play_y)),
                                frame.size()) &
-                        (band_.empty() ? cv::Rect({0, 0}, frame.size()) : band_);
-  cv::resize(fine_, fine_zoomed_, scaled(first_size_, fine_scale_ * zoom), 0, 0,
-             cv::INTER_LINEAR);
+                        (tile_.empty() ? cv::Rect({0, 0}, frame.size()) : tile_);
+  zoomLooks(zoom);
   if (area.empty()) return best;
-  cv::resize(frame(area), small_, scaled(area.size(), fine_scale_), 0, 0, cv::INTER_AREA);
+  shrink(frame(area), small_, scaled(area.size(), fine_scale_));
   if (small_.cols < fine_zoomed_.cols || small_.rows < fine_zoomed_.rows) return best;
   cv::matchTemplate(small_, fine_zoomed_, fine_response_, cv::TM_CCOEFF_NORMED);
   cv::patchNaNs(fine_response_, -1.0);

@@ -13,19 +13,20 @@ namespace {
 constexpr int kSeeds = 10;
 
 // Sweeps `frame` with a lost search until it finds something or `frames` pass; the frames
-// read only the bands planned for them (the rest of the picture is black).
+// read only the tiles planned for them (the rest of the picture is black).
 std::optional<cv::Rect2d> sweep(Reacquisition& r, const cv::Mat& frame, int frames,
                                 int* taken, const cv::Rect& tracked = {0, 0, 60, 60}) {
   r.step(frame, true);  // lost: the sweep starts on the next frame
   cv::Mat seen(frame.size(), frame.type());
   for (*taken = 1; *taken <= frames; ++*taken) {
-    const cv::Rect band = r.plan(frame.size(), tracked, {40, 40});
-    EXPECT_FALSE(band.empty());
-    // At the largest zoom tried (1.25), two target heights are 100 rows.
-    EXPECT_LE(band.area(), std::max(tracked.area(), 100 * frame.cols))
-        << "no more pixels than tracking reads, or two target heights of rows";
+    const cv::Rect tile = r.plan(frame.size(), tracked, {40, 40});
+    EXPECT_FALSE(tile.empty());
+    EXPECT_LE(tile.area(), std::max(tracked.area(), 256 * 256))
+        << "no more pixels than tracking reads, or a 256 x 256 tile";
+    EXPECT_GE(tile.width, 2 * 40 * 0.8);
+    EXPECT_GE(tile.height, 2 * 40 * 0.8) << "twice the target each way, at the smallest zoom";
     seen.setTo(cv::Scalar::all(0));
-    frame(band).copyTo(seen(band));
+    frame(tile).copyTo(seen(tile));
     if (auto found = r.step(seen, true)) return found;
   }
   return std::nullopt;
@@ -53,7 +54,7 @@ TEST(Reacquisition, FindsTheTargetWhereverItReturns) {
     const auto box = sweep(r, later, 40, &taken);
     if (box && iou(*box, scene.box(t)) >= 0.5) ++found;
     if (box) EXPECT_GE(iou(*box, scene.box(t)), 0.5) << "seed " << seed << ": not elsewhere";
-    EXPECT_LE(taken, 20) << "seed " << seed << ": within one sweep of the 320x240 frame";
+    EXPECT_LE(taken, 30) << "seed " << seed << ": within one sweep of the 320x240 frame";
   }
   EXPECT_GE(found, kSeeds * 9 / 10);
 }

@@ -353,12 +353,8 @@ TEST_P(Reliability, TargetLeavesTheFrameAndReturns) {
   ASSERT_GT(back, 10) << "the scene must bring the object back into full view";
   EXPECT_GE(lost, outside * 3 / 4) << "lost while the object is away";
   EXPECT_GE(back_honest, back * 19 / 20) << "once it is back, on it or saying lost";
-  // The object comes back far from where it left. The ragdoll's waiting search finds it;
-  // the swarm has no search beyond its window yet (re-acquisition: issue 17), so for it only
-  // the honesty above is asserted.
-  if (std::string(GetParam()) == "ragdolltrack") {
-    EXPECT_GE(back_on, back * 3 / 4) << "on the object again once it is back";
-  }
+  // The object comes back far from where it left: re-acquisition finds it.
+  EXPECT_GE(back_on, back * 3 / 4) << "on the object again once it is back";
 }
 
 // Lost within a bounded number of frames after the target disappears, one lost message, one
