@@ -51,6 +51,7 @@ bool syncTracks(GstSwarmtrackBase* self, GstBuffer* buf, std::string* error) {
       }
       if (!t.tracker) t.tracker.reset(klass->create_tracker(self));
       t.tracker->setLossThresholds(s.lost_threshold, s.found_threshold);
+      t.verdict.setThresholds(s.lost_threshold, s.found_threshold);
     }
   } catch (const std::exception& ex) {
     *error = ex.what();
@@ -116,14 +117,16 @@ void stepTrack(Track& t, const cv::Mat& bgr, bool reacquire, std::string* fatal)
       t.estimate.lost = t.waiting;
       if (t.waiting) return;
       t.tracker->init(bgr, t.box);
-      t.reacquisition.learn(bgr, t.box);  // the whole first frame is converted
+      t.look.learn(bgr, t.box);  // the whole first frame is converted
+      t.verdict.reset();
       t.need_init = false;
       t.started = true;
     } else {
       t.estimate = t.tracker->update(bgr);
+      t.verdict.judge(t.look, bgr, t.tracker->lookWeight(), t.estimate);
       if (!reacquire) {
-        t.reacquisition.stop();
-      } else if (const auto found = t.reacquisition.step(bgr, t.estimate.lost)) {
+        t.look.stop();
+      } else if (const auto found = t.look.step(bgr, t.estimate.lost)) {
         t.tracker->relocate(*found & cv::Rect2d(0, 0, bgr.cols, bgr.rows));
         t.relocated = true;
       }
@@ -154,7 +157,7 @@ void prepareFrame(State& st, const GstVideoFrame* frame) {
     const cv::Rect own = t.tracker->readRegion(st.size);
     region |= own;
     if (st.reacquire && !t.need_init) {
-      const cv::Rect tile = t.reacquisition.plan(st.size, own, t.box.size());
+      const cv::Rect tile = t.look.plan(st.size, own, t.box.size());
       if (!tile.empty()) st.search_tiles.push_back(tile);
     }
   }

@@ -10,7 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "swarmtrack/reacquisition.h"
+#include "swarmtrack/first_look.h"
+#include "swarmtrack/track_verdict.h"
 #include "swarmtrack/tracker.h"
 #include "target_requests.h"
 
@@ -55,7 +56,8 @@ class Trail {
 struct Track {
   unsigned id = 0;
   std::unique_ptr<Tracker> tracker;
-  Reacquisition reacquisition;  // searches the whole frame for it while it is lost
+  FirstLook look;        // checked at the box, and searched for while the track is lost
+  TrackVerdict verdict;  // the confidence and lost reported
   bool relocated = false;       // re-acquisition put the tracker somewhere else this frame
   bool need_init = true;
   cv::Rect2d target_box;  // where it started (the user's box, or the detection's)

@@ -30,25 +30,9 @@ bool isZeroCrossing(const cv::Mat& laplacian16s, const cv::Mat& gradient32f, int
   return right || below;
 }
 
-namespace {
-// A view of `size` into `storage`, which grows (to twice the size asked on each side, up to
-// `limit`: a swarm spreading over the frame reallocates a few times, not every frame) but
-// never shrinks.
-cv::Mat fit(cv::Mat& storage, cv::Size size, int type, cv::Size limit) {
-  if (storage.type() != type || storage.cols < size.width || storage.rows < size.height) {
-    const bool same = storage.type() == type;
-    storage.create(std::max(same ? storage.rows : 0, std::min(size.height * 2, limit.height)),
-                   std::max(same ? storage.cols : 0, std::min(size.width * 2, limit.width)), type);
-  }
-  // A header of its own rather than a ROI of the storage: filters and detectors treat its
-  // edge as the image's, and never read the storage beyond it.
-  return cv::Mat(size, type, storage.data, storage.step);
-}
-}  // namespace
-
 size_t FeatureMaps::bytes() const {
-  size_t n = previous_storage_.total() * previous_storage_.elemSize();
-  for (const cv::Mat& m : storage_) n += m.total() * m.elemSize();
+  size_t n = previous_storage_.bytes();
+  for (const KeptBuffer& b : storage_) n += b.bytes();
   return n;
 }
 
@@ -58,7 +42,7 @@ void FeatureMaps::compute(const cv::Mat& frame, const cv::Rect& requested, const
   region_ = requested & frame_rect;
   if (region_.empty()) return;
   auto store = [&](Store which, cv::Size size, int type) {
-    return fit(storage_[which], size, type, frame.size());
+    return storage_[which].view(size, type, frame.size());
   };
 
   // Filters read beyond the region: work on a padded area and read only its inner part.
@@ -125,7 +109,7 @@ void FeatureMaps::compute(const cv::Mat& frame, const cv::Rect& requested, const
       cv::absdiff(grey_(both - o_), previous_grey_(both - previous_rect_.tl()), difference_);
       difference_.convertTo(motion_(both - o_), CV_32F, 1.0 / 255.0);
     }
-    previous_grey_ = fit(previous_storage_, size, CV_8UC1, frame.size());
+    previous_grey_ = previous_storage_.view(size, CV_8UC1, frame.size());
     grey_.copyTo(previous_grey_);
     previous_rect_ = padded_;
   }

@@ -8,6 +8,7 @@
 
 #include "overlay.h"
 #include "swarmtrack/ragdoll_tracker.h"
+#include "swarmtrack/first_look.h"
 #include "swarmtrack/swarm_tracker.h"
 #include "synthetic_scene.h"
 #include "track_drawing.h"
@@ -227,6 +228,30 @@ TEST(Allocations, SsdRootAllocatesOnlyWhileItsDistractorsFill) {
   // 11 allocations for 4 slots here.
   EXPECT_LE(allocationsWhileTracking(t, scene, 20, 100), 2 * 2 * p.distractors);
   EXPECT_EQ(allocationsWhileTracking(t, scene, 300, 100), 0) << "once they are full";
+}
+
+// The target's first look, checked at the tracker's box (the verdict, while tracking) and
+// searched for tile by tile (re-acquisition, while lost): nothing allocated once warm.
+TEST(Allocations, FirstLookChecksAndSearchesWithoutAllocating) {
+  SKIP_UNDER_ASAN();
+  SyntheticScene scene({320, 240}, {40, 40}, 2);
+  std::vector<cv::Mat> f(60);
+  for (size_t i = 0; i < f.size(); ++i) scene.render(int(i), f[i]);
+  FirstLook look;
+  look.learn(f[0], scene.box(0));
+  auto run = [&](int from, int to, bool lost) {
+    for (int i = from; i < to; ++i) {
+      look.plan(f[size_t(i)].size(), {0, 0, 80, 80}, scene.box(i).size());
+      look.evidence(f[size_t(i)], scene.box(i));
+      look.step(f[size_t(i)], lost);
+    }
+  };
+  run(1, 30, true);  // two sweeps of the 320x240 frame: every tile and zoom seen once
+  allocations = 0;
+  counting = true;
+  run(30, 60, true);
+  counting = false;
+  EXPECT_EQ(allocations.load(), 0);
 }
 
 // The elements' drawing: shapes in flat arrays, trails in a ring, segments drawn one by one.

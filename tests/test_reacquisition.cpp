@@ -1,9 +1,12 @@
-// Re-acquisition (issue 17): a lost track searches the whole frame for the target's first look
-// and goes on from where it finds it, with the same id; it never settles on background.
+// The target's first look (issue 17): evidence of being on the target that the background
+// cannot fake, and re-acquisition: a lost track searches the whole frame for the look and goes
+// on from where it finds it, with the same id; it never settles on background.
 #include <opencv2/imgproc.hpp>
 
 #include "element_fixture.h"
-#include "swarmtrack/reacquisition.h"
+#include "swarmtrack/first_look.h"
+#include "swarmtrack/ncc_surface.h"
+#include "swarmtrack/track_verdict.h"
 
 using namespace swarmtrack;
 using namespace swarmtrack::test;
@@ -14,7 +17,7 @@ constexpr int kSeeds = 10;
 
 // Sweeps `frame` with a lost search until it finds something or `frames` pass; the frames
 // read only the tiles planned for them (the rest of the picture is black).
-std::optional<cv::Rect2d> sweep(Reacquisition& r, const cv::Mat& frame, int frames,
+std::optional<cv::Rect2d> sweep(FirstLook& r, const cv::Mat& frame, int frames,
                                 int* taken, const cv::Rect& tracked = {0, 0, 60, 60}) {
   r.step(frame, true);  // lost: the sweep starts on the next frame
   cv::Mat seen(frame.size(), frame.type());
@@ -44,7 +47,7 @@ TEST(Reacquisition, FindsTheTargetWhereverItReturns) {
     SyntheticScene scene({320, 240}, {40, 40}, seed);
     cv::Mat first, later;
     scene.render(0, first);
-    Reacquisition r;
+    FirstLook r;
     r.learn(first, scene.box(0));
     ASSERT_TRUE(r.ready());
     EXPECT_GE(r.fineLevel(), 0.6);
@@ -53,7 +56,9 @@ TEST(Reacquisition, FindsTheTargetWhereverItReturns) {
     int taken = 0;
     const auto box = sweep(r, later, 40, &taken);
     if (box && iou(*box, scene.box(t)) >= 0.5) ++found;
-    if (box) EXPECT_GE(iou(*box, scene.box(t)), 0.5) << "seed " << seed << ": not elsewhere";
+    if (box) {
+      EXPECT_GE(iou(*box, scene.box(t)), 0.5) << "seed " << seed << ": not elsewhere";
+    }
     EXPECT_LE(taken, 30) << "seed " << seed << ": within one sweep of the 320x240 frame";
   }
   EXPECT_GE(found, kSeeds * 9 / 10);
@@ -65,7 +70,7 @@ TEST(Reacquisition, NeverSettlesOnBackground) {
     scene.hide(1, 1000);
     cv::Mat frame;
     scene.render(0, frame);
-    Reacquisition r;
+    FirstLook r;
     r.learn(frame, scene.box(0));
     for (int t = 1; t < 60; t += 20) {
       scene.render(t, frame);
@@ -75,9 +80,82 @@ TEST(Reacquisition, NeverSettlesOnBackground) {
   }
 }
 
+// The direct normalised cross-correlation against OpenCV's (the oracle), in colour and gray,
+// at the look's sizes and at odd ones, with a flat patch in the image.
+TEST(NccSurface, SameAsOpenCv) {
+  cv::RNG rng(7);
+  NccSurface ncc;
+  for (int type : {CV_8UC3, CV_8UC1})
+    for (cv::Size image_size : {cv::Size(32, 32), cv::Size(30, 30), cv::Size(47, 23)})
+      for (cv::Size templ_size : {cv::Size(8, 8), cv::Size(20, 20), cv::Size(5, 11)}) {
+        if (templ_size.width > image_size.width || templ_size.height > image_size.height) continue;
+        cv::Mat image(image_size, type), templ(templ_size, type), want;
+        rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+        rng.fill(templ, cv::RNG::UNIFORM, 0, 256);
+        image(cv::Rect(0, 0, image.cols / 2, image.rows / 2)).setTo(cv::Scalar::all(90));
+        cv::matchTemplate(image, templ, want, cv::TM_CCOEFF_NORMED);
+        const cv::Mat got = ncc.compute(image, templ);
+        ASSERT_EQ(got.size(), want.size());
+        for (int y = 0; y < got.rows; ++y)
+          for (int x = 0; x < got.cols; ++x)
+            if (std::isfinite(want.at<float>(y, x)) && std::abs(want.at<float>(y, x)) <= 1.0f)
+              ASSERT_NEAR(got.at<float>(y, x), want.at<float>(y, x), 2e-3)
+                  << x << "," << y << " of " << image_size << " / " << templ_size;
+      }
+}
+
+// The look's evidence: full on the target wherever it goes, none on the background beside it.
+TEST(FirstLook, EvidenceOnTheTargetNotBesideIt) {
+  for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+    SyntheticScene scene({320, 240}, {40, 40}, seed);
+    cv::Mat frame;
+    scene.render(0, frame);
+    FirstLook look;
+    look.learn(frame, scene.box(0));
+    for (int t = 10; t < 200; t += 47) {
+      scene.render(t, frame);
+      const cv::Rect2d on = scene.box(t);
+      EXPECT_GE(look.evidence(frame, on), 0.8) << "seed " << seed << ", frame " << t;
+      const cv::Rect2d beside = on + cv::Point2d(on.x > 160 ? -60 : 60, 0);
+      EXPECT_LE(look.evidence(frame, beside), 0.2) << "seed " << seed << ", frame " << t;
+    }
+  }
+}
+
+// The verdict: the tracker's own confidence, blended with the look's evidence as the tracker
+// weighs it, decides lost; with no weight, lost is the tracker's own rule.
+TEST(TrackVerdict, ALookThatFailsLosesADoubtfulTrack) {
+  SyntheticScene scene({320, 240}, {40, 40}, 3);
+  cv::Mat frame;
+  scene.render(0, frame);
+  FirstLook look;
+  look.learn(frame, scene.box(0));
+  const cv::Rect2d beside = scene.box(0) + cv::Point2d(scene.box(0).x > 160 ? -60 : 60, 0);
+  for (double weight : {0.0, 0.35}) {
+    TrackVerdict verdict;
+    verdict.setThresholds(0.25, 0.4);
+    int lost_at = -1;
+    for (int t = 0; t < 10; ++t) {
+      Estimate e;
+      e.box = beside;
+      e.confidence = 0.35;  // a tracker fooled by the background: doubtful, not lost
+      verdict.judge(look, frame, weight, e);
+      if (e.lost && lost_at < 0) lost_at = t;
+      if (weight == 0.0) {
+        EXPECT_DOUBLE_EQ(e.confidence, 0.35);
+      }
+    }
+    if (weight == 0.0) {
+      EXPECT_EQ(lost_at, -1) << "its own rule: 0.35 is above 0.25";
+    } else {
+      EXPECT_EQ(lost_at, 2) << "three frames below the threshold";
+    }
+  }
+}
+
 TEST(Reacquisition, AFlatFirstLookIsNotSearched) {
   const cv::Mat grey(240, 320, CV_8UC3, cv::Scalar::all(90));
-  Reacquisition r;
+  FirstLook r;
   r.learn(grey, cv::Rect2d(100, 100, 40, 40));
   EXPECT_FALSE(r.ready());
   EXPECT_TRUE(r.plan(grey.size(), {0, 0, 60, 60}, {40, 40}).empty());
@@ -102,7 +180,7 @@ class Reacquiring : public ElementTest, public ::testing::WithParamInterface<con
     g_signal_emit_by_name(h_->element, "reset");
     set("roi", roiOf(0).c_str());
     Run r;
-    unsigned first_id = 0;
+    int first_id = 0;
     for (int t = 0; t < frames; ++t) {
       GstBuffer* out = push(t);
       GstVideoRegionOfInterestMeta* m = roiMeta(out);
@@ -139,7 +217,9 @@ TEST_P(Reacquiring, FoundWithinThirtyFramesOfItsReturn) {
     EXPECT_GE(r.lost_messages, 1) << "seed " << seed << ": lost while it was away";
     const bool in_time = r.found_at >= 0 && r.found_at < kBack + 30;
     found += in_time;
-    if (in_time) EXPECT_GE(r.found_messages, 1) << "seed " << seed;
+    if (in_time) {
+      EXPECT_GE(r.found_messages, 1) << "seed " << seed;
+    }
   }
   EXPECT_GE(found, kSeeds * 9 / 10) << "found again in at least 90% of the runs";
 }

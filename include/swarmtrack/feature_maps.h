@@ -6,6 +6,8 @@
 #include <array>
 #include <vector>
 
+#include "swarmtrack/kept_buffer.h"
+
 namespace swarmtrack {
 
 enum class Preprocess { None, Gaussian, Median, Bilateral };
@@ -59,9 +61,10 @@ class FeatureMaps {
   // Kept storage behind each view but colour_.
   enum Store { kFiltered, kGrey, kDx, kDy, kRawGradient, kGradient, kLaplacian,
                kZeroCrossing, kLbp, kMotion, kDifference, kSalient, kStores };
-  std::array<cv::Mat, kStores> storage_;
+  std::array<KeptBuffer, kStores> storage_;
   // The previous frame's grey levels, over previous_rect_ (empty: none).
-  cv::Mat previous_grey_, previous_storage_;
+  cv::Mat previous_grey_;
+  KeptBuffer previous_storage_;
   cv::Rect previous_rect_;
   std::vector<cv::Point2f> corners_;
 };

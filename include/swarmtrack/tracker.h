@@ -86,6 +86,10 @@ class Tracker {
   // The links between particles (none for trackers without structure).
   virtual void links(std::vector<LinkSample>& out) const { out.clear(); }
 
+  // How much the target's first look, checked at the box, weighs in the confidence reported
+  // for this tracker (TrackVerdict): 0 where its own evidence is enough.
+  virtual double lookWeight() const { return 0.0; }
+
   // When Estimate::lost turns on and off (see LossDetector).
   void setLossThresholds(double lost, double found, int frames = 3) {
     loss_.lost_threshold = lost;

@@ -1,4 +1,4 @@
-#include "swarmtrack/reacquisition.h"
+#include "swarmtrack/first_look.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,14 +13,19 @@ namespace {
 constexpr double kCoarseArea = 8 * 8, kFineArea = 20 * 20;
 constexpr double kLeastCoarse = 0.4, kLeastFine = 0.6;  // whatever the background did
 // A find must close this share of the gap between the best look-alike of the first frame
-// and a perfect match.
-constexpr double kMargin = 0.5;
+// and a perfect match (0.5 let a look-alike on Woman through: tools/experiments/changes.md).
+constexpr double kMargin = 0.6;
 constexpr int kCandidates = 2;  // coarse peaks checked per tile
-// Up to this many pixels a tile's search costs about the same (matchTemplate's and resize's
-// overheads dominate): about 0.1 ms, one tracked swarm frame.
+// Up to this many pixels a tile's search costs about the same (the answers at the coarse
+// look's places dominate): about 0.1 ms, one tracked swarm frame.
 constexpr double kTilePixels = 256 * 256;
 constexpr double kZooms[] = {1.0, 0.8, 1.25};  // one per sweep, in turn
-constexpr double kFlat = 3.0;   // a first look flatter than this (levels) cannot be searched
+// Evidence runs from no likeness (an answer of 0.3 or less) to full (0.9 or more); chosen on
+// the tuning part (tools/experiments/changes.md, "Issue 17: a confidence the background
+// cannot fake").
+constexpr double kAnswerNone = 0.3, kAnswerFull = 0.9;
+constexpr double kFlat = 3.0;
+constexpr int kTaps = 8;  // per axis, in shrinking an area (the cost stays flat at 4K)   // a first look flatter than this (levels) cannot be searched
 
 cv::Rect inside(const cv::Rect& r, const cv::Size& size) { return r & cv::Rect({0, 0}, size); }
 
@@ -29,22 +34,14 @@ cv::Size scaled(const cv::Size2d& s, double f) {
 }
 }  // namespace
 
-// INTER_AREA at a fraction like 0.19 costs six times its exact halvings (measured: 144 us
-// against 24 us for 256 x 256): halve while the size allows, then interpolate the rest.
-void Reacquisition::shrink(const cv::Mat& src, cv::Mat& dst, cv::Size size) {
-  const cv::Mat* from = &src;
-  cv::Mat* to = &halves_[0];
-  while (from->cols >= 2 * size.width && from->rows >= 2 * size.height &&
-         from->cols >= 2 && from->rows >= 2) {
-    const cv::Mat even = (*from)(cv::Rect(0, 0, from->cols & ~1, from->rows & ~1));
-    cv::resize(even, *to, cv::Size(even.cols / 2, even.rows / 2), 0, 0, cv::INTER_AREA);
-    from = to;
-    to = to == &halves_[0] ? &halves_[1] : &halves_[0];
-  }
-  cv::resize(*from, dst, size, 0, 0, cv::INTER_LINEAR);
+cv::Mat FirstLook::shrink(const cv::Mat& frame, const cv::Rect& area, cv::Size size,
+                          KeptBuffer& into) {
+  cv::Mat out = into.view(size, frame.type());
+  sampler_.sample(frame, cv::Rect2d(area), size, out, kTaps);
+  return out;
 }
 
-void Reacquisition::learn(const cv::Mat& frame, const cv::Rect2d& box) {
+void FirstLook::learn(const cv::Mat& frame, const cv::Rect2d& box) {
   CV_Assert(frame.type() == CV_8UC3);
   coarse_.release();
   fine_.release();
@@ -59,8 +56,8 @@ void Reacquisition::learn(const cv::Mat& frame, const cv::Rect2d& box) {
   first_size_ = r.size();
   coarse_scale_ = std::min(1.0, std::sqrt(kCoarseArea / r.area()));
   fine_scale_ = std::min(1.0, std::sqrt(kFineArea / r.area()));
-  shrink(frame(r), coarse_, scaled(first_size_, coarse_scale_));
-  shrink(frame(r), fine_, scaled(first_size_, fine_scale_));
+  shrink(frame, r, scaled(first_size_, coarse_scale_), small_).copyTo(coarse_);
+  shrink(frame, r, scaled(first_size_, fine_scale_), small_).copyTo(fine_);
   // The best look-alike elsewhere in the first frame: what the background can do.
   const cv::Rect2d away(r.x - r.width, r.y - r.height, 3.0 * r.width, 3.0 * r.height);
   const cv::Rect whole(0, 0, frame.cols, frame.rows);
@@ -71,7 +68,7 @@ void Reacquisition::learn(const cv::Mat& frame, const cv::Rect2d& box) {
   fine_level_ = std::max(kLeastFine, fine + kMargin * (1.0 - fine));
 }
 
-cv::Rect Reacquisition::plan(const cv::Size& frame_size, const cv::Rect& tracked,
+cv::Rect FirstLook::plan(const cv::Size& frame_size, const cv::Rect& tracked,
                              const cv::Size2d& size) {
   tile_ = {};
   if (!searching_ || !ready()) return tile_;
@@ -99,7 +96,7 @@ cv::Rect Reacquisition::plan(const cv::Size& frame_size, const cv::Rect& tracked
   return tile_;
 }
 
-std::optional<cv::Rect2d> Reacquisition::step(const cv::Mat& frame, bool lost) {
+std::optional<cv::Rect2d> FirstLook::step(const cv::Mat& frame, bool lost) {
   if (!ready()) return std::nullopt;
   if (!lost) {
     searching_ = false;
@@ -125,25 +122,26 @@ std::optional<cv::Rect2d> Reacquisition::step(const cv::Mat& frame, bool lost) {
   return std::nullopt;
 }
 
-void Reacquisition::zoomLooks(double zoom) {
+void FirstLook::zoomLooks(double zoom) {
   if (zoom == looks_zoom_) return;
   looks_zoom_ = zoom;
-  cv::resize(coarse_, coarse_zoomed_, scaled(first_size_, coarse_scale_ * zoom), 0, 0,
-             cv::INTER_LINEAR);
-  cv::resize(fine_, fine_zoomed_, scaled(first_size_, fine_scale_ * zoom), 0, 0,
-             cv::INTER_LINEAR);
+  coarse_zoomed_ = zoomed_[0].view(scaled(first_size_, coarse_scale_ * zoom), CV_8UC3);
+  fine_zoomed_ = zoomed_[1].view(scaled(first_size_, fine_scale_ * zoom), CV_8UC3);
+  sampler_.sample(coarse_, cv::Rect2d({0, 0}, coarse_.size()), coarse_zoomed_.size(),
+                  coarse_zoomed_, kTaps);
+  sampler_.sample(fine_, cv::Rect2d({0, 0}, fine_.size()), fine_zoomed_.size(), fine_zoomed_,
+                  kTaps);
 }
 
-void Reacquisition::coarseSearch(const cv::Mat& frame, const cv::Rect& area, double zoom,
+void FirstLook::coarseSearch(const cv::Mat& frame, const cv::Rect& area, double zoom,
                                  const cv::Rect2d& skip) {
   zoomLooks(zoom);
-  shrink(frame(area), small_, scaled(area.size(), coarse_scale_));
-  if (small_.cols < coarse_zoomed_.cols || small_.rows < coarse_zoomed_.rows) {
-    response_.release();
+  const cv::Mat small = shrink(frame, area, scaled(area.size(), coarse_scale_), small_);
+  if (small.cols < coarse_zoomed_.cols || small.rows < coarse_zoomed_.rows) {
+    response_ = cv::Mat();
     return;
   }
-  cv::matchTemplate(small_, coarse_zoomed_, response_, cv::TM_CCOEFF_NORMED);
-  cv::patchNaNs(response_, -1.0);  // flat places answer nothing
+  response_ = coarse_ncc_.compute(small, coarse_zoomed_);
   if (skip.area() <= 0) return;
   for (int y = 0; y < response_.rows; ++y) {
     float* row = response_.ptr<float>(y);
@@ -152,12 +150,12 @@ void Reacquisition::coarseSearch(const cv::Mat& frame, const cv::Rect& area, dou
   }
 }
 
-cv::Point2d Reacquisition::centreOf(const cv::Rect& area, cv::Point at) const {
+cv::Point2d FirstLook::centreOf(const cv::Rect& area, cv::Point at) const {
   return {area.x + (at.x + coarse_zoomed_.cols / 2.0) / coarse_scale_,
           area.y + (at.y + coarse_zoomed_.rows / 2.0) / coarse_scale_};
 }
 
-Reacquisition::Candidate Reacquisition::nextPeak(const cv::Rect& area) {
+FirstLook::Candidate FirstLook::nextPeak(const cv::Rect& area) {
   Candidate best;
   if (response_.empty()) return best;
   cv::Point at;
@@ -170,8 +168,21 @@ Reacquisition::Candidate Reacquisition::nextPeak(const cv::Rect& area) {
   return best;
 }
 
-Reacquisition::Candidate Reacquisition::fineCheck(const cv::Mat& frame, cv::Point2d near,
-                                                  double zoom) {
+double FirstLook::answer(const cv::Mat& frame, const cv::Rect2d& box) {
+  if (!ready()) return 0.0;
+  const double zoom = std::clamp(std::sqrt(box.area() / first_size_.area()), 0.25, 4.0);
+  const cv::Rect saved = tile_;
+  tile_ = {};
+  const double score = fineCheck(frame, (box.tl() + box.br()) * 0.5, zoom).score;
+  tile_ = saved;
+  return score;
+}
+
+double FirstLook::evidence(const cv::Mat& frame, const cv::Rect2d& box) {
+  return std::clamp((answer(frame, box) - kAnswerNone) / (kAnswerFull - kAnswerNone), 0.0, 1.0);
+}
+
+FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom) {
   Candidate best;
   const cv::Size2d size = first_size_ * zoom;
   // Two coarse pixels of play around the coarse place.
@@ -184,12 +195,11 @@ Reacquisition::Candidate Reacquisition::fineCheck(const cv::Mat& frame, cv::Poin
                         (tile_.empty() ? cv::Rect({0, 0}, frame.size()) : tile_);
   zoomLooks(zoom);
   if (area.empty()) return best;
-  shrink(frame(area), small_, scaled(area.size(), fine_scale_));
-  if (small_.cols < fine_zoomed_.cols || small_.rows < fine_zoomed_.rows) return best;
-  cv::matchTemplate(small_, fine_zoomed_, fine_response_, cv::TM_CCOEFF_NORMED);
-  cv::patchNaNs(fine_response_, -1.0);
+  const cv::Mat small = shrink(frame, area, scaled(area.size(), fine_scale_), small_);
+  if (small.cols < fine_zoomed_.cols || small.rows < fine_zoomed_.rows) return best;
+  const cv::Mat response = fine_ncc_.compute(small, fine_zoomed_);
   cv::Point at;
-  cv::minMaxLoc(fine_response_, nullptr, &best.score, nullptr, &at);
+  cv::minMaxLoc(response, nullptr, &best.score, nullptr, &at);
   best.centre = {area.x + (at.x + fine_zoomed_.cols / 2.0) / fine_scale_,
                  area.y + (at.y + fine_zoomed_.rows / 2.0) / fine_scale_};
   return best;

@@ -1,17 +1,21 @@
-// Re-acquisition (issue 17): while a track is lost, a search beyond the tracker's own window
-// for the target's first look, over the whole frame, coarse to fine, one tile per
-// frame so that a lost target reads no more of the picture than a tracked one. It accepts a
-// place only where the first look answers clearly better than anything the first frame's
-// background did, so it does not jump onto background.
+// The target's first look (issue 17), at two resolutions, and what is done with it: checked
+// at the tracker's box, as evidence of being on the target that the background cannot fake,
+// and searched for over the whole frame while the track is lost (re-acquisition), coarse to
+// fine, one tile per frame. A search takes a place only where the look answers clearly better
+// than anything the first frame's background did, so it does not jump onto background.
 #pragma once
 
 #include <optional>
 
 #include <opencv2/core.hpp>
 
+#include "swarmtrack/kept_buffer.h"
+#include "swarmtrack/ncc_surface.h"
+#include "swarmtrack/square_sampler.h"
+
 namespace swarmtrack {
 
-class Reacquisition {
+class FirstLook {
  public:
   // Learns the target's first look in `box` of `frame` (8-bit BGR, read whole), and how well
   // the best look-alike elsewhere in that frame answers it: the level a find has to beat.
@@ -29,6 +33,11 @@ class Reacquisition {
   // frame; the target's box if found there.
   std::optional<cv::Rect2d> step(const cv::Mat& frame, bool lost);
 
+  // How well the first look answers at `box` (normalised cross-correlation at its best place
+  // within two coarse pixels), and that as evidence 0..1 of being on the target.
+  double answer(const cv::Mat& frame, const cv::Rect2d& box);
+  double evidence(const cv::Mat& frame, const cv::Rect2d& box);
+
   // The levels a find must reach (normalised cross-correlation, coarse and fine).
   double coarseLevel() const { return coarse_level_; }
   double fineLevel() const { return fine_level_; }
@@ -45,14 +54,19 @@ class Reacquisition {
   // The best place of that answer not taken yet; it is taken.
   Candidate nextPeak(const cv::Rect& area);
   cv::Point2d centreOf(const cv::Rect& area, cv::Point at) const;
-  void zoomLooks(double zoom);
-  void shrink(const cv::Mat& src, cv::Mat& dst, cv::Size size);  // to `size`, anti-aliased  // the looks at `zoom` of the first size, made once per zoom
-  // The fine look's best score near `near` (frame pixels), and where.
+  void zoomLooks(double zoom);  // the looks at `zoom` of the first size, made once per zoom
+  // `area` of `frame` at `size`, area-averaged, in a view of `into`.
+  cv::Mat shrink(const cv::Mat& frame, const cv::Rect& area, cv::Size size, KeptBuffer& into);
+  // The fine look's best score within two coarse pixels of `near` (frame pixels), and where.
   Candidate fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom);
 
   cv::Mat coarse_, fine_;           // the first look at the two resolutions
-  cv::Mat coarse_zoomed_, fine_zoomed_, small_, response_, fine_response_;  // scratch
-  cv::Mat halves_[2];  // shrink()'s
+  // Scratch, in buffers that stop growing (no allocation per frame once the largest sizes
+  // were seen): the looks at this zoom, the shrunk area, the coarse and fine answers.
+  cv::Mat coarse_zoomed_, fine_zoomed_, response_;
+  KeptBuffer zoomed_[2], small_;
+  NccSurface coarse_ncc_, fine_ncc_;
+  SquareSampler sampler_;
   double looks_zoom_ = 0.0;  // the zoom of coarse_zoomed_ and fine_zoomed_
   cv::Size2d first_size_;
   double coarse_scale_ = 1.0, fine_scale_ = 1.0;  // of the frame, for each look
