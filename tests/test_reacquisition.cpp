@@ -35,6 +35,15 @@ std::optional<cv::Rect2d> sweep(FirstLook& r, const cv::Mat& frame, int frames,
   return std::nullopt;
 }
 
+// The first look of the scene's object, learnt on its frame 0.
+FirstLook firstLookOf(const SyntheticScene& scene) {
+  cv::Mat frame;
+  scene.render(0, frame);
+  FirstLook look;
+  look.learn(frame, scene.box(0));
+  return look;
+}
+
 double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
   return (a & b).area() / (a | b).area();
 }
@@ -45,10 +54,8 @@ TEST(Reacquisition, FindsTheTargetWhereverItReturns) {
   int found = 0;
   for (unsigned seed = 1; seed <= kSeeds; ++seed) {
     SyntheticScene scene({320, 240}, {40, 40}, seed);
-    cv::Mat first, later;
-    scene.render(0, first);
-    FirstLook r;
-    r.learn(first, scene.box(0));
+    FirstLook r = firstLookOf(scene);
+    cv::Mat later;
     ASSERT_TRUE(r.ready());
     EXPECT_GE(r.fineLevel(), 0.6);
     const int t = 60 + int(seed) * 7;  // far along its path
@@ -68,10 +75,8 @@ TEST(Reacquisition, NeverSettlesOnBackground) {
   for (unsigned seed = 1; seed <= kSeeds; ++seed) {
     SyntheticScene scene({320, 240}, {40, 40}, seed);
     scene.hide(1, 1000);
+    FirstLook r = firstLookOf(scene);
     cv::Mat frame;
-    scene.render(0, frame);
-    FirstLook r;
-    r.learn(frame, scene.box(0));
     for (int t = 1; t < 60; t += 20) {
       scene.render(t, frame);
       int taken = 0;
@@ -97,10 +102,12 @@ TEST(NccSurface, SameAsOpenCv) {
         const cv::Mat got = ncc.compute(image, templ);
         ASSERT_EQ(got.size(), want.size());
         for (int y = 0; y < got.rows; ++y)
-          for (int x = 0; x < got.cols; ++x)
-            if (std::isfinite(want.at<float>(y, x)) && std::abs(want.at<float>(y, x)) <= 1.0f)
-              ASSERT_NEAR(got.at<float>(y, x), want.at<float>(y, x), 2e-3)
-                  << x << "," << y << " of " << image_size << " / " << templ_size;
+          for (int x = 0; x < got.cols; ++x) {
+            const float w = want.at<float>(y, x);
+            if (!std::isfinite(w) || std::abs(w) > 1.0f) continue;  // OpenCV's flat places
+            ASSERT_NEAR(got.at<float>(y, x), w, 2e-3)
+                << x << "," << y << " of " << image_size << " / " << templ_size;
+          }
       }
 }
 
@@ -108,10 +115,8 @@ TEST(NccSurface, SameAsOpenCv) {
 TEST(FirstLook, EvidenceOnTheTargetNotBesideIt) {
   for (unsigned seed = 1; seed <= kSeeds; ++seed) {
     SyntheticScene scene({320, 240}, {40, 40}, seed);
+    FirstLook look = firstLookOf(scene);
     cv::Mat frame;
-    scene.render(0, frame);
-    FirstLook look;
-    look.learn(frame, scene.box(0));
     for (int t = 10; t < 200; t += 47) {
       scene.render(t, frame);
       const cv::Rect2d on = scene.box(t);
@@ -126,10 +131,9 @@ TEST(FirstLook, EvidenceOnTheTargetNotBesideIt) {
 // weighs it, decides lost; with no weight, lost is the tracker's own rule.
 TEST(TrackVerdict, ALookThatFailsLosesADoubtfulTrack) {
   SyntheticScene scene({320, 240}, {40, 40}, 3);
+  FirstLook look = firstLookOf(scene);
   cv::Mat frame;
   scene.render(0, frame);
-  FirstLook look;
-  look.learn(frame, scene.box(0));
   const cv::Rect2d beside = scene.box(0) + cv::Point2d(scene.box(0).x > 160 ? -60 : 60, 0);
   for (double weight : {0.0, 0.35}) {
     TrackVerdict verdict;
