@@ -351,7 +351,10 @@ def trust(w, path, plots):
       "the share of off-target frames flagged lost; *on, lost*: the share of on-target frames "
       "flagged lost (false alarms). Confidence AUC: the probability that an on-target frame's "
       "confidence is above an off-target frame's (ROC AUC). Issue 17's targets: F1 ≥ 0.8, "
-      "on, lost ≤ 5%, AUC ≥ 0.95, with frames pooled over the sequences.\n")
+      "on, lost ≤ 5%, AUC ≥ 0.95, with frames pooled over the sequences. The "
+      "`reacquire=false` rows are the elements without re-acquisition (a lost track's search "
+      "of the whole frame for its first look); swarmtrack's confidence blends its first look's "
+      "evidence at the box in both (README, \"What confidence and lost mean\").\n")
     w("| tracker | sequence | on | off | lost precision | lost recall | lost F1 | on, lost | confidence AUC |")
     w("|---|---|---|---|---|---|---|---|---|")
     fig, ax = plt.subplots(figsize=(6, 4))
