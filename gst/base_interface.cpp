@@ -56,7 +56,7 @@ install_properties (GObjectClass * gobject_class)
   g_object_class_install_property (gobject_class, PROP_REACQUIRE,
       g_param_spec_boolean ("reacquire", "Re-acquire",
           "While a track is lost, search the whole frame for the target's first look (a tile "
-          "per frame, no more pixels than tracking reads), and put the tracker there "
+          "per frame, up to 256x256 pixels or what tracking reads), and put the tracker there "
           "when it answers clearly better than any look-alike of the first frame did; the "
           "track then goes on with the same id, and an <element>-found message once its "
           "confidence is back", TRUE, rw));
