@@ -50,7 +50,6 @@ bool syncTracks(GstSwarmtrackBase* self, GstBuffer* buf, std::string* error) {
         t.need_init = true;
       }
       if (!t.tracker) t.tracker.reset(klass->create_tracker(self));
-      t.tracker->setLossThresholds(s.lost_threshold, s.found_threshold);
       t.verdict.setThresholds(s.lost_threshold, s.found_threshold);
     }
   } catch (const std::exception& ex) {

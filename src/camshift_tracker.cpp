@@ -30,7 +30,6 @@ void CamShiftTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
   cv::normalize(hist_, hist_, 0, 255, cv::NORM_MINMAX);
   last_centre_ = (cv::Point2d(window_.tl()) + cv::Point2d(window_.br())) * 0.5;
   confidence_.reset();
-  loss_.reset();
 }
 
 Estimate CamShiftTracker::update(const cv::Mat& frame) {
@@ -53,7 +52,6 @@ Estimate CamShiftTracker::update(const cv::Mat& frame) {
   last_centre_ = e.centre;
   const cv::Rect inside = cv::Rect(e.box) & frame_rect;
   e.confidence = confidence_(inside.empty() ? 0.0 : cv::mean(backprojection_(inside))[0] / 255.0);
-  e.lost = loss_.update(e.confidence);
   return e;
 }
 

@@ -47,7 +47,6 @@ void FirstLook::learn(const cv::Mat& frame, const cv::Rect2d& box) {
   fine_.release();
   looks_zoom_ = 0.0;
   searching_ = false;
-  tile_ = {};
   const cv::Rect r = inside(cv::Rect(box), frame.size());
   cv::Scalar mean, sd;
   if (r.width < 3 || r.height < 3) return;
@@ -63,13 +62,13 @@ void FirstLook::learn(const cv::Mat& frame, const cv::Rect2d& box) {
   const cv::Rect whole(0, 0, frame.cols, frame.rows);
   coarseSearch(frame, whole, 1.0, away);
   const Candidate rival = nextPeak(whole);
-  const double fine = rival.score > -1.0 ? fineCheck(frame, rival.centre, 1.0).score : 0.0;
+  const double fine = rival.score > -1.0 ? fineCheck(frame, rival.centre, 1.0, whole).score : 0.0;
   coarse_level_ = std::max(kLeastCoarse, rival.score);
   fine_level_ = std::max(kLeastFine, fine + kMargin * (1.0 - fine));
 }
 
 cv::Rect FirstLook::plan(const cv::Size& frame_size, const cv::Rect& tracked,
-                             const cv::Size2d& size) {
+                         const cv::Size2d& size) {
   tile_ = {};
   if (!searching_ || !ready()) return tile_;
   zoom_ = std::clamp(std::sqrt(size.area() / first_size_.area()), 0.25, 4.0) *
@@ -114,7 +113,7 @@ std::optional<cv::Rect2d> FirstLook::step(const cv::Mat& frame, bool lost) {
   for (int k = 0; k < kCandidates; ++k) {
     const Candidate c = nextPeak(tile_);
     if (c.score < coarse_level_) break;
-    const Candidate f = fineCheck(frame, c.centre, zoom_);
+    const Candidate f = fineCheck(frame, c.centre, zoom_, tile_);
     if (f.score >= fine_level_)
       return cv::Rect2d(f.centre.x - size.width / 2, f.centre.y - size.height / 2, size.width,
                         size.height);
@@ -134,7 +133,7 @@ void FirstLook::zoomLooks(double zoom) {
 }
 
 void FirstLook::coarseSearch(const cv::Mat& frame, const cv::Rect& area, double zoom,
-                                 const cv::Rect2d& skip) {
+                             const cv::Rect2d& skip) {
   zoomLooks(zoom);
   const cv::Mat small = shrink(frame, area, scaled(area.size(), coarse_scale_), small_);
   if (small.cols < coarse_zoomed_.cols || small.rows < coarse_zoomed_.rows) {
@@ -171,18 +170,15 @@ FirstLook::Candidate FirstLook::nextPeak(const cv::Rect& area) {
 double FirstLook::answer(const cv::Mat& frame, const cv::Rect2d& box) {
   if (!ready()) return 0.0;
   const double zoom = std::clamp(std::sqrt(box.area() / first_size_.area()), 0.25, 4.0);
-  const cv::Rect saved = tile_;
-  tile_ = {};
-  const double score = fineCheck(frame, (box.tl() + box.br()) * 0.5, zoom).score;
-  tile_ = saved;
-  return score;
+  return fineCheck(frame, (box.tl() + box.br()) * 0.5, zoom, {{0, 0}, frame.size()}).score;
 }
 
 double FirstLook::evidence(const cv::Mat& frame, const cv::Rect2d& box) {
   return std::clamp((answer(frame, box) - kAnswerNone) / (kAnswerFull - kAnswerNone), 0.0, 1.0);
 }
 
-FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom) {
+FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom,
+                                          const cv::Rect& within) {
   Candidate best;
   const cv::Size2d size = first_size_ * zoom;
   // Two coarse pixels of play around the coarse place.
@@ -192,7 +188,7 @@ FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near
                                                    size.width + 2 * play_x,
                                                    size.height + 2 * play_y)),
                                frame.size()) &
-                        (tile_.empty() ? cv::Rect({0, 0}, frame.size()) : tile_);
+                        within;
   zoomLooks(zoom);
   if (area.empty()) return best;
   const cv::Mat small = shrink(frame, area, scaled(area.size(), fine_scale_), small_);

@@ -59,7 +59,6 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   scale_ = 1.0;
   now_ = 0;
   confidence_.reset();
-  loss_.reset();
   last_confidence_ = 1.0;
   root_confidence_.reset();
 
@@ -327,11 +326,14 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
 // The whole body, and its partner swarm, jump onto the box; the body keeps its shape and scale.
 void RagdollTracker::relocate(const cv::Rect2d& box) {
   const cv::Point2d to = (box.tl() + box.br()) * 0.5;
-  const Vec2 d = Vec2(to.x, to.y) - centre();
-  for (auto& p : body_.particles) p.x += d;
-  stop();
-  keepInside();
+  jump(Vec2(to.x, to.y) - centre());
   if (swarm_) swarm_->relocate(box);
+}
+
+void RagdollTracker::jump(const Vec2& d) {
+  for (auto& p : body_.particles) p.x += d;
+  stop();        // a jump, not a speed
+  keepInside();  // the move may carry some particles past the edge
 }
 
 void RagdollTracker::stop() {
@@ -355,9 +357,7 @@ void RagdollTracker::couple(const cv::Mat& frame, Estimate& e) {
   const Vec2 d(s.centre.x - e.centre.x, s.centre.y - e.centre.y);
   switch (partnerMove(e, s, params_.partner_reach)) {
     case PartnerMove::SwarmMovesRagdoll:
-      for (auto& p : body_.particles) p.x += d;
-      stop();        // a jump, not a speed
-      keepInside();  // the move may carry some particles past the edge
+      jump(d);
       e.centre = s.centre;
       e.box = boxAt(s.centre);
       break;
@@ -397,7 +397,6 @@ Estimate RagdollTracker::estimate() {
   // Confidence from the oldest views (canonic ones by default): an updated view can match
   // a piece of background perfectly, the first frame's view only matches the object.
   e.confidence = confidence_(quality / n);
-  e.lost = loss_.update(e.confidence);
   last_confidence_ = e.confidence;
   return e;
 }

@@ -231,7 +231,6 @@ void SwarmTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
     }
 
   initialised_ = true;
-  loss_.reset();
   maps_.resetMotion();
   if (params_.intensity & kIntensityPheromone) pheromones_.reset(frame.size(), params_.evaporation);
   computeMaps(frame);
@@ -392,7 +391,6 @@ Estimate SwarmTracker::estimate() {
   const cv::Rect2d frame(0, 0, frame_size_.width, frame_size_.height);
   e.box = cv::Rect2d(centre.x() - box_size_.width / 2, centre.y() - box_size_.height / 2,
                      box_size_.width, box_size_.height) & frame;
-  e.lost = loss_.update(e.confidence);
   return e;
 }
 

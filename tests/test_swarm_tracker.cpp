@@ -4,6 +4,7 @@
 
 #include "swarmtrack/colour_contrast.h"
 #include "swarmtrack/swarm_tracker.h"
+#include "swarmtrack/track_verdict.h"
 #include "synthetic_scene.h"
 
 using namespace swarmtrack;
@@ -156,20 +157,29 @@ TEST(SwarmTracker, FollowsAPatchThatJumps) {
   EXPECT_NEAR(e.centre.x, 34.0, 2.0);
   EXPECT_NEAR(e.centre.y, 32.0, 2.0);
   EXPECT_GT(e.confidence, 0.9);
-  EXPECT_FALSE(e.lost);
 }
 
+// The swarm's own confidence on a vanished target, judged as the elements judge it (the
+// verdict on the swarm's confidence alone: lost after 3 frames, found again).
 TEST(SwarmTracker, LosesATargetThatVanishes) {
   cv::Mat a = twoColours({30, 200, 30}, {20, 20, 220});
   SwarmTracker t;
-  t.setLossThresholds(0.25, 0.4);
+  TrackVerdict verdict;
+  FirstLook no_look;  // not learnt: the swarm's confidence alone
+  verdict.setThresholds(0.25, 0.4);
   t.init(a, cv::Rect2d(20, 20, 20, 20));
   cv::Mat empty(60, 60, CV_8UC3, cv::Scalar(30, 200, 30));
   Estimate e;
-  for (int i = 0; i < 5; ++i) e = t.update(empty);
+  for (int i = 0; i < 5; ++i) {
+    e = t.update(empty);
+    verdict.judge(no_look, empty, t.lookWeight(), e);
+  }
   EXPECT_LT(e.confidence, 0.05);
   EXPECT_TRUE(e.lost);
-  for (int i = 0; i < 3; ++i) e = t.update(a);
+  for (int i = 0; i < 3; ++i) {
+    e = t.update(a);
+    verdict.judge(no_look, a, t.lookWeight(), e);
+  }
   EXPECT_FALSE(e.lost);
 }
 

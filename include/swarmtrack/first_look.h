@@ -34,12 +34,10 @@ class FirstLook {
   std::optional<cv::Rect2d> step(const cv::Mat& frame, bool lost);
 
   // How well the first look answers at `box` (normalised cross-correlation at its best place
-  // within two coarse pixels), and that as evidence 0..1 of being on the target.
-  double answer(const cv::Mat& frame, const cv::Rect2d& box);
+  // within two coarse pixels), as evidence 0..1 of being on the target.
   double evidence(const cv::Mat& frame, const cv::Rect2d& box);
 
-  // The levels a find must reach (normalised cross-correlation, coarse and fine).
-  double coarseLevel() const { return coarse_level_; }
+  // The level a find must reach (normalised cross-correlation of the fine look).
   double fineLevel() const { return fine_level_; }
 
  private:
@@ -57,8 +55,10 @@ class FirstLook {
   void zoomLooks(double zoom);  // the looks at `zoom` of the first size, made once per zoom
   // `area` of `frame` at `size`, area-averaged, in a view of `into`.
   cv::Mat shrink(const cv::Mat& frame, const cv::Rect& area, cv::Size size, KeptBuffer& into);
-  // The fine look's best score within two coarse pixels of `near` (frame pixels), and where.
-  Candidate fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom);
+  // The fine look's best score within two coarse pixels of `near` (frame pixels), reading
+  // only `within`, and where.
+  Candidate fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom, const cv::Rect& within);
+  double answer(const cv::Mat& frame, const cv::Rect2d& box);
 
   cv::Mat coarse_, fine_;           // the first look at the two resolutions
   // Scratch, in buffers that stop growing (no allocation per frame once the largest sizes

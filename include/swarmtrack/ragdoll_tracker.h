@@ -117,6 +117,7 @@ class RagdollTracker : public Tracker {
   void seeAll(const cv::Mat& frame);
   void couple(const cv::Mat& frame, Estimate& e);
   void stop();       // no particle keeps its velocity
+  void jump(const Vec2& d);  // every particle moved by d, without velocity, inside the frame
   void holdStill();  // every particle back where it was before this frame
   bool rootByTemplates(const cv::Mat& frame, bool learn);
   bool rootByCorrelation(const cv::Mat& frame, bool learn);

@@ -13,7 +13,7 @@ struct Estimate {
   cv::Point2d velocity;        // pixels per frame
   double dispersion = 0.0;     // weighted RMS distance of the particles to the centre
   double confidence = 0.0;     // 0 (no evidence) .. 1 (as good as on the first frame)
-  bool lost = false;           // confidence stayed below the lost threshold
+  bool lost = false;           // decided by TrackVerdict on the confidence; trackers leave it
 };
 
 // One particle as applications see it (for drawing or analysis).
@@ -31,8 +31,8 @@ struct LinkSample {
   float strain = 0.f;     // (length - rest) / rest: > 0 stretched, < 0 compressed
 };
 
-// Lost/found decision with hysteresis, shared by every tracker: lost after `lost_frames`
-// consecutive frames below `lost_threshold`, found again at `found_threshold` or above.
+// Lost/found decision with hysteresis (TrackVerdict's, for every tracker): lost after
+// `lost_frames` consecutive frames below `lost_threshold`, found again at `found_threshold`.
 class LossDetector {
  public:
   double lost_threshold = 0.25;
@@ -89,16 +89,6 @@ class Tracker {
   // How much the target's first look, checked at the box, weighs in the confidence reported
   // for this tracker (TrackVerdict): 0 where its own evidence is enough.
   virtual double lookWeight() const { return 0.0; }
-
-  // When Estimate::lost turns on and off (see LossDetector).
-  void setLossThresholds(double lost, double found, int frames = 3) {
-    loss_.lost_threshold = lost;
-    loss_.found_threshold = found;
-    loss_.lost_frames = frames;
-  }
-
- protected:
-  LossDetector loss_;
 };
 
 }  // namespace swarmtrack
