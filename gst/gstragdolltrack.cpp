@@ -94,6 +94,10 @@ const Property < RagdollParams > kProperties[] = {
       "surer one moves the other onto its target; nearer, both are on the object (0: at any "
       "distance)", 0.0, 10.0, nullptr,
       SWARMTRACK_FIELD (RagdollParams, partner_reach)},
+  {PropertyKind::Double, "drag", "Drag",
+      "Share of its speed each particle loses per frame (Jakobsen's drag; 0: the thesis' "
+      "plain Verlet step, which carries a wrong jump on as speed)", 0.0, 1.0, nullptr,
+      SWARMTRACK_FIELD (RagdollParams, drag)},
   {PropertyKind::Double, "wait-below", "Wait below",
       "Below this confidence the ragdoll waits where it is (no motion, no learning) until the"
       " object is seen again; apart from the reported lost-threshold", 0.0, 1.0, nullptr,

@@ -24,9 +24,9 @@ void satisfy(BodyParticle& p, BodyParticle& q, double rest) {
   q.x -= share_q * correction;
 }
 
-void Body::integrate(double dt) {
+void Body::integrate(double dt, double drag) {
   for (BodyParticle& p : particles) {
-    const Vec2 next = 2.0 * p.x - p.x_prev + p.a * dt * dt;
+    const Vec2 next = p.x + (1.0 - drag) * (p.x - p.x_prev) + p.a * dt * dt;
     p.x_prev = p.x;
     p.x = next;
     p.a.setZero();

@@ -16,6 +16,13 @@ constexpr double kPartnerMargin = 0.3;   // confidence one tracker needs over th
 cv::Point2d toCv(const Vec2& v) { return {v.x(), v.y()}; }
 }  // namespace
 
+// A correlation peak's sharpness as a confidence: none at a peak-to-sidelobe ratio of 4, full
+// at 20 (Bolme et al. 2010 see 20 to 60 on a tracked object and about 7 once it is occluded or
+// lost).
+double peakConfidence(double sharpness) {
+  return std::clamp((sharpness - 4.0) / (20.0 - 4.0), 0.0, 1.0);
+}
+
 PartnerMove partnerMove(const Estimate& ragdoll, const Estimate& swarm, double reach) {
   const double apart = cv::norm(swarm.centre - ragdoll.centre);
   if (apart <= reach * std::hypot(ragdoll.box.width, ragdoll.box.height))
@@ -47,6 +54,7 @@ void RagdollTracker::setParams(const RagdollParams& params) {
   params_.colour_weight = std::clamp(params_.colour_weight, 0.0, 1.0);
   params_.partner_reach = std::max(0.0, params_.partner_reach);
   params_.wait_below = std::clamp(params_.wait_below, 0.0, 1.0);
+  params_.drag = std::clamp(params_.drag, 0.0, 1.0);
   params_.root_trust = std::clamp(params_.root_trust, 0.0, 1.0);
 }
 
@@ -61,6 +69,7 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   confidence_.reset();
   last_confidence_ = 1.0;
   root_confidence_.reset();
+  root_sharpness_ = -1.0;
 
   LayoutResult layout = makeLayout(frame, box, params_.layout, params_.layout_params);
   colours_.build(frame, cv::Rect(box));
@@ -237,6 +246,7 @@ bool RagdollTracker::rootByCorrelation(const cv::Mat& frame, bool learn) {
   v.first = std::max(0.0, m.canonic);
   // Its mass from the peak's sharpness: 0.5 at a peak-to-sidelobe ratio of 10.
   v.quality = v.worst = std::max(0.0, m.sharpness) / (std::max(0.0, m.sharpness) + 10.0);
+  root_sharpness_ = std::max(0.0, m.sharpness);
   if (root_confidence_(v.first) < params_.root_trust) return false;
   root.x = Vec2(m.at.x, m.at.y);
   if (learn) {
@@ -306,8 +316,9 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
   // member, not a local: the parallel body then captures two words, std::function does not
   // allocate.)
   learning_ = last_confidence_ >= params_.wait_below;
+  root_sharpness_ = -1.0;
   if (!learning_) stop();
-  body_.integrate();   // 5.3: Verlet carries each particle's velocity on (no forces)
+  body_.integrate(1.0, params_.drag);  // 5.3: Verlet carries velocity on, less the drag
   if (rooted_ && body_.particles.size() > 1) lead(frame, learning_);  // 7.3: the root first
   seeAll(frame);       // 5.4.2: every other particle's visual process, in parallel
   if (learning_) {
@@ -320,6 +331,12 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
   keepInside();
   Estimate e = estimate();          // 6.2
   if (swarm_) couple(frame, e);     // 7.3: the compound tracker
+  // What the element reports: both the root's peak and the views' likeness (their geometric
+  // mean). The peak ranks frames on and off the target better, the views see the object leave
+  // (tools/experiments/changes.md, "the ragdoll's reported confidence"). The motion decisions
+  // keep the views' likeness alone.
+  if (root_sharpness_ >= 0.0)
+    e.confidence = std::sqrt(peakConfidence(root_sharpness_) * e.confidence);
   return e;
 }
 
@@ -394,8 +411,9 @@ Estimate RagdollTracker::estimate() {
   e.velocity = toCv(velocity);
   e.dispersion = std::sqrt(spread / n);
   e.box = boxAt(toCv(centre));
-  // Confidence from the oldest views (canonic ones by default): an updated view can match
-  // a piece of background perfectly, the first frame's view only matches the object.
+  // The motion decisions' confidence (waiting, the partner's moves), from the oldest views
+  // (canonic ones by default): an updated view can match a piece of background perfectly,
+  // the first frame's view only matches the object. A correlation root reports its own.
   e.confidence = confidence_(quality / n);
   last_confidence_ = e.confidence;
   return e;

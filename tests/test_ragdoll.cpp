@@ -47,6 +47,18 @@ TEST(Verlet, Equation51) {
   EXPECT_NEAR(body.particles[0].x.y(), 4.0, 1e-12);
 }
 
+TEST(Verlet, DragTakesItsShareOfTheSpeed) {
+  Body body;
+  BodyParticle p = at(4, 0);
+  p.x_prev = Vec2(0, 0);  // 4 px per step
+  body.particles = {p};
+  body.integrate(1.0, 0.25);
+  EXPECT_NEAR(body.particles[0].x.x(), 7.0, 1e-12) << "three quarters of the speed kept";
+  body.integrate(1.0, 1.0);
+  EXPECT_NEAR(body.particles[0].x.x(), 7.0, 1e-12) << "full drag: it stops";
+  EXPECT_NEAR(body.particles[0].x_prev.x(), 7.0, 1e-12);
+}
+
 TEST(Constraint, EqualMassesMoveEqually) {
   BodyParticle p = at(0, 0), q = at(4, 0);
   satisfy(p, q, 2.0);
@@ -500,6 +512,15 @@ TEST(RagdollTracker, RootIsNotFooledByALookAlikeItMet) {
 
 // The two trackers only correct each other when they see different places: more than half
 // the box's diagonal apart (here 0.5 x 50 = 25 px), and then the clearly surer one leads.
+TEST(RagdollTracker, PeakConfidenceRunsFromALostPeakToATrackedOne) {
+  EXPECT_DOUBLE_EQ(peakConfidence(0.0), 0.0);
+  EXPECT_DOUBLE_EQ(peakConfidence(4.0), 0.0);
+  EXPECT_NEAR(peakConfidence(7.0), 0.1875, 1e-12) << "Bolme's occluded level: well below lost";
+  EXPECT_DOUBLE_EQ(peakConfidence(12.0), 0.5);
+  EXPECT_DOUBLE_EQ(peakConfidence(20.0), 1.0);
+  EXPECT_DOUBLE_EQ(peakConfidence(60.0), 1.0);
+}
+
 TEST(RagdollTracker, PartnerMovesOnlyWhenApart) {
   const double reach = RagdollParams().partner_reach;
   auto estimate = [](double x, double confidence) {

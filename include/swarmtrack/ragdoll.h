@@ -35,8 +35,9 @@ class Body {
   std::vector<BodyParticle> particles;
   std::vector<DistanceConstraint> links;
 
-  // Equation 5.1 for every particle: x' = 2x - x* + a dt^2; then accelerations are cleared.
-  void integrate(double dt = 1.0);
+  // Equation 5.1 for every particle, with Jakobsen's drag: x' = x + (1 - drag)(x - x*) + a dt^2
+  // (drag 0 is 5.1 itself: x' = 2x - x* + a dt^2); then accelerations are cleared.
+  void integrate(double dt = 1.0, double drag = 0.0);
   // Relaxation: every constraint satisfied in turn, `iterations` times.
   void relax(int iterations);
   // (length - rest) / rest of link i.

@@ -33,6 +33,10 @@ struct RagdollParams {
   int template_size = 11;                   // 6.2
   int search_factor = 3;                    // search window side / template side
   bool adapt_scale = true;                  // 5.5: rest lengths follow uniform link strain
+  // Jakobsen's drag: the share of its velocity a particle loses each frame (x' = x + (1 -
+  // drag)(x - x*)). 0 is the thesis' plain Verlet step (5.1), under which a wrong jump of the
+  // root is carried on as speed the next frame (tools/experiments/changes.md, "drag").
+  double drag = 0.4;
   // Below this confidence the ragdoll waits where it is: no inertia, no move, no scale
   // change, no new views, so it does not wander off over the background. (A motion decision,
   // apart from the `lost` the element reports, though by default at the same level.)
@@ -73,6 +77,9 @@ bool needsReinit(const RagdollParams& a, const RagdollParams& b);
 // frame, so near an edge the reach shrinks with what is seen of the object.
 enum class PartnerMove { None, SwarmMovesRagdoll, RagdollMovesSwarm };
 PartnerMove partnerMove(const Estimate& ragdoll, const Estimate& swarm, double reach);
+
+// The confidence a correlation root's peak-to-sidelobe ratio gives (0..1).
+double peakConfidence(double sharpness);
 
 class RagdollTracker : public Tracker {
  public:
@@ -148,6 +155,7 @@ class RagdollTracker : public Tracker {
   bool learning_ = true;             // views may be added this frame
   ConfidenceScale root_confidence_;  // the root's first view against its first frames
   ConfidenceScale confidence_;
+  double root_sharpness_ = -1.0;     // the root's peak-to-sidelobe ratio this frame (-1: none)
   std::unique_ptr<SwarmTracker> swarm_;
   ColourContrast colours_;  // the first box's colours against the ring around it
 };
