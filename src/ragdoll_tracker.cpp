@@ -16,11 +16,11 @@ constexpr double kPartnerMargin = 0.3;   // confidence one tracker needs over th
 cv::Point2d toCv(const Vec2& v) { return {v.x(), v.y()}; }
 }  // namespace
 
-// A correlation peak's sharpness as a confidence: none at a peak-to-sidelobe ratio of 4, full
+// A correlation peak's sharpness as a confidence: none at a peak-to-sidelobe ratio of 8, full
 // at 20 (Bolme et al. 2010 see 20 to 60 on a tracked object and about 7 once it is occluded or
-// lost).
+// lost; 8 chosen on the tuning part, tools/experiments/changes.md).
 double peakConfidence(double sharpness) {
-  return std::clamp((sharpness - 4.0) / (20.0 - 4.0), 0.0, 1.0);
+  return std::clamp((sharpness - 8.0) / (20.0 - 8.0), 0.0, 1.0);
 }
 
 PartnerMove partnerMove(const Estimate& ragdoll, const Estimate& swarm, double reach) {

@@ -514,9 +514,9 @@ TEST(RagdollTracker, RootIsNotFooledByALookAlikeItMet) {
 // the box's diagonal apart (here 0.5 x 50 = 25 px), and then the clearly surer one leads.
 TEST(RagdollTracker, PeakConfidenceRunsFromALostPeakToATrackedOne) {
   EXPECT_DOUBLE_EQ(peakConfidence(0.0), 0.0);
-  EXPECT_DOUBLE_EQ(peakConfidence(4.0), 0.0);
-  EXPECT_NEAR(peakConfidence(7.0), 0.1875, 1e-12) << "Bolme's occluded level: well below lost";
-  EXPECT_DOUBLE_EQ(peakConfidence(12.0), 0.5);
+  EXPECT_DOUBLE_EQ(peakConfidence(7.0), 0.0) << "Bolme's occluded level: nothing";
+  EXPECT_DOUBLE_EQ(peakConfidence(8.0), 0.0);
+  EXPECT_DOUBLE_EQ(peakConfidence(14.0), 0.5);
   EXPECT_DOUBLE_EQ(peakConfidence(20.0), 1.0);
   EXPECT_DOUBLE_EQ(peakConfidence(60.0), 1.0);
 }
