@@ -38,8 +38,9 @@ struct RagdollParams {
   // root is carried on as speed the next frame (tools/experiments/changes.md, "drag").
   double drag = 0.4;
   // Below this confidence the ragdoll waits where it is: no inertia, no move, no scale
-  // change, no new views, so it does not wander off over the background. (A motion decision,
-  // apart from the `lost` the element reports, though by default at the same level.)
+  // change, no new views, so it does not wander off over the background. (A motion decision
+  // on the views' likeness alone, apart from the `lost` the element reports, which reads the
+  // reported confidence: the views' likeness with the root's peak.)
   double wait_below = 0.25;
   // A root whose canonic view answers below this (against its first frames' level) stays
   // where it was, leads nobody and learns nothing.
