@@ -510,8 +510,6 @@ TEST(RagdollTracker, RootIsNotFooledByALookAlikeItMet) {
   EXPECT_GT(run(0), 30.0) << "the test must need the distractors";
 }
 
-// The two trackers only correct each other when they see different places: more than half
-// the box's diagonal apart (here 0.5 x 50 = 25 px), and then the clearly surer one leads.
 TEST(RagdollTracker, PeakConfidenceRunsFromALostPeakToATrackedOne) {
   EXPECT_DOUBLE_EQ(peakConfidence(0.0), 0.0);
   EXPECT_DOUBLE_EQ(peakConfidence(7.0), 0.0) << "Bolme's occluded level: nothing";
@@ -521,6 +519,8 @@ TEST(RagdollTracker, PeakConfidenceRunsFromALostPeakToATrackedOne) {
   EXPECT_DOUBLE_EQ(peakConfidence(60.0), 1.0);
 }
 
+// The two trackers only correct each other when they see different places: more than half
+// the box's diagonal apart (here 0.5 x 50 = 25 px), and then the clearly surer one leads.
 TEST(RagdollTracker, PartnerMovesOnlyWhenApart) {
   const double reach = RagdollParams().partner_reach;
   auto estimate = [](double x, double confidence) {
