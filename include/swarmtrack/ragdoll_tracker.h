@@ -34,9 +34,11 @@ struct RagdollParams {
   int search_factor = 3;                    // search window side / template side
   bool adapt_scale = true;                  // 5.5: rest lengths follow uniform link strain
   // Jakobsen's drag: the share of its velocity a particle loses each frame (x' = x + (1 -
-  // drag)(x - x*)). 0 is the thesis' plain Verlet step (5.1), under which a wrong jump of the
-  // root is carried on as speed the next frame (tools/experiments/changes.md, "drag").
-  double drag = 0.4;
+  // drag)(x - x*)). 0 is the thesis' plain Verlet step (5.1). 0.4 keeps a wrong jump of the
+  // root from being carried on as speed and gains one-pass in colour, but loses on fast
+  // objects, over 10 starts and on gray validation frames (tools/experiments/changes.md,
+  // "drag"): not the default.
+  double drag = 0.0;
   // Below this confidence the ragdoll waits where it is: no inertia, no move, no scale
   // change, no new views, so it does not wander off over the background. (A motion decision
   // on the views' likeness alone, apart from the `lost` the element reports, which reads the
