@@ -3,6 +3,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "swarmtrack/cell_features.h"
 #include "swarmtrack/colour_contrast.h"
 #include "swarmtrack/feature_maps.h"
 #include "swarmtrack/patch_matcher.h"
@@ -106,6 +107,19 @@ void BM_WindowResample(benchmark::State& state) {
   state.SetLabel(state.range(0) ? "SquareSampler" : "cv::resize INTER_AREA");
 }
 BENCHMARK(BM_WindowResample)->Arg(1)->Arg(0);
+
+// The root's window each look: 24 x 24 cells of 4 pixels, on a textured part of a scene.
+void BM_CellFeatures(benchmark::State& state) {
+  static const auto f = frames({640, 480}, {64, 64}, 1);
+  const cv::Mat patch = f[0](cv::Rect(250, 170, 96, 96)).clone();
+  CellFeatures features;
+  std::vector<cv::Mat> maps;
+  for (auto _ : state) {
+    features.compute(patch, 4, true, maps);
+    benchmark::DoNotOptimize(maps[0].data);
+  }
+}
+BENCHMARK(BM_CellFeatures);
 
 void BM_RagdollUpdate(benchmark::State& state) {
   static const auto f = frames({640, 480}, {160, 160}, 60);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core/hal/hal.hpp>
 
 namespace swarmtrack {
 
@@ -35,26 +36,44 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
   };
   spread(cols, cw, xs_);
   spread(rows, ch, ys_);
+  // Each pixel's gradient (central differences, edges replicated), its magnitude and its
+  // orientation, a whole patch at a time so that OpenCV's vectorised kernels do the sums.
+  dx_.create(patch.size(), CV_32F);
+  dy_.create(patch.size(), CV_32F);
+  for (int y = 0; y < rows; ++y) {
+    const float* up = gray_.ptr<float>(std::max(0, y - 1));
+    const float* row = gray_.ptr<float>(y);
+    const float* down = gray_.ptr<float>(std::min(rows - 1, y + 1));
+    float* gx = dx_.ptr<float>(y);
+    float* gy = dy_.ptr<float>(y);
+    gx[0] = row[std::min(cols - 1, 1)] - row[0];
+    for (int x = 1; x + 1 < cols; ++x) gx[x] = row[x + 1] - row[x - 1];
+    if (cols > 1) gx[cols - 1] = row[cols - 1] - row[cols - 2];
+    for (int x = 0; x < cols; ++x) gy[x] = down[x] - up[x];
+  }
+  magnitude_.create(patch.size(), CV_32F);
+  angle_.create(patch.size(), CV_32F);
+  const int n = rows * cols;
+  cv::hal::magnitude32f(dx_.ptr<float>(), dy_.ptr<float>(), magnitude_.ptr<float>(), n);
+  cv::hal::fastAtan32f(dy_.ptr<float>(), dx_.ptr<float>(), angle_.ptr<float>(), n, true);
+
   hist_.create(ch, cw * nb, CV_32F);
   std::fill(hist_.ptr<float>(), hist_.ptr<float>() + hist_.total(), 0.0f);  // setTo allocates
   // Every pixel votes its gradient magnitude into the two nearest orientations and, spread
   // bilinearly, into the four nearest cells: a shift of a pixel changes the cells smoothly.
   for (int y = 0; y < rows; ++y) {
-    const float* up = gray_.ptr<float>(std::max(0, y - 1));
-    const float* row = gray_.ptr<float>(y);
-    const float* down = gray_.ptr<float>(std::min(rows - 1, y + 1));
+    const float* mags = magnitude_.ptr<float>(y);
+    const float* angles = angle_.ptr<float>(y);
     const Spread sy = ys_[size_t(y)];
     float* h0 = hist_.ptr<float>(sy.c0);
     float* h1 = hist_.ptr<float>(sy.c1);
     for (int x = 0; x < cols; ++x) {
-      const float dx = row[std::min(cols - 1, x + 1)] - row[std::max(0, x - 1)];
-      const float dy = down[x] - up[x];
-      const float mag = std::sqrt(dx * dx + dy * dy);
+      const float mag = mags[x];
       if (mag < 1e-6f) continue;
-      float angle = cv::fastAtan2(dy, dx);  // degrees, 0..360
+      float angle = angles[x];               // degrees, 0..360
       if (angle >= 180.0f) angle -= 180.0f;  // unsigned: 0..180
-      const float b = angle * (nb / 180.0f) - 0.5f;
-      int b0 = int(std::floor(b));
+      const float b = angle * (nb / 180.0f) - 0.5f;  // -0.5 .. nb - 0.5
+      int b0 = b < 0.0f ? -1 : int(b);                // floor, without its slow emulation
       const float wb1 = b - float(b0), wb0 = 1.0f - wb1;
       const int b1 = b0 + 1 >= nb ? 0 : b0 + 1;
       if (b0 < 0) b0 += nb;
