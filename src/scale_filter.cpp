@@ -31,6 +31,7 @@ void ScaleFilter::init(const cv::Mat& frame, const cv::Rect2d& box, bool colour,
   factors_.resize(size_t(p.scales));
   for (int n = 0; n < p.scales; ++n)
     factors_[size_t(n)] = std::pow(p.step, n - (p.scales - 1) / 2.0);
+  work_.resize(size_t(p.scales));
   samples_.resize(size_t(dims));
   for (auto& s : samples_) s.create(1, p.scales, CV_32F);
   window_.init(cv::Size(p.scales, 1), dims);
@@ -48,18 +49,27 @@ void ScaleFilter::sample(const cv::Mat& frame, cv::Point2d centre, double scale)
   const cv::Size2d exact(largest.width * all.width / (model_.width * hi / lo),
                          largest.height * all.height / (model_.height * hi / lo));
   sampler_.sample(frame, rectAround(centre, exact), all, all_, kMaxTaps);
-  const cv::Point2d middle(all.width / 2.0, all.height / 2.0);
-  for (size_t n = 0; n < factors_.size(); ++n) {
-    const double f = factors_[n] / lo;
-    sampler_.sample(all_, rectAround(middle, cv::Size2d(model_) * f), model_, patch_, kMaxTaps);
-    features_.compute(patch_, params_.cell, colour_, maps_);
-    size_t d = 0;
-    for (const cv::Mat& map : maps_)
-      for (int y = 0; y < map.rows; ++y) {
-        const float* m = map.ptr<float>(y);
-        for (int x = 0; x < map.cols; ++x) samples_[d++].at<float>(0, int(n)) = m[x];
-      }
-  }
+  struct {
+    cv::Point2d middle;
+    double lo;
+  } at{cv::Point2d(all.width / 2.0, all.height / 2.0), lo};
+  // Each scale in its own workspace: in parallel, and the same whatever the threads. (The
+  // lambda holds two pointers, so std::function keeps it without allocating.)
+  cv::parallel_for_(cv::Range(0, int(factors_.size())), [this, &at](const cv::Range& range) {
+    for (int n = range.start; n < range.end; ++n) {
+      Workspace& w = work_[size_t(n)];
+      const double f = factors_[size_t(n)] / at.lo;
+      w.sampler.sample(all_, rectAround(at.middle, cv::Size2d(model_) * f), model_, w.patch,
+                       kMaxTaps);
+      w.features.compute(w.patch, params_.cell, colour_, w.maps);
+      size_t d = 0;
+      for (const cv::Mat& map : w.maps)
+        for (int y = 0; y < map.rows; ++y) {
+          const float* m = map.ptr<float>(y);
+          for (int x = 0; x < map.cols; ++x) samples_[d++].at<float>(0, n) = m[x];
+        }
+    }
+  });
   window_.transform(samples_);
 }
 

@@ -46,10 +46,16 @@ class ScaleFilter {
   cv::Size2d box_size_;
   cv::Size model_;               // model pixels of each sample
   std::vector<double> factors_;  // the scales sampled, against the one searched at
+  struct Workspace {  // one scale's sample
+    SquareSampler sampler;
+    CellFeatures features;
+    cv::Mat patch;
+    std::vector<cv::Mat> maps;
+  };
   SquareSampler sampler_;
-  CellFeatures features_;
-  cv::Mat all_, patch_, target_, response_, surface_;
-  std::vector<cv::Mat> maps_, samples_;
+  std::vector<Workspace> work_;
+  cv::Mat all_, target_, response_, surface_;
+  std::vector<cv::Mat> samples_;
   SpectralWindow window_;
   CorrelationFilter filter_;
 };
