@@ -9,6 +9,7 @@
 #include "swarmtrack/cell_features.h"
 #include "swarmtrack/correlation_visual.h"
 #include "swarmtrack/ragdoll_tracker.h"
+#include "swarmtrack/scale_filter.h"
 
 using namespace swarmtrack;
 
@@ -101,6 +102,24 @@ TEST(CorrelationVisual, RecoversAZoom) {
     EXPECT_NEAR(at.x, 160, 1.0);
     EXPECT_NEAR(at.y, 120, 1.0);
   }
+}
+
+// The scale samples are taken in parallel: the answer must not depend on the threads.
+TEST(ScaleFilter, TheSameEstimateWhateverTheThreads) {
+  const int threads = cv::getNumThreads();
+  double grew[2][2];  // [threads one or many][first, second frame]
+  for (int k = 0; k < 2; ++k) {
+    cv::setNumThreads(k ? std::max(2, threads) : 1);
+    ScaleFilter f;
+    f.init(scene(0, 0), kBox, true, ScaleFilterParams{});
+    grew[k][0] = f.estimate(scene(1.5, -0.5, 1.06), cv::Point2d(161.5, 119.5), 1.0);
+    f.learn();
+    grew[k][1] = f.estimate(scene(2, -1, 1.12), cv::Point2d(162, 119), grew[k][0]);
+  }
+  cv::setNumThreads(threads);
+  EXPECT_EQ(grew[0][0], grew[1][0]);
+  EXPECT_EQ(grew[0][1], grew[1][1]);
+  EXPECT_NEAR(grew[0][0], 1.06, 0.03);  // and it saw the object grow
 }
 
 // The element converts only the region trackers declare: what lies outside must not matter,
