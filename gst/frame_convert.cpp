@@ -72,15 +72,7 @@ void yuv420ToBgr(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
   const int code = nv12 ? cv::COLOR_YUV2BGR_NV12 : cv::COLOR_YUV2BGR_I420;
   const cv::Rect even(x0, y0, w2, h2);
   const YuvCoding coding = yuvCoding(&frame->info);
-  if (coding.isBt601() && !coding.isBt601Limited()) {
-    // BT.601 in another range (full range: JPEG, most webcams): its codes mapped onto limited
-    // range's, so cvtColor's fast kernel converts them: within a level of the exact map, at a
-    // third of the cost of the general way below (a 430x430 region: 0.19 against 0.55 ms).
-    s.makeLimitedRangeTables(coding);
-    cv::LUT(scratch.rowRange(0, h2), s.y_lut, scratch.rowRange(0, h2));
-    cv::Mat c = scratch.rowRange(h2, scratch.rows);
-    cv::LUT(c, s.c_lut, c);
-  } else if (!coding.isBt601Limited()) {
+  if (!coding.isBt601Limited()) {
     // cvtColor knows only BT.601 limited range: upsample the chroma, merge, apply the matrix.
     cv::Mat uv;  // the gathered chroma, interleaved
     if (nv12) {
@@ -116,24 +108,9 @@ void yuv420ToBgr(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
 
 }  // namespace
 
-bool YuvCoding::isBt601() const { return kr == 0.299 && kb == 0.114; }
-
 bool YuvCoding::isBt601Limited() const {
   return kr == 0.299 && kb == 0.114 && y_offset == 16 && y_scale == 219 && c_offset == 128 &&
          c_scale == 224;
-}
-
-void ConvertScratch::makeLimitedRangeTables(const YuvCoding& c) {
-  if (!y_lut.empty() && lut_coding.y_offset == c.y_offset && lut_coding.y_scale == c.y_scale &&
-      lut_coding.c_offset == c.c_offset && lut_coding.c_scale == c.c_scale)
-    return;
-  lut_coding = c;
-  y_lut.create(1, 256, CV_8U);
-  c_lut.create(1, 256, CV_8U);
-  for (int v = 0; v < 256; ++v) {
-    y_lut.at<uint8_t>(v) = cv::saturate_cast<uint8_t>(16 + (v - c.y_offset) * 219.0 / c.y_scale);
-    c_lut.at<uint8_t>(v) = cv::saturate_cast<uint8_t>(128 + (v - c.c_offset) * 224.0 / c.c_scale);
-  }
 }
 
 YuvCoding yuvCoding(const GstVideoInfo* info) {

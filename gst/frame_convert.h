@@ -12,7 +12,6 @@ struct YuvCoding {
   double kr = 0.299, kb = 0.114;       // luma weights of R and B (BT.601 unless the caps say)
   double y_offset = 16, y_scale = 219;  // 8-bit code of black, and white minus black
   double c_offset = 128, c_scale = 224; // chroma code of grey, and its full swing
-  bool isBt601() const;  // the matrix (any range)
   bool isBt601Limited() const;
 };
 YuvCoding yuvCoding(const GstVideoInfo* info);
@@ -20,10 +19,6 @@ YuvCoding yuvCoding(const GstVideoInfo* info);
 // Buffers kept between calls, so conversion allocates only when the region grows.
 struct ConvertScratch {
   cv::Mat i420, uv, uv_full, yuv;
-  // Tables from BT.601 codes of another range onto limited range's (made when it changes).
-  cv::Mat y_lut, c_lut;
-  YuvCoding lut_coding;
-  void makeLimitedRangeTables(const YuvCoding& coding);
 };
 
 // Converts `region` (clipped to the frame) of `frame` into the same region of `bgr`, which must
