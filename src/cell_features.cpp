@@ -38,6 +38,7 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
   spread(rows, ch, ys_);
   // Each pixel's gradient (central differences, edges replicated), its magnitude and its
   // orientation, a whole patch at a time so that OpenCV's vectorised kernels do the sums.
+  // (The differences by hand: cv::Sobel builds its filter, and allocates, at every call.)
   dx_.create(patch.size(), CV_32F);
   dy_.create(patch.size(), CV_32F);
   for (int y = 0; y < rows; ++y) {
