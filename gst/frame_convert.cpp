@@ -2,6 +2,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "yuv420_to_bgr.h"
+
 namespace swarmtrack {
 
 namespace {
@@ -23,23 +25,33 @@ void packedToBgr(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr) {
   cv::mixChannels(&src, 1, &dst, 1, from_to, 3);
 }
 
-// YUV 4:2:0 (I420, NV12): gather the region (grown to even bounds, edges replicated) in the
-// contiguous layout cvtColor expects, convert, keep the requested part.
-// BGR from merged 8-bit Y, U, V: the affine map `coding` defines (saturated to 0..255).
-void yuvToBgr(const cv::Mat& yuv, cv::Mat& dst, const YuvCoding& c) {
+// The affine map from (Y, U, V, 1) codes to (B, G, R) that `c` defines.
+cv::Matx34f yuvToBgrMap(const YuvCoding& c) {
   const double kg = 1.0 - c.kr - c.kb;
   const double ys = 255.0 / c.y_scale, cs = 255.0 / c.c_scale;
   const double r_v = 2 * (1 - c.kr) * cs, b_u = 2 * (1 - c.kb) * cs;
   const double g_u = -2 * c.kb * (1 - c.kb) / kg * cs, g_v = -2 * c.kr * (1 - c.kr) / kg * cs;
   const double y0 = -c.y_offset * ys, c0 = -c.c_offset;
-  const cv::Matx34f m(float(ys), float(b_u), 0.f, float(y0 + b_u * c0),
-                      float(ys), float(g_u), float(g_v), float(y0 + (g_u + g_v) * c0),
-                      float(ys), 0.f, float(r_v), float(y0 + r_v * c0));
-  cv::transform(yuv, dst, m);
+  return cv::Matx34f(float(ys), float(b_u), 0.f, float(y0 + b_u * c0),
+                     float(ys), float(g_u), float(g_v), float(y0 + (g_u + g_v) * c0),
+                     float(ys), 0.f, float(r_v), float(y0 + r_v * c0));
 }
 
-void yuv420ToBgr(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
-                 ConvertScratch& s, bool nv12) {
+Yuv420Planes planesOf(const GstVideoFrame* frame, bool nv12) {
+  Yuv420Planes p;
+  p.y = static_cast<const uint8_t*>(GST_VIDEO_FRAME_PLANE_DATA(frame, 0));
+  p.u = static_cast<const uint8_t*>(GST_VIDEO_FRAME_PLANE_DATA(frame, 1));
+  p.v = nv12 ? p.u + 1 : static_cast<const uint8_t*>(GST_VIDEO_FRAME_PLANE_DATA(frame, 2));
+  p.y_stride = size_t(GST_VIDEO_FRAME_PLANE_STRIDE(frame, 0));
+  p.c_stride = size_t(GST_VIDEO_FRAME_PLANE_STRIDE(frame, 1));
+  p.c_step = nv12 ? 2 : 1;
+  return p;
+}
+
+// BT.601 limited range through cvtColor: gather the region (grown to even bounds, edges
+// replicated) in the contiguous layout it expects, convert, keep the requested part.
+void yuv420ByCvtColor(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
+                      ConvertScratch& s, bool nv12) {
   cv::Mat& scratch = s.i420;
   const int x0 = r.x & ~1, y0 = r.y & ~1;
   const int w = r.x + r.width - x0, h = r.y + r.height - y0;
@@ -71,30 +83,6 @@ void yuv420ToBgr(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
   }
   const int code = nv12 ? cv::COLOR_YUV2BGR_NV12 : cv::COLOR_YUV2BGR_I420;
   const cv::Rect even(x0, y0, w2, h2);
-  const YuvCoding coding = yuvCoding(&frame->info);
-  if (!coding.isBt601Limited()) {
-    // cvtColor knows only BT.601 limited range: upsample the chroma, merge, apply the matrix.
-    cv::Mat uv;  // the gathered chroma, interleaved
-    if (nv12) {
-      uv = cv::Mat(c_want.height, c_want.width, CV_8UC2, chroma);
-    } else {
-      const size_t plane_size = size_t(c_want.width) * c_want.height;
-      const cv::Mat planes[] = {cv::Mat(c_want.height, c_want.width, CV_8UC1, chroma),
-                                cv::Mat(c_want.height, c_want.width, CV_8UC1, chroma + plane_size)};
-      s.uv.create(c_want.height, c_want.width, CV_8UC2);
-      cv::merge(planes, 2, s.uv);
-      uv = s.uv;
-    }
-    cv::resize(uv, s.uv_full, cv::Size(w2, h2), 0, 0, cv::INTER_NEAREST);
-    s.yuv.create(h2, w2, CV_8UC3);
-    const cv::Mat from[] = {y_dst, s.uv_full};
-    const int pairs[] = {0, 0, 1, 1, 2, 2};
-    cv::mixChannels(from, 2, &s.yuv, 1, pairs, 3);
-    const cv::Rect keep(r.x - x0, r.y - y0, r.width, r.height);
-    cv::Mat dst = bgr(r);
-    yuvToBgr(s.yuv(keep), dst, coding);
-    return;
-  }
   if ((even & cv::Rect(0, 0, bgr.cols, bgr.rows)) == even) {
     // Converting the even-aligned superset directly costs less than a temporary.
     cv::Mat dst = bgr(even);
@@ -104,6 +92,16 @@ void yuv420ToBgr(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
     cv::cvtColor(scratch, converted, code);
     converted(cv::Rect(r.x - x0, r.y - y0, r.width, r.height)).copyTo(bgr(r));
   }
+}
+
+// YUV 4:2:0 (I420, NV12) in the caps' colorimetry.
+void yuv420Region(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
+                  ConvertScratch& s, bool nv12) {
+  const YuvCoding coding = yuvCoding(&frame->info);
+  if (coding.isBt601Limited())
+    yuv420ByCvtColor(frame, r, bgr, s, nv12);
+  else  // cvtColor knows only BT.601 limited range
+    yuv420ToBgr(planesOf(frame, nv12), r, yuvToBgrMap(coding), bgr);
 }
 
 }  // namespace
@@ -138,8 +136,8 @@ void frameRegionToBgr(const GstVideoFrame* frame, const cv::Rect& region, cv::Ma
                                        GST_VIDEO_FRAME_HEIGHT(frame));
   if (r.empty()) return;
   switch (GST_VIDEO_FRAME_FORMAT(frame)) {
-    case GST_VIDEO_FORMAT_I420: yuv420ToBgr(frame, r, bgr, scratch, false); break;
-    case GST_VIDEO_FORMAT_NV12: yuv420ToBgr(frame, r, bgr, scratch, true); break;
+    case GST_VIDEO_FORMAT_I420: yuv420Region(frame, r, bgr, scratch, false); break;
+    case GST_VIDEO_FORMAT_NV12: yuv420Region(frame, r, bgr, scratch, true); break;
     default: packedToBgr(frame, r, bgr); break;
   }
 }

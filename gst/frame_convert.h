@@ -18,7 +18,7 @@ YuvCoding yuvCoding(const GstVideoInfo* info);
 
 // Buffers kept between calls, so conversion allocates only when the region grows.
 struct ConvertScratch {
-  cv::Mat i420, uv, uv_full, yuv;
+  cv::Mat i420;  // the region gathered for cvtColor
 };
 
 // Converts `region` (clipped to the frame) of `frame` into the same region of `bgr`, which must

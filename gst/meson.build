@@ -16,6 +16,7 @@ gst_shell_sources = files(
   'target_requests.cpp',    # the user's targets and their ids
   'track_set.cpp',          # the tracks: follow, associate, rescale, end
   'frame_convert.cpp',      # frame regions to BGR, in the caps' colorimetry
+  'yuv420_to_bgr.cpp',      # 4:2:0 to BGR in one pass, for any matrix and range
   'overlay.cpp',            # shapes drawn on any layout
   'track_drawing.cpp',      # what a track draws
   'track_output.cpp',       # meta and messages
