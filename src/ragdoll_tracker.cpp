@@ -251,7 +251,8 @@ bool RagdollTracker::rootByCorrelation(const cv::Mat& frame, bool learn) {
   root.x = Vec2(m.at.x, m.at.y);
   if (learn) {
     if (params_.adapt_scale) rescale(m.scale);
-    root_view_.learn(frame, m.at, scale_);
+    root_learns_ = true;  // in seeAll(), beside the others' search
+    root_learns_at_ = m.at;
   }
   return true;
 }
@@ -317,6 +318,7 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
   // allocate.)
   learning_ = last_confidence_ >= params_.wait_below;
   root_sharpness_ = -1.0;
+  root_learns_ = false;
   if (!learning_) stop();
   body_.integrate(1.0, params_.drag);  // 5.3: Verlet carries velocity on, less the drag
   if (rooted_ && body_.particles.size() > 1) lead(frame, learning_);  // 7.3: the root first
@@ -361,11 +363,19 @@ void RagdollTracker::holdStill() {
   for (auto& p : body_.particles) p.x = p.x_prev;
 }
 
+// The others' visual processes; the root's learning needs nothing they find, nor they
+// anything it learns, so it runs beside them (as item 0 when the root has looked).
 void RagdollTracker::seeAll(const cv::Mat& frame) {
   const int first = rooted_ && body_.particles.size() > 1 ? 1 : 0;  // the root has looked
-  cv::parallel_for_(cv::Range(first, int(body_.particles.size())), [&](const cv::Range& r) {
-    for (int i = r.start; i < r.end; ++i) see(size_t(i), frame, learning_);
-  });
+  cv::parallel_for_(cv::Range(root_learns_ ? 0 : first, int(body_.particles.size())),
+                    [&](const cv::Range& r) {
+                      for (int i = r.start; i < r.end; ++i) {
+                        if (i == 0 && root_learns_)
+                          root_view_.learn(frame, root_learns_at_, scale_);
+                        else
+                          see(size_t(i), frame, learning_);
+                      }
+                    });
 }
 
 // Whichever of the ragdoll and the swarm is clearly surer puts the other back on its target.

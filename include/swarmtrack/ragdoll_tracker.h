@@ -156,6 +156,8 @@ class RagdollTracker : public Tracker {
   CorrelationVisual root_view_;
   double last_confidence_ = 1.0;     // below wait_below the ragdoll waits
   bool learning_ = true;             // views may be added this frame
+  bool root_learns_ = false;         // the root learns this frame at root_learns_at_, while
+  cv::Point2d root_learns_at_;       // the others search (seeAll)
   ConfidenceScale root_confidence_;  // the root's first view against its first frames
   ConfidenceScale confidence_;
   double root_sharpness_ = -1.0;     // the root's peak-to-sidelobe ratio this frame (-1: none)
