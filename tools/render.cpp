@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -212,6 +213,10 @@ std::string otbFirstBox(const gchar* input) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A write to a closed pipe fails with EPIPE instead of killing the job: GStreamer then sees
+  // a plugin scanner that died (as the uninstrumented one does on a sanitizer build's plugin)
+  // and scans without it, rather than the renderer dying by SIGPIPE half the time.
+  std::signal(SIGPIPE, SIG_IGN);
   Job job;
   Options& o = job.opt;
   GOptionEntry entries[] = {
