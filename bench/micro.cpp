@@ -5,6 +5,7 @@
 
 #include "swarmtrack/cell_features.h"
 #include "swarmtrack/colour_contrast.h"
+#include "swarmtrack/colour_response.h"
 #include "swarmtrack/feature_maps.h"
 #include "swarmtrack/patch_matcher.h"
 #include "swarmtrack/ragdoll_tracker.h"
@@ -120,6 +121,22 @@ void BM_CellFeatures(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CellFeatures);
+
+// The root's colour answer each look (Staple's histograms) on the same window, and one
+// learning step.
+void BM_ColourResponse(benchmark::State& state) {
+  static const auto f = frames({640, 480}, {64, 64}, 1);
+  const cv::Mat patch = f[0](cv::Rect(250, 170, 96, 96)).clone();
+  ColourResponse colours;
+  colours.learn(patch, cv::Rect2d(36, 36, 24, 24), 1.0);
+  cv::Mat answer;
+  for (auto _ : state) {
+    if (state.range(0)) colours.learn(patch, cv::Rect2d(36, 36, 24, 24), 0.04);
+    else colours.respond(patch, cv::Size2d(32, 32), 4, cv::Size(24, 24), answer);
+    benchmark::DoNotOptimize(answer.data);
+  }
+}
+BENCHMARK(BM_ColourResponse)->Arg(0)->Arg(1);
 
 void BM_RagdollUpdate(benchmark::State& state) {
   static const auto f = frames({640, 480}, {160, 160}, 60);

@@ -87,7 +87,9 @@ const Property < RagdollParams > kProperties[] = {
       SWARMTRACK_FIELD (RagdollParams, distractors)},
   {PropertyKind::Double, "colour-weight", "Colour weight",
       "How much the root's choice of place weighs how object-like the colours there are "
-      "(against the ring around the first box) beside its templates (0: templates only)", 0.0, 1.0, nullptr,
+      "beside its own answer: the correlation filter's (colours against the rest of its "
+      "window, learnt as it goes) or the SSD templates' (against the ring around the first "
+      "box) (0: the filter or the templates alone)", 0.0, 1.0, nullptr,
       SWARMTRACK_FIELD (RagdollParams, colour_weight)},
   {PropertyKind::Double, "partner-reach", "Partner reach",
       "How far apart (in box diagonals) the ragdoll and its partner swarm must be before the "

@@ -64,6 +64,24 @@ void CorrelationVisual::init(const cv::Mat& frame, const cv::Rect2d& box) {
   window_.gaussian(sampleWindow(frame, centre, 1.0), sigma_, target_);
   translation_.train(window_, target_, 1.0);
   canonic_.train(window_, target_, 1.0);
+  colours_ = ColourResponse();
+  if (p.colour_merge > 0) colours_.learn(patch_, objectInPatch(centre), 1.0);
+}
+
+// The object's histogram reads the middle of its box: the box's edges hold mostly context.
+cv::Rect2d CorrelationVisual::objectInPatch(cv::Point2d centre) const {
+  const double f = double(patch_.cols) / last_window_.width;  // model pixels a frame pixel
+  const cv::Size2d size = box_size_ * (params_.colour_inner / pixel_scale_);
+  return rectAround((centre - last_window_.tl()) * f, size);
+}
+
+// Staple's merge: the peak is placed on (1 - w) times the filter's answer plus w times the
+// colours'.
+void CorrelationVisual::mergeColours() {
+  if (params_.colour_merge <= 0 || !colours_.trained()) return;
+  colours_.respond(patch_, box_size_ * (1.0 / pixel_scale_), params_.cell, grid_, colour_answer_);
+  cv::addWeighted(response_, 1 - params_.colour_merge, colour_answer_, params_.colour_merge, 0,
+                  colour_answer_);
 }
 
 cv::Rect2d CorrelationVisual::windowAt(cv::Point2d centre, double scale) const {
@@ -135,7 +153,10 @@ CorrelationMatch CorrelationVisual::peakAround(const cv::Mat& frame, cv::Point2d
   CorrelationMatch m;
   sampleWindow(frame, centre, scale);
   translation_.respond(window_, response_);
-  response_.convertTo(surface_, CV_32F, -1.0);  // a surface to minimise, as SSD's
+  const bool merged = params_.colour_merge > 0 && colours_.trained();
+  if (merged) mergeColours();
+  // A surface to minimise, as SSD's.
+  (merged ? colour_answer_ : response_).convertTo(surface_, CV_32F, -1.0);
   const double box_cells = std::min(box_size_.width, box_size_.height) /
                            (pixel_scale_ * params_.cell);
   const int exclusion = std::max(2, int(std::lround(0.5 * box_cells)));
@@ -146,9 +167,10 @@ CorrelationMatch CorrelationVisual::peakAround(const cv::Mat& frame, cv::Point2d
   m.second = -m2;
   m.at = gridToFrame(subPixelMinimum(surface_, at));
   if (at2.x >= 0) m.at2 = gridToFrame(cv::Point2d(at2));
+  // The sharpness of the filter's own answer there: the confidence is calibrated on it.
   double mean, sd;
   sidelobe(response_, at, exclusion, &mean, &sd);
-  m.sharpness = (m.peak - mean) / std::max(1e-6, sd);
+  m.sharpness = (response_.at<float>(at) - mean) / std::max(1e-6, sd);
   return m;
 }
 
@@ -156,6 +178,7 @@ void CorrelationVisual::learn(const cv::Mat& frame, cv::Point2d centre, double s
   // A window centred on the object again: off centre, the cosine window would fade it.
   window_.gaussian(sampleWindow(frame, centre, scale), sigma_, target_);
   translation_.train(window_, target_, params_.rate);
+  if (params_.colour_merge > 0) colours_.learn(patch_, objectInPatch(centre), params_.colour_rate);
   scale_.learn();
 }
 

@@ -75,7 +75,12 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   colours_.build(frame, cv::Rect(box));
   rooted_ = params_.root;
   correlated_ = rooted_ && params_.visual == VisualProcess::Correlation;
-  if (correlated_) root_view_.init(frame, box);
+  if (correlated_) {
+    CorrelationParams cp;
+    cp.colour_merge = params_.colour_weight;
+    root_view_ = CorrelationVisual(cp);
+    root_view_.init(frame, box);
+  }
   if (rooted_) {  // particle 0: the whole object, linked to every other one
     const cv::Point2f centre(float(box.x + box.width / 2), float(box.y + box.height / 2));
     const size_t parts = layout.points.size();

@@ -176,3 +176,90 @@ TEST(RagdollTracker, TheBoxFollowsAZoom) {
     EXPECT_NEAR(t.scale(), zoom, 0.05 * zoom);
   }
 }
+
+namespace {
+// A red object of `size` centred at `centre` on a textured blue-green background (seeded).
+cv::Mat colouredScene(cv::Point2d centre, cv::Size2d size, bool ellipse = false) {
+  cv::Mat img(96, 96, CV_8UC3);
+  cv::RNG rng(7);
+  rng.fill(img, cv::RNG::UNIFORM, cv::Scalar(90, 90, 0), cv::Scalar(200, 160, 60));
+  cv::GaussianBlur(img, img, cv::Size(0, 0), 1.0);
+  const cv::Scalar red(40, 40, 220);
+  if (ellipse)
+    cv::ellipse(img, cv::Point(centre), cv::Size(size * 0.5), 0, 0, 360, red, -1);
+  else
+    cv::rectangle(img, cv::Rect2d(centre - cv::Point2d(size) * 0.5, size), red, -1);
+  return img;
+}
+}  // namespace
+
+// The colours' answer is high where a box holds the object's colours and low on its context,
+// whatever the object's shape now.
+TEST(ColourResponse, AnswersWhereTheObjectsColoursAre) {
+  ColourResponse colours;
+  const cv::Size2d box(24, 24);
+  colours.learn(colouredScene({48, 48}, box), cv::Rect2d(36, 36, 24, 24), 1.0);
+  ASSERT_TRUE(colours.trained());
+  // The object moved 16 pixels right and 8 down and became an ellipse, taller than wide.
+  cv::Mat answer;
+  colours.respond(colouredScene({64, 56}, {18, 30}, true), box, 4, cv::Size(24, 24), answer);
+  ASSERT_EQ(answer.size(), cv::Size(24, 24));
+  cv::Point best;
+  double top;
+  cv::minMaxLoc(answer, nullptr, &top, nullptr, &best);
+  EXPECT_NEAR(best.x, 64 / 4 - 0.5, 1.0);  // cell centres at (i + 0.5) * 4 pixels
+  EXPECT_NEAR(best.y, 56 / 4 - 0.5, 1.0);
+  EXPECT_GT(top, 0.5);  // most of the box: the ellipse fills 3/4 of its 18 x 30
+  EXPECT_LT(answer.at<float>(3, 3), 0.05f);  // a box on the context
+  // Learnt again with a rate, from a frame that calls a corner of the context the object, the
+  // answer there moves only part of the way.
+  ColourResponse blended = colours;
+  blended.learn(colouredScene({48, 48}, box), cv::Rect2d(0, 0, 24, 24), 0.04);
+  cv::Mat after;
+  blended.respond(colouredScene({64, 56}, {18, 30}, true), box, 4, cv::Size(24, 24), after);
+  EXPECT_GT(after.at<float>(3, 3), answer.at<float>(3, 3) + 0.01f);
+  EXPECT_LT(after.at<float>(3, 3), 0.5f);
+}
+
+namespace {
+// A 24 x 24 patch of seeded blobs in `base` colour.
+cv::Mat texturedPatch(const cv::Scalar& base) {
+  cv::Mat t(24, 24, CV_8UC1);
+  cv::RNG rng(11);
+  rng.fill(t, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(t, t, cv::Size(0, 0), 1.5);
+  cv::normalize(t, t, 0, 255, cv::NORM_MINMAX);
+  cv::Mat out(24, 24, CV_8UC3);
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 24; ++x) {
+      const double k = 0.5 + t.at<uint8_t>(y, x) / 255.0;
+      out.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uint8_t>(base[0] * k),
+                                          cv::saturate_cast<uint8_t>(base[1] * k),
+                                          cv::saturate_cast<uint8_t>(base[2] * k));
+    }
+  return out;
+}
+}  // namespace
+
+// Where the filter and the colours disagree, the colours' weight decides: the object's
+// texture went, in other colours, to where the object was, and its colours to a plain blob
+// nearby.
+TEST(CorrelationVisual, TheColoursWeighInWhereThePeakIs) {
+  const cv::Point2d start(48, 48), blob(60, 56);
+  cv::Mat first = colouredScene(start, {1, 1});
+  texturedPatch(cv::Scalar(40, 40, 200)).copyTo(first(cv::Rect(36, 36, 24, 24)));
+  cv::Mat next = colouredScene(blob, {20, 20}, true);
+  texturedPatch(cv::Scalar(120, 200, 120)).copyTo(next(cv::Rect(36, 36, 24, 24)));
+  cv::Point2d at[2];
+  for (int w : {0, 1}) {
+    CorrelationParams p;
+    p.colour_merge = w;
+    CorrelationVisual v(p);
+    v.init(first, cv::Rect2d(36, 36, 24, 24));
+    const CorrelationMatch m = v.locate(next, start, 1.0);
+    at[w] = m.at;
+    EXPECT_GT(m.sharpness, 2.0) << w;
+  }
+  EXPECT_LT(cv::norm(at[0] - start), 2.0);  // the filter alone: the texture
+  EXPECT_LT(cv::norm(at[1] - blob), 4.0);   // the colours alone: the blob
+}

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "swarmtrack/cell_features.h"
+#include "swarmtrack/colour_response.h"
 #include "swarmtrack/correlation_filter.h"
 #include "swarmtrack/scale_filter.h"
 #include "swarmtrack/square_sampler.h"
@@ -30,6 +31,13 @@ struct CorrelationParams {
   double scale_rate = 0.025;
   int scale_cells = 6;      // each scale sample: about scale_cells x scale_cells cells
   double scale_padding = 0.5;  // ... of (1 + scale_padding) times the box: with its outline
+  // The colours' answer (ColourResponse) weighs this much in where the peak is (Staple's
+  // 0.3); 0 places by the filter alone. Its histograms learn at colour_rate (Staple's 0.04),
+  // the object's from the middle colour_inner of its box (Staple's inner padding of 0.2).
+  // Measured in tools/experiments/changes.md ("the colours' answer").
+  double colour_merge = 0.3;
+  double colour_rate = 0.04;
+  double colour_inner = 0.8;
 };
 
 struct CorrelationMatch {
@@ -69,6 +77,8 @@ class CorrelationVisual {
   cv::Point2d sampleWindow(const cv::Mat& frame, cv::Point2d centre, double scale);
   cv::Point2d gridToFrame(cv::Point2d cell) const;  // of the last window
   cv::Point2d frameToGrid(cv::Point2d at) const;
+  cv::Rect2d objectInPatch(cv::Point2d centre) const;  // the box at `centre`, in the last window
+  void mergeColours();  // the filter's and the colours' answers, into colour_answer_
 
   CorrelationParams params_;
   bool colour_ = true;
@@ -83,6 +93,8 @@ class CorrelationVisual {
   SpectralWindow window_;
   CorrelationFilter translation_, canonic_;
   ScaleFilter scale_;
+  ColourResponse colours_;
+  cv::Mat colour_answer_;
   cv::Rect2d last_window_;     // the window locate() read last
 };
 

@@ -66,8 +66,10 @@ struct RagdollParams {
   // context): 0 searches by likeness to its views alone, as in chapter 5.
   int distractors = 4;
   // How much the root's choice of place weighs the object-likeness of the colours there
-  // (against the ring around the first box, as the swarm's prey) beside its templates:
-  // Staple's merge of template and colour scores (Bertinetto et al. 2016). 0: templates only.
+  // beside its own answer: Staple's merge (Bertinetto et al. 2016). A correlation root weighs
+  // its filter's answer against its window's colour histograms, learnt as it goes
+  // (ColourResponse); an SSD root its templates against the ring around the first box, as the
+  // swarm's prey. 0: the filter or the templates alone.
   double colour_weight = 0.3;
   LayoutParams layout_params;
 };
