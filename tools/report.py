@@ -286,8 +286,8 @@ def comparison(w, runs, labels, anchors):
     w("")
 
 
-ISSUE16_ROWS = ["ragdolltrack (default)", "ragdoll, SSD root (the issue 8 default)",
-                "ragdolltrack visual=ssd", "KCF", "CSRT"]
+ISSUE16_ROWS = ["ragdolltrack (default)", "ragdolltrack, the filter without colours",
+                "ragdoll, SSD root (the issue 8 default)", "ragdolltrack visual=ssd", "KCF", "CSRT"]
 
 
 def issue16(w, runs):
@@ -295,7 +295,9 @@ def issue16(w, runs):
     w("## The ragdoll's visual process against CSRT (issue 16)\n")
     w("Means over the 12 sequences, and over the 8 tuning and the 4 validation sequences "
       f"({', '.join(sorted(VALIDATION))}: never used to choose a setting). Costs are ratios "
-      "within one run. `visual=ssd` is the thesis' SSD root (issue 8's default).\n")
+      "within one run. `visual=ssd` is the thesis' SSD root (issue 8's default); 'the filter "
+      "without colours' (`colour-weight=0`) the correlation root placing its peak by its "
+      "filter alone, without Staple's colour answer.\n")
     comparison(w, runs, ISSUE16_ROWS, ["CSRT", "KCF"])
 
 
