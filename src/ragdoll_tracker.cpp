@@ -52,6 +52,7 @@ void RagdollTracker::setParams(const RagdollParams& params) {
   params_.iterations = std::max(0, params_.iterations);
   params_.distractors = std::max(0, params_.distractors);
   params_.colour_weight = std::clamp(params_.colour_weight, 0.0, 1.0);
+  root_view_.setColourMerge(params_.colour_weight);  // a change while tracking takes effect
   params_.partner_reach = std::max(0.0, params_.partner_reach);
   params_.wait_below = std::clamp(params_.wait_below, 0.0, 1.0);
   params_.drag = std::clamp(params_.drag, 0.0, 1.0);

@@ -262,4 +262,12 @@ TEST(CorrelationVisual, TheColoursWeighInWhereThePeakIs) {
   }
   EXPECT_LT(cv::norm(at[0] - start), 2.0);  // the filter alone: the texture
   EXPECT_LT(cv::norm(at[1] - blob), 4.0);   // the colours alone: the blob
+  // Turned on while tracking, the colours weigh in once they are learnt.
+  CorrelationParams p;
+  p.colour_merge = 0;
+  CorrelationVisual v(p);
+  v.init(first, cv::Rect2d(36, 36, 24, 24));
+  v.setColourMerge(1);
+  v.learn(first, start, 1.0);
+  EXPECT_LT(cv::norm(v.locate(next, start, 1.0).at - blob), 4.0);
 }
