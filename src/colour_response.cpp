@@ -7,17 +7,8 @@
 
 namespace swarmtrack {
 
-namespace {
-constexpr int kTable = 1 << (3 * (8 - 4));
-
-inline int binOf(const uint8_t* bgr, int shift, int bins) {
-  return ((bgr[0] >> shift) * bins + (bgr[1] >> shift)) * bins + (bgr[2] >> shift);
-}
-}  // namespace
-
 void ColourResponse::learn(const cv::Mat& patch, const cv::Rect2d& box, double rate) {
   CV_Assert(patch.type() == CV_8UC3);
-  static_assert(kTable == kBins * kBins * kBins, "one table entry a bin");
   for (cv::Mat& c : counts_) {  // (setTo allocates a scalar buffer on every call)
     c.create(1, kTable, CV_32F);
     std::fill_n(c.ptr<float>(), kTable, 0.f);
@@ -30,7 +21,7 @@ void ColourResponse::learn(const cv::Mat& patch, const cv::Rect2d& box, double r
     const uint8_t* p = patch.ptr<uint8_t>(y);
     const bool row_in = y >= inner.y && y < inner.br().y;
     for (int x = 0; x < patch.cols; ++x, p += 3) {
-      const int b = binOf(p, kShift, kBins);
+      const int b = binOf(p);
       if (row_in && x >= inner.x && x < inner.br().x) {
         object[b] += 1;
         n_object += 1;
@@ -66,7 +57,7 @@ void ColourResponse::objectness(const cv::Mat& patch) {
   for (int y = 0; y < patch.rows; ++y) {
     const uint8_t* p = patch.ptr<uint8_t>(y);
     float* out = likely_.ptr<float>(y);
-    for (int x = 0; x < patch.cols; ++x, p += 3) out[x] = r[binOf(p, kShift, kBins)];
+    for (int x = 0; x < patch.cols; ++x, p += 3) out[x] = r[binOf(p)];
   }
 }
 

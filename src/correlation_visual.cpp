@@ -75,13 +75,14 @@ cv::Rect2d CorrelationVisual::objectInPatch(cv::Point2d centre) const {
   return rectAround((centre - last_window_.tl()) * f, size);
 }
 
-// Staple's merge: the peak is placed on (1 - w) times the filter's answer plus w times the
-// colours'.
-void CorrelationVisual::mergeColours() {
-  if (params_.colour_merge <= 0 || !colours_.trained()) return;
+// Staple's merge: the answer the peak is placed on, (1 - w) times the filter's plus w times
+// the colours' (the filter's alone while the colours are off or not learnt yet).
+const cv::Mat& CorrelationVisual::mergedAnswer() {
+  if (params_.colour_merge <= 0 || !colours_.trained()) return response_;
   colours_.respond(patch_, box_size_ * (1.0 / pixel_scale_), params_.cell, grid_, colour_answer_);
   cv::addWeighted(response_, 1 - params_.colour_merge, colour_answer_, params_.colour_merge, 0,
                   colour_answer_);
+  return colour_answer_;
 }
 
 cv::Rect2d CorrelationVisual::windowAt(cv::Point2d centre, double scale) const {
@@ -153,10 +154,7 @@ CorrelationMatch CorrelationVisual::peakAround(const cv::Mat& frame, cv::Point2d
   CorrelationMatch m;
   sampleWindow(frame, centre, scale);
   translation_.respond(window_, response_);
-  const bool merged = params_.colour_merge > 0 && colours_.trained();
-  if (merged) mergeColours();
-  // A surface to minimise, as SSD's.
-  (merged ? colour_answer_ : response_).convertTo(surface_, CV_32F, -1.0);
+  mergedAnswer().convertTo(surface_, CV_32F, -1.0);  // a surface to minimise, as SSD's
   const double box_cells = std::min(box_size_.width, box_size_.height) /
                            (pixel_scale_ * params_.cell);
   const int exclusion = std::max(2, int(std::lround(0.5 * box_cells)));

@@ -6,6 +6,8 @@
 // nothing of shape and are not.
 #pragma once
 
+#include <cstdint>
+
 #include <opencv2/core.hpp>
 
 namespace swarmtrack {
@@ -24,6 +26,10 @@ class ColourResponse {
  private:
   static constexpr int kShift = 4;               // 16 bins per channel
   static constexpr int kBins = 256 >> kShift;
+  static constexpr int kTable = kBins * kBins * kBins;
+  static int binOf(const uint8_t* bgr) {
+    return ((bgr[0] >> kShift) * kBins + (bgr[1] >> kShift)) * kBins + (bgr[2] >> kShift);
+  }
   void objectness(const cv::Mat& patch);         // P(object | colour) of every pixel
 
   cv::Mat object_, context_;  // densities, kBins^3 (CV_32F, one row)

@@ -81,7 +81,7 @@ class CorrelationVisual {
   cv::Point2d gridToFrame(cv::Point2d cell) const;  // of the last window
   cv::Point2d frameToGrid(cv::Point2d at) const;
   cv::Rect2d objectInPatch(cv::Point2d centre) const;  // the box at `centre`, in the last window
-  void mergeColours();  // the filter's and the colours' answers, into colour_answer_
+  const cv::Mat& mergedAnswer();  // the filter's and the colours' answers (Staple)
 
   CorrelationParams params_;
   bool colour_ = true;
