@@ -29,10 +29,6 @@ install_properties (GObjectClass * gobject_class)
       g_param_spec_double ("lost-threshold", "Lost threshold",
           "The target counts as lost after 3 frames with confidence below this", 0.0, 1.0,
           kDefaultLostThreshold, rw));
-  g_object_class_install_property (gobject_class, PROP_FOUND_THRESHOLD,
-      g_param_spec_double ("found-threshold", "Found threshold",
-          "A lost target counts as found again when confidence reaches this", 0.0, 1.0,
-          kDefaultFoundThreshold, rw));
   g_object_class_install_property (gobject_class, PROP_MAX_TARGETS,
       g_param_spec_uint ("max-targets", "Maximum targets",
           "How many targets are tracked at most (roi boxes beyond are ignored, add-target "

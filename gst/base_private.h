@@ -18,7 +18,6 @@ namespace swarmtrack::base {
 
 constexpr guint kDefaultDraw = kDrawBox | kDrawIds;
 constexpr double kDefaultLostThreshold = 0.25;
-constexpr double kDefaultFoundThreshold = 0.4;
 constexpr guint kDefaultMaxTargets = 16;
 constexpr guint kMaxTargets = 256;
 
@@ -30,7 +29,7 @@ struct Settings {
   guint draw = kDefaultDraw;
   gboolean post_messages = FALSE;
   double lost_threshold = kDefaultLostThreshold;
-  double found_threshold = kDefaultFoundThreshold;
+  double found_threshold = 0.0;  // each element's own default (gst_swarmtrack_base_class_install_found_threshold)
   bool params_dirty = false;
   GQuark roi_from = 0;  // roi_type of the upstream detections that seed tracks
   Correction correction = Correction::WhenLost;
@@ -76,7 +75,6 @@ enum {
   PROP_TRACKS,
   PROP_POST_MESSAGES,
   PROP_LOST_THRESHOLD,
-  PROP_FOUND_THRESHOLD,
   PROP_MAX_TARGETS,
   PROP_ROI_FROM,
   PROP_CORRECTION,

@@ -24,6 +24,9 @@ struct ElementInfo {
   const char* long_name;    // metadata
   const char* description;
   GType (*draw_flags)(void);
+  // Confidence at which a lost track counts as found: measured on this tracker's own
+  // confidence (tools/experiments/changes.md, "found-threshold").
+  double found_threshold;
   GType (*api_types[6])(void);  // its own enum and flags types, for the documentation
   // Fixes a parameter set that cannot work, and says how; "" when it can (nullptr: always).
   std::string (*check)(Params&);
@@ -49,13 +52,16 @@ class TrackerElement {
     GstSwarmtrackBase parent;
     Params params;  // under the object lock
   };
-  enum : guint { kPropDraw = 1, kPropFirst = 2 };
+  enum : guint { kPropDraw = 1, kPropFoundThreshold = 2, kPropFirst = 3 };
   static constexpr guint kCount = guint(std::size(kProperties));
   static inline GObjectClass* parent_class_ = nullptr;
 
   static Params& params(gpointer instance) { return static_cast<Instance*>(instance)->params; }
 
-  static void instanceInit(GTypeInstance* instance, gpointer) { new (&params(instance)) Params(); }
+  static void instanceInit(GTypeInstance* instance, gpointer) {
+    new (&params(instance)) Params();
+    gst_swarmtrack_base_set_found_threshold(GST_SWARMTRACK_BASE(instance), kInfo.found_threshold);
+  }
 
   static void finalize(GObject* object) {
     params(object).~Params();
@@ -77,6 +83,8 @@ class TrackerElement {
     TRACKER_OBJECT_LOCK(object);
     if (id == kPropDraw) {
       gst_swarmtrack_base_set_draw(base, g_value_get_flags(value));
+    } else if (id == kPropFoundThreshold) {
+      gst_swarmtrack_base_set_found_threshold(base, g_value_get_double(value));
     } else if (id >= kPropFirst && id < kPropFirst + kCount) {
       property_set(kProperties[id - kPropFirst], params(object), value, &warning);
       if (warning.empty() && kInfo.check) warning = kInfo.check(params(object));
@@ -92,6 +100,8 @@ class TrackerElement {
     TRACKER_OBJECT_LOCK(object);
     if (id == kPropDraw)
       g_value_set_flags(value, gst_swarmtrack_base_get_draw(GST_SWARMTRACK_BASE(object)));
+    else if (id == kPropFoundThreshold)
+      g_value_set_double(value, gst_swarmtrack_base_get_found_threshold(GST_SWARMTRACK_BASE(object)));
     else if (id >= kPropFirst && id < kPropFirst + kCount)
       property_get(kProperties[id - kPropFirst], params(object), value);
     else
@@ -111,6 +121,8 @@ class TrackerElement {
     GST_DEBUG_CATEGORY_INIT(base_class->debug_category, kInfo.name, 0, kInfo.long_name);
 
     gst_swarmtrack_base_class_install_draw(gobject_class, kPropDraw, kInfo.draw_flags());
+    gst_swarmtrack_base_class_install_found_threshold(gobject_class, kPropFoundThreshold,
+                                                      kInfo.found_threshold);
     const Params defaults;
     const GParamFlags rw = GParamFlags(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
                                        GST_PARAM_MUTABLE_PLAYING);

@@ -138,6 +138,7 @@ const ElementInfo < RagdollParams > kInfo = {
       "distance constraints; attaches ROI and particle (with links) metadata and can draw "
       "the tracks",
   gst_ragdolltrack_draw_flags_get_type,
+  0.55,  // its confidence climbs back part way while still off the target
   {layout_get_type, update_get_type, mass_get_type, visual_get_type},
   nullptr,
 };

@@ -138,6 +138,7 @@ const ElementInfo < SwarmParams > kInfo = {
   "Tracks objects with a swarm of predator particles (boids) that hunt their colours and "
       "textures; attaches ROI and particle metadata and can draw the tracks",
   gst_swarmtrack_draw_flags_get_type,
+  0.4,  // higher flags too many frames on the target (uav_person11)
   {scent_flags_get_type, intensity_flags_get_type, combination_get_type, weighting_get_type,
       preprocess_get_type},
   check,

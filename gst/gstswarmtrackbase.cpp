@@ -71,6 +71,30 @@ gst_swarmtrack_base_class_install_draw (GObjectClass * klass, guint prop_id, GTy
               GST_PARAM_MUTABLE_PLAYING)));
 }
 
+void
+gst_swarmtrack_base_set_found_threshold (GstSwarmtrackBase * self, gdouble threshold)
+{
+  priv (self)->settings.found_threshold = threshold;
+}
+
+gdouble
+gst_swarmtrack_base_get_found_threshold (GstSwarmtrackBase * self)
+{
+  return priv (self)->settings.found_threshold;
+}
+
+void
+gst_swarmtrack_base_class_install_found_threshold (GObjectClass * klass, guint prop_id,
+    gdouble default_value)
+{
+  g_object_class_install_property (klass, prop_id,
+      g_param_spec_double ("found-threshold", "Found threshold",
+          "A lost target counts as found again when confidence reaches this (each element's "
+          "default is measured on its own confidence)", 0.0, 1.0, default_value,
+          GParamFlags (G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+              GST_PARAM_MUTABLE_PLAYING)));
+}
+
 static void
 warn_refused (GstSwarmtrackBase * self, const gchar * what, gdouble x, gdouble y, gdouble w,
     gdouble h, const std::string & why)
@@ -186,7 +210,6 @@ gst_swarmtrack_base_set_property (GObject * object, guint prop_id, const GValue 
       s.mouse.cancel ();
       break;
     case PROP_LOST_THRESHOLD: s.lost_threshold = g_value_get_double (value); break;
-    case PROP_FOUND_THRESHOLD: s.found_threshold = g_value_get_double (value); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec); break;
   }
   TRACKER_OBJECT_UNLOCK (self);
@@ -212,7 +235,6 @@ gst_swarmtrack_base_get_property (GObject * object, guint prop_id, GValue * valu
     case PROP_REACQUIRE: g_value_set_boolean (value, s.reacquire); break;
     case PROP_MOUSE_SELECT: g_value_set_boolean (value, s.mouse_select); break;
     case PROP_LOST_THRESHOLD: g_value_set_double (value, s.lost_threshold); break;
-    case PROP_FOUND_THRESHOLD: g_value_set_double (value, s.found_threshold); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec); break;
   }
   TRACKER_OBJECT_UNLOCK (self);

@@ -48,6 +48,14 @@ void gst_swarmtrack_base_class_install_draw (GObjectClass * klass, guint prop_id
 void gst_swarmtrack_base_set_draw (GstSwarmtrackBase * base, guint draw);
 guint gst_swarmtrack_base_get_draw (GstSwarmtrackBase * base);
 
+/* The `found-threshold` property, installed by each subclass with a default measured on its
+ * tracker's confidence, and handled by the base (set/get with the object lock held; the
+ * subclass sets its default when an instance is made). */
+void gst_swarmtrack_base_class_install_found_threshold (GObjectClass * klass, guint prop_id,
+    gdouble default_value);
+void gst_swarmtrack_base_set_found_threshold (GstSwarmtrackBase * base, gdouble threshold);
+gdouble gst_swarmtrack_base_get_found_threshold (GstSwarmtrackBase * base);
+
 /* Tells the user about a refused or adjusted setting with a GST_ELEMENT_WARNING: at once
  * when the element is in a pipeline, or when it joins one (properties given to
  * gst-launch-1.0 are set before). Without the object lock held. */

@@ -288,7 +288,7 @@ const Property<ThrowingParams> kThrowingProperties[] = {
 };
 const ElementInfo<ThrowingParams> kThrowingInfo = {
     "throwingtrack", "GstThrowingtrack", "Throwing tracker", "A core that throws",
-    gst_swarmtrack_draw_flags_get_type, {}, nullptr};
+    gst_swarmtrack_draw_flags_get_type, 0.4, {}, nullptr};
 using ThrowingElement =
     TrackerElement<ThrowingTracker, ThrowingParams, kThrowingInfo, kThrowingProperties>;
 

@@ -396,6 +396,33 @@ TEST_P(Reliability, LostAndFoundWithinBoundsAndThresholds) {
   run("0", &lost_at, &found_at, &lost_msgs, &found_msgs);
   EXPECT_EQ(lost_at, -1) << "lost-threshold=0 never loses the target";
   EXPECT_EQ(lost_msgs, 0);
+  set("found-threshold", "1");
+  run("0.25", &lost_at, &found_at, &lost_msgs, &found_msgs);
+  EXPECT_GE(lost_at, kHide);
+  EXPECT_EQ(found_msgs, 0) << "found-threshold=1: a confidence never that high, never found";
+}
+
+// Each element has its own found-threshold default (measured on its own confidence), and a
+// new element starts with it; above the shared lost-threshold, so lost and found do not
+// flicker.
+TEST_P(Reliability, FoundThresholdIsTheElementsOwn) {
+  GObjectClass* klass = G_OBJECT_GET_CLASS(h_->element);
+  GParamSpec* found = g_object_class_find_property(klass, "found-threshold");
+  GParamSpec* lost = g_object_class_find_property(klass, "lost-threshold");
+  ASSERT_NE(found, nullptr);
+  ASSERT_NE(lost, nullptr);
+  EXPECT_EQ(found->owner_type, G_OBJECT_TYPE(h_->element)) << "installed by the element itself";
+  const double found_default = G_PARAM_SPEC_DOUBLE(found)->default_value;
+  EXPECT_GT(found_default, G_PARAM_SPEC_DOUBLE(lost)->default_value);
+  GstElement* fresh = gst_element_factory_make(GetParam(), nullptr);
+  ASSERT_NE(fresh, nullptr);
+  double value = -1;
+  g_object_get(fresh, "found-threshold", &value, nullptr);
+  EXPECT_DOUBLE_EQ(value, found_default);
+  g_object_set(fresh, "found-threshold", 0.7, nullptr);
+  g_object_get(fresh, "found-threshold", &value, nullptr);
+  EXPECT_DOUBLE_EQ(value, 0.7);
+  gst_object_unref(fresh);
 }
 
 // Another thread changes every writable property of the element to random valid values
