@@ -390,6 +390,7 @@ void RagdollTracker::couple(const cv::Mat& frame, Estimate& e) {
   const Vec2 d(s.centre.x - e.centre.x, s.centre.y - e.centre.y);
   switch (partnerMove(e, s, params_.partner_reach)) {
     case PartnerMove::SwarmMovesRagdoll:
+      if (!rootAgrees(frame, s.centre, e.centre)) break;
       jump(d);
       e.centre = s.centre;
       e.box = boxAt(s.centre);
@@ -397,6 +398,16 @@ void RagdollTracker::couple(const cv::Mat& frame, Estimate& e) {
     case PartnerMove::RagdollMovesSwarm: swarm_->shift(-d); break;
     case PartnerMove::None: break;
   }
+}
+
+// Whether the root's canonic view (the first frame's filter) answers better around `there`
+// than around `here`: a swarm sure of itself on the background (whose colours the object
+// shares) must not carry the ragdoll off the object (tools/experiments/changes.md, "the
+// root's consent"). Without a correlation root the swarm's confidence alone decides.
+bool RagdollTracker::rootAgrees(const cv::Mat& frame, cv::Point2d there, cv::Point2d here) {
+  if (!correlated_) return true;
+  const double at_there = root_view_.locate(frame, there, scale_).canonic;
+  return at_there > root_view_.locate(frame, here, scale_).canonic;
 }
 
 Vec2 RagdollTracker::centre() const {
