@@ -564,6 +564,40 @@ TEST(RagdollTracker, PartnerSwarmBringsItAlong) {
   EXPECT_LT(run(false), 20) << "the test must need the swarm";
 }
 
+// The swarm moves the ragdoll only with its root's consent: the object falls in shadow (its
+// structure stays, none of its exact colours) while a patch of its colours without its
+// structure (its pixels shuffled) sits beside it. The colour-hunting swarm goes to the patch,
+// surer than the ragdoll, whose colour views match less; the root's first-frame filter answers
+// better on the object than on the patch, so the ragdoll stays. (Checked: without the consent
+// it jumps onto the patch at frame 12 and stays there.)
+TEST(RagdollTracker, TheSwarmNeedsTheRootsConsentToMoveIt) {
+  const cv::Mat background = texture({320, 240}, 41).mul(cv::Scalar(0.6, 1.0, 0.3));
+  const cv::Mat object = texture({40, 40}, 42).mul(cv::Scalar(0.3, 0.3, 1.0));
+  const cv::Mat shadow = object * 0.5;
+  cv::Mat shuffled = object.clone().reshape(3, 1);  // its colours, not its structure
+  cv::randShuffle(shuffled, 1.0, nullptr);
+  shuffled = shuffled.reshape(3, 40);
+  const cv::Rect at(60, 100, 40, 40), beside(110, 100, 40, 40);
+  RagdollTracker t;
+  cv::Mat f;
+  int stayed = 0, frames = 0;
+  for (int i = 0; i < 40; ++i) {
+    background.copyTo(f);
+    (i < 5 ? object : shadow).copyTo(f(at));
+    if (i >= 5) shuffled.copyTo(f(beside));
+    if (i == 0) {
+      t.init(f, cv::Rect2d(at));
+      continue;
+    }
+    const Estimate e = t.update(f);
+    if (i >= 5) {
+      ++frames;
+      stayed += cv::Rect2d(at).contains(e.centre);
+    }
+  }
+  EXPECT_EQ(stayed, frames) << "on the object on every frame";
+}
+
 // When the swarm moves the ragdoll near the frame's edge, no particle is left outside it.
 TEST(RagdollTracker, PartnerMovesKeepParticlesInside) {
   // Colours the swarm can tell apart: reddish object, greenish background.
