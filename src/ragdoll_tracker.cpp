@@ -390,7 +390,7 @@ void RagdollTracker::couple(const cv::Mat& frame, Estimate& e) {
   const Vec2 d(s.centre.x - e.centre.x, s.centre.y - e.centre.y);
   switch (partnerMove(e, s, params_.partner_reach)) {
     case PartnerMove::SwarmMovesRagdoll:
-      if (!rootAgrees(frame, s.centre, e.centre)) break;
+      if (!rootAgrees(frame, s.centre)) break;
       jump(d);
       e.centre = s.centre;
       e.box = boxAt(s.centre);
@@ -401,13 +401,13 @@ void RagdollTracker::couple(const cv::Mat& frame, Estimate& e) {
 }
 
 // Whether the root's canonic view (the first frame's filter) answers better around `there`
-// than around `here`: a swarm sure of itself on the background (whose colours the object
-// shares) must not carry the ragdoll off the object (tools/experiments/changes.md, "the
-// root's consent"). Without a correlation root the swarm's confidence alone decides.
-bool RagdollTracker::rootAgrees(const cv::Mat& frame, cv::Point2d there, cv::Point2d here) {
-  if (!correlated_) return true;
-  const double at_there = root_view_.locate(frame, there, scale_).canonic;
-  return at_there > root_view_.locate(frame, here, scale_).canonic;
+// than where the root found the object this frame: a swarm sure of itself on the background
+// (whose colours the object shares) must not carry the ragdoll off the object
+// (tools/experiments/changes.md, "the root's consent"). Without a correlation root that has
+// looked (lead()), the swarm's confidence alone decides.
+bool RagdollTracker::rootAgrees(const cv::Mat& frame, cv::Point2d there) {
+  if (!correlated_ || body_.particles.size() < 2) return true;
+  return root_view_.locate(frame, there, scale_).canonic > visuals_[0].first;
 }
 
 Vec2 RagdollTracker::centre() const {

@@ -128,7 +128,7 @@ class RagdollTracker : public Tracker {
   void lead(const cv::Mat& frame, bool learn);
   void seeAll(const cv::Mat& frame);
   void couple(const cv::Mat& frame, Estimate& e);
-  bool rootAgrees(const cv::Mat& frame, cv::Point2d there, cv::Point2d here);
+  bool rootAgrees(const cv::Mat& frame, cv::Point2d there);
   void stop();       // no particle keeps its velocity
   void jump(const Vec2& d);  // every particle moved by d, without velocity, inside the frame
   void holdStill();  // every particle back where it was before this frame
