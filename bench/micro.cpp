@@ -9,6 +9,7 @@
 #include "swarmtrack/feature_maps.h"
 #include "swarmtrack/patch_matcher.h"
 #include "swarmtrack/ragdoll_tracker.h"
+#include "swarmtrack/ssd_search.h"
 #include "swarmtrack/swarm_tracker.h"
 #include "synthetic_scene.h"
 
@@ -71,14 +72,23 @@ void BM_SsdSurface(benchmark::State& state) {
   cv::Mat w(33, 33, CV_8UC3), t(11, 11, CV_8UC3), r;
   cv::randu(w, 0, 255);
   cv::randu(t, 0, 255);
+  SsdSearch search;
   for (auto _ : state) {
-    if (state.range(0)) ssdSurface(w, t, r);
-    else cv::matchTemplate(w, t, r, cv::TM_SQDIFF);
+    if (state.range(0) == 2) {  // a particle's three views in one window: one preparation
+      search.prepare(w, t.size());
+      for (int k = 0; k < 3; ++k) search.surface(t, r);
+    } else if (state.range(0)) {
+      ssdSurface(w, t, r);
+    } else {
+      cv::matchTemplate(w, t, r, cv::TM_SQDIFF);
+    }
     benchmark::DoNotOptimize(r.data);
   }
-  state.SetLabel(state.range(0) ? "direct SSD" : "cv::matchTemplate TM_SQDIFF");
+  state.SetLabel(state.range(0) == 2   ? "SsdSearch, a window and three templates"
+                 : state.range(0) == 1 ? "ssdSurface, one window, one template"
+                                       : "cv::matchTemplate TM_SQDIFF");
 }
-BENCHMARK(BM_SsdSurface)->Arg(1)->Arg(0);
+BENCHMARK(BM_SsdSurface)->Arg(2)->Arg(1)->Arg(0);
 
 // The root's colour term per frame: object-likeness of every 11x11 place of its window.
 void BM_PatchObjectness(benchmark::State& state) {

@@ -30,13 +30,13 @@ void Distractors::add(const cv::Mat& frame, const Match& m, double side, int siz
   oldest_ = (oldest_ + 1) % patches_.size();
 }
 
-Match Distractors::search(const SearchWindow& window, const std::vector<cv::Mat>& view_surfaces,
+Match Distractors::search(SearchWindow& window, const std::vector<cv::Mat>& view_surfaces,
                           cv::Size templ, size_t* view, double* worst, const cv::Mat* colour,
                           double colour_weight) {
   CV_Assert(!view_surfaces.empty());
   nearestOf(view_surfaces, nearest_);
   for (size_t k = 0; k < patches_.size(); ++k) {
-    ssdSurface(window.pixels, patches_[k], k ? scratch_ : distractor_);
+    window.ssd(patches_[k], k ? scratch_ : distractor_);
     if (k) cv::min(distractor_, scratch_, distractor_);
   }
   relative_.create(nearest_.size(), CV_32F);

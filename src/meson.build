@@ -14,6 +14,7 @@ core_sources = files(
   'noise_wave.cpp',
   'patch_matcher.cpp',
   'square_sampler.cpp',
+  'ssd_search.cpp',
   'pheromone_map.cpp',
   'ragdoll.cpp',
   'ragdoll_tracker.cpp',

@@ -38,6 +38,12 @@ void SearchWindow::extract(const cv::Mat& frame, cv::Point2d centre, double side
   sampler.sample(frame, square, size, pixels);
   origin = cv::Point2d(square.x, square.y);
   scale = double(square.width) / size;
+  search.forget();
+}
+
+void SearchWindow::ssd(const cv::Mat& templ, cv::Mat& surface) {
+  if (!search.preparedFor(templ.size())) search.prepare(pixels, templ.size());
+  search.surface(templ, surface);
 }
 
 void twoBestMinima(const cv::Mat& surface, cv::Point* at, double* m1, double* m2, int exclusion,
@@ -71,27 +77,10 @@ void twoBestMinima(const cv::Mat& surface, cv::Point* at, double* m1, double* m2
 }
 
 void ssdSurface(const cv::Mat& image, const cv::Mat& templ, cv::Mat& surface) {
-  CV_Assert(image.depth() == CV_8U && templ.type() == image.type() && image.isContinuous() &&
-            templ.isContinuous() && templ.cols <= image.cols && templ.rows <= image.rows);
-  const int cn = image.channels(), row = templ.cols * cn;
-  const int w = image.cols - templ.cols + 1, h = image.rows - templ.rows + 1;
-  const double norm = 1.0 / double(templ.total() * cn);
-  surface.create(h, w, CV_32F);
-  for (int y = 0; y < h; ++y) {
-    float* out = surface.ptr<float>(y);
-    for (int x = 0; x < w; ++x) {
-      int32_t sum = 0;  // at most 255^2 * 63^2 * 4 < 2^31
-      for (int j = 0; j < templ.rows; ++j) {
-        const uint8_t* a = image.ptr<uint8_t>(y + j) + x * cn;
-        const uint8_t* b = templ.ptr<uint8_t>(j);
-        for (int k = 0; k < row; ++k) {  // vectorised by the compiler
-          const int d = int(a[k]) - int(b[k]);
-          sum += d * d;
-        }
-      }
-      out[x] = float(sum * norm);
-    }
-  }
+  CV_Assert(templ.type() == image.type());
+  SsdSearch search;
+  search.prepare(image, templ.size());
+  search.surface(templ, surface);
 }
 
 cv::Point2d subPixelMinimum(const cv::Mat& surface, cv::Point at) {
@@ -105,8 +94,8 @@ cv::Point2d subPixelMinimum(const cv::Mat& surface, cv::Point at) {
   return {at.x + dx, at.y + dy};
 }
 
-Match matchTemplate(const SearchWindow& window, const cv::Mat& view, cv::Mat& surface) {
-  ssdSurface(window.pixels, view, surface);
+Match matchTemplate(SearchWindow& window, const cv::Mat& view, cv::Mat& surface) {
+  window.ssd(view, surface);
   Match m;
   cv::Point at, at2;
   twoBestMinima(surface, &at, &m.m1, &m.m2, 2, &at2);

@@ -196,7 +196,7 @@ Match RagdollTracker::matchViews(Visual& v, bool root, size_t* best_index, doubl
   }
   while (v.surfaces.size() < views.size()) v.surfaces.push_back(v.surface_pool[v.surfaces.size()]);
   for (size_t k = 0; k < views.size(); ++k) {
-    ssdSurface(v.window.pixels, views[k].pixels, v.surfaces[k]);
+    v.window.ssd(views[k].pixels, v.surfaces[k]);
     if (k == 0) {  // the oldest view's best anywhere in the window, as without distractors
       double lo;
       cv::minMaxLoc(v.surfaces[0], &lo);

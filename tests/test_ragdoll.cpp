@@ -218,6 +218,50 @@ TEST(Matcher, DirectSsdEqualsOpenCvMatchTemplate) {
   }
 }
 
+// The oracle: the SSD summed directly at every place, in integers.
+cv::Mat bruteForceSsd(const cv::Mat& image, const cv::Mat& templ) {
+  const int cn = image.channels();
+  cv::Mat out(image.rows - templ.rows + 1, image.cols - templ.cols + 1, CV_32F);
+  for (int y = 0; y < out.rows; ++y)
+    for (int x = 0; x < out.cols; ++x) {
+      int64_t sum = 0;
+      for (int j = 0; j < templ.rows; ++j)
+        for (int k = 0; k < templ.cols * cn; ++k) {
+          const int d = int(image.ptr<uint8_t>(y + j)[x * cn + k]) - int(templ.ptr<uint8_t>(j)[k]);
+          sum += d * d;
+        }
+      out.at<float>(y, x) = float(double(sum) / double(templ.total() * cn));
+    }
+  return out;
+}
+
+// Exactly the oracle for every channel count, odd and even template widths, non-square sizes,
+// rows of places that fill no whole vector or more than one block of them, a template as large
+// as the window, and extreme values; one prepared window serves several templates.
+TEST(Matcher, SsdSearchEqualsTheDirectSum) {
+  cv::RNG rng(7);
+  const cv::Size windows[] = {{33, 33}, {12, 9}, {70, 41}, {5, 5}, {99, 63}};
+  const cv::Size templs[] = {{11, 11}, {4, 3}, {7, 12}, {5, 5}, {63, 63}};
+  for (int cn = 1; cn <= 4; ++cn)
+    for (size_t i = 0; i < std::size(windows); ++i) {
+      cv::Mat window(windows[i], CV_8UC(cn)), ours;
+      rng.fill(window, cv::RNG::UNIFORM, 0, 256);
+      if (i == 3) window.setTo(cv::Scalar::all(255));
+      SsdSearch search;
+      search.prepare(window, templs[i]);
+      for (int k = 0; k < 3; ++k) {
+        cv::Mat templ(templs[i], CV_8UC(cn));
+        rng.fill(templ, cv::RNG::UNIFORM, 0, 256);
+        if (i == 3 && k == 0) templ.setTo(cv::Scalar::all(0));
+        search.surface(templ, ours);
+        const cv::Mat oracle = bruteForceSsd(window, templ);
+        ASSERT_EQ(ours.size(), oracle.size());
+        EXPECT_EQ(cv::norm(ours, oracle, cv::NORM_INF), 0.0)
+            << cn << " channels, window " << windows[i] << ", template " << templs[i];
+      }
+    }
+}
+
 // The allocation-free sampler gives what cv::resize gives on the border-replicated square
 // (area when shrinking, bilinear when enlarging), at integer and fractional scales.
 TEST(Matcher, SquareSamplerEqualsOpenCvResize) {

@@ -28,7 +28,7 @@ class Distractors {
   // the place with the smallest (1 - colour_weight) r + colour_weight (1 - colour).
   // m1/m2 are the nearest view's SSD at the best and second places; `*view` is the view
   // nearest at the best place and `*worst` the farthest view's SSD there.
-  Match search(const SearchWindow& window, const std::vector<cv::Mat>& view_surfaces,
+  Match search(SearchWindow& window, const std::vector<cv::Mat>& view_surfaces,
                cv::Size templ, size_t* view, double* worst, const cv::Mat* colour = nullptr,
                double colour_weight = 0.0);
 

@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "swarmtrack/square_sampler.h"
+#include "swarmtrack/ssd_search.h"
 
 namespace swarmtrack {
 
@@ -20,9 +21,12 @@ struct SearchWindow {
   cv::Point2d origin;  // frame position of the window's top-left corner
   double scale = 1.0;  // frame pixels per window pixel
   SquareSampler sampler;
+  SsdSearch search;  // prepared once per extract, for all the templates matched in it
   // Fills the window around `centre` for patches of `side` pixels.
   void extract(const cv::Mat& frame, cv::Point2d centre, double side, int template_size,
                int factor);
+  // The SSD surface of `templ` over the window (see ssdSurface).
+  void ssd(const cv::Mat& templ, cv::Mat& surface);
   // Frame position of the centre of a `templ`-sized patch whose top-left corner is at `q`
   // (window pixels, sub-pixel allowed).
   cv::Point2d toFrame(cv::Point2d q, cv::Size templ) const {
@@ -43,9 +47,10 @@ void twoBestMinima(const cv::Mat& surface, cv::Point* at, double* m1, double* m2
                    int exclusion = 2, cv::Point* at2 = nullptr);
 
 // The SSD of `templ` at every position of `image` (both 8-bit, continuous, same channels),
-// divided by the template's values: what cv::matchTemplate(TM_SQDIFF) gives, computed
-// directly because at these sizes (33x33 against 11x11) it costs less than a third as much
-// (16 against 57 microseconds here: BM_SsdSurface in bench/micro.cpp).
+// divided by the template's values: what cv::matchTemplate(TM_SQDIFF) gives, computed by
+// SsdSearch because at these sizes (33x33 against 11x11) it costs a fraction as much
+// (BM_SsdSurface in bench/micro.cpp). One call, one window: a SearchWindow's ssd() prepares
+// its window once for all its templates, and allocates nothing once its buffers have grown.
 void ssdSurface(const cv::Mat& image, const cv::Mat& templ, cv::Mat& surface);
 
 // The minimum `at` of a surface refined to sub-pixel precision: a parabola through it and its
@@ -53,7 +58,7 @@ void ssdSurface(const cv::Mat& image, const cv::Mat& templ, cv::Mat& surface);
 cv::Point2d subPixelMinimum(const cv::Mat& surface, cv::Point at);
 
 // Matches one template in a window by SSD, with a sub-pixel refinement of the minimum.
-Match matchTemplate(const SearchWindow& window, const cv::Mat& view, cv::Mat& surface);
+Match matchTemplate(SearchWindow& window, const cv::Mat& view, cv::Mat& surface);
 
 // Matching quality in 0..1 from an SSD minimum (1 for a perfect match, 0.5 at an RMS
 // difference of 20 levels).

@@ -1,0 +1,132 @@
+#include "swarmtrack/ssd_search.h"
+
+#include <algorithm>
+#include <opencv2/core/hal/intrin.hpp>
+
+namespace swarmtrack {
+
+namespace {
+
+constexpr int kLanes = 4;        // 32-bit sums per vector (v_int32x4)
+constexpr int kMaxVectors = 8;   // sums kept in registers at once: 32 places of a row
+
+// A template's two neighbouring values as one 32-bit word: the pair v_dotprod multiplies
+// with a pair of window values.
+int32_t packed(int a, int b) { return int32_t(uint32_t(uint16_t(a)) | (uint32_t(uint16_t(b)) << 16)); }
+
+// The cross term of VECTORS * 4 places of one surface row, from `x0` on.
+template <int VECTORS>
+void crossRow(const int16_t* pairs, size_t channel_stride, size_t row_stride, int rows,
+              int channels, const int32_t* taps, int taps_per_row, int x0, int32_t* out) {
+  cv::v_int32x4 sum[VECTORS];
+  for (auto& s : sum) s = cv::v_setzero_s32();
+  for (int c = 0; c < channels; ++c)
+    for (int j = 0; j < rows; ++j) {
+      const int16_t* row = pairs + c * channel_stride + j * row_stride + 2 * x0;
+      const int32_t* t = taps + (c * rows + j) * taps_per_row;
+      for (int p = 0; p < taps_per_row; ++p) {
+        const cv::v_int16x8 tap = cv::v_reinterpret_as_s16(cv::v_setall_s32(t[p]));
+        const int16_t* src = row + 4 * p;  // pair x + 2p for the first place x
+        for (int q = 0; q < VECTORS; ++q)
+          sum[q] = cv::v_dotprod(cv::v_load(src + 2 * kLanes * q), tap, sum[q]);
+      }
+    }
+  for (int q = 0; q < VECTORS; ++q) cv::v_store(out + kLanes * q, sum[q]);
+}
+
+using CrossRow = void (*)(const int16_t*, size_t, size_t, int, int, const int32_t*, int, int,
+                          int32_t*);
+constexpr CrossRow kCrossRow[kMaxVectors + 1] = {
+    nullptr,        crossRow<1>, crossRow<2>, crossRow<3>, crossRow<4>,
+    crossRow<5>, crossRow<6>, crossRow<7>, crossRow<8>};
+
+}  // namespace
+
+void SsdSearch::prepare(const cv::Mat& window, cv::Size templ) {
+  CV_Assert(window.depth() == CV_8U && window.isContinuous() && window.channels() <= 4 &&
+            templ.width >= 1 && templ.height >= 1 && templ.width <= window.cols &&
+            templ.height <= window.rows);
+  window_ = window.size();
+  templ_ = templ;
+  cn_ = window.channels();
+  const int w = window.cols - templ.width + 1, h = window.rows - templ.height + 1;
+  const int taps_per_row = (templ.width + 1) / 2;
+  places_ = (w + kLanes - 1) / kLanes * kLanes;
+  // The last vector's last place reads pair places_ - 1 + 2 (taps_per_row - 1), and its
+  // second value one further: zeros beyond the window.
+  row_pairs_ = size_t(places_ + 2 * taps_per_row);
+  pairs_.resize(size_t(cn_) * window.rows * row_pairs_ * 2);
+  line_.assign(row_pairs_ + 1, 0);  // one channel of a row, zeros beyond the window
+  for (int c = 0; c < cn_; ++c)
+    for (int r = 0; r < window.rows; ++r) {
+      const uint8_t* in = window.ptr<uint8_t>(r) + c;
+      for (int x = 0; x < window.cols; ++x) line_[x] = in[x * cn_];
+      int16_t* out = pairs_.data() + (size_t(c) * window.rows + r) * row_pairs_ * 2;
+      for (size_t x = 0; x < row_pairs_; ++x) {
+        out[2 * x] = line_[x];
+        out[2 * x + 1] = line_[x + 1];
+      }
+    }
+  // Squares summed along each row over the template's width, then down over its height.
+  row_squares_.resize(size_t(window.rows) * w);
+  const int run = templ.width * cn_;
+  for (int r = 0; r < window.rows; ++r) {
+    const uint8_t* in = window.ptr<uint8_t>(r);
+    int32_t* out = row_squares_.data() + size_t(r) * w;
+    int32_t s = 0;
+    for (int k = 0; k < run; ++k) s += int32_t(in[k]) * in[k];
+    out[0] = s;
+    for (int x = 1; x < w; ++x) {
+      for (int c = 0; c < cn_; ++c) {
+        const int32_t gone = in[(x - 1) * cn_ + c], come = in[(x - 1) * cn_ + run + c];
+        s += come * come - gone * gone;
+      }
+      out[x] = s;
+    }
+  }
+  squares_.create(h, w, CV_32S);
+  for (int x = 0; x < w; ++x) {
+    int32_t s = 0;
+    for (int j = 0; j < templ.height; ++j) s += row_squares_[size_t(j) * w + x];
+    squares_.at<int32_t>(0, x) = s;
+    for (int y = 1; y < h; ++y) {
+      s += row_squares_[size_t(y - 1 + templ.height) * w + x] - row_squares_[size_t(y - 1) * w + x];
+      squares_.at<int32_t>(y, x) = s;
+    }
+  }
+  ready_ = true;
+}
+
+void SsdSearch::surface(const cv::Mat& templ, cv::Mat& out) {
+  CV_Assert(preparedFor(templ.size()) && templ.depth() == CV_8U && templ.channels() == cn_ &&
+            templ.isContinuous());
+  const int taps_per_row = (templ.cols + 1) / 2;
+  taps_.resize(size_t(cn_) * templ.rows * taps_per_row);
+  int32_t templ_squares = 0;
+  for (int c = 0; c < cn_; ++c)
+    for (int j = 0; j < templ.rows; ++j) {
+      const uint8_t* in = templ.ptr<uint8_t>(j) + c;
+      int32_t* t = taps_.data() + (size_t(c) * templ.rows + j) * taps_per_row;
+      for (int i = 0; i < templ.cols; ++i) templ_squares += int32_t(in[i * cn_]) * in[i * cn_];
+      for (int p = 0; p < taps_per_row; ++p)
+        t[p] = packed(in[2 * p * cn_], 2 * p + 1 < templ.cols ? in[(2 * p + 1) * cn_] : 0);
+    }
+  const int w = squares_.cols, h = squares_.rows;
+  const double norm = 1.0 / double(templ.total() * cn_);
+  const size_t row_stride = row_pairs_ * 2, channel_stride = size_t(window_.height) * row_stride;
+  out.create(h, w, CV_32F);
+  alignas(16) int32_t cross[kLanes * kMaxVectors];
+  for (int y = 0; y < h; ++y) {
+    const int32_t* squares = squares_.ptr<int32_t>(y);
+    float* row = out.ptr<float>(y);
+    for (int x0 = 0; x0 < w; x0 += kLanes * kMaxVectors) {
+      const int vectors = std::min(kMaxVectors, (places_ - x0) / kLanes);
+      kCrossRow[vectors](pairs_.data() + y * row_stride, channel_stride, row_stride, templ.rows,
+                         cn_, taps_.data(), taps_per_row, x0, cross);
+      for (int x = x0; x < std::min(w, x0 + kLanes * kMaxVectors); ++x)
+        row[x] = float((squares[x] - 2 * cross[x - x0] + templ_squares) * norm);
+    }
+  }
+}
+
+}  // namespace swarmtrack
