@@ -122,7 +122,8 @@ BENCHMARK(BM_WindowResample)->Arg(1)->Arg(0);
 // The root's window each look: 24 x 24 cells of 4 pixels, on a textured part of a scene.
 void BM_CellFeatures(benchmark::State& state) {
   static const auto f = frames({640, 480}, {64, 64}, 1);
-  const cv::Mat patch = f[0](cv::Rect(250, 170, 96, 96)).clone();
+  const int side = int(state.range(0));  // 96: a root's window; 24: one of its scale samples
+  const cv::Mat patch = f[0](cv::Rect(250, 170, side, side)).clone();
   CellFeatures features;
   std::vector<cv::Mat> maps;
   for (auto _ : state) {
@@ -130,7 +131,7 @@ void BM_CellFeatures(benchmark::State& state) {
     benchmark::DoNotOptimize(maps[0].data);
   }
 }
-BENCHMARK(BM_CellFeatures);
+BENCHMARK(BM_CellFeatures)->Arg(96)->Arg(24);
 
 // The root's colour answer each look (Staple's histograms) on the same window, and one
 // learning step.

@@ -27,11 +27,32 @@ void SpectralWindow::init(cv::Size grid, int channels) {
   windowed_.create(grid, CV_32F);
   gauss_.create(grid, CV_32F);
   spectra_.resize(size_t(channels));
-  for (auto& s : spectra_) s.create(grid, CV_32FC2);
+  if (grid.height == 1) {
+    forward_rows_ = cv::hal::DFT2D::create(grid.width, channels, CV_32F, 1, 2,
+                                           cv::DFT_COMPLEX_OUTPUT | cv::DFT_ROWS, 0);
+    rows_windowed_.create(channels, grid.width, CV_32F);
+    rows_spectra_.create(channels, grid.width, CV_32FC2);
+    for (int l = 0; l < channels; ++l) spectra_[size_t(l)] = rows_spectra_.row(l);
+  } else {
+    forward_rows_.release();
+    for (auto& s : spectra_) s.create(grid, CV_32FC2);
+  }
 }
 
 void SpectralWindow::transform(const std::vector<cv::Mat>& features) {
   CV_Assert(features.size() == spectra_.size());
+  if (forward_rows_) {
+    const float* w = window_.ptr<float>();
+    for (size_t l = 0; l < features.size(); ++l) {
+      CV_Assert(features[l].size() == grid_ && features[l].type() == CV_32F);
+      const float* f = features[l].ptr<float>();
+      float* out = rows_windowed_.ptr<float>(int(l));
+      for (int x = 0; x < grid_.width; ++x) out[x] = f[x] * w[x];
+    }
+    forward_rows_->apply(rows_windowed_.data, rows_windowed_.step, rows_spectra_.data,
+                         rows_spectra_.step);
+    return;
+  }
   for (size_t l = 0; l < features.size(); ++l) {
     CV_Assert(features[l].size() == grid_ && features[l].type() == CV_32F);
     cv::multiply(features[l], window_, windowed_);

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "swarmtrack/cell_features.h"
+#include "swarmtrack/correlation_filter.h"
 #include "swarmtrack/correlation_visual.h"
 #include "swarmtrack/ragdoll_tracker.h"
 #include "swarmtrack/scale_filter.h"
@@ -40,6 +41,35 @@ cv::Mat scene(double dx, double dy, double zoom = 1.0, bool gray = false, unsign
 const cv::Rect2d kBox(140, 100, 40, 40);
 
 }  // namespace
+
+// A window one row high transforms all its channels in one call (the scale filter's
+// hundreds): each channel's spectrum is still the DFT of that channel times the Hann window.
+TEST(SpectralWindow, OneRowGridsTransformEveryChannel) {
+  for (const cv::Size grid : {cv::Size(17, 1), cv::Size(8, 6)}) {
+    const int channels = 40;
+    SpectralWindow window;
+    window.init(grid, channels);
+    std::vector<cv::Mat> maps(channels);
+    cv::RNG rng(5);
+    for (auto& m : maps) {
+      m.create(grid, CV_32F);
+      rng.fill(m, cv::RNG::UNIFORM, -1.0, 1.0);
+    }
+    window.transform(maps);
+    cv::Mat hann(grid, CV_32F), expected;
+    for (int y = 0; y < grid.height; ++y)
+      for (int x = 0; x < grid.width; ++x) {
+        auto h = [](int i, int n) { return n > 1 ? 0.5 - 0.5 * std::cos(2 * CV_PI * i / (n - 1)) : 1.0; };
+        hann.at<float>(y, x) = float(h(y, grid.height) * h(x, grid.width));
+      }
+    for (int l = 0; l < channels; ++l) {
+      cv::dft(maps[size_t(l)].mul(hann), expected, cv::DFT_COMPLEX_OUTPUT);
+      ASSERT_EQ(window.spectra()[size_t(l)].size(), grid);
+      EXPECT_LT(cv::norm(window.spectra()[size_t(l)], expected, cv::NORM_INF), 1e-4)
+          << grid << " channel " << l;
+    }
+  }
+}
 
 TEST(CellFeatures, OrientationsFollowTheEdge) {
   cv::Mat patch(32, 32, CV_8UC3, cv::Scalar::all(0));

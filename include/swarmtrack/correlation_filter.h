@@ -37,6 +37,11 @@ class SpectralWindow {
   cv::Ptr<cv::hal::DFT2D> forward_, backward_;
   cv::Mat window_, windowed_, gauss_;
   std::vector<cv::Mat> spectra_;
+  // A grid one row high (hundreds of channels of a few values: the scale filter's) is
+  // transformed in one call, a channel a row: one call per channel cost more than the rest
+  // of the scale search. spectra_ are then headers of rows_spectra_'s rows.
+  cv::Ptr<cv::hal::DFT2D> forward_rows_;
+  cv::Mat rows_windowed_, rows_spectra_;
 };
 
 class CorrelationFilter {
