@@ -3,8 +3,45 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/core/hal/hal.hpp>
+#include <opencv2/core/hal/intrin.hpp>
 
 namespace swarmtrack {
+
+namespace {
+
+// Gray levels (0..1) of n BGR pixels, 16 at a time where the platform has vectors: the same
+// products and sums, in the same order, as the scalar loop that does the rest.
+void grayLevels(const uint8_t* p, float* g, int n) {
+  constexpr float kB = 0.114f / 255, kG = 0.587f / 255, kR = 0.299f / 255;
+  int x = 0;
+#if CV_SIMD128
+  const cv::v_float32x4 vb = cv::v_setall_f32(kB), vg = cv::v_setall_f32(kG),
+                        vr = cv::v_setall_f32(kR);
+  auto floats = [](const cv::v_uint8x16& v, cv::v_float32x4 out[4]) {
+    cv::v_uint16x8 lo, hi;
+    cv::v_expand(v, lo, hi);
+    cv::v_uint32x4 a, b, c, d;
+    cv::v_expand(lo, a, b);
+    cv::v_expand(hi, c, d);
+    out[0] = cv::v_cvt_f32(cv::v_reinterpret_as_s32(a));
+    out[1] = cv::v_cvt_f32(cv::v_reinterpret_as_s32(b));
+    out[2] = cv::v_cvt_f32(cv::v_reinterpret_as_s32(c));
+    out[3] = cv::v_cvt_f32(cv::v_reinterpret_as_s32(d));
+  };
+  for (; x + 16 <= n; x += 16, p += 48) {
+    cv::v_uint8x16 b8, g8, r8;
+    cv::v_load_deinterleave(p, b8, g8, r8);
+    cv::v_float32x4 b[4], gr[4], r[4];
+    floats(b8, b);
+    floats(g8, gr);
+    floats(r8, r);
+    for (int k = 0; k < 4; ++k) cv::v_store(g + x + 4 * k, vb * b[k] + vg * gr[k] + vr * r[k]);
+  }
+#endif
+  for (; x < n; ++x, p += 3) g[x] = kB * p[0] + kG * p[1] + kR * p[2];
+}
+
+}  // namespace
 
 void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
                            std::vector<cv::Mat>& out) {
@@ -15,12 +52,7 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
   out.resize(size_t(channels(colour)));
   for (auto& m : out) m.create(ch, cw, CV_32F);
   gray_.create(patch.size(), CV_32F);
-  for (int y = 0; y < rows; ++y) {
-    const uint8_t* p = patch.ptr<uint8_t>(y);
-    float* g = gray_.ptr<float>(y);
-    for (int x = 0; x < cols; ++x, p += 3)
-      g[x] = (0.114f / 255) * p[0] + (0.587f / 255) * p[1] + (0.299f / 255) * p[2];
-  }
+  for (int y = 0; y < rows; ++y) grayLevels(patch.ptr<uint8_t>(y), gray_.ptr<float>(y), cols);
   // Which two cells each column and row votes into, and with what weights (bilinear).
   const float inv_cell = 1.0f / float(cell);
   auto spread = [&](int n, int cells, std::vector<Spread>& table) {
@@ -57,6 +89,22 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
   const int n = rows * cols;
   cv::hal::magnitude32f(dx_.ptr<float>(), dy_.ptr<float>(), magnitude_.ptr<float>(), n);
   cv::hal::fastAtan32f(dy_.ptr<float>(), dx_.ptr<float>(), angle_.ptr<float>(), n, true);
+  // Each pixel's first orientation bin and the next one's weight, a patch at a time (the
+  // compiler vectorises this loop, not the voting below).
+  bin_.create(patch.size(), CV_32S);
+  bin_weight_.create(patch.size(), CV_32F);
+  {
+    const float* angles = angle_.ptr<float>();
+    int* bins = bin_.ptr<int>();
+    float* next = bin_weight_.ptr<float>();
+    for (int i = 0; i < n; ++i) {
+      const float angle = angles[i] >= 180.0f ? angles[i] - 180.0f : angles[i];  // unsigned
+      const float b = angle * (nb / 180.0f) - 0.5f;  // -0.5 .. nb - 0.5
+      const int b0 = b < 0.0f ? -1 : int(b);         // floor, without its slow emulation
+      next[i] = b - float(b0);
+      bins[i] = b0;
+    }
+  }
 
   hist_.create(ch, cw * nb, CV_32F);
   std::fill(hist_.ptr<float>(), hist_.ptr<float>() + hist_.total(), 0.0f);  // setTo allocates
@@ -64,18 +112,16 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
   // bilinearly, into the four nearest cells: a shift of a pixel changes the cells smoothly.
   for (int y = 0; y < rows; ++y) {
     const float* mags = magnitude_.ptr<float>(y);
-    const float* angles = angle_.ptr<float>(y);
+    const int* bins = bin_.ptr<int>(y);
+    const float* next = bin_weight_.ptr<float>(y);
     const Spread sy = ys_[size_t(y)];
     float* h0 = hist_.ptr<float>(sy.c0);
     float* h1 = hist_.ptr<float>(sy.c1);
     for (int x = 0; x < cols; ++x) {
       const float mag = mags[x];
       if (mag < 1e-6f) continue;
-      float angle = angles[x];               // degrees, 0..360
-      if (angle >= 180.0f) angle -= 180.0f;  // unsigned: 0..180
-      const float b = angle * (nb / 180.0f) - 0.5f;  // -0.5 .. nb - 0.5
-      int b0 = b < 0.0f ? -1 : int(b);                // floor, without its slow emulation
-      const float wb1 = b - float(b0), wb0 = 1.0f - wb1;
+      int b0 = bins[x];
+      const float wb1 = next[x], wb0 = 1.0f - wb1;
       const int b1 = b0 + 1 >= nb ? 0 : b0 + 1;
       if (b0 < 0) b0 += nb;
       const Spread sx = xs_[size_t(x)];
@@ -126,21 +172,22 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
     float* rgi = colour ? out[size_t(nb) + 1].ptr<float>(y) : nullptr;
     float* ybi = colour ? out[size_t(nb) + 2].ptr<float>(y) : nullptr;
     for (int x = 0; x < cw; ++x) {
-      float g = 0, rg = 0, yb = 0;
+      float g = 0;
+      int rg = 0, yb2 = 0;  // integers: the same sums in any order (yb2 is twice yb)
       for (int j = 0; j < cell; ++j) {
         const float* gr = gray_.ptr<float>(y * cell + j) + x * cell;
         for (int i = 0; i < cell; ++i) g += gr[i];
         if (!colour) continue;
         const uint8_t* p = patch.ptr<uint8_t>(y * cell + j) + 3 * x * cell;
         for (int i = 0; i < cell; ++i, p += 3) {
-          rg += float(p[2]) - float(p[1]);
-          yb += 0.5f * (float(p[2]) + float(p[1])) - float(p[0]);
+          rg += p[2] - p[1];
+          yb2 += p[2] + p[1] - 2 * p[0];
         }
       }
       gi[x] = g * area - 0.5f;
       if (colour) {
-        rgi[x] = rg * area / 255.0f;
-        ybi[x] = yb * area / 255.0f;
+        rgi[x] = float(rg) * area / 255.0f;
+        ybi[x] = 0.5f * float(yb2) * area / 255.0f;
       }
     }
   }

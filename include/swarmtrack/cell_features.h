@@ -29,6 +29,7 @@ class CellFeatures {
   std::vector<Spread> xs_, ys_;
   cv::Mat gray_;    // CV_32F, 0..1
   cv::Mat dx_, dy_, magnitude_, angle_;  // CV_32F, each pixel's gradient (angle in degrees)
+  cv::Mat bin_, bin_weight_;  // each pixel's first orientation bin (CV_32S), the next's weight
   cv::Mat hist_;    // cells x (cells * orientations), unnormalised
   cv::Mat energy_;  // cells, the sum of squared bins
 };
