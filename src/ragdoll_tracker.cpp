@@ -370,23 +370,27 @@ void RagdollTracker::holdStill() {
 }
 
 // The others' visual processes; the root's learning needs nothing they find, nor they
-// anything it learns, so it runs beside them (as item 0 when the root has looked).
+// anything it learns, so it runs beside them (as item 0 when the root has looked). The
+// partner swarm hunts by its own senses from where it was, so it runs beside them too (the
+// last item); couple() then reads what it found.
 void RagdollTracker::seeAll(const cv::Mat& frame) {
   const int first = rooted_ && body_.particles.size() > 1 ? 1 : 0;  // the root has looked
-  cv::parallel_for_(cv::Range(root_learns_ ? 0 : first, int(body_.particles.size())),
-                    [&](const cv::Range& r) {
-                      for (int i = r.start; i < r.end; ++i) {
-                        if (i == 0 && root_learns_)
-                          root_view_.learn(frame, root_learns_at_, scale_);
-                        else
-                          see(size_t(i), frame, learning_);
-                      }
-                    });
+  const int items = int(body_.particles.size()) + (swarm_ ? 1 : 0);
+  cv::parallel_for_(cv::Range(root_learns_ ? 0 : first, items), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) {
+      if (size_t(i) == body_.particles.size())
+        partner_ = swarm_->update(frame);
+      else if (i == 0 && root_learns_)
+        root_view_.learn(frame, root_learns_at_, scale_);
+      else
+        see(size_t(i), frame, learning_);
+    }
+  });
 }
 
 // Whichever of the ragdoll and the swarm is clearly surer puts the other back on its target.
 void RagdollTracker::couple(const cv::Mat& frame, Estimate& e) {
-  const Estimate s = swarm_->update(frame);
+  const Estimate& s = partner_;  // seeAll() updated the swarm
   const Vec2 d(s.centre.x - e.centre.x, s.centre.y - e.centre.y);
   switch (partnerMove(e, s, params_.partner_reach)) {
     case PartnerMove::SwarmMovesRagdoll:

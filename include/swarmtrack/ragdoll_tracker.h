@@ -165,6 +165,7 @@ class RagdollTracker : public Tracker {
   ConfidenceScale confidence_;
   double root_sharpness_ = -1.0;     // the root's peak-to-sidelobe ratio this frame (-1: none)
   std::unique_ptr<SwarmTracker> swarm_;
+  Estimate partner_;  // the swarm's estimate this frame (seeAll)
   ColourContrast colours_;  // the first box's colours against the ring around it
 };
 
