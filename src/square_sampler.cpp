@@ -2,8 +2,30 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core/hal/intrin.hpp>
 
 namespace swarmtrack {
+
+namespace {
+
+// saturate_cast<uint8_t> of n floats (rounded to nearest even, clamped to 0..255), 16 at a
+// time where the platform has vectors: the rounding and clamping branch cost more than the
+// sums they finish.
+void toBytes(const float* in, uint8_t* out, int n) {
+  int i = 0;
+#if CV_SIMD128
+  for (; i + 16 <= n; i += 16) {
+    const cv::v_int16x8 lo = cv::v_pack(cv::v_round(cv::v_load(in + i)),
+                                        cv::v_round(cv::v_load(in + i + 4)));
+    const cv::v_int16x8 hi = cv::v_pack(cv::v_round(cv::v_load(in + i + 8)),
+                                        cv::v_round(cv::v_load(in + i + 12)));
+    cv::v_store(out + i, cv::v_pack_u(lo, hi));
+  }
+#endif
+  for (; i < n; ++i) out[i] = cv::saturate_cast<uint8_t>(in[i]);
+}
+
+}  // namespace
 
 // Output pixel i covers [i, i + 1) * side / size of the square. Shrinking, each source pixel
 // weighs by its overlap with that interval (INTER_AREA); enlarging, the two source pixels
@@ -81,6 +103,7 @@ void SquareSampler::resample(const cv::Mat& frame, cv::Size size, cv::Mat& out) 
   const int span = (col1 - col0 + 1) * CN;
   line_.reserve(size_t(frame.cols) * CN);  // the widest span there can be
   line_.resize(size_t(span));
+  sums_.resize(size_t(size.width) * CN);
   for (int j = 0; j < size.height; ++j) {
     std::fill(line_.begin(), line_.end(), 0.0f);
     for (int t = y_.first[j]; t < y_.first[j + 1]; ++t) {
@@ -88,7 +111,7 @@ void SquareSampler::resample(const cv::Mat& frame, cv::Size size, cv::Mat& out) 
       const uint8_t* in = frame.ptr<uint8_t>(y_.taps[t].source) + col0 * CN;
       for (int k = 0; k < span; ++k) line_[k] += w * in[k];
     }
-    uint8_t* o = out.ptr<uint8_t>(j);
+    float* o = sums_.data();
     for (int i = 0; i < size.width; ++i, o += CN) {
       float sum[CN] = {};
       for (int t = x_.first[i]; t < x_.first[i + 1]; ++t) {
@@ -96,8 +119,9 @@ void SquareSampler::resample(const cv::Mat& frame, cv::Size size, cv::Mat& out) 
         const float w = x_.taps[t].weight;
         for (int c = 0; c < CN; ++c) sum[c] += w * px[c];
       }
-      for (int c = 0; c < CN; ++c) o[c] = cv::saturate_cast<uint8_t>(sum[c]);
+      for (int c = 0; c < CN; ++c) o[c] = sum[c];
     }
+    toBytes(sums_.data(), out.ptr<uint8_t>(j), size.width * CN);
   }
 }
 

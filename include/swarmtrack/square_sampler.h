@@ -38,6 +38,7 @@ class SquareSampler {
   void resample(const cv::Mat& frame, cv::Size size, cv::Mat& out);
   Axis x_, y_;
   std::vector<float> line_;  // the frame columns read, averaged vertically for one output row
+  std::vector<float> sums_;  // one output row before rounding
 };
 
 }  // namespace swarmtrack
