@@ -2,6 +2,12 @@
 
 #include <algorithm>
 #include <opencv2/core/hal/intrin.hpp>
+#include <opencv2/core/utility.hpp>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SWARMTRACK_SSD_AVX2 1
+#include <immintrin.h>
+#endif
 
 namespace swarmtrack {
 
@@ -9,6 +15,8 @@ namespace {
 
 constexpr int kLanes = 4;        // 32-bit sums per vector (v_int32x4)
 constexpr int kMaxVectors = 8;   // sums kept in registers at once: 32 places of a row
+constexpr int kBlock = kLanes * kMaxVectors;
+constexpr int kWideLanes = 8;    // with AVX2: 32-bit sums per 256-bit vector
 
 // A template's two neighbouring values as one 32-bit word: the pair v_dotprod multiplies
 // with a pair of window values.
@@ -40,6 +48,39 @@ constexpr CrossRow kCrossRow[kMaxVectors + 1] = {
     nullptr,        crossRow<1>, crossRow<2>, crossRow<3>, crossRow<4>,
     crossRow<5>, crossRow<6>, crossRow<7>, crossRow<8>};
 
+#ifdef SWARMTRACK_SSD_AVX2
+// The same with 256-bit vectors, where the processor has AVX2 (OpenCV's universal intrinsics
+// are 128 bits wide outside OpenCV's own build): twice the places per instruction.
+template <int VECTORS>
+__attribute__((target("avx2"))) void crossRowAvx2(const int16_t* pairs, size_t channel_stride,
+                                                  size_t row_stride, int rows, int channels,
+                                                  const int32_t* taps, int taps_per_row, int x0,
+                                                  int32_t* out) {
+  __m256i sum[VECTORS];
+  for (auto& s : sum) s = _mm256_setzero_si256();
+  for (int c = 0; c < channels; ++c)
+    for (int j = 0; j < rows; ++j) {
+      const int16_t* row = pairs + c * channel_stride + j * row_stride + 2 * x0;
+      const int32_t* t = taps + (c * rows + j) * taps_per_row;
+      for (int p = 0; p < taps_per_row; ++p) {
+        const __m256i tap = _mm256_set1_epi32(t[p]);
+        const int16_t* src = row + 4 * p;
+        for (int q = 0; q < VECTORS; ++q) {
+          const __m256i w = _mm256_loadu_si256(
+              reinterpret_cast<const __m256i*>(src + 2 * kWideLanes * q));
+          sum[q] = _mm256_add_epi32(sum[q], _mm256_madd_epi16(w, tap));
+        }
+      }
+    }
+  for (int q = 0; q < VECTORS; ++q)
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + kWideLanes * q), sum[q]);
+}
+
+constexpr CrossRow kCrossRowAvx2[kBlock / kWideLanes + 1] = {
+    nullptr, crossRowAvx2<1>, crossRowAvx2<2>, crossRowAvx2<3>, crossRowAvx2<4>};
+const bool kHasAvx2 = cv::checkHardwareSupport(CV_CPU_AVX2);
+#endif
+
 }  // namespace
 
 void SsdSearch::prepare(const cv::Mat& window, cv::Size templ) {
@@ -51,7 +92,7 @@ void SsdSearch::prepare(const cv::Mat& window, cv::Size templ) {
   cn_ = window.channels();
   const int w = window.cols - templ.width + 1, h = window.rows - templ.height + 1;
   const int taps_per_row = (templ.width + 1) / 2;
-  places_ = (w + kLanes - 1) / kLanes * kLanes;
+  places_ = (w + kWideLanes - 1) / kWideLanes * kWideLanes;  // whole vectors of either width
   // The last vector's last place reads pair places_ - 1 + 2 (taps_per_row - 1), and its
   // second value one further: zeros beyond the window.
   row_pairs_ = size_t(places_ + 2 * taps_per_row);
@@ -115,15 +156,20 @@ void SsdSearch::surface(const cv::Mat& templ, cv::Mat& out) {
   const double norm = 1.0 / double(templ.total() * cn_);
   const size_t row_stride = row_pairs_ * 2, channel_stride = size_t(window_.height) * row_stride;
   out.create(h, w, CV_32F);
-  alignas(16) int32_t cross[kLanes * kMaxVectors];
+  alignas(32) int32_t cross[kBlock];
   for (int y = 0; y < h; ++y) {
     const int32_t* squares = squares_.ptr<int32_t>(y);
     float* row = out.ptr<float>(y);
-    for (int x0 = 0; x0 < w; x0 += kLanes * kMaxVectors) {
-      const int vectors = std::min(kMaxVectors, (places_ - x0) / kLanes);
-      kCrossRow[vectors](pairs_.data() + y * row_stride, channel_stride, row_stride, templ.rows,
-                         cn_, taps_.data(), taps_per_row, x0, cross);
-      for (int x = x0; x < std::min(w, x0 + kLanes * kMaxVectors); ++x)
+    for (int x0 = 0; x0 < w; x0 += kBlock) {
+      const int places = std::min(kBlock, places_ - x0);
+      const CrossRow cross_row =
+#ifdef SWARMTRACK_SSD_AVX2
+          kHasAvx2 ? kCrossRowAvx2[places / kWideLanes] :
+#endif
+                   kCrossRow[places / kLanes];
+      cross_row(pairs_.data() + y * row_stride, channel_stride, row_stride, templ.rows, cn_,
+                taps_.data(), taps_per_row, x0, cross);
+      for (int x = x0; x < std::min(w, x0 + kBlock); ++x)
         row[x] = float((squares[x] - 2 * cross[x - x0] + templ_squares) * norm);
     }
   }

@@ -19,6 +19,11 @@ core_tests = {
 foreach name, src : core_tests
   exe = executable('test_' + name, src, dependencies : [core_dep, scene_dep, gtest_main_dep])
   test(name, exe, suite : 'core', timeout : 120, protocol : 'gtest')
+  if name == 'ragdoll'
+    # The SSD's 128-bit path too, where the processor would take the AVX2 one.
+    test('ragdoll_matcher_without_avx2', exe, suite : 'core', protocol : 'gtest',
+      args : ['--gtest_filter=Matcher.*'], env : ['OPENCV_CPU_DISABLE=AVX2'])
+  endif
 endforeach
 
 # The plugin's plain C++ parts, without GStreamer running.
