@@ -46,33 +46,47 @@ void SearchWindow::ssd(const cv::Mat& templ, cv::Mat& surface) {
   search.surface(templ, surface);
 }
 
+namespace {
+// Whether no neighbour of (x, y) in its 3x3 neighbourhood is smaller than v.
+bool isLocalMinimum(const cv::Mat& surface, int x, int y, float v) {
+  if (x > 0 && y > 0 && x + 1 < surface.cols && y + 1 < surface.rows) {  // all 8 inside
+    const float* up = surface.ptr<float>(y - 1) + x;
+    const float* row = surface.ptr<float>(y) + x;
+    const float* down = surface.ptr<float>(y + 1) + x;
+    return !(up[-1] < v || up[0] < v || up[1] < v || row[-1] < v || row[1] < v ||
+             down[-1] < v || down[0] < v || down[1] < v);
+  }
+  for (int j = -1; j <= 1; ++j)
+    for (int i = -1; i <= 1; ++i) {
+      const int nx = x + i, ny = y + j;
+      if ((i || j) && nx >= 0 && ny >= 0 && nx < surface.cols && ny < surface.rows &&
+          surface.at<float>(ny, nx) < v)
+        return false;
+    }
+  return true;
+}
+}  // namespace
+
 void twoBestMinima(const cv::Mat& surface, cv::Point* at, double* m1, double* m2, int exclusion,
                    cv::Point* at2) {
+  CV_Assert(surface.type() == CV_32F);
   double lo, hi;
   cv::minMaxLoc(surface, &lo, &hi, at, nullptr);
   *m1 = lo;
   double second = hi;
   if (at2) *at2 = cv::Point(-1, -1);
-  for (int y = 0; y < surface.rows; ++y)
+  for (int y = 0; y < surface.rows; ++y) {
+    const float* row = surface.ptr<float>(y);
+    const bool band = std::abs(y - at->y) <= exclusion;
     for (int x = 0; x < surface.cols; ++x) {
-      if (std::abs(x - at->x) <= exclusion && std::abs(y - at->y) <= exclusion) continue;
-      const float v = surface.at<float>(y, x);
-      if (v >= second) continue;
-      bool local = true;  // no smaller neighbour in its 3x3 neighbourhood
-      for (int j = -1; j <= 1 && local; ++j)
-        for (int i = -1; i <= 1; ++i) {
-          const int nx = x + i, ny = y + j;
-          if ((i || j) && nx >= 0 && ny >= 0 && nx < surface.cols && ny < surface.rows &&
-              surface.at<float>(ny, nx) < v) {
-            local = false;
-            break;
-          }
-        }
-      if (local) {
+      const float v = row[x];
+      if (v >= second || (band && std::abs(x - at->x) <= exclusion)) continue;
+      if (isLocalMinimum(surface, x, y, v)) {
         second = v;
         if (at2) *at2 = cv::Point(x, y);
       }
     }
+  }
   *m2 = second;
 }
 

@@ -101,9 +101,11 @@ void SquareSampler::resample(const cv::Mat& frame, cv::Size size, cv::Mat& out) 
   const int col0 = std::min_element(x_.taps.begin(), x_.taps.end(), bySource)->source;
   const int col1 = std::max_element(x_.taps.begin(), x_.taps.end(), bySource)->source;
   const int span = (col1 - col0 + 1) * CN;
-  line_.reserve(size_t(frame.cols) * CN);  // the widest span there can be
-  line_.resize(size_t(span));
-  sums_.resize(size_t(size.width) * CN);
+  // The widest span there can be, and one value more: the horizontal pass reads and writes
+  // whole vectors of four.
+  line_.reserve(size_t(frame.cols) * CN + 1);
+  line_.resize(size_t(span) + 1);
+  sums_.resize(size_t(size.width) * CN + 1);
   for (int j = 0; j < size.height; ++j) {
     std::fill(line_.begin(), line_.end(), 0.0f);
     for (int t = y_.first[j]; t < y_.first[j + 1]; ++t) {
@@ -112,6 +114,19 @@ void SquareSampler::resample(const cv::Mat& frame, cv::Size size, cv::Mat& out) 
       for (int k = 0; k < span; ++k) line_[k] += w * in[k];
     }
     float* o = sums_.data();
+#if CV_SIMD128
+    if constexpr (CN >= 3) {  // a pixel's channels as one vector (the fourth lane ignored)
+      for (int i = 0; i < size.width; ++i, o += CN) {
+        cv::v_float32x4 sum = cv::v_setzero_f32();
+        for (int t = x_.first[i]; t < x_.first[i + 1]; ++t)
+          sum = sum + cv::v_setall_f32(x_.taps[t].weight) *
+                          cv::v_load(line_.data() + (x_.taps[t].source - col0) * CN);
+        cv::v_store(o, sum);
+      }
+      toBytes(sums_.data(), out.ptr<uint8_t>(j), size.width * CN);
+      continue;
+    }
+#endif
     for (int i = 0; i < size.width; ++i, o += CN) {
       float sum[CN] = {};
       for (int t = x_.first[i]; t < x_.first[i + 1]; ++t) {
