@@ -89,15 +89,31 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
   const int n = rows * cols;
   cv::hal::magnitude32f(dx_.ptr<float>(), dy_.ptr<float>(), magnitude_.ptr<float>(), n);
   cv::hal::fastAtan32f(dy_.ptr<float>(), dx_.ptr<float>(), angle_.ptr<float>(), n, true);
-  // Each pixel's first orientation bin and the next one's weight, a patch at a time (the
-  // compiler vectorises this loop, not the voting below).
+  // Each pixel's first orientation bin and the next one's weight, a patch at a time (in
+  // vectors where the platform has them: the same operations as the scalar loop).
   bin_.create(patch.size(), CV_32S);
   bin_weight_.create(patch.size(), CV_32F);
   {
     const float* angles = angle_.ptr<float>();
     int* bins = bin_.ptr<int>();
     float* next = bin_weight_.ptr<float>();
-    for (int i = 0; i < n; ++i) {
+    int i = 0;
+#if CV_SIMD128
+    const cv::v_float32x4 half_turn = cv::v_setall_f32(180.0f), zero = cv::v_setzero_f32(),
+                          per_degree = cv::v_setall_f32(nb / 180.0f),
+                          half = cv::v_setall_f32(0.5f);
+    const cv::v_int32x4 minus_one = cv::v_setall_s32(-1);
+    for (; i + 4 <= n; i += 4) {
+      cv::v_float32x4 angle = cv::v_load(angles + i);
+      angle = cv::v_select(angle >= half_turn, angle - half_turn, angle);
+      const cv::v_float32x4 b = angle * per_degree - half;
+      const cv::v_int32x4 b0 = cv::v_select(cv::v_reinterpret_as_s32(b < zero), minus_one,
+                                            cv::v_trunc(b));
+      cv::v_store(next + i, b - cv::v_cvt_f32(b0));
+      cv::v_store(bins + i, b0);
+    }
+#endif
+    for (; i < n; ++i) {
       const float angle = angles[i] >= 180.0f ? angles[i] - 180.0f : angles[i];  // unsigned
       const float b = angle * (nb / 180.0f) - 0.5f;  // -0.5 .. nb - 0.5
       const int b0 = b < 0.0f ? -1 : int(b);         // floor, without its slow emulation
@@ -149,8 +165,10 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
   }
   // Each cell normalised by the gradient energy of its 3x3 block, so a change of contrast or
   // light leaves the bins as they were; then clipped, so one strong edge cannot dominate.
+  float* bin_rows[kOrientations];
   for (int y = 0; y < ch; ++y) {
     const float* h = hist_.ptr<float>(y);
+    for (int k = 0; k < nb; ++k) bin_rows[k] = out[size_t(k)].ptr<float>(y);
     const int j0 = std::max(0, y - 1), j1 = std::min(ch - 1, y + 1);
     for (int x = 0; x < cw; ++x, h += nb) {
       const int i0 = std::max(0, x - 1), i1 = std::min(cw - 1, x + 1);
@@ -161,34 +179,42 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
       }
       const float n = float((j1 - j0 + 1) * (i1 - i0 + 1));
       const float norm = 1.0f / std::sqrt(sum / n + 1e-4f);
-      for (int k = 0; k < nb; ++k)
-        out[size_t(k)].ptr<float>(y)[x] = std::min(float(kClip), h[k] * norm);
+      for (int k = 0; k < nb; ++k) bin_rows[k][x] = std::min(float(kClip), h[k] * norm);
     }
   }
   // The mean intensity and colours of each cell, centred on zero.
+  // A row of cells at a time, a pixel row after another: each cell's gray sum keeps its
+  // order (rows, then columns), and the colour sums are integers, the same in any order.
   const float area = 1.0f / float(cell * cell);
+  gray_sums_.resize(size_t(cw));
+  colour_sums_.resize(size_t(2 * cw));
   for (int y = 0; y < ch; ++y) {
-    float* gi = out[size_t(nb)].ptr<float>(y);
-    float* rgi = colour ? out[size_t(nb) + 1].ptr<float>(y) : nullptr;
-    float* ybi = colour ? out[size_t(nb) + 2].ptr<float>(y) : nullptr;
-    for (int x = 0; x < cw; ++x) {
-      float g = 0;
-      int rg = 0, yb2 = 0;  // integers: the same sums in any order (yb2 is twice yb)
-      for (int j = 0; j < cell; ++j) {
-        const float* gr = gray_.ptr<float>(y * cell + j) + x * cell;
+    std::fill(gray_sums_.begin(), gray_sums_.end(), 0.0f);
+    std::fill(colour_sums_.begin(), colour_sums_.end(), 0);
+    for (int j = 0; j < cell; ++j) {
+      const float* gr = gray_.ptr<float>(y * cell + j);
+      for (int x = 0; x < cw; ++x, gr += cell) {
+        float g = gray_sums_[size_t(x)];
         for (int i = 0; i < cell; ++i) g += gr[i];
-        if (!colour) continue;
-        const uint8_t* p = patch.ptr<uint8_t>(y * cell + j) + 3 * x * cell;
+        gray_sums_[size_t(x)] = g;
+      }
+      if (!colour) continue;
+      const uint8_t* p = patch.ptr<uint8_t>(y * cell + j);
+      int* sums = colour_sums_.data();
+      for (int x = 0; x < cw; ++x, sums += 2)
         for (int i = 0; i < cell; ++i, p += 3) {
-          rg += p[2] - p[1];
-          yb2 += p[2] + p[1] - 2 * p[0];
+          sums[0] += p[2] - p[1];                // red - green
+          sums[1] += p[2] + p[1] - 2 * p[0];     // twice yellow - blue
         }
-      }
-      gi[x] = g * area - 0.5f;
-      if (colour) {
-        rgi[x] = float(rg) * area / 255.0f;
-        ybi[x] = 0.5f * float(yb2) * area / 255.0f;
-      }
+    }
+    float* gi = out[size_t(nb)].ptr<float>(y);
+    for (int x = 0; x < cw; ++x) gi[x] = gray_sums_[size_t(x)] * area - 0.5f;
+    if (!colour) continue;
+    float* rgi = out[size_t(nb) + 1].ptr<float>(y);
+    float* ybi = out[size_t(nb) + 2].ptr<float>(y);
+    for (int x = 0; x < cw; ++x) {
+      rgi[x] = float(colour_sums_[size_t(2 * x)]) * area / 255.0f;
+      ybi[x] = 0.5f * float(colour_sums_[size_t(2 * x + 1)]) * area / 255.0f;
     }
   }
 }

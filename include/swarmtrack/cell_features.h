@@ -32,6 +32,8 @@ class CellFeatures {
   cv::Mat bin_, bin_weight_;  // each pixel's first orientation bin (CV_32S), the next's weight
   cv::Mat hist_;    // cells x (cells * orientations), unnormalised
   cv::Mat energy_;  // cells, the sum of squared bins
+  std::vector<float> gray_sums_;   // one row of cells: their gray sums
+  std::vector<int> colour_sums_;   // ... and their colour sums (red - green, 2 yellow - blue)
 };
 
 // Whether a frame region has colour: gray video converted to BGR has B = G = R everywhere.
