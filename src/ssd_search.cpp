@@ -97,13 +97,24 @@ void SsdSearch::prepare(const cv::Mat& window, cv::Size templ) {
   // second value one further: zeros beyond the window.
   row_pairs_ = size_t(places_ + 2 * taps_per_row);
   pairs_.resize(size_t(cn_) * window.rows * row_pairs_ * 2);
-  line_.assign(row_pairs_ + 1, 0);  // one channel of a row, zeros beyond the window
+  // One channel of a row, zeros beyond the window, and room for a whole vector more.
+  const int line = int(row_pairs_) + 1;
+  line_.assign(size_t(line + kLanes * 2), 0);
   for (int c = 0; c < cn_; ++c)
     for (int r = 0; r < window.rows; ++r) {
       const uint8_t* in = window.ptr<uint8_t>(r) + c;
-      for (int x = 0; x < window.cols; ++x) line_[x] = in[x * cn_];
+      for (int x = 0; x < window.cols; ++x) line_[size_t(x)] = in[x * cn_];
       int16_t* out = pairs_.data() + (size_t(c) * window.rows + r) * row_pairs_ * 2;
-      for (size_t x = 0; x < row_pairs_; ++x) {
+      size_t x = 0;
+#if CV_SIMD128
+      for (; x + 8 <= row_pairs_; x += 8) {  // (w[x], w[x + 1]) for 8 x: two zipped loads
+        cv::v_int16x8 lo, hi;
+        cv::v_zip(cv::v_load(line_.data() + x), cv::v_load(line_.data() + x + 1), lo, hi);
+        cv::v_store(out + 2 * x, lo);
+        cv::v_store(out + 2 * x + 8, hi);
+      }
+#endif
+      for (; x < row_pairs_; ++x) {
         out[2 * x] = line_[x];
         out[2 * x + 1] = line_[x + 1];
       }
