@@ -114,20 +114,17 @@ void SquareSampler::resample(const cv::Mat& frame, cv::Size size, cv::Mat& out) 
       for (int k = 0; k < span; ++k) line_[k] += w * in[k];
     }
     float* o = sums_.data();
+    for (int i = 0; i < size.width; ++i, o += CN) {
 #if CV_SIMD128
-    if constexpr (CN >= 3) {  // a pixel's channels as one vector (the fourth lane ignored)
-      for (int i = 0; i < size.width; ++i, o += CN) {
+      if constexpr (CN >= 3) {  // a pixel's channels as one vector (the fourth lane ignored)
         cv::v_float32x4 sum = cv::v_setzero_f32();
         for (int t = x_.first[i]; t < x_.first[i + 1]; ++t)
           sum = sum + cv::v_setall_f32(x_.taps[t].weight) *
                           cv::v_load(line_.data() + (x_.taps[t].source - col0) * CN);
         cv::v_store(o, sum);
+        continue;
       }
-      toBytes(sums_.data(), out.ptr<uint8_t>(j), size.width * CN);
-      continue;
-    }
 #endif
-    for (int i = 0; i < size.width; ++i, o += CN) {
       float sum[CN] = {};
       for (int t = x_.first[i]; t < x_.first[i + 1]; ++t) {
         const float* px = line_.data() + (x_.taps[t].source - col0) * CN;
