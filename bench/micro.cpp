@@ -45,16 +45,18 @@ BENCHMARK(BM_SwarmUpdate)->Arg(150)->Arg(1500)->Arg(5000);
 void BM_Hunt(benchmark::State& state) {
   static const auto f = frames({320, 240}, {64, 64}, 2);
   SyntheticScene scene({320, 240}, {64, 64}, 3);
-  SwarmTracker t;
+  SwarmParams p;
+  if (state.range(0)) p.scent = kScentColour | kScentGradient;
+  SwarmTracker t(p);
   t.init(f[0], scene.box(0));
   t.update(f[1]);
-  const bool fast = state.range(0);
   for (auto _ : state)
-    for (const auto& q : t.swarm()) benchmark::DoNotOptimize(t.huntAt(q, 1, fast));
+    for (const auto& q : t.swarm()) benchmark::DoNotOptimize(t.huntAt(q, 1));
   state.SetItemsProcessed(state.iterations() * t.swarm().size());
-  state.SetLabel(fast ? "specialised colour path, per swarm" : "generic rule, per swarm");
+  state.SetLabel(state.range(0) ? "colour and gradient scents, per swarm"
+                                : "colour scents (the default), per swarm");
 }
-BENCHMARK(BM_Hunt)->Arg(1)->Arg(0);
+BENCHMARK(BM_Hunt)->Arg(0)->Arg(1);
 
 void BM_SeparationSweep(benchmark::State& state) {
   std::vector<Vec2> pts, away;

@@ -105,23 +105,21 @@ SwarmTracker::Scent SwarmTracker::scentAt(int x, int y) const {
 double SwarmTracker::attraction(const Particle& p, int x, int y) const {
   const unsigned flags = params_.scent;
   const cv::Vec3b& c = maps_.colour(x, y);
+  if (flags == kScentColour) return colourAttraction(p, c);
   // The other features of this prey, read once for the whole scent list.
   const float g = (flags & kScentGradient) ? maps_.gradient(x, y) : 0.f;
   const int z = (flags & kScentLaplacian) ? maps_.zeroCrossing(x, y) : 0;
   const unsigned l = (flags & kScentLbp) ? maps_.lbp(x, y) : 0u;
-  double best = 0.0;
+  double nearest = HUGE_VAL;
   for (const Scent& s : p.scents) {
     // L1 distance in RGB units: every feature is scaled to 0..255 before summing.
-    double d = 0.0;
-    if (flags & kScentColour)
-      d = std::abs(int(c[0]) - s.colour[0]) + std::abs(int(c[1]) - s.colour[1]) +
-          std::abs(int(c[2]) - s.colour[2]);
+    double d = (flags & kScentColour) ? colourDistance(c, s.colour) : 0.0;
     if (flags & kScentGradient) d += 255.0 * std::abs(g - s.gradient);
     if (flags & kScentLaplacian) d += 255.0 * std::abs(z - s.zero_crossing);
     if (flags & kScentLbp) d += 255.0 / 8.0 * __builtin_popcount(l ^ s.lbp);
-    best = std::max(best, std::exp(-d / params_.delta));
+    nearest = std::min(nearest, d);
   }
-  return best;
+  return std::exp(-nearest / params_.delta);
 }
 
 double SwarmTracker::intensity(int x, int y) const {
@@ -145,7 +143,6 @@ double SwarmTracker::intensity(int x, int y) const {
 }
 
 double SwarmTracker::interest(const Particle& p, int qx, int qy, int stride) const {
-  if (!maps_.contains(qx, qy)) return -1.0;
   double beta = attraction(p, qx, qy) * intensity(qx, qy);
   if (params_.weighted_windows) {
     const int n = window_, half = n / 2;
@@ -156,48 +153,15 @@ double SwarmTracker::interest(const Particle& p, int qx, int qy, int stride) con
   return beta;
 }
 
-HuntResult SwarmTracker::huntAt(const Particle& p, int stride, bool allow_fast) const {
-  const bool plain = params_.scent == kScentColour && !params_.intensity &&
-                     !params_.weighted_windows;
-  if (!(plain && allow_fast))
-    return hunt(p.x, window_, stride, [&](int qx, int qy) {
-      return interest(p, qx, qy, stride);
+HuntResult SwarmTracker::huntAt(const Particle& p, int stride) const {
+  const cv::Rect& readable = maps_.region();
+  if (params_.scent == kScentColour && !params_.intensity && !params_.weighted_windows)
+    return hunt(p.x, window_, stride, readable, [&](int qy) {  // the default: colour alone
+      const cv::Vec3b* row = maps_.colourRow(qy) - readable.x;
+      return [this, &p, row](int qx) { return colourAttraction(p, row[qx]); };
     });
-  // The default case (colour scents, no intensities, plain windows): the same sums as the
-  // generic rule, reading the colour map row by row, with whole distances looked up.
-  HuntResult r;
-  const int half = window_ / 2;
-  const int cx = int(std::lround(p.x.x())), cy = int(std::lround(p.x.y()));
-  const cv::Rect& region = maps_.region();
-  // The window's columns inside the region, the same for every row.
-  int first = half + 1, last = -half - 1;
-  for (int i = -half; i <= half; ++i)
-    if (const int qx = cx + i * stride; qx >= region.x && qx < region.x + region.width)
-      first = std::min(first, i), last = std::max(last, i);
-  double sum = 0.0, sx = 0.0, sy = 0.0;
-  for (int j = -half; j <= half && first <= last; ++j) {
-    const int qy = cy + j * stride;
-    if (qy < region.y || qy >= region.y + region.height) continue;
-    const cv::Vec3b* q = maps_.colourRow(qy) + (cx + first * stride - region.x);
-    double row_sum = 0.0, row_sx = 0.0;
-    for (int i = first; i <= last; ++i, q += stride) {
-      const cv::Vec3b c = *q;
-      int d = AttractionTable::kMaxDistance;
-      for (const Scent& s : p.scents)
-        d = std::min(d, std::abs(int(c[0]) - s.colour[0]) + std::abs(int(c[1]) - s.colour[1]) +
-                            std::abs(int(c[2]) - s.colour[2]));
-      const double beta = attraction_.whole(d);
-      if (beta <= 0.0) continue;  // underflow, for a tiny delta
-      row_sum += beta;
-      row_sx += (cx + i * stride - p.x.x()) * beta;
-      if (beta > r.comfort) r.comfort = beta;
-    }
-    sum += row_sum;
-    sx += row_sx;
-    sy += (qy - p.x.y()) * row_sum;
-  }
-  if (sum > 0.0) r.vector = Vec2(sx / sum, sy / sum);
-  return r;
+  const auto interest = [&](int qx, int qy) { return this->interest(p, qx, qy, stride); };
+  return hunt(p.x, window_, stride, readable, perPixel(interest));
 }
 
 double SwarmTracker::leadership(const Particle& p) const {
@@ -301,7 +265,7 @@ void SwarmTracker::huntAll() {
   for (size_t i = 0; i < swarm_.size(); ++i) {
     Particle& p = swarm_[i];
     const int level = std::min(levels, int((1.0 - std::min(1.0, p.comfort)) * (levels + 1)));
-    const HuntResult h = huntAt(p, 1 << level, true);
+    const HuntResult h = huntAt(p, 1 << level);
     hunt_vectors_[i] = h.vector;
     p.comfort = h.comfort;
   }

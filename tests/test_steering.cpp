@@ -6,11 +6,13 @@
 
 using namespace swarmtrack;
 
+static const cv::Rect kAll(-1000, -1000, 2000, 2000);  // every pixel readable
+
 TEST(Hunt, PointsToTheSingleInterestingPrey) {
   // One prey 3 pixels right and 2 down: V1 is exactly that offset, comfort its interest.
-  const HuntResult r = hunt(Vec2(10, 10), 11, 1, [](int x, int y) {
+  const HuntResult r = hunt(Vec2(10, 10), 11, 1, kAll, perPixel([](int x, int y) {
     return (x == 13 && y == 12) ? 0.8 : 0.0;
-  });
+  }));
   EXPECT_NEAR(r.vector.x(), 3.0, 1e-12);
   EXPECT_NEAR(r.vector.y(), 2.0, 1e-12);
   EXPECT_DOUBLE_EQ(r.comfort, 0.8);
@@ -18,10 +20,10 @@ TEST(Hunt, PointsToTheSingleInterestingPrey) {
 
 TEST(Hunt, WeightedMeanOfTwoPreys) {
   // beta 1 at +4 and beta 3 at -4 (x): mean offset (4 - 12) / 4 = -2. Sub-pixel position.
-  const HuntResult r = hunt(Vec2(10.25, 10), 11, 1, [](int x, int y) {
+  const HuntResult r = hunt(Vec2(10.25, 10), 11, 1, kAll, perPixel([](int x, int y) {
     if (y != 10) return 0.0;
     return x == 14 ? 1.0 : x == 6 ? 3.0 : 0.0;
-  });
+  }));
   EXPECT_NEAR(r.vector.x(), (1.0 * (14 - 10.25) + 3.0 * (6 - 10.25)) / 4.0, 1e-12);
   EXPECT_NEAR(r.vector.y(), 0.0, 1e-12);
   EXPECT_DOUBLE_EQ(r.comfort, 3.0);
@@ -30,18 +32,44 @@ TEST(Hunt, WeightedMeanOfTwoPreys) {
 TEST(Hunt, WindowBoundsAndStride) {
   // A prey at +6 lies outside an 11-window (half 5) but inside it at stride 2.
   auto at6 = [](int x, int y) { return (x == 16 && y == 10) ? 1.0 : 0.0; };
-  EXPECT_DOUBLE_EQ(hunt(Vec2(10, 10), 11, 1, at6).comfort, 0.0);
-  EXPECT_TRUE(hunt(Vec2(10, 10), 11, 1, at6).vector.isZero());
-  const HuntResult wide = hunt(Vec2(10, 10), 11, 2, at6);
+  EXPECT_DOUBLE_EQ(hunt(Vec2(10, 10), 11, 1, kAll, perPixel(at6)).comfort, 0.0);
+  EXPECT_TRUE(hunt(Vec2(10, 10), 11, 1, kAll, perPixel(at6)).vector.isZero());
+  const HuntResult wide = hunt(Vec2(10, 10), 11, 2, kAll, perPixel(at6));
   EXPECT_DOUBLE_EQ(wide.comfort, 1.0);
   EXPECT_NEAR(wide.vector.x(), 6.0, 1e-12);
 }
 
-TEST(Hunt, UnreadablePixelsAreIgnored) {
-  const HuntResult r = hunt(Vec2(0, 0), 5, 1, [](int x, int y) {
-    return (x < 0 || y < 0) ? -1.0 : (x == 1 && y == 0 ? 0.5 : 0.0);
-  });
-  EXPECT_NEAR(r.vector.x(), 1.0, 1e-12);
+TEST(Hunt, ReadsOnlyThePixelsInsideTheReadableRegion) {
+  // Every window position and stride against a brute-force sum over the readable pixels:
+  // windows across each edge, entirely outside it, and at the region's corners.
+  const cv::Rect readable(3, 4, 9, 7);
+  auto beta = [](int x, int y) { return 1.0 + 0.1 * x + 0.01 * y; };
+  for (int stride : {1, 2, 3})
+    for (int cy = -12; cy <= 24; ++cy)
+      for (int cx = -12; cx <= 24; ++cx) {
+        int reads_outside = 0;
+        const auto read = [&](int x, int y) {
+          if (!readable.contains(cv::Point(x, y))) ++reads_outside;
+          return beta(x, y);
+        };
+        const HuntResult r = hunt(Vec2(cx, cy), 5, stride, readable, perPixel(read));
+        double sum = 0, sx = 0, sy = 0;
+        for (int j = -2; j <= 2; ++j)
+          for (int i = -2; i <= 2; ++i) {
+            const int x = cx + i * stride, y = cy + j * stride;
+            if (!readable.contains(cv::Point(x, y))) continue;
+            sum += beta(x, y), sx += i * stride * beta(x, y), sy += j * stride * beta(x, y);
+          }
+        ASSERT_EQ(reads_outside, 0) << cx << "," << cy << " stride " << stride;
+        if (sum == 0) {
+          ASSERT_EQ(r.comfort, 0.0);
+          ASSERT_TRUE(r.vector.isZero());
+        } else {
+          ASSERT_GT(r.comfort, 0.0);
+          ASSERT_NEAR(r.vector.x(), sx / sum, 1e-12) << cx << "," << cy << " stride " << stride;
+          ASSERT_NEAR(r.vector.y(), sy / sum, 1e-12) << cx << "," << cy << " stride " << stride;
+        }
+      }
 }
 
 static SwarmSums sumsOf(const std::vector<Vec2>& x, const std::vector<Vec2>& v,

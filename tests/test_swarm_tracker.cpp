@@ -200,23 +200,45 @@ TEST(SwarmTracker, SameSeedSameTrack) {
   }
 }
 
-TEST(SwarmTracker, FastColourHuntEqualsTheGenericRule) {
-  SyntheticScene scene({200, 150}, {40, 40}, 8);
+// Rule 1 against equations 4.3, 4.4 and 4.10 summed directly from the frame's pixels: the
+// nearest scent of the list (L1 in RGB) sets each prey's attraction exp(-d / delta).
+TEST(SwarmTracker, HuntIsTheAttractionWeightedMeanOffsetOfTheWindow) {
+  SyntheticScene scene({90, 70}, {36, 36}, 8);
   cv::Mat f;
   scene.render(0, f);
   for (int list : {1, 3}) {
     SwarmParams p;
     p.scent_list_size = list;
     p.delta = 9.0;
+    p.pyramid_levels = 2;  // a margin wide enough for the maps to cover the whole frame
     SwarmTracker t(p);
     t.init(f, scene.box(0));
     scene.render(3, f);
+    ASSERT_EQ(t.readRegion(f.size()), cv::Rect(0, 0, f.cols, f.rows));
     t.update(f);  // maps of a later frame, particles off their preys
+    const int n = t.window(), half = n / 2;
     for (const auto& q : t.swarm())
       for (int stride : {1, 2}) {
-        const HuntResult a = t.huntAt(q, stride, true), b = t.huntAt(q, stride, false);
-        ASSERT_NEAR(a.comfort, b.comfort, 1e-12);
-        ASSERT_NEAR((a.vector - b.vector).norm(), 0.0, 1e-9);
+        double sum = 0, sx = 0, sy = 0, comfort = 0;
+        const int cx = int(std::lround(q.x.x())), cy = int(std::lround(q.x.y()));
+        for (int j = -half; j <= half; ++j)
+          for (int i = -half; i <= half; ++i) {
+            const int x = cx + i * stride, y = cy + j * stride;
+            if (x < 0 || y < 0 || x >= f.cols || y >= f.rows) continue;
+            const cv::Vec3b c = f.at<cv::Vec3b>(y, x);
+            double beta = 0;
+            for (const auto& s : q.scents) {
+              const int d = std::abs(c[0] - s.colour[0]) + std::abs(c[1] - s.colour[1]) +
+                            std::abs(c[2] - s.colour[2]);
+              beta = std::max(beta, std::exp(-d / p.delta));
+            }
+            sum += beta, sx += (x - q.x.x()) * beta, sy += (y - q.x.y()) * beta;
+            comfort = std::max(comfort, beta);
+          }
+        const HuntResult r = t.huntAt(q, stride);
+        ASSERT_NEAR(r.comfort, comfort, 1e-12);
+        ASSERT_GT(sum, 0.0);
+        ASSERT_NEAR((r.vector - Vec2(sx / sum, sy / sum)).norm(), 0.0, 1e-9);
       }
   }
 }
@@ -230,7 +252,7 @@ TEST(SwarmTracker, ALostParticleStillHeadsForTheLeastBadPrey) {
   for (unsigned scent : {unsigned(kScentColour), unsigned(kScentColour | kScentGradient)}) {
     SwarmParams p;
     p.particles = 1;
-    p.scent = scent;  // the specialised path, then the generic one
+    p.scent = scent;  // the attraction table, then exp() of the mixed distance
     p.weighting = Weighting::Static;
     SwarmTracker t(p);
     t.init(first, cv::Rect2d(20, 20, 20, 20));  // one particle at (30, 30)

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <opencv2/core/types.hpp>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -23,28 +24,50 @@ struct HuntResult {
 };
 
 // Rule 1, hunt: the interest-weighted mean offset to the preys of the n x n window around x
-// (every `stride` pixels, for pyramid-like wide searches). `interest(qx, qy)` returns beta_qp >= 0,
-// or a negative value for a pixel that cannot be read (outside the frame).
-template <class Interest>
-HuntResult hunt(const Vec2& x, int n, int stride, Interest&& interest) {
+// (every `stride` pixels, for pyramid-like wide searches), reading only the preys inside
+// `readable`. `rowInterest(qy)` returns the interest of row qy: a function of qx giving
+// beta_qp >= 0 (a row at a time, so a map's row is looked up once per row).
+template <class RowInterest>
+HuntResult hunt(const Vec2& x, int n, int stride, const cv::Rect& readable,
+                RowInterest&& rowInterest) {
   HuntResult r;
   const int half = n / 2;
   const int cx = int(std::lround(x.x())), cy = int(std::lround(x.y()));
+  // The window's steps i (and rows j) whose pixels lie inside `readable`.
+  auto floorDiv = [](int a, int b) { return a >= 0 ? a / b : -((b - 1 - a) / b); };
+  auto steps = [&](int centre, int lo, int size, int& first, int& last) {
+    first = std::max(-half, -floorDiv(centre - lo, stride));
+    last = std::min(half, floorDiv(lo + size - 1 - centre, stride));
+  };
+  int i0, i1, j0, j1;
+  steps(cx, readable.x, readable.width, i0, i1);
+  steps(cy, readable.y, readable.height, j0, j1);
   double sum = 0.0, sx = 0.0, sy = 0.0;
-  for (int j = -half; j <= half; ++j) {
+  for (int j = j0; j <= j1 && i0 <= i1; ++j) {
     const int qy = cy + j * stride;
-    for (int i = -half; i <= half; ++i) {
+    const auto interest = rowInterest(qy);
+    // Row by row: a row's preys share their vertical offset, so it multiplies their sum once.
+    double row_sum = 0.0, row_sx = 0.0;
+    for (int i = i0; i <= i1; ++i) {
       const int qx = cx + i * stride;
-      const double beta = interest(qx, qy);
+      const double beta = interest(qx);
       if (beta <= 0.0) continue;
-      sum += beta;
-      sx += (qx - x.x()) * beta;
-      sy += (qy - x.y()) * beta;
+      row_sum += beta;
+      row_sx += (qx - x.x()) * beta;
       if (beta > r.comfort) r.comfort = beta;
     }
+    sum += row_sum;
+    sx += row_sx;
+    sy += (qy - x.y()) * row_sum;
   }
   if (sum > 0.0) r.vector = Vec2(sx / sum, sy / sum);
   return r;
+}
+
+// The row interest of hunt() for an interest(qx, qy) of single pixels.
+template <class Interest>
+auto perPixel(const Interest& interest) {
+  return [&interest](int qy) { return [&interest, qy](int qx) { return interest(qx, qy); }; };
 }
 
 // Sums over the whole swarm, from which each particle's view of its flockmates (everyone but

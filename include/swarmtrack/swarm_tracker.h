@@ -72,6 +72,11 @@ int windowFor(const cv::Size2d& box);
 // Changes to these need a new init(): the particles and their scents are built from them.
 bool needsReinit(const SwarmParams& a, const SwarmParams& b);
 
+// L1 distance of two colours in RGB units (4.10).
+inline int colourDistance(const cv::Vec3b& a, const cv::Vec3b& b) {
+  return std::abs(int(a[0]) - b[0]) + std::abs(int(a[1]) - b[1]) + std::abs(int(a[2]) - b[2]);
+}
+
 // exp(-d / delta) for the whole scent distances of colour-only scents (0..765 in RGB units),
 // from a table: equation 4.10 exactly, without an exp() per prey.
 class AttractionTable {
@@ -119,14 +124,21 @@ class SwarmTracker : public Tracker {
     std::vector<NoiseWave> waves;  // one per rule (hunt, cohesion, alignment, separation)
   };
   const std::vector<Particle>& swarm() const { return swarm_; }
+  int window() const { return window_; }  // n, the hunt window's side
 
   // Attraction alpha_qp (4.10) of the prey at (x, y) for particle p; maps must cover (x, y).
   double attraction(const Particle& p, int x, int y) const;
+  // The same for colour scents alone, of a prey of colour c (inline: rule 1 calls it per prey).
+  // The most attractive scent is the nearest one, since exp(-d / delta) falls as d grows.
+  double colourAttraction(const Particle& p, const cv::Vec3b& c) const {
+    int d = AttractionTable::kMaxDistance;
+    for (const Scent& s : p.scents) d = std::min(d, colourDistance(c, s.colour));
+    return attraction_.whole(d);
+  }
   // Product (4.11) or mean (4.12) of the active intensities at (x, y).
   double intensity(int x, int y) const;
-  // Rule 1 for particle p at the given stride; `allow_fast` takes the specialised colour-only
-  // path when the settings allow it (both give the same result).
-  HuntResult huntAt(const Particle& p, int stride, bool allow_fast) const;
+  // Rule 1 for particle p at the given stride.
+  HuntResult huntAt(const Particle& p, int stride) const;
 
  private:
   FeatureSet requiredFeatures() const;
