@@ -106,8 +106,9 @@ class SwarmTracker : public Tracker {
   void shift(const Vec2& d);
   void relocate(const cv::Rect2d& box) override;
   // A wide window finds prey colours off the object too, so comfort alone stays high there
-  // (tools/experiments/changes.md, "Issue 17: a confidence the background cannot fake").
-  double lookWeight() const override { return 0.35; }
+  // (tools/experiments/changes.md, "Issue 17: a confidence the background cannot fake", and
+  // "the swarm's look weighs half").
+  double lookWeight() const override { return 0.5; }
 
   struct Scent {
     cv::Vec3b colour;
