@@ -157,8 +157,8 @@ HuntResult SwarmTracker::huntAt(const Particle& p, int stride) const {
   const cv::Rect& readable = maps_.region();
   if (params_.scent == kScentColour && !params_.intensity && !params_.weighted_windows)
     return hunt(p.x, window_, stride, readable, [&](int qy) {  // the default: colour alone
-      const cv::Vec3b* row = maps_.colourRow(qy) - readable.x;
-      return [this, &p, row](int qx) { return colourAttraction(p, row[qx]); };
+      const cv::Vec3b* row = maps_.colourRow(qy);  // [0] is column readable.x
+      return [this, &p, row, x0 = readable.x](int qx) { return colourAttraction(p, row[qx - x0]); };
     });
   const auto interest = [&](int qx, int qy) { return this->interest(p, qx, qy, stride); };
   return hunt(p.x, window_, stride, readable, perPixel(interest));
