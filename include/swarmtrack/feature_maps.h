@@ -34,7 +34,6 @@ class FeatureMaps {
   void resetMotion() { previous_rect_ = cv::Rect(); }
 
   const cv::Rect& region() const { return region_; }
-  bool contains(int x, int y) const { return region_.contains(cv::Point(x, y)); }
 
   // Accessors in frame coordinates; (x, y) must lie inside region().
   const cv::Vec3b& colour(int x, int y) const { return colour_.at<cv::Vec3b>(y - o_.y, x - o_.x); }
