@@ -4,6 +4,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "base_private.h"
+#include "swarmtrack/look_hold.h"
 #include "track_output.h"
 
 #define GST_CAT_DEFAULT (GST_SWARMTRACK_BASE_GET_CLASS (self)->debug_category)
@@ -122,6 +123,7 @@ void stepTrack(Track& t, const cv::Mat& bgr, bool reacquire, std::string* fatal)
       t.started = true;
     } else {
       t.estimate = t.tracker->update(bgr);
+      holdOnLook(t.look, bgr, *t.tracker, t.estimate);
       t.verdict.judge(t.look, bgr, t.tracker->lookWeight(), t.estimate);
       if (!reacquire) {
         t.look.stop();

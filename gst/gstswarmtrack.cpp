@@ -98,6 +98,11 @@ const Property < SwarmParams > kProperties[] = {
       "ring around the first box) hunts the most object-like colour of its window instead; 0 "
       "keeps every prey", 0, 1, nullptr,
       SWARMTRACK_FIELD (SwarmParams, min_objectness)},
+  {PropertyKind::Boolean, "hold-look", "Hold on the first look",
+      "Each frame, move the swarm onto the place near its box where the target's first look "
+      "answers best (if it answers with a correlation of at least 0.6), so that its centre "
+      "does not wander over the object", 0, 0, nullptr,
+      SWARMTRACK_FIELD (SwarmParams, hold_look)},
   {PropertyKind::Double, "wave-min-step", "Noise wave minimum step",
       "Noise-wave weights: the slowest change per frame (1/longest section)", 0.001, 1, nullptr,
       SWARMTRACK_FIELD (SwarmParams, wave_min_step)},

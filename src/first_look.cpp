@@ -167,14 +167,23 @@ FirstLook::Candidate FirstLook::nextPeak(const cv::Rect& area) {
   return best;
 }
 
-double FirstLook::answer(const cv::Mat& frame, const cv::Rect2d& box) {
-  if (!ready()) return 0.0;
+FirstLook::Candidate FirstLook::answer(const cv::Mat& frame, const cv::Rect2d& box) {
+  if (!ready()) return {0.0, {}};
   const double zoom = std::clamp(std::sqrt(box.area() / first_size_.area()), 0.25, 4.0);
-  return fineCheck(frame, (box.tl() + box.br()) * 0.5, zoom, {{0, 0}, frame.size()}).score;
+  return fineCheck(frame, (box.tl() + box.br()) * 0.5, zoom, {{0, 0}, frame.size()});
 }
 
 double FirstLook::evidence(const cv::Mat& frame, const cv::Rect2d& box) {
-  return std::clamp((answer(frame, box) - kAnswerNone) / (kAnswerFull - kAnswerNone), 0.0, 1.0);
+  const double score = answer(frame, box).score;
+  return std::clamp((score - kAnswerNone) / (kAnswerFull - kAnswerNone), 0.0, 1.0);
+}
+
+std::optional<cv::Point2d> FirstLook::bestPlaceNear(const cv::Mat& frame, const cv::Rect2d& box,
+                                                    double least) {
+  if (!ready()) return std::nullopt;
+  const Candidate best = answer(frame, box);
+  if (best.score < least) return std::nullopt;
+  return best.centre;
 }
 
 FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom,

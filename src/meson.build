@@ -9,6 +9,7 @@ core_sources = files(
   'distractors.cpp',
   'feature_maps.cpp',
   'first_look.cpp',
+  'look_hold.cpp',
   'layout.cpp',
   'ncc_surface.cpp',
   'noise_wave.cpp',

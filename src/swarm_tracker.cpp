@@ -89,7 +89,10 @@ cv::Rect SwarmTracker::readRegion(const cv::Size& frame_size) const {
   const cv::Rect frame(0, 0, frame_size.width, frame_size.height);
   if (!initialised_) return frame;
   const int m = margin();
-  const cv::Rect b = swarmBounds();
+  // The box too: the first look is checked there, and the centre held by it (look_hold.h).
+  const cv::Rect b = swarmBounds() | cv::Rect(cv::Rect2d(centre_.x() - box_size_.width / 2,
+                                                         centre_.y() - box_size_.height / 2,
+                                                         box_size_.width, box_size_.height));
   return cv::Rect(b.x - m, b.y - m, b.width + 2 * m, b.height + 2 * m) & frame;
 }
 

@@ -130,8 +130,9 @@ const Variant<SwarmParams> kSwarmVariants[] = {
     {"intensity=inverted-gradient",
      [](SwarmParams& p) { p.intensity = kIntensityInvertedGradient; }, 40},
     {"intensity=motion", [](SwarmParams& p) { p.intensity = kIntensityMotion; }},
-    // cv::goodFeaturesToTrack: its eigenvalue maps and corner lists, about 116.
-    {"intensity=salient", [](SwarmParams& p) { p.intensity = kIntensitySalient; }, 130},
+    // cv::goodFeaturesToTrack: its eigenvalue maps and corner lists, about 130 (more corners
+    // where the region read is larger: it holds the box since the look holds the swarm).
+    {"intensity=salient", [](SwarmParams& p) { p.intensity = kIntensitySalient; }, 140},
     {"intensity=pheromone", [](SwarmParams& p) { p.intensity = kIntensityPheromone; }},
     {"every intensity, averaged",
      [](SwarmParams& p) {
@@ -139,12 +140,12 @@ const Variant<SwarmParams> kSwarmVariants[] = {
                      kIntensitySalient | kIntensityPheromone;
        p.combination = IntensityCombination::Average;
      },
-     160},
+     170},
     {"static weights", [](SwarmParams& p) { p.weighting = Weighting::Static; }},
-    // cv::GaussianBlur's and cv::bilateralFilter's kernels: 23 and 66.
+    // cv::GaussianBlur's and cv::bilateralFilter's kernels: 23 and 71.
     {"preprocess=gaussian", [](SwarmParams& p) { p.preprocess = Preprocess::Gaussian; }, 25},
     {"preprocess=median", [](SwarmParams& p) { p.preprocess = Preprocess::Median; }},
-    {"preprocess=bilateral", [](SwarmParams& p) { p.preprocess = Preprocess::Bilateral; }, 70},
+    {"preprocess=bilateral", [](SwarmParams& p) { p.preprocess = Preprocess::Bilateral; }, 75},
     {"weighted windows, tiredness, exploration, pyramid",
      [](SwarmParams& p) {
        p.weighted_windows = true;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "swarmtrack/colour_contrast.h"
+#include "swarmtrack/look_hold.h"
 #include "swarmtrack/swarm_tracker.h"
 #include "swarmtrack/track_verdict.h"
 #include "synthetic_scene.h"
@@ -301,9 +302,10 @@ TEST(SwarmTracker, AutomaticWindowFollowsTheFirstBox) {
   ASSERT_EQ(p.window, 0);
   SwarmTracker t(p);
   t.init(img, cv::Rect2d(100, 100, 40, 40));
-  // The swarm reads its window's half plus 2 pixels beyond its leftmost particle.
+  // The swarm reads its window's half plus 2 pixels beyond its leftmost particle, or beyond
+  // its box (the first look is checked there) where that reaches further.
   auto leftmost = [&] {
-    double x = 1e9;
+    double x = 100.0;
     for (const auto& q : t.swarm()) x = std::min(x, q.x.x());
     return int(std::floor(x));
   };
@@ -312,4 +314,86 @@ TEST(SwarmTracker, AutomaticWindowFollowsTheFirstBox) {
   t.setParams(p);
   t.init(img, cv::Rect2d(100, 100, 40, 40));
   EXPECT_EQ(t.readRegion(img.size()).x, leftmost() - (11 / 2 + 2));
+}
+
+namespace {
+cv::Point2d centreOf(const cv::Rect2d& r) { return (r.tl() + r.br()) * 0.5; }
+
+// Mean centre error over frames 1..frames-1 of `scene`, the swarm held on its first look
+// after each update or not.
+double meanCentreError(const SyntheticScene& scene, bool hold, int frames) {
+  SwarmParams p;
+  p.hold_look = hold;
+  SwarmTracker t(p);
+  FirstLook look;
+  cv::Mat f;
+  scene.render(0, f);
+  t.init(f, scene.box(0));
+  look.learn(f, scene.box(0));
+  double error = 0.0;
+  for (int i = 1; i < frames; ++i) {
+    scene.render(i, f);
+    Estimate e = t.update(f);
+    holdOnLook(look, f, t, e);
+    error += cv::norm(centreOf(e.box) - centreOf(scene.box(i)));
+  }
+  return error / (frames - 1);
+}
+}  // namespace
+
+// The hold (issue 20, look_hold.h): a box beside the object is moved onto it, the swarm with
+// it; where the look does not answer, or the swarm does not ask for it, nothing moves.
+TEST(LookHold, MovesTheSwarmOntoItsFirstLookNearby) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    SyntheticScene scene({320, 240}, {40, 40}, seed);
+    cv::Mat f;
+    scene.render(0, f);
+    const cv::Rect2d truth = scene.box(0);
+    FirstLook look;
+    look.learn(f, truth);
+    SwarmTracker t;
+    t.init(f, truth);
+    const cv::Point2d off(6, -5);  // within the look's play of two coarse pixels (10 here)
+    for (const cv::Rect2d& box : {truth + off, truth - off}) {
+      Estimate e;
+      e.box = box;
+      e.centre = centreOf(box);
+      ASSERT_TRUE(holdOnLook(look, f, t, e)) << "seed " << seed;
+      EXPECT_LE(cv::norm(centreOf(e.box) - centreOf(truth)), 1.5) << "seed " << seed;
+      EXPECT_LE(cv::norm(e.centre - centreOf(truth)), 1.5) << "seed " << seed;
+      EXPECT_EQ(e.box.size(), truth.size());
+      // The swarm went with the box: its next step starts from there.
+      const Estimate next = t.update(f);
+      EXPECT_LE(cv::norm(next.centre - centreOf(truth)), 6.0) << "seed " << seed;
+    }
+
+    Estimate away;  // on the background, 60 pixels aside: the look does not answer there
+    away.box = truth + cv::Point2d(truth.x > 160 ? -60 : 60, 0);
+    away.centre = centreOf(away.box);
+    const Estimate before = away;
+    EXPECT_FALSE(holdOnLook(look, f, t, away)) << "seed " << seed;
+    EXPECT_EQ(away.box, before.box);
+
+    SwarmParams free;
+    free.hold_look = false;
+    SwarmTracker unheld(free);
+    unheld.init(f, truth);
+    Estimate e;
+    e.box = truth + off;
+    EXPECT_FALSE(holdOnLook(look, f, unheld, e));
+    EXPECT_EQ(e.box, truth + off);
+  }
+}
+
+// What the hold is for: without it the centroid wanders over the object (its colours are
+// everywhere on it); held, the box's centre stays within a few pixels of the object's.
+TEST(LookHold, KeepsTheCentreOnTheObject) {
+  double held = 0.0, free = 0.0;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    SyntheticScene scene({320, 240}, {40, 40}, seed);
+    held += meanCentreError(scene, true, 150) / 4;
+    free += meanCentreError(scene, false, 150) / 4;
+  }
+  EXPECT_LE(held, 2.0);
+  EXPECT_LT(held, 0.5 * free) << "held " << held << " px, free " << free << " px";
 }

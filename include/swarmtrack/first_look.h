@@ -37,6 +37,11 @@ class FirstLook {
   // within two coarse pixels), as evidence 0..1 of being on the target.
   double evidence(const cv::Mat& frame, const cv::Rect2d& box);
 
+  // The place within two coarse pixels of `box`'s centre where the fine look answers best,
+  // if it answers there at least `least` (normalised cross-correlation).
+  std::optional<cv::Point2d> bestPlaceNear(const cv::Mat& frame, const cv::Rect2d& box,
+                                           double least);
+
   // The level a find must reach (normalised cross-correlation of the fine look).
   double fineLevel() const { return fine_level_; }
 
@@ -58,7 +63,8 @@ class FirstLook {
   // The fine look's best score within two coarse pixels of `near` (frame pixels), reading
   // only `within`, and where.
   Candidate fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom, const cv::Rect& within);
-  double answer(const cv::Mat& frame, const cv::Rect2d& box);
+  // The fine look's best near `box`'s centre, at the box's zoom of the first size.
+  Candidate answer(const cv::Mat& frame, const cv::Rect2d& box);
 
   cv::Mat coarse_, fine_;           // the first look at the two resolutions
   // Scratch, in buffers that stop growing (no allocation per frame once the largest sizes

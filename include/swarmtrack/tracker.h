@@ -81,6 +81,10 @@ class Tracker {
   // whether it is on it.
   virtual void relocate(const cv::Rect2d& box) = 0;
 
+  // Whether the tracker's centre is held on its first look after each update (holdOnLook,
+  // which moves it with relocate()): for trackers whose centre wanders over the object.
+  virtual bool holdsToLook() const { return false; }
+
   // The particles after the last init/update.
   virtual void particles(std::vector<ParticleSample>& out) const = 0;
   // The links between particles (none for trackers without structure).
