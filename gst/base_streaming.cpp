@@ -4,7 +4,6 @@
 #include <opencv2/core/utility.hpp>
 
 #include "base_private.h"
-#include "swarmtrack/look_hold.h"
 #include "track_output.h"
 
 #define GST_CAT_DEFAULT (GST_SWARMTRACK_BASE_GET_CLASS (self)->debug_category)
@@ -118,12 +117,13 @@ void stepTrack(Track& t, const cv::Mat& bgr, bool reacquire, std::string* fatal)
       if (t.waiting) return;
       t.tracker->init(bgr, t.box);
       t.look.learn(bgr, t.box);  // the whole first frame is converted
+      t.hold.start(t.box);
       t.verdict.reset();
       t.need_init = false;
       t.started = true;
     } else {
       t.estimate = t.tracker->update(bgr);
-      holdOnLook(t.look, bgr, *t.tracker, t.estimate);
+      t.hold.step(t.look, bgr, *t.tracker, t.estimate);
       t.verdict.judge(t.look, bgr, t.tracker->lookWeight(), t.estimate);
       if (!reacquire) {
         t.look.stop();

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "swarmtrack/first_look.h"
+#include "swarmtrack/look_hold.h"
 #include "swarmtrack/track_verdict.h"
 #include "swarmtrack/tracker.h"
 #include "target_requests.h"
@@ -58,6 +59,7 @@ struct Track {
   std::unique_ptr<Tracker> tracker;
   FirstLook look;        // checked at the box, and searched for while the track is lost
   TrackVerdict verdict;  // the confidence and lost reported
+  LookHold hold;         // the box held on the look, for trackers that ask for it
   bool relocated = false;       // re-acquisition put the tracker somewhere else this frame
   bool need_init = true;
   cv::Rect2d target_box;  // where it started (the user's box, or the detection's)

@@ -29,15 +29,31 @@ constexpr int kTaps = 8;  // per axis, in shrinking an area (the cost stays flat
 
 cv::Rect inside(const cv::Rect& r, const cv::Size& size) { return r & cv::Rect({0, 0}, size); }
 
+// The peak `at` of `response` to a fraction of a place, from a parabola through its
+// neighbours on each axis (none at an edge, or where the answer is not curved there).
+cv::Point2d subcellPeak(const cv::Mat& response, cv::Point at) {
+  auto offset = [](double before, double peak, double after) {
+    const double curvature = before - 2 * peak + after;
+    return curvature < 0 ? std::clamp(0.5 * (before - after) / curvature, -0.5, 0.5) : 0.0;
+  };
+  auto value = [&](int x, int y) { return double(response.at<float>(y, x)); };
+  cv::Point2d peak(at);
+  if (at.x > 0 && at.x + 1 < response.cols)
+    peak.x += offset(value(at.x - 1, at.y), value(at.x, at.y), value(at.x + 1, at.y));
+  if (at.y > 0 && at.y + 1 < response.rows)
+    peak.y += offset(value(at.x, at.y - 1), value(at.x, at.y), value(at.x, at.y + 1));
+  return peak;
+}
+
 cv::Size scaled(const cv::Size2d& s, double f) {
   return {std::max(1, int(std::lround(s.width * f))), std::max(1, int(std::lround(s.height * f)))};
 }
 }  // namespace
 
-cv::Mat FirstLook::shrink(const cv::Mat& frame, const cv::Rect& area, cv::Size size,
+cv::Mat FirstLook::shrink(const cv::Mat& frame, const cv::Rect2d& area, cv::Size size,
                           KeptBuffer& into) {
   cv::Mat out = into.view(size, frame.type());
-  sampler_.sample(frame, cv::Rect2d(area), size, out, kTaps);
+  sampler_.sample(frame, area, size, out, kTaps);
   return out;
 }
 
@@ -90,7 +106,10 @@ cv::Rect FirstLook::plan(const cv::Size& frame_size, const cv::Rect& tracked,
   next_.y = tile_.y;
   next_.x = tile_.br().x - object.width;
   const bool last = tile_.br().x >= frame_size.width && tile_.br().y >= frame_size.height;
-  if (tile_.br().x >= frame_size.width) next_ = {frame_size.width, next_.y};  // row done
+  if (last)  // the next sweep, at another zoom (other tiles), starts again from the top
+    next_ = {0, 0};
+  else if (tile_.br().x >= frame_size.width)
+    next_ = {frame_size.width, next_.y};  // row done
   sweep_ += last;
   return tile_;
 }
@@ -124,12 +143,9 @@ std::optional<cv::Rect2d> FirstLook::step(const cv::Mat& frame, bool lost) {
 void FirstLook::zoomLooks(double zoom) {
   if (zoom == looks_zoom_) return;
   looks_zoom_ = zoom;
-  coarse_zoomed_ = zoomed_[0].view(scaled(first_size_, coarse_scale_ * zoom), CV_8UC3);
-  fine_zoomed_ = zoomed_[1].view(scaled(first_size_, fine_scale_ * zoom), CV_8UC3);
+  coarse_zoomed_ = zoomed_.view(scaled(first_size_, coarse_scale_ * zoom), CV_8UC3);
   sampler_.sample(coarse_, cv::Rect2d({0, 0}, coarse_.size()), coarse_zoomed_.size(),
                   coarse_zoomed_, kTaps);
-  sampler_.sample(fine_, cv::Rect2d({0, 0}, fine_.size()), fine_zoomed_.size(), fine_zoomed_,
-                  kTaps);
 }
 
 void FirstLook::coarseSearch(const cv::Mat& frame, const cv::Rect& area, double zoom,
@@ -168,22 +184,14 @@ FirstLook::Candidate FirstLook::nextPeak(const cv::Rect& area) {
 }
 
 FirstLook::Candidate FirstLook::answer(const cv::Mat& frame, const cv::Rect2d& box) {
-  if (!ready()) return {0.0, {}};
+  if (!ready()) return {};
   const double zoom = std::clamp(std::sqrt(box.area() / first_size_.area()), 0.25, 4.0);
   return fineCheck(frame, (box.tl() + box.br()) * 0.5, zoom, {{0, 0}, frame.size()});
 }
 
 double FirstLook::evidence(const cv::Mat& frame, const cv::Rect2d& box) {
-  const double score = answer(frame, box).score;
+  const double score = answer(frame, box).score;  // -1 where there is nothing to look at
   return std::clamp((score - kAnswerNone) / (kAnswerFull - kAnswerNone), 0.0, 1.0);
-}
-
-std::optional<cv::Point2d> FirstLook::bestPlaceNear(const cv::Mat& frame, const cv::Rect2d& box,
-                                                    double least) {
-  if (!ready()) return std::nullopt;
-  const Candidate best = answer(frame, box);
-  if (best.score < least) return std::nullopt;
-  return best.centre;
 }
 
 FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom,
@@ -192,21 +200,32 @@ FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near
   const cv::Size2d size = first_size_ * zoom;
   // Two coarse pixels of play around the coarse place.
   const double play_x = 2 / coarse_scale_, play_y = 2 / coarse_scale_;
-  const cv::Rect area = inside(cv::Rect(cv::Rect2d(near.x - size.width / 2 - play_x,
-                                                   near.y - size.height / 2 - play_y,
-                                                   size.width + 2 * play_x,
-                                                   size.height + 2 * play_y)),
-                               frame.size()) &
-                        within;
-  zoomLooks(zoom);
-  if (area.empty()) return best;
-  const cv::Mat small = shrink(frame, area, scaled(area.size(), fine_scale_), small_);
-  if (small.cols < fine_zoomed_.cols || small.rows < fine_zoomed_.rows) return best;
-  const cv::Mat response = fine_ncc_.compute(small, fine_zoomed_);
+  const cv::Rect2d wanted(near.x - size.width / 2 - play_x, near.y - size.height / 2 - play_y,
+                         size.width + 2 * play_x, size.height + 2 * play_y);
+  cv::Rect2d area = wanted & cv::Rect2d(inside(within, frame.size()));
+  // The frame is brought to the fine look's scale exactly (rather than the look to the
+  // frame's, or the area to whole pixels), so that every zoom is compared with the same look
+  // at the zoom it says: sizes rounded to whole pixels would bias the box's size.
+  const double scale = fine_scale_ / zoom;
+  const cv::Size n(int(area.width * scale), int(area.height * scale));
+  if (n.width < fine_.cols || n.height < fine_.rows) return best;
+  area.width = n.width / scale;
+  area.height = n.height / scale;
+  const cv::Mat small = shrink(frame, area, n, small_);
+  const cv::Mat response = fine_ncc_.compute(small, fine_);
   cv::Point at;
   cv::minMaxLoc(response, nullptr, &best.score, nullptr, &at);
-  best.centre = {area.x + (at.x + fine_zoomed_.cols / 2.0) / fine_scale_,
-                 area.y + (at.y + fine_zoomed_.rows / 2.0) / fine_scale_};
+  // To a fraction of a cell (a parabola through the peak's neighbours), and the answer of the
+  // look aligned there: misplaced by part of a cell, the look's border meets the background,
+  // and a smaller zoom (which keeps its border on the object) would answer better.
+  const cv::Point2d peak = subcellPeak(response, at);
+  best.centre = {area.x + (peak.x + fine_.cols / 2.0) / scale,
+                 area.y + (peak.y + fine_.rows / 2.0) / scale};
+  const cv::Rect2d placed(std::clamp(best.centre.x - size.width / 2, area.x, area.br().x - size.width),
+                          std::clamp(best.centre.y - size.height / 2, area.y, area.br().y - size.height),
+                          size.width, size.height);  // within what may be read
+  const cv::Mat aligned = shrink(frame, placed, fine_.size(), small_);
+  best.score = std::max(best.score, double(fine_ncc_.compute(aligned, fine_).at<float>(0, 0)));
   return best;
 }
 

@@ -1,16 +1,39 @@
 #include "swarmtrack/look_hold.h"
 
+#include <algorithm>
+
 namespace swarmtrack {
 
-bool holdOnLook(FirstLook& look, const cv::Mat& frame, Tracker& tracker, Estimate& e) {
-  if (!tracker.holdsToLook()) return false;
-  const auto at = look.bestPlaceNear(frame, e.box, kHoldLeast);
-  if (!at) return false;
-  const cv::Rect2d moved(at->x - e.box.width / 2, at->y - e.box.height / 2, e.box.width,
-                         e.box.height);
-  tracker.relocate(moved);
-  e.box = moved & cv::Rect2d(0, 0, frame.cols, frame.rows);
-  e.centre = *at;
+namespace {
+cv::Rect2d around(const cv::Point2d& c, const cv::Size2d& s) {
+  return {c.x - s.width / 2, c.y - s.height / 2, s.width, s.height};
+}
+}  // namespace
+
+void LookHold::start(const cv::Rect2d& box) {
+  size_ = box.size();
+  frames_ = 0;
+}
+
+bool LookHold::step(FirstLook& look, const cv::Mat& frame, Tracker& tracker, Estimate& e) {
+  if (!tracker.holdsToLook() || !look.ready()) return false;
+  FirstLook::Candidate best = look.answer(frame, around(e.centre, size_));
+  double zoom = 1.0;
+  // Other sizes only where this one answers: off the object a smaller look finds a
+  // look-alike more easily, and the size would run away.
+  if (++frames_ % kZoomEvery == 0 && best.score >= kLeast) {
+    const double now = best.score;
+    for (double z : {1.0 / kZoomStep, kZoomStep}) {
+      const FirstLook::Candidate c = look.answer(frame, around(e.centre, size_ * z));
+      if (c.score > std::max(best.score, now + kZoomGain)) best = c, zoom = z;
+    }
+  }
+  if (best.score < kLeast) return false;
+  size_ *= zoom;
+  const cv::Rect2d held = around(best.centre, size_);
+  tracker.holdAt(held);
+  e.box = held & cv::Rect2d(0, 0, frame.cols, frame.rows);
+  e.centre = best.centre;
   return true;
 }
 

@@ -157,6 +157,34 @@ TEST(TrackVerdict, ALookThatFailsLosesADoubtfulTrack) {
   }
 }
 
+// Each sweep (one zoom, its own tile size) starts at the top left and covers the whole frame,
+// whatever zoom the sweep before it had and wherever it ended.
+TEST(Reacquisition, EverySweepCoversTheWholeFrame) {
+  SyntheticScene scene({320, 240}, {40, 40}, 1);
+  FirstLook r = firstLookOf(scene);
+  const cv::Mat black(240, 320, CV_8UC3, cv::Scalar::all(0));
+  r.step(black, true);  // lost: the sweep starts on the next frame
+  cv::Mat covered(black.size(), CV_8U, cv::Scalar(0));
+  cv::Size tile_size;
+  int sweeps = 0;
+  for (int frame = 0; frame < 200 && sweeps < 6; ++frame) {
+    const cv::Rect tile = r.plan(black.size(), {0, 0, 60, 60}, {40, 40});
+    ASSERT_FALSE(tile.empty());
+    if (tile.size() != tile_size) {  // a new sweep, at the next zoom
+      if (frame > 0) {
+        EXPECT_EQ(cv::countNonZero(covered), covered.total()) << "sweep " << sweeps;
+        ++sweeps;
+      }
+      EXPECT_EQ(tile.tl(), cv::Point(0, 0)) << "sweep " << sweeps << " starts at the top";
+      covered.setTo(0);
+      tile_size = tile.size();
+    }
+    covered(tile).setTo(255);
+    EXPECT_FALSE(r.step(black, true)) << "nothing to find in a black frame";
+  }
+  EXPECT_EQ(sweeps, 6);
+}
+
 TEST(Reacquisition, AFlatFirstLookIsNotSearched) {
   const cv::Mat grey(240, 320, CV_8UC3, cv::Scalar::all(90));
   FirstLook r;

@@ -319,23 +319,39 @@ TEST(SwarmTracker, AutomaticWindowFollowsTheFirstBox) {
 namespace {
 cv::Point2d centreOf(const cv::Rect2d& r) { return (r.tl() + r.br()) * 0.5; }
 
-// Mean centre error over frames 1..frames-1 of `scene`, the swarm held on its first look
-// after each update or not.
-double meanCentreError(const SyntheticScene& scene, bool hold, int frames) {
-  SwarmParams p;
-  p.hold_look = hold;
-  SwarmTracker t(p);
+// A swarm on `scene`, held on its first look after each update or not.
+struct HeldSwarm {
+  SwarmTracker tracker;
   FirstLook look;
+  LookHold hold;
+
+  HeldSwarm(const SyntheticScene& scene, bool held) : tracker(params(held)) {
+    cv::Mat f;
+    scene.render(0, f);
+    tracker.init(f, scene.box(0));
+    look.learn(f, scene.box(0));
+    hold.start(scene.box(0));
+  }
+  static SwarmParams params(bool held) {
+    SwarmParams p;
+    p.hold_look = held;
+    return p;
+  }
+  Estimate step(const cv::Mat& f) {
+    Estimate e = tracker.update(f);
+    hold.step(look, f, tracker, e);
+    return e;
+  }
+};
+
+// Mean centre error over frames 1..frames-1 of `scene`.
+double meanCentreError(const SyntheticScene& scene, bool held, int frames) {
+  HeldSwarm s(scene, held);
   cv::Mat f;
-  scene.render(0, f);
-  t.init(f, scene.box(0));
-  look.learn(f, scene.box(0));
   double error = 0.0;
   for (int i = 1; i < frames; ++i) {
     scene.render(i, f);
-    Estimate e = t.update(f);
-    holdOnLook(look, f, t, e);
-    error += cv::norm(centreOf(e.box) - centreOf(scene.box(i)));
+    error += cv::norm(centreOf(s.step(f).box) - centreOf(scene.box(i)));
   }
   return error / (frames - 1);
 }
@@ -349,38 +365,34 @@ TEST(LookHold, MovesTheSwarmOntoItsFirstLookNearby) {
     cv::Mat f;
     scene.render(0, f);
     const cv::Rect2d truth = scene.box(0);
-    FirstLook look;
-    look.learn(f, truth);
-    SwarmTracker t;
-    t.init(f, truth);
     const cv::Point2d off(6, -5);  // within the look's play of two coarse pixels (10 here)
-    for (const cv::Rect2d& box : {truth + off, truth - off}) {
+    for (const cv::Point2d& d : {off, -off}) {
+      HeldSwarm s(scene, true);
       Estimate e;
-      e.box = box;
-      e.centre = centreOf(box);
-      ASSERT_TRUE(holdOnLook(look, f, t, e)) << "seed " << seed;
+      e.box = truth + d;
+      e.centre = centreOf(e.box);
+      ASSERT_TRUE(s.hold.step(s.look, f, s.tracker, e)) << "seed " << seed;
       EXPECT_LE(cv::norm(centreOf(e.box) - centreOf(truth)), 1.5) << "seed " << seed;
       EXPECT_LE(cv::norm(e.centre - centreOf(truth)), 1.5) << "seed " << seed;
-      EXPECT_EQ(e.box.size(), truth.size());
+      EXPECT_EQ(e.box.size(), truth.size()) << "the size is tried every 4 frames only";
       // The swarm went with the box: its next step starts from there.
-      const Estimate next = t.update(f);
+      const Estimate next = s.tracker.update(f);
       EXPECT_LE(cv::norm(next.centre - centreOf(truth)), 6.0) << "seed " << seed;
     }
 
+    HeldSwarm s(scene, true);
     Estimate away;  // on the background, 60 pixels aside: the look does not answer there
     away.box = truth + cv::Point2d(truth.x > 160 ? -60 : 60, 0);
     away.centre = centreOf(away.box);
     const Estimate before = away;
-    EXPECT_FALSE(holdOnLook(look, f, t, away)) << "seed " << seed;
+    EXPECT_FALSE(s.hold.step(s.look, f, s.tracker, away)) << "seed " << seed;
     EXPECT_EQ(away.box, before.box);
 
-    SwarmParams free;
-    free.hold_look = false;
-    SwarmTracker unheld(free);
-    unheld.init(f, truth);
+    HeldSwarm unheld(scene, false);
     Estimate e;
     e.box = truth + off;
-    EXPECT_FALSE(holdOnLook(look, f, unheld, e));
+    e.centre = centreOf(e.box);
+    EXPECT_FALSE(unheld.hold.step(unheld.look, f, unheld.tracker, e));
     EXPECT_EQ(e.box, truth + off);
   }
 }
@@ -396,4 +408,49 @@ TEST(LookHold, KeepsTheCentreOnTheObject) {
   }
   EXPECT_LE(held, 2.0);
   EXPECT_LT(held, 0.5 * free) << "held " << held << " px, free " << free << " px";
+}
+
+// Issue 20's box that follows the object's size: the object comes closer (40 -> 56 px) and
+// goes away (-> 29 px) over 400 frames; after 30 frames to settle, the box's area is within
+// 15% of the object's on nearly every frame, and the box is still the first box's shape.
+// An object that keeps its size keeps its box's too (no drift either way).
+TEST(LookHold, TheBoxFollowsAnObjectThatGrowsAndShrinks) {
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    SyntheticScene rigid({320, 240}, {40, 40}, seed);
+    HeldSwarm r(rigid, true);
+    cv::Mat f;
+    int kept = 0;
+    for (int i = 1; i < 200; ++i) {
+      rigid.render(i, f);
+      kept += std::abs(r.step(f).box.area() / rigid.box(i).area() - 1.0) <= 0.15;
+    }
+    EXPECT_GE(kept, 0.95 * 199) << "seed " << seed << ": a rigid object";
+
+    SyntheticScene scene({320, 240}, {40, 40}, seed);
+    scene.setZoom(std::log(1.4), 400);
+    HeldSwarm s(scene, true);
+    int within = 0, frames = 0;
+    double smallest = 1e9, largest = 0.0;
+    for (int i = 1; i < 400; ++i) {
+      scene.render(i, f);
+      const Estimate e = s.step(f);
+      EXPECT_NEAR(s.hold.size().width, s.hold.size().height, 1e-9);
+      if (i < 30) continue;
+      const double ratio = e.box.area() / scene.box(i).area();
+      within += std::abs(ratio - 1.0) <= 0.15;
+      ++frames;
+      smallest = std::min(smallest, e.box.width);
+      largest = std::max(largest, e.box.width);
+    }
+    EXPECT_GE(within, 0.95 * frames) << "seed " << seed;
+    EXPECT_GT(largest, 52.0) << "seed " << seed << ": it grew with the object";
+    EXPECT_LT(smallest, 31.0) << "seed " << seed << ": it shrank with the object";
+  }
+  // Without the hold the box keeps its first size.
+  SyntheticScene scene({320, 240}, {40, 40}, 1);
+  scene.setZoom(std::log(1.4), 400);
+  HeldSwarm s(scene, false);
+  cv::Mat f;
+  scene.render(100, f);
+  EXPECT_EQ(s.step(f).box.size(), cv::Size2d(40, 40));
 }

@@ -37,19 +37,18 @@ class FirstLook {
   // within two coarse pixels), as evidence 0..1 of being on the target.
   double evidence(const cv::Mat& frame, const cv::Rect2d& box);
 
-  // The place within two coarse pixels of `box`'s centre where the fine look answers best,
-  // if it answers there at least `least` (normalised cross-correlation).
-  std::optional<cv::Point2d> bestPlaceNear(const cv::Mat& frame, const cv::Rect2d& box,
-                                           double least);
+  struct Candidate {
+    double score = -1.0;  // normalised cross-correlation; -1: nowhere to look
+    cv::Point2d centre;   // frame pixels
+  };
+  // How well the fine look, at `box`'s zoom of the first size, answers at its best place
+  // within two coarse pixels of `box`'s centre, and where that is.
+  Candidate answer(const cv::Mat& frame, const cv::Rect2d& box);
 
   // The level a find must reach (normalised cross-correlation of the fine look).
   double fineLevel() const { return fine_level_; }
 
  private:
-  struct Candidate {
-    double score = -1.0;
-    cv::Point2d centre;  // frame pixels
-  };
   // How well the coarse look answers at every place of `area` of `frame`, at `zoom` of the
   // first size; places centred in `skip` (frame pixels) do not count.
   void coarseSearch(const cv::Mat& frame, const cv::Rect& area, double zoom,
@@ -57,23 +56,21 @@ class FirstLook {
   // The best place of that answer not taken yet; it is taken.
   Candidate nextPeak(const cv::Rect& area);
   cv::Point2d centreOf(const cv::Rect& area, cv::Point at) const;
-  void zoomLooks(double zoom);  // the looks at `zoom` of the first size, made once per zoom
+  void zoomLooks(double zoom);  // the coarse look at `zoom` of the first size, once per zoom
   // `area` of `frame` at `size`, area-averaged, in a view of `into`.
-  cv::Mat shrink(const cv::Mat& frame, const cv::Rect& area, cv::Size size, KeptBuffer& into);
+  cv::Mat shrink(const cv::Mat& frame, const cv::Rect2d& area, cv::Size size, KeptBuffer& into);
   // The fine look's best score within two coarse pixels of `near` (frame pixels), reading
   // only `within`, and where.
   Candidate fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom, const cv::Rect& within);
-  // The fine look's best near `box`'s centre, at the box's zoom of the first size.
-  Candidate answer(const cv::Mat& frame, const cv::Rect2d& box);
 
   cv::Mat coarse_, fine_;           // the first look at the two resolutions
   // Scratch, in buffers that stop growing (no allocation per frame once the largest sizes
-  // were seen): the looks at this zoom, the shrunk area, the coarse and fine answers.
-  cv::Mat coarse_zoomed_, fine_zoomed_, response_;
-  KeptBuffer zoomed_[2], small_;
+  // were seen): the coarse look at this zoom, the shrunk area, the coarse and fine answers.
+  cv::Mat coarse_zoomed_, response_;
+  KeptBuffer zoomed_, small_;
   NccSurface coarse_ncc_, fine_ncc_;
   SquareSampler sampler_;
-  double looks_zoom_ = 0.0;  // the zoom of coarse_zoomed_ and fine_zoomed_
+  double looks_zoom_ = 0.0;  // the zoom of coarse_zoomed_
   cv::Size2d first_size_;
   double coarse_scale_ = 1.0, fine_scale_ = 1.0;  // of the frame, for each look
   double coarse_level_ = 1.0, fine_level_ = 1.0;

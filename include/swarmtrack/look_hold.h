@@ -1,9 +1,9 @@
 // A tracker whose centre wanders over its object held on the place near its box where the
-// target's first look answers best (issue 20). The swarm's particles hunt the object's
-// colours wherever they lie on it, so its centroid drifts within the object and, from
-// there, off it; the first look cannot drift, and within two coarse pixels of the box it
-// only corrects the centre, it never jumps (tools/experiments/changes.md, "the swarm held on
-// its first look").
+// target's first look answers best, at the size it answers best at (issue 20). The swarm's
+// particles hunt the object's colours wherever they lie on it, so its centroid drifts within
+// the object and, from there, off it, and it has no sense of size; the first look cannot
+// drift, and within two coarse pixels of the box it corrects, it never jumps
+// (tools/experiments/changes.md, "the swarm held on its first look").
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -13,13 +13,31 @@
 
 namespace swarmtrack {
 
-// The least answer of the fine look (normalised cross-correlation) that moves a tracker:
-// below it the look may be seeing something else. 0.4 to 0.6 measured alike.
-constexpr double kHoldLeast = 0.6;
+class LookHold {
+ public:
+  // The least answer of the fine look (normalised cross-correlation) that moves a tracker:
+  // below it the look may be seeing something else. 0.4 to 0.6 measured alike.
+  static constexpr double kLeast = 0.6;
+  // Every kZoomEvery frames the box kZoomStep larger and smaller is tried too: the pace of
+  // a zoom it can follow (5% in 4 frames) and the sizes' spacing.
+  static constexpr int kZoomEvery = 4;
+  static constexpr double kZoomStep = 1.05;
+  // A size answers this much better than the present one before the box takes it: the
+  // answers of neighbouring sizes differ by about as much as the noise does.
+  static constexpr double kZoomGain = 0.01;
 
-// For a tracker that holdsToLook(): moves it, and `e` (its estimate on `frame`), onto the
-// look's best place near the box when the look answers there at least kHoldLeast. Whether
-// it moved.
-bool holdOnLook(FirstLook& look, const cv::Mat& frame, Tracker& tracker, Estimate& e);
+  // A track starts from `box`, the size of its first look.
+  void start(const cv::Rect2d& box);
+  // For a tracker that holdsToLook(), after its update on `frame`: moves it, and `e` (its
+  // estimate there), to the look's best place and size near its centre when the look
+  // answers there at least kLeast. Whether it moved.
+  bool step(FirstLook& look, const cv::Mat& frame, Tracker& tracker, Estimate& e);
+  // The box's size now (the frame may cut the box reported).
+  cv::Size2d size() const { return size_; }
+
+ private:
+  cv::Size2d size_;
+  int frames_ = 0;
+};
 
 }  // namespace swarmtrack

@@ -62,8 +62,9 @@ struct SwarmParams {
   // this object-like (P(object | colour) against the ring around the first box) hunts the most
   // object-like colour of its window instead. 0 keeps the prey under every particle.
   double min_objectness = 0.8;
-  // The centre held on the place near it where the target's first look answers best
-  // (issue 20; swarmtrack/look_hold.h): the centroid wanders over the object otherwise.
+  // The box held on the place and size near it where the target's first look answers best
+  // (issue 20; swarmtrack/look_hold.h): the centroid wanders over the object otherwise, and
+  // the swarm has no sense of the object's size.
   bool hold_look = true;
   unsigned seed = 0;
 };
@@ -113,6 +114,7 @@ class SwarmTracker : public Tracker {
   // "the swarm's look weighs half").
   double lookWeight() const override { return 0.5; }
   bool holdsToLook() const override { return params_.hold_look; }
+  void holdAt(const cv::Rect2d& box) override;
 
   struct Scent {
     cv::Vec3b colour;

@@ -81,9 +81,11 @@ class Tracker {
   // whether it is on it.
   virtual void relocate(const cv::Rect2d& box) = 0;
 
-  // Whether the tracker's centre is held on its first look after each update (holdOnLook,
-  // which moves it with relocate()): for trackers whose centre wanders over the object.
+  // Whether the tracker's box is held on its first look after each update (LookHold): for
+  // trackers whose centre wanders over the object.
   virtual bool holdsToLook() const { return false; }
+  // Puts the tracker's box at `box`, place and size (its first look answers best there).
+  virtual void holdAt(const cv::Rect2d& box) { relocate(box); }
 
   // The particles after the last init/update.
   virtual void particles(std::vector<ParticleSample>& out) const = 0;

@@ -34,15 +34,17 @@ SyntheticScene::SyntheticScene(cv::Size frame, cv::Size object, unsigned seed) :
 cv::Size2d SyntheticScene::objectSize(int frame) const {
   // Deformation: the object breathes, wider while shorter, keeping its texture.
   const double k = deformation_ * std::sin(frame * 0.05);
-  return {object_.cols * (1.0 + k), object_.rows * (1.0 - k)};
+  const double zoom = std::exp(zoom_amplitude_ * std::sin(2.0 * M_PI * frame / zoom_period_));
+  return {object_.cols * (1.0 + k) * zoom, object_.rows * (1.0 - k) * zoom};
 }
 
 cv::Rect2d SyntheticScene::box(int frame) const {
   const double t = frame * speed_;
   const cv::Size f = background_.size(), o = object_.size();
   // A Lissajous path over most of the frame, at up to about 3 pixels per frame.
-  const double ax = (f.width - o.width * (1 + deformation_)) * 0.4;
-  const double ay = (f.height - o.height * (1 + deformation_)) * 0.4;
+  const double largest = (1 + deformation_) * std::exp(zoom_amplitude_);  // stays in the frame
+  const double ax = (f.width - o.width * largest) * 0.4;
+  const double ay = (f.height - o.height * largest) * 0.4;
   const double cx = f.width / 2.0 + ax * std::sin(t * 0.021);
   const double cy = f.height / 2.0 + ay * std::sin(t * 0.033 + 0.7);
   const cv::Size2d size = objectSize(frame);

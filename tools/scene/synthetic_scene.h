@@ -22,6 +22,12 @@ class SyntheticScene {
   void setNoise(double sigma) { noise_ = sigma; }
   // The object stretches and squashes by up to this fraction (0 = rigid).
   void setDeformation(double amplitude) { deformation_ = amplitude; }
+  // The object comes closer and goes away: its size times exp(amplitude * sin(2 pi t /
+  // period)), so from 1 to e^amplitude, back, down to e^-amplitude and back (0 = fixed).
+  void setZoom(double amplitude, double period) {
+    zoom_amplitude_ = amplitude;
+    zoom_period_ = period;
+  }
   // Frames in [from, to) hide `fraction` of the object's width (its left part) behind a bar.
   void occlude(int from, int to, double fraction) {
     occlude_from_ = from;
@@ -36,6 +42,7 @@ class SyntheticScene {
   double speed_ = 1.0;
   double noise_ = 1.5;
   double deformation_ = 0.0;
+  double zoom_amplitude_ = 0.0, zoom_period_ = 1.0;
   int occlude_from_ = -1, occlude_to_ = -1;
   double occlude_fraction_ = 0.0;
   cv::Size2d objectSize(int frame) const;
