@@ -5,6 +5,7 @@
 
 #include "swarmtrack/cell_features.h"
 #include "swarmtrack/colour_contrast.h"
+#include "swarmtrack/ncc_surface.h"
 #include "swarmtrack/colour_response.h"
 #include "swarmtrack/feature_maps.h"
 #include "swarmtrack/patch_matcher.h"
@@ -91,6 +92,22 @@ void BM_SsdSurface(benchmark::State& state) {
                                        : "cv::matchTemplate TM_SQDIFF");
 }
 BENCHMARK(BM_SsdSurface)->Arg(2)->Arg(1)->Arg(0);
+
+// The first look's answer near a box (the look hold's step, every swarm frame): a 20 x 20
+// BGR look over the 30 x 30 shrunk area, against cv::matchTemplate.
+void BM_NccSurface(benchmark::State& state) {
+  cv::Mat image(30, 30, CV_8UC3), templ(20, 20, CV_8UC3), r;
+  cv::randu(image, 0, 255);
+  cv::randu(templ, 0, 255);
+  NccSurface ncc;
+  for (auto _ : state) {
+    if (state.range(0)) r = ncc.compute(image, templ);
+    else cv::matchTemplate(image, templ, r, cv::TM_CCOEFF_NORMED);
+    benchmark::DoNotOptimize(r.data);
+  }
+  state.SetLabel(state.range(0) ? "NccSurface" : "cv::matchTemplate TM_CCOEFF_NORMED");
+}
+BENCHMARK(BM_NccSurface)->Arg(1)->Arg(0);
 
 // The root's colour term per frame: object-likeness of every 11x11 place of its window.
 void BM_PatchObjectness(benchmark::State& state) {

@@ -183,10 +183,11 @@ FirstLook::Candidate FirstLook::nextPeak(const cv::Rect& area) {
   return best;
 }
 
-FirstLook::Candidate FirstLook::answer(const cv::Mat& frame, const cv::Rect2d& box) {
+FirstLook::Candidate FirstLook::answer(const cv::Mat& frame, const cv::Rect2d& box,
+                                      bool aligned) {
   if (!ready()) return {};
   const double zoom = std::clamp(std::sqrt(box.area() / first_size_.area()), 0.25, 4.0);
-  return fineCheck(frame, (box.tl() + box.br()) * 0.5, zoom, {{0, 0}, frame.size()});
+  return fineCheck(frame, (box.tl() + box.br()) * 0.5, zoom, {{0, 0}, frame.size()}, aligned);
 }
 
 double FirstLook::evidence(const cv::Mat& frame, const cv::Rect2d& box) {
@@ -195,7 +196,7 @@ double FirstLook::evidence(const cv::Mat& frame, const cv::Rect2d& box) {
 }
 
 FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom,
-                                          const cv::Rect& within) {
+                                          const cv::Rect& within, bool aligned) {
   Candidate best;
   const cv::Size2d size = first_size_ * zoom;
   // Two coarse pixels of play around the coarse place.
@@ -221,11 +222,12 @@ FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near
   const cv::Point2d peak = subcellPeak(response, at);
   best.centre = {area.x + (peak.x + fine_.cols / 2.0) / scale,
                  area.y + (peak.y + fine_.rows / 2.0) / scale};
+  if (!aligned) return best;
   const cv::Rect2d placed(std::clamp(best.centre.x - size.width / 2, area.x, area.br().x - size.width),
                           std::clamp(best.centre.y - size.height / 2, area.y, area.br().y - size.height),
                           size.width, size.height);  // within what may be read
-  const cv::Mat aligned = shrink(frame, placed, fine_.size(), small_);
-  best.score = std::max(best.score, double(fine_ncc_.compute(aligned, fine_).at<float>(0, 0)));
+  const cv::Mat there = shrink(frame, placed, fine_.size(), small_);
+  best.score = std::max(best.score, double(fine_ncc_.compute(there, fine_).at<float>(0, 0)));
   return best;
 }
 

@@ -17,14 +17,16 @@ void LookHold::start(const cv::Rect2d& box) {
 
 bool LookHold::step(FirstLook& look, const cv::Mat& frame, Tracker& tracker, Estimate& e) {
   if (!tracker.holdsToLook() || !look.ready()) return false;
-  FirstLook::Candidate best = look.answer(frame, around(e.centre, size_));
+  // Sizes are compared by the looks' answers placed exactly (FirstLook::answer).
+  const bool sizing = ++frames_ % kZoomEvery == 0;
+  FirstLook::Candidate best = look.answer(frame, around(e.centre, size_), sizing);
   double zoom = 1.0;
   // Other sizes only where this one answers: off the object a smaller look finds a
   // look-alike more easily, and the size would run away.
-  if (++frames_ % kZoomEvery == 0 && best.score >= kLeast) {
+  if (sizing && best.score >= kLeast) {
     const double now = best.score;
     for (double z : {1.0 / kZoomStep, kZoomStep}) {
-      const FirstLook::Candidate c = look.answer(frame, around(e.centre, size_ * z));
+      const FirstLook::Candidate c = look.answer(frame, around(e.centre, size_ * z), true);
       if (c.score > std::max(best.score, now + kZoomGain)) best = c, zoom = z;
     }
   }

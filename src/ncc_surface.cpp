@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/core/hal/intrin.hpp>
+
 namespace swarmtrack {
 
 cv::Mat NccSurface::compute(const cv::Mat& image, const cv::Mat& templ) {
@@ -13,13 +15,15 @@ cv::Mat NccSurface::compute(const cv::Mat& image, const cv::Mat& templ) {
   // The template's per-channel means and its centred norm.
   double mean[4] = {0, 0, 0, 0}, norm = 0.0;
   for (int j = 0; j < templ.rows; ++j)
-    for (int k = 0; k < row; ++k) mean[k % cn] += templ.ptr<uint8_t>(j)[k];
+    for (int k = 0; k < row; k += cn)
+      for (int c = 0; c < cn; ++c) mean[c] += templ.ptr<uint8_t>(j)[k + c];
   for (int c = 0; c < cn; ++c) mean[c] /= n;
   for (int j = 0; j < templ.rows; ++j)
-    for (int k = 0; k < row; ++k) {
-      const double d = templ.ptr<uint8_t>(j)[k] - mean[k % cn];
-      norm += d * d;
-    }
+    for (int k = 0; k < row; k += cn)
+      for (int c = 0; c < cn; ++c) {
+        const double d = templ.ptr<uint8_t>(j)[k + c] - mean[c];
+        norm += d * d;
+      }
   norm = std::sqrt(norm);
 
   // Integral images of the image's values and squares, every channel apart.
@@ -43,6 +47,23 @@ cv::Mat NccSurface::compute(const cv::Mat& image, const cv::Mat& templ) {
       }
   }
 
+  // The cross term sum I T, by pairs of 16-bit products (v_dotprod): the template's rows
+  // widened and padded with zeros to whole vectors, the image's widened with room for the
+  // last place's padded row, so every place reads whole vectors and the padding adds 0.
+  const int lanes = cv::v_int16x8::nlanes;
+  const int padded = (row + lanes - 1) / lanes * lanes;
+  const int image_row = image.cols * cn + padded;
+  cv::Mat t16 = templ16_.view(cv::Size(padded, templ.rows), CV_16S);
+  cv::Mat i16 = image16_.view(cv::Size(image_row, image.rows), CV_16S);
+  auto widen = [](const uint8_t* from, int values, int16_t* to, int length) {
+    for (int k = 0; k < values; ++k) to[k] = from[k];
+    std::fill(to + values, to + length, int16_t(0));
+  };
+  for (int j = 0; j < templ.rows; ++j)
+    widen(templ.ptr<uint8_t>(j), row, t16.ptr<int16_t>(j), padded);
+  for (int j = 0; j < image.rows; ++j)
+    widen(image.ptr<uint8_t>(j), image.cols * cn, i16.ptr<int16_t>(j), image_row);
+
   const int w = image.cols - templ.cols + 1, h = image.rows - templ.rows + 1;
   cv::Mat surface = surface_.view(cv::Size(w, h), CV_32F);
   for (int y = 0; y < h; ++y) {
@@ -50,14 +71,20 @@ cv::Mat NccSurface::compute(const cv::Mat& image, const cv::Mat& templ) {
     const double *top = sums.ptr<double>(y), *bottom = sums.ptr<double>(y + templ.rows);
     const double *top2 = squares.ptr<double>(y), *bottom2 = squares.ptr<double>(y + templ.rows);
     for (int x = 0; x < w; ++x) {
-      int64_t cross = 0;
+      // Two sums, so that each product does not wait for the one before; at most 255^2 * 2
+      // * (rows x vectors) / 2 in a lane.
+      cv::v_int32x4 even = cv::v_setzero_s32(), odd = cv::v_setzero_s32();
       for (int j = 0; j < templ.rows; ++j) {
-        const uint8_t* a = image.ptr<uint8_t>(y + j) + x * cn;
-        const uint8_t* b = templ.ptr<uint8_t>(j);
-        int32_t sum = 0;  // at most 255^2 * 100 * 4 per row
-        for (int k = 0; k < row; ++k) sum += int(a[k]) * int(b[k]);  // vectorised
-        cross += sum;
+        const int16_t* a = i16.ptr<int16_t>(y + j) + x * cn;
+        const int16_t* b = t16.ptr<int16_t>(j);
+        int k = 0;
+        for (; k + lanes < padded; k += 2 * lanes) {
+          even = cv::v_dotprod(cv::v_load(a + k), cv::v_load(b + k), even);
+          odd = cv::v_dotprod(cv::v_load(a + k + lanes), cv::v_load(b + k + lanes), odd);
+        }
+        if (k < padded) even = cv::v_dotprod(cv::v_load(a + k), cv::v_load(b + k), even);
       }
+      const int64_t cross = int64_t(cv::v_reduce_sum(even)) + cv::v_reduce_sum(odd);
       // Centring: sum (I - mean I)(T - mean T) = sum I T - sum_c S_c mean_c.
       double num = double(cross), var = 0.0;
       const int l = x * cn, r = (x + templ.cols) * cn;

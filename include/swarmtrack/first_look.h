@@ -42,8 +42,10 @@ class FirstLook {
     cv::Point2d centre;   // frame pixels
   };
   // How well the fine look, at `box`'s zoom of the first size, answers at its best place
-  // within two coarse pixels of `box`'s centre, and where that is.
-  Candidate answer(const cv::Mat& frame, const cv::Rect2d& box);
+  // within two coarse pixels of `box`'s centre (to a fraction of a pixel), and where that is.
+  // `aligned`: the answer of the look placed there exactly, as sizes and levels must be
+  // compared (fineCheck); otherwise the best of its whole-cell places, which costs less.
+  Candidate answer(const cv::Mat& frame, const cv::Rect2d& box, bool aligned = true);
 
   // The level a find must reach (normalised cross-correlation of the fine look).
   double fineLevel() const { return fine_level_; }
@@ -61,7 +63,8 @@ class FirstLook {
   cv::Mat shrink(const cv::Mat& frame, const cv::Rect2d& area, cv::Size size, KeptBuffer& into);
   // The fine look's best score within two coarse pixels of `near` (frame pixels), reading
   // only `within`, and where.
-  Candidate fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom, const cv::Rect& within);
+  Candidate fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom, const cv::Rect& within,
+                      bool aligned = true);
 
   cv::Mat coarse_, fine_;           // the first look at the two resolutions
   // Scratch, in buffers that stop growing (no allocation per frame once the largest sizes

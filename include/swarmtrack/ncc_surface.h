@@ -18,7 +18,7 @@ class NccSurface {
   cv::Mat compute(const cv::Mat& image, const cv::Mat& templ);
 
  private:
-  KeptBuffer surface_, sums_, squares_;
+  KeptBuffer surface_, sums_, squares_, templ16_, image16_;
 };
 
 }  // namespace swarmtrack
