@@ -99,9 +99,11 @@ const Property < SwarmParams > kProperties[] = {
       "keeps every prey", 0, 1, nullptr,
       SWARMTRACK_FIELD (SwarmParams, min_objectness)},
   {PropertyKind::Boolean, "hold-look", "Hold on the first look",
-      "Each frame, move the swarm onto the place near its box where the target's first look "
-      "answers best (if it answers with a correlation of at least 0.6), so that its centre "
-      "does not wander over the object", 0, 0, nullptr,
+      "Each frame, move the swarm to the place near its box where the target's first look "
+      "answers best, and every 4 frames size the box (5% larger or smaller) as the look "
+      "answers best, wherever the look answers with a correlation of at least 0.6: the "
+      "swarm's centre wanders over the object, and it has no sense of size; false keeps "
+      "the box the size it was given", 0, 0, nullptr,
       SWARMTRACK_FIELD (SwarmParams, hold_look)},
   {PropertyKind::Double, "wave-min-step", "Noise wave minimum step",
       "Noise-wave weights: the slowest change per frame (1/longest section)", 0.001, 1, nullptr,

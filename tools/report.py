@@ -301,12 +301,14 @@ def issue16(w, runs):
     comparison(w, runs, ISSUE16_ROWS, ["CSRT", "KCF"])
 
 
-ISSUE20_ROWS = ["swarmtrack (default)", "swarmtrack, thesis' swarm (the issue 8 default)", "MOSSE",
+ISSUE20_ROWS = ["swarmtrack (default)", "swarmtrack without the look hold",
+                "swarmtrack, thesis' swarm (the issue 8 default)", "MOSSE",
                 "KCF", "MedianFlow", "Boosting"]
 
 
 def issue20(w, runs):
-    """The swarm (15 particles, windows from the box) against the thesis' swarm and the anchors."""
+    """The swarm (15 particles, windows from the box, held on its first look) against itself
+    without the hold, the thesis' swarm and the anchors."""
     w("## The swarm against the trackers people use (issue 20)\n")
     w("Means over the 12 sequences, and over the tuning and the validation sequences "
       f"({', '.join(sorted(VALIDATION))}). Costs are ratios within one run.\n")
