@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 #include "swarmtrack/colour_contrast.h"
 #include "swarmtrack/look_hold.h"
 #include "swarmtrack/swarm_tracker.h"
@@ -453,4 +455,42 @@ TEST(LookHold, TheBoxFollowsAnObjectThatGrowsAndShrinks) {
   cv::Mat f;
   scene.render(100, f);
   EXPECT_EQ(s.step(f).box.size(), cv::Size2d(40, 40));
+}
+
+// Gray input (issue 20): the frames of the synthetic scene without their colour, as a
+// monochrome camera gives them (three equal channels): the held swarm keeps its centre on
+// the object, and without the hold it still stays on it (its prey are gray levels then).
+TEST(LookHold, TracksOnGrayInput) {
+  for (bool held : {true, false}) {
+    SyntheticScene scene({320, 240}, {40, 40}, 5);
+    auto gray = [&](int t, cv::Mat& f) {
+      scene.render(t, f);
+      cv::cvtColor(f, f, cv::COLOR_BGR2GRAY);
+      cv::cvtColor(f, f, cv::COLOR_GRAY2BGR);
+    };
+    SwarmParams p;
+    p.hold_look = held;
+    SwarmTracker t(p);
+    FirstLook look;
+    LookHold hold;
+    cv::Mat f;
+    gray(0, f);
+    t.init(f, scene.box(0));
+    look.learn(f, scene.box(0));
+    hold.start(scene.box(0));
+    int inside = 0;
+    double error = 0.0;
+    const int frames = 300;
+    for (int i = 1; i < frames; ++i) {
+      gray(i, f);
+      Estimate e = t.update(f);
+      hold.step(look, f, t, e);
+      inside += scene.box(i).contains(e.centre);
+      error += cv::norm(centreOf(e.box) - centreOf(scene.box(i))) / (frames - 1);
+    }
+    EXPECT_GE(inside, 0.95 * (frames - 1)) << (held ? "held" : "free");
+    if (held) {
+      EXPECT_LE(error, 2.5) << "mean centre error, pixels (8.7 without the hold)";
+    }
+  }
 }
