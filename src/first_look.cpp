@@ -223,9 +223,12 @@ FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near
   best.centre = {area.x + (peak.x + fine_.cols / 2.0) / scale,
                  area.y + (peak.y + fine_.rows / 2.0) / scale};
   if (!aligned) return best;
-  const cv::Rect2d placed(std::clamp(best.centre.x - size.width / 2, area.x, area.br().x - size.width),
-                          std::clamp(best.centre.y - size.height / 2, area.y, area.br().y - size.height),
-                          size.width, size.height);  // within what may be read
+  // Within what may be read; the area can be a fraction of a pixel narrower than the look
+  // (its size was rounded), so no std::clamp, whose bounds must be ordered.
+  auto into = [](double v, double lo, double hi) { return v < lo ? lo : hi < v ? hi : v; };
+  const cv::Rect2d placed(into(best.centre.x - size.width / 2, area.x, area.br().x - size.width),
+                          into(best.centre.y - size.height / 2, area.y, area.br().y - size.height),
+                          size.width, size.height);
   const cv::Mat there = shrink(frame, placed, fine_.size(), small_);
   best.score = std::max(best.score, double(fine_ncc_.compute(there, fine_).at<float>(0, 0)));
   return best;
