@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 
 #include "overlay.h"
 #include "swarmtrack/ragdoll_tracker.h"
 #include "swarmtrack/first_look.h"
+#include "swarmtrack/look_hold.h"
 #include "swarmtrack/swarm_tracker.h"
 #include "synthetic_scene.h"
 #include "track_drawing.h"
@@ -253,6 +255,35 @@ TEST(Allocations, FirstLookChecksAndSearchesWithoutAllocating) {
   run(30, 60, true);
   counting = false;
   EXPECT_EQ(allocations.load(), 0);
+}
+
+// The swarm held on its first look (issue 20), on an object that grows and shrinks: the
+// hold's answers at every size it tries allocate nothing once warm.
+TEST(Allocations, LookHoldAllocatesNothingPerFrame) {
+  SKIP_UNDER_ASAN();
+  SyntheticScene scene({320, 240}, {40, 40}, 2);
+  scene.setZoom(std::log(1.4), 240);  // 40 -> 56 (frame 60) -> 30 px (frame 160)
+  std::vector<cv::Mat> f(160);
+  for (size_t i = 0; i < f.size(); ++i) scene.render(int(i), f[i]);
+  SwarmTracker tracker;
+  FirstLook look;
+  LookHold hold;
+  tracker.init(f[0], scene.box(0));
+  look.learn(f[0], scene.box(0));
+  hold.start(scene.box(0));
+  auto run = [&](int from, int to) {
+    for (int i = from; i < to; ++i) {
+      Estimate e = tracker.update(f[size_t(i)]);
+      hold.step(look, f[size_t(i)], tracker, e);
+    }
+  };
+  run(1, 40);
+  allocations = 0;
+  counting = true;
+  run(40, 160);
+  counting = false;
+  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_LT(hold.size().width, 36.0) << "it followed the object down";
 }
 
 // The elements' drawing: shapes in flat arrays, trails in a ring, segments drawn one by one.
