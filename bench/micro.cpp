@@ -1,6 +1,8 @@
 // Microbenchmarks of the core's hot paths (Google Benchmark).
 #include <benchmark/benchmark.h>
 
+#include <utility>
+
 #include <opencv2/imgproc.hpp>
 
 #include "swarmtrack/cell_features.h"
@@ -71,10 +73,17 @@ void BM_SeparationSweep(benchmark::State& state) {
 }
 BENCHMARK(BM_SeparationSweep)->Arg(150)->Arg(1500)->Arg(5000);
 
-void BM_SsdSurface(benchmark::State& state) {
-  cv::Mat w(33, 33, CV_8UC3), t(11, 11, CV_8UC3), r;
+// A window and a template of random BGR pixels (OpenCV's global generator: the same each run).
+std::pair<cv::Mat, cv::Mat> randomWindowAndTemplate(cv::Size window, cv::Size templ) {
+  cv::Mat w(window, CV_8UC3), t(templ, CV_8UC3);
   cv::randu(w, 0, 255);
   cv::randu(t, 0, 255);
+  return {w, t};
+}
+
+void BM_SsdSurface(benchmark::State& state) {
+  const auto [w, t] = randomWindowAndTemplate({33, 33}, {11, 11});
+  cv::Mat r;
   SsdSearch search;
   for (auto _ : state) {
     if (state.range(0) == 2) {  // a particle's three views in one window: one preparation
@@ -96,9 +105,8 @@ BENCHMARK(BM_SsdSurface)->Arg(2)->Arg(1)->Arg(0);
 // The first look's answer near a box (the look hold's step, every swarm frame): a 20 x 20
 // BGR look over the 30 x 30 shrunk area, against cv::matchTemplate.
 void BM_NccSurface(benchmark::State& state) {
-  cv::Mat image(30, 30, CV_8UC3), templ(20, 20, CV_8UC3), r;
-  cv::randu(image, 0, 255);
-  cv::randu(templ, 0, 255);
+  const auto [image, templ] = randomWindowAndTemplate({30, 30}, {20, 20});
+  cv::Mat r;
   NccSurface ncc;
   for (auto _ : state) {
     if (state.range(0)) r = ncc.compute(image, templ);
