@@ -321,18 +321,29 @@ TEST(SwarmTracker, AutomaticWindowFollowsTheFirstBox) {
 namespace {
 cv::Point2d centreOf(const cv::Rect2d& r) { return (r.tl() + r.br()) * 0.5; }
 
-// A swarm on `scene`, held on its first look after each update or not.
+// Frame `t` of `scene`, or its gray copy (three equal channels, as a monochrome camera gives).
+void frameOf(const SyntheticScene& scene, int t, bool gray, cv::Mat& f) {
+  scene.render(t, f);
+  if (!gray) return;
+  cv::cvtColor(f, f, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(f, f, cv::COLOR_GRAY2BGR);
+}
+
+// A swarm on `scene`, held on its first look after each update or not, started on `start`
+// (the object's first box unless given).
 struct HeldSwarm {
   SwarmTracker tracker;
   FirstLook look;
   LookHold hold;
 
-  HeldSwarm(const SyntheticScene& scene, bool held) : tracker(params(held)) {
+  HeldSwarm(const SyntheticScene& scene, bool held, bool gray = false, cv::Rect2d start = {})
+      : tracker(params(held)) {
     cv::Mat f;
-    scene.render(0, f);
-    tracker.init(f, scene.box(0));
+    frameOf(scene, 0, gray, f);
+    if (start.area() <= 0) start = scene.box(0);
+    tracker.init(f, start);
     look.learn(f, scene.box(0));
-    hold.start(scene.box(0));
+    hold.start(start);
   }
   static SwarmParams params(bool held) {
     SwarmParams p;
@@ -346,14 +357,18 @@ struct HeldSwarm {
   }
 };
 
-// Mean centre error over frames 1..frames-1 of `scene`.
-double meanCentreError(const SyntheticScene& scene, bool held, int frames) {
-  HeldSwarm s(scene, held);
+// Mean centre error over frames 1..frames-1 of `scene`; `inside`, if given, counts the
+// frames whose centre is inside the object.
+double meanCentreError(const SyntheticScene& scene, bool held, int frames, bool gray = false,
+                       int* inside = nullptr) {
+  HeldSwarm s(scene, held, gray);
   cv::Mat f;
   double error = 0.0;
   for (int i = 1; i < frames; ++i) {
-    scene.render(i, f);
-    error += cv::norm(centreOf(s.step(f).box) - centreOf(scene.box(i)));
+    frameOf(scene, i, gray, f);
+    const Estimate e = s.step(f);
+    error += cv::norm(centreOf(e.box) - centreOf(scene.box(i)));
+    if (inside) *inside += scene.box(i).contains(e.centre);
   }
   return error / (frames - 1);
 }
@@ -369,7 +384,9 @@ TEST(LookHold, MovesTheSwarmOntoItsFirstLookNearby) {
     const cv::Rect2d truth = scene.box(0);
     const cv::Point2d off(6, -5);  // within the look's play of two coarse pixels (10 here)
     for (const cv::Point2d& d : {off, -off}) {
-      HeldSwarm s(scene, true);
+      HeldSwarm s(scene, true, false, truth + d);  // the swarm started beside the object
+      std::vector<ParticleSample> before, after;
+      s.tracker.particles(before);
       Estimate e;
       e.box = truth + d;
       e.centre = centreOf(e.box);
@@ -377,9 +394,13 @@ TEST(LookHold, MovesTheSwarmOntoItsFirstLookNearby) {
       EXPECT_LE(cv::norm(centreOf(e.box) - centreOf(truth)), 1.5) << "seed " << seed;
       EXPECT_LE(cv::norm(e.centre - centreOf(truth)), 1.5) << "seed " << seed;
       EXPECT_EQ(e.box.size(), truth.size()) << "the size is tried every 4 frames only";
-      // The swarm went with the box: its next step starts from there.
-      const Estimate next = s.tracker.update(f);
-      EXPECT_LE(cv::norm(next.centre - centreOf(truth)), 6.0) << "seed " << seed;
+      // The swarm went with the box: every particle moved back by about d.
+      s.tracker.particles(after);
+      ASSERT_EQ(after.size(), before.size());
+      for (size_t i = 0; i < after.size(); ++i)
+        EXPECT_LE(cv::norm(cv::Point2d(after[i].x - before[i].x, after[i].y - before[i].y) + d),
+                  1.5)
+            << "seed " << seed << ", particle " << i;
     }
 
     HeldSwarm s(scene, true);
@@ -457,37 +478,14 @@ TEST(LookHold, TheBoxFollowsAnObjectThatGrowsAndShrinks) {
   EXPECT_EQ(s.step(f).box.size(), cv::Size2d(40, 40));
 }
 
-// Gray input (issue 20): the frames of the synthetic scene without their colour, as a
-// monochrome camera gives them (three equal channels): the held swarm keeps its centre on
-// the object, and without the hold it still stays on it (its prey are gray levels then).
+// Gray input (issue 20): the held swarm keeps its centre on the object, and without the hold
+// it still stays on it (its prey are gray levels then).
 TEST(LookHold, TracksOnGrayInput) {
+  SyntheticScene scene({320, 240}, {40, 40}, 5);
+  const int frames = 300;
   for (bool held : {true, false}) {
-    SyntheticScene scene({320, 240}, {40, 40}, 5);
-    auto gray = [&](int t, cv::Mat& f) {
-      scene.render(t, f);
-      cv::cvtColor(f, f, cv::COLOR_BGR2GRAY);
-      cv::cvtColor(f, f, cv::COLOR_GRAY2BGR);
-    };
-    SwarmParams p;
-    p.hold_look = held;
-    SwarmTracker t(p);
-    FirstLook look;
-    LookHold hold;
-    cv::Mat f;
-    gray(0, f);
-    t.init(f, scene.box(0));
-    look.learn(f, scene.box(0));
-    hold.start(scene.box(0));
     int inside = 0;
-    double error = 0.0;
-    const int frames = 300;
-    for (int i = 1; i < frames; ++i) {
-      gray(i, f);
-      Estimate e = t.update(f);
-      hold.step(look, f, t, e);
-      inside += scene.box(i).contains(e.centre);
-      error += cv::norm(centreOf(e.box) - centreOf(scene.box(i))) / (frames - 1);
-    }
+    const double error = meanCentreError(scene, held, frames, true, &inside);
     EXPECT_GE(inside, 0.95 * (frames - 1)) << (held ? "held" : "free");
     if (held) {
       EXPECT_LE(error, 2.5) << "mean centre error, pixels (8.7 without the hold)";
