@@ -103,13 +103,15 @@ void BM_SsdSurface(benchmark::State& state) {
 BENCHMARK(BM_SsdSurface)->Arg(2)->Arg(1)->Arg(0);
 
 // The first look's answer near a box (the look hold's step, every swarm frame): a 20 x 20
-// BGR look over the 30 x 30 shrunk area, against cv::matchTemplate.
+// BGR look, set once as the first look does, over the 30 x 30 shrunk area, against
+// cv::matchTemplate.
 void BM_NccSurface(benchmark::State& state) {
   const auto [image, templ] = randomWindowAndTemplate({30, 30}, {20, 20});
   cv::Mat r;
   NccSurface ncc;
+  ncc.setTemplate(templ);
   for (auto _ : state) {
-    if (state.range(0)) r = ncc.compute(image, templ);
+    if (state.range(0)) r = ncc.compute(image);
     else cv::matchTemplate(image, templ, r, cv::TM_CCOEFF_NORMED);
     benchmark::DoNotOptimize(r.data);
   }

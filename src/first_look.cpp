@@ -73,6 +73,7 @@ void FirstLook::learn(const cv::Mat& frame, const cv::Rect2d& box) {
   fine_scale_ = std::min(1.0, std::sqrt(kFineArea / r.area()));
   shrink(frame, r, scaled(first_size_, coarse_scale_), small_).copyTo(coarse_);
   shrink(frame, r, scaled(first_size_, fine_scale_), small_).copyTo(fine_);
+  fine_ncc_.setTemplate(fine_);
   // The best look-alike elsewhere in the first frame: what the background can do.
   const cv::Rect2d away(r.x - r.width, r.y - r.height, 3.0 * r.width, 3.0 * r.height);
   const cv::Rect whole(0, 0, frame.cols, frame.rows);
@@ -146,6 +147,7 @@ void FirstLook::zoomLooks(double zoom) {
   coarse_zoomed_ = zoomed_.view(scaled(first_size_, coarse_scale_ * zoom), CV_8UC3);
   sampler_.sample(coarse_, cv::Rect2d({0, 0}, coarse_.size()), coarse_zoomed_.size(),
                   coarse_zoomed_, kTaps);
+  coarse_ncc_.setTemplate(coarse_zoomed_);
 }
 
 void FirstLook::coarseSearch(const cv::Mat& frame, const cv::Rect& area, double zoom,
@@ -156,7 +158,7 @@ void FirstLook::coarseSearch(const cv::Mat& frame, const cv::Rect& area, double 
     response_ = cv::Mat();
     return;
   }
-  response_ = coarse_ncc_.compute(small, coarse_zoomed_);
+  response_ = coarse_ncc_.compute(small);
   if (skip.area() <= 0) return;
   for (int y = 0; y < response_.rows; ++y) {
     float* row = response_.ptr<float>(y);
@@ -213,7 +215,7 @@ FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near
   area.width = n.width / scale;
   area.height = n.height / scale;
   const cv::Mat small = shrink(frame, area, n, small_);
-  const cv::Mat response = fine_ncc_.compute(small, fine_);
+  const cv::Mat response = fine_ncc_.compute(small);
   cv::Point at;
   cv::minMaxLoc(response, nullptr, &best.score, nullptr, &at);
   // To a fraction of a cell (a parabola through the peak's neighbours), and the answer of the
@@ -230,7 +232,7 @@ FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near
                           into(best.centre.y - size.height / 2, area.y, area.br().y - size.height),
                           size.width, size.height);
   const cv::Mat there = shrink(frame, placed, fine_.size(), small_);
-  best.score = std::max(best.score, double(fine_ncc_.compute(there, fine_).at<float>(0, 0)));
+  best.score = std::max(best.score, double(fine_ncc_.compute(there).at<float>(0, 0)));
   return best;
 }
 

@@ -7,24 +7,48 @@
 
 namespace swarmtrack {
 
-cv::Mat NccSurface::compute(const cv::Mat& image, const cv::Mat& templ) {
-  CV_Assert(image.depth() == CV_8U && templ.type() == image.type() &&
-            templ.cols <= image.cols && templ.rows <= image.rows && image.channels() <= 4);
-  const int cn = image.channels(), row = templ.cols * cn;
+namespace {
+constexpr int kLanes = cv::v_int16x8::nlanes;
+
+// Values widened to 16 bits, then zeros up to `length`.
+void widen(const uint8_t* from, int values, int16_t* to, int length) {
+  for (int k = 0; k < values; ++k) to[k] = from[k];
+  std::fill(to + values, to + length, int16_t(0));
+}
+}  // namespace
+
+void NccSurface::setTemplate(const cv::Mat& templ) {
+  CV_Assert(templ.depth() == CV_8U && templ.channels() <= 4 && !templ.empty());
+  const int cn = templ.channels(), row = templ.cols * cn;
   const double n = double(templ.total());
-  // The template's per-channel means and its centred norm.
-  double mean[4] = {0, 0, 0, 0}, norm = 0.0;
+  templ_size_ = templ.size();
+  templ_type_ = templ.type();
+  for (double& m : mean_) m = 0.0;
+  norm_ = 0.0;
   for (int j = 0; j < templ.rows; ++j)
     for (int k = 0; k < row; k += cn)
-      for (int c = 0; c < cn; ++c) mean[c] += templ.ptr<uint8_t>(j)[k + c];
-  for (int c = 0; c < cn; ++c) mean[c] /= n;
+      for (int c = 0; c < cn; ++c) mean_[c] += templ.ptr<uint8_t>(j)[k + c];
+  for (int c = 0; c < cn; ++c) mean_[c] /= n;
   for (int j = 0; j < templ.rows; ++j)
     for (int k = 0; k < row; k += cn)
       for (int c = 0; c < cn; ++c) {
-        const double d = templ.ptr<uint8_t>(j)[k + c] - mean[c];
-        norm += d * d;
+        const double d = templ.ptr<uint8_t>(j)[k + c] - mean_[c];
+        norm_ += d * d;
       }
-  norm = std::sqrt(norm);
+  norm_ = std::sqrt(norm_);
+  padded_ = (row + kLanes - 1) / kLanes * kLanes;
+  cv::Mat t16 = templ16_.view(cv::Size(padded_, templ.rows), CV_16S);
+  for (int j = 0; j < templ.rows; ++j)
+    widen(templ.ptr<uint8_t>(j), row, t16.ptr<int16_t>(j), padded_);
+}
+
+cv::Mat NccSurface::compute(const cv::Mat& image) {
+  CV_Assert(templ_type_ >= 0 && image.type() == templ_type_ &&
+            templ_size_.width <= image.cols && templ_size_.height <= image.rows);
+  const cv::Size ts = templ_size_;
+  const int cn = image.channels(), padded = padded_;
+  const double n = double(ts.area()), norm = norm_;
+  const double* mean = mean_;
 
   // Integral images of the image's values and squares, every channel apart.
   const cv::Size isize(image.cols + 1, image.rows + 1);
@@ -47,34 +71,27 @@ cv::Mat NccSurface::compute(const cv::Mat& image, const cv::Mat& templ) {
       }
   }
 
-  // The cross term sum I T, by pairs of 16-bit products (v_dotprod): the template's rows
-  // widened and padded with zeros to whole vectors, the image's widened with room for the
-  // last place's padded row, so every place reads whole vectors and the padding adds 0.
-  const int lanes = cv::v_int16x8::nlanes;
-  const int padded = (row + lanes - 1) / lanes * lanes;
+  // The cross term sum I T, by pairs of 16-bit products (v_dotprod): the image's rows widened
+  // with room for the last place's padded template row, so every place reads whole vectors
+  // and the template's padding adds 0.
+  const int lanes = kLanes;
   const int image_row = image.cols * cn + padded;
-  cv::Mat t16 = templ16_.view(cv::Size(padded, templ.rows), CV_16S);
+  const cv::Mat t16 = templ16_.view(cv::Size(padded, ts.height), CV_16S);
   cv::Mat i16 = image16_.view(cv::Size(image_row, image.rows), CV_16S);
-  auto widen = [](const uint8_t* from, int values, int16_t* to, int length) {
-    for (int k = 0; k < values; ++k) to[k] = from[k];
-    std::fill(to + values, to + length, int16_t(0));
-  };
-  for (int j = 0; j < templ.rows; ++j)
-    widen(templ.ptr<uint8_t>(j), row, t16.ptr<int16_t>(j), padded);
   for (int j = 0; j < image.rows; ++j)
     widen(image.ptr<uint8_t>(j), image.cols * cn, i16.ptr<int16_t>(j), image_row);
 
-  const int w = image.cols - templ.cols + 1, h = image.rows - templ.rows + 1;
+  const int w = image.cols - ts.width + 1, h = image.rows - ts.height + 1;
   cv::Mat surface = surface_.view(cv::Size(w, h), CV_32F);
   for (int y = 0; y < h; ++y) {
     float* out = surface.ptr<float>(y);
-    const double *top = sums.ptr<double>(y), *bottom = sums.ptr<double>(y + templ.rows);
-    const double *top2 = squares.ptr<double>(y), *bottom2 = squares.ptr<double>(y + templ.rows);
+    const double *top = sums.ptr<double>(y), *bottom = sums.ptr<double>(y + ts.height);
+    const double *top2 = squares.ptr<double>(y), *bottom2 = squares.ptr<double>(y + ts.height);
     for (int x = 0; x < w; ++x) {
       // Two sums, so that each product does not wait for the one before; at most 255^2 * 2
       // * (rows x vectors) / 2 in a lane.
       cv::v_int32x4 even = cv::v_setzero_s32(), odd = cv::v_setzero_s32();
-      for (int j = 0; j < templ.rows; ++j) {
+      for (int j = 0; j < ts.height; ++j) {
         const int16_t* a = i16.ptr<int16_t>(y + j) + x * cn;
         const int16_t* b = t16.ptr<int16_t>(j);
         int k = 0;
@@ -87,7 +104,7 @@ cv::Mat NccSurface::compute(const cv::Mat& image, const cv::Mat& templ) {
       const int64_t cross = int64_t(cv::v_reduce_sum(even)) + cv::v_reduce_sum(odd);
       // Centring: sum (I - mean I)(T - mean T) = sum I T - sum_c S_c mean_c.
       double num = double(cross), var = 0.0;
-      const int l = x * cn, r = (x + templ.cols) * cn;
+      const int l = x * cn, r = (x + ts.width) * cn;
       for (int c = 0; c < cn; ++c) {
         const double s = bottom[r + c] - bottom[l + c] - top[r + c] + top[l + c];
         const double q = bottom2[r + c] - bottom2[l + c] - top2[r + c] + top2[l + c];

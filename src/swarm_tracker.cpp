@@ -158,11 +158,19 @@ double SwarmTracker::interest(const Particle& p, int qx, int qy, int stride) con
 
 HuntResult SwarmTracker::huntAt(const Particle& p, int stride) const {
   const cv::Rect& readable = maps_.region();
-  if (params_.scent == kScentColour && !params_.intensity && !params_.weighted_windows)
-    return hunt(p.x, window_, stride, readable, [&](int qy) {  // the default: colour alone
+  if (params_.scent == kScentColour && !params_.intensity && !params_.weighted_windows) {
+    if (p.scents.size() == 1)  // the default: one colour alone, no loop over scents per prey
+      return hunt(p.x, window_, stride, readable, [&, own = p.scents[0].colour](int qy) {
+        const cv::Vec3b* row = maps_.colourRow(qy);  // [0] is column readable.x
+        return [this, own, row, x0 = readable.x](int qx) {
+          return attraction_.whole(colourDistance(row[qx - x0], own));
+        };
+      });
+    return hunt(p.x, window_, stride, readable, [&](int qy) {  // colour alone
       const cv::Vec3b* row = maps_.colourRow(qy);  // [0] is column readable.x
       return [this, &p, row, x0 = readable.x](int qx) { return colourAttraction(p, row[qx - x0]); };
     });
+  }
   const auto interest = [&](int qx, int qy) { return this->interest(p, qx, qy, stride); };
   return hunt(p.x, window_, stride, readable, perPixel(interest));
 }

@@ -86,20 +86,23 @@ TEST(Reacquisition, NeverSettlesOnBackground) {
 }
 
 // The direct normalised cross-correlation against OpenCV's (the oracle), in colour and gray,
-// at the look's sizes and at odd ones, with a flat patch in the image.
+// at the look's sizes and at odd ones, with a flat patch in the image. Each template is set
+// once and kept for every image after it, as the first look does.
 TEST(NccSurface, SameAsOpenCv) {
   cv::RNG rng(7);
   NccSurface ncc;
   for (int type : {CV_8UC3, CV_8UC1})
-    for (cv::Size image_size : {cv::Size(32, 32), cv::Size(30, 30), cv::Size(47, 23)})
-      for (cv::Size templ_size : {cv::Size(8, 8), cv::Size(20, 20), cv::Size(5, 11)}) {
+    for (cv::Size templ_size : {cv::Size(8, 8), cv::Size(20, 20), cv::Size(5, 11)}) {
+      cv::Mat templ(templ_size, type);
+      rng.fill(templ, cv::RNG::UNIFORM, 0, 256);
+      ncc.setTemplate(templ);
+      for (cv::Size image_size : {cv::Size(32, 32), cv::Size(30, 30), cv::Size(47, 23)}) {
         if (templ_size.width > image_size.width || templ_size.height > image_size.height) continue;
-        cv::Mat image(image_size, type), templ(templ_size, type), want;
+        cv::Mat image(image_size, type), want;
         rng.fill(image, cv::RNG::UNIFORM, 0, 256);
-        rng.fill(templ, cv::RNG::UNIFORM, 0, 256);
         image(cv::Rect(0, 0, image.cols / 2, image.rows / 2)).setTo(cv::Scalar::all(90));
         cv::matchTemplate(image, templ, want, cv::TM_CCOEFF_NORMED);
-        const cv::Mat got = ncc.compute(image, templ);
+        const cv::Mat got = ncc.compute(image);
         ASSERT_EQ(got.size(), want.size());
         for (int y = 0; y < got.rows; ++y)
           for (int x = 0; x < got.cols; ++x) {
@@ -109,6 +112,7 @@ TEST(NccSurface, SameAsOpenCv) {
                 << x << "," << y << " of " << image_size << " / " << templ_size;
           }
       }
+    }
 }
 
 // The look's evidence: full on the target wherever it goes, none on the background beside it.

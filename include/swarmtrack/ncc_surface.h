@@ -12,12 +12,24 @@ namespace swarmtrack {
 
 class NccSurface {
  public:
-  // `image` and `templ` 8-bit with the same channels (summed over, as OpenCV does), `templ`
-  // no larger than `image`. Returns (image - templ + 1) answers in -1..1, CV_32F, a view of a
-  // kept buffer valid until the next call; 0 where the image or the template is flat.
-  cv::Mat compute(const cv::Mat& image, const cv::Mat& templ);
+  // Takes `templ` (8-bit, up to 4 channels) for the calls of compute(image) that follow: its
+  // statistics and widened rows are kept, as a look is checked against many frames.
+  void setTemplate(const cv::Mat& templ);
+  // `image` 8-bit with the template's channels (summed over, as OpenCV does), no smaller than
+  // the template. Returns (image - templ + 1) answers in -1..1, CV_32F, a view of a kept
+  // buffer valid until the next call; 0 where the image or the template is flat.
+  cv::Mat compute(const cv::Mat& image);
+  cv::Mat compute(const cv::Mat& image, const cv::Mat& templ) {
+    setTemplate(templ);
+    return compute(image);
+  }
 
  private:
+  // The template, as compute() reads it: its rows widened to 16 bits and padded with zeros
+  // to whole vectors, its per-channel means and its centred norm.
+  cv::Size templ_size_;
+  int templ_type_ = -1, padded_ = 0;
+  double mean_[4] = {0, 0, 0, 0}, norm_ = 0.0;
   KeptBuffer surface_, sums_, squares_, templ16_, image16_;
 };
 

@@ -42,24 +42,26 @@ HuntResult hunt(const Vec2& x, int n, int stride, const cv::Rect& readable,
   int i0, i1, j0, j1;
   steps(cx, readable.x, readable.width, i0, i1);
   steps(cy, readable.y, readable.height, j0, j1);
-  double sum = 0.0, sx = 0.0, sy = 0.0;
+  double sum = 0.0, sx = 0.0, sy = 0.0, comfort = 0.0;
   for (int j = j0; j <= j1 && i0 <= i1; ++j) {
     const int qy = cy + j * stride;
     const auto interest = rowInterest(qy);
     // Row by row: a row's preys share their vertical offset, so it multiplies their sum once.
+    // No branch per prey: one that does not attract adds nothing (a zero) to the sums.
     double row_sum = 0.0, row_sx = 0.0;
     for (int i = i0; i <= i1; ++i) {
       const int qx = cx + i * stride;
-      const double beta = interest(qx);
-      if (beta <= 0.0) continue;
+      const double interest_q = interest(qx);
+      const double beta = interest_q > 0.0 ? interest_q : 0.0;
       row_sum += beta;
       row_sx += (qx - x.x()) * beta;
-      if (beta > r.comfort) r.comfort = beta;
+      comfort = std::max(comfort, beta);
     }
     sum += row_sum;
     sx += row_sx;
     sy += (qy - x.y()) * row_sum;
   }
+  r.comfort = comfort;
   if (sum > 0.0) r.vector = Vec2(sx / sum, sy / sum);
   return r;
 }
