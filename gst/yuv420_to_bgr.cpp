@@ -106,6 +106,10 @@ void yuv420ToBgr(const Yuv420Planes& p, const cv::Rect& r, const cv::Matx34f& m,
     if (x & 1) scalarPixels(row, x, x + 1, f, out + 3 * x), ++x;  // chroma pairs from here
 #if CV_SIMD128
     for (; x + 16 <= end; x += 16) pixels16(row, x, k, out + 3 * x);
+    // The rest of the row as the last 16 (even) pixels again: writing some twice, with the
+    // same values, costs less than the scalar tail.
+    const int back = (end - 16) & ~1;
+    if (x < end && back >= r.x) pixels16(row, back, k, out + 3 * back), x = back + 16;
 #endif
     scalarPixels(row, x, end, f, out + 3 * x);
   }

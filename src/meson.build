@@ -2,6 +2,7 @@ core_sources = files(
   'camshift_tracker.cpp',
   'cell_features.cpp',
   'colour_contrast.cpp',
+  'colour_distances.cpp',
   'colour_response.cpp',
   'scale_filter.cpp',
   'correlation_filter.cpp',

@@ -106,12 +106,19 @@ void SquareSampler::resample(const cv::Mat& frame, cv::Size size, cv::Mat& out) 
   line_.reserve(size_t(frame.cols) * CN + 1);
   line_.resize(size_t(span) + 1);
   sums_.resize(size_t(size.width) * CN + 1);
+  line_[size_t(span)] = 0.0f;
   for (int j = 0; j < size.height; ++j) {
-    std::fill(line_.begin(), line_.end(), 0.0f);
-    for (int t = y_.first[j]; t < y_.first[j + 1]; ++t) {
+    // The first tap sets the line (as adding it to zeros would), the others add to it.
+    const int t0 = y_.first[j], t1 = y_.first[j + 1];
+    if (t0 == t1) std::fill(line_.begin(), line_.end(), 0.0f);
+    for (int t = t0; t < t1; ++t) {
       const float w = y_.taps[t].weight;
       const uint8_t* in = frame.ptr<uint8_t>(y_.taps[t].source) + col0 * CN;
-      for (int k = 0; k < span; ++k) line_[k] += w * in[k];
+      float* line = line_.data();
+      if (t == t0)
+        for (int k = 0; k < span; ++k) line[k] = w * in[k];
+      else
+        for (int k = 0; k < span; ++k) line[k] += w * in[k];
     }
     float* o = sums_.data();
     for (int i = 0; i < size.width; ++i, o += CN) {

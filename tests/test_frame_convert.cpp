@@ -147,8 +147,10 @@ TEST_P(Layouts, OverlayDrawsInTheRightColour) {
 INSTANTIATE_TEST_SUITE_P(AllFormats, Layouts, ::testing::ValuesIn(cases()), name);
 
 // The one-pass 4:2:0 kernel against the affine map evaluated exactly, pixel by pixel, on
-// noise (every code combination a camera can send), planar and interleaved chroma, from an
-// odd column so that the scalar head, the 16-pixel blocks and the tail all run.
+// noise (every code combination a camera can send), planar and interleaved chroma, on regions
+// from odd and even columns, so that the scalar head, the 16-pixel blocks, the last block
+// again and the scalar pixels all run. Every region gives exactly the whole frame's pixels:
+// the vector and scalar paths agree.
 TEST(Yuv420ToBgr, WithinOneOfTheExactMapOnEveryPixel) {
   const cv::Size size(101, 37);
   cv::Mat y(size, CV_8UC1), u((size.height + 1) / 2, (size.width + 1) / 2, CV_8UC1);
@@ -163,31 +165,38 @@ TEST(Yuv420ToBgr, WithinOneOfTheExactMapOnEveryPixel) {
   const cv::Matx34f maps[] = {
       {1.164f, 2.112f, 0.f, -289.0f, 1.164f, -0.213f, -0.533f, 77.2f, 1.164f, 0.f, 1.793f, -248.1f},
       {1.f, 1.772f, 0.f, -226.8f, 1.f, -0.344f, -0.714f, 135.5f, 1.f, 0.f, 1.402f, -179.5f}};
-  const cv::Rect region(3, 1, 97, 35);
+  const cv::Rect whole({0, 0}, size);
+  const cv::Rect regions[] = {whole, {3, 1, 97, 35}, {2, 1, 90, 35}, {5, 0, 20, 37},
+                              {1, 2, 15, 9}, {0, 0, 7, 5}};
   for (const cv::Matx34f& m : maps)
     for (bool nv12 : {false, true}) {
       const Yuv420Planes planes =
           nv12 ? Yuv420Planes{y.data, uv.data, uv.data + 1, y.step, uv.step, 2}
                : Yuv420Planes{y.data, u.data, v.data, y.step, u.step, 1};
-      cv::Mat out(size, CV_8UC3, cv::Scalar::all(0));
-      yuv420ToBgr(planes, region, m, out);
+      const char* format = nv12 ? "NV12" : "I420";
+      cv::Mat all(size, CV_8UC3, cv::Scalar::all(0));
+      yuv420ToBgr(planes, whole, m, all);
       int differ = 0, worst = 0;
-      for (int r = region.y; r < region.br().y; ++r)
-        for (int c = region.x; c < region.br().x; ++c) {
+      for (int r = 0; r < size.height; ++r)
+        for (int c = 0; c < size.width; ++c) {
           const float l = y.at<uchar>(r, c), cu = u.at<uchar>(r / 2, c / 2),
                       cv_ = v.at<uchar>(r / 2, c / 2);
           for (int k = 0; k < 3; ++k) {
             const int exact =
                 cv::saturate_cast<uchar>(m(k, 0) * l + m(k, 1) * cu + m(k, 2) * cv_ + m(k, 3));
-            const int d = std::abs(out.at<cv::Vec3b>(r, c)[k] - exact);
+            const int d = std::abs(all.at<cv::Vec3b>(r, c)[k] - exact);
             worst = std::max(worst, d);
             differ += d != 0;
           }
         }
-      EXPECT_LE(worst, 1) << (nv12 ? "NV12" : "I420");
-      EXPECT_LT(differ, 0.02 * region.area() * 3) << (nv12 ? "NV12" : "I420");
-      cv::Mat outside = out.clone();
-      outside(region).setTo(cv::Scalar::all(0));
-      EXPECT_EQ(cv::countNonZero(outside.reshape(1)), 0) << "wrote outside the region";
+      EXPECT_LE(worst, 1) << format;
+      EXPECT_LT(differ, 0.02 * size.area() * 3) << format;
+      for (const cv::Rect& region : regions) {
+        cv::Mat out(size, CV_8UC3, cv::Scalar::all(0));
+        yuv420ToBgr(planes, region, m, out);
+        EXPECT_EQ(cv::norm(out(region), all(region), cv::NORM_INF), 0.0) << format << region;
+        out(region).setTo(cv::Scalar::all(0));
+        EXPECT_EQ(cv::countNonZero(out.reshape(1)), 0) << "wrote outside " << region;
+      }
     }
 }

@@ -203,6 +203,22 @@ TEST(SwarmTracker, SameSeedSameTrack) {
   }
 }
 
+// A row's distances at once (16 pixels a step, then one at a time) against one pixel at a
+// time, for every row length up to three steps and the extreme colours.
+TEST(ColourDistances, SameAsOnePixelAtATime) {
+  cv::RNG rng(11);
+  cv::Mat row(1, 48, CV_8UC3);
+  uint16_t got[48];
+  for (int n = 0; n <= 48; ++n)
+    for (const cv::Vec3b colour : {cv::Vec3b(0, 0, 0), cv::Vec3b(255, 255, 255), cv::Vec3b(7, 130, 201)}) {
+      rng.fill(row, cv::RNG::UNIFORM, 0, 256);
+      row.at<cv::Vec3b>(0, n / 2) = cv::Vec3b(255 - colour[0], 255 - colour[1], 255 - colour[2]);
+      colourDistances(row.ptr<cv::Vec3b>(0), n, colour, got);
+      for (int k = 0; k < n; ++k)
+        ASSERT_EQ(got[k], colourDistance(row.at<cv::Vec3b>(0, k), colour)) << k << " of " << n;
+    }
+}
+
 // Rule 1 against equations 4.3, 4.4 and 4.10 summed directly from the frame's pixels: the
 // nearest scent of the list (L1 in RGB) sets each prey's attraction exp(-d / delta).
 TEST(SwarmTracker, HuntIsTheAttractionWeightedMeanOffsetOfTheWindow) {

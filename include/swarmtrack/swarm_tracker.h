@@ -1,9 +1,11 @@
 // The tracking swarm of thesis chapter 4: predator particles hunting prey pixels by scent.
 #pragma once
 
+#include <array>
 #include <random>
 #include <vector>
 
+#include "swarmtrack/colour_distances.h"
 #include "swarmtrack/feature_maps.h"
 #include "swarmtrack/noise_wave.h"
 #include "swarmtrack/pheromone_map.h"
@@ -75,11 +77,6 @@ int windowFor(const cv::Size2d& box);
 
 // Changes to these need a new init(): the particles and their scents are built from them.
 bool needsReinit(const SwarmParams& a, const SwarmParams& b);
-
-// L1 distance of two colours in RGB units (4.10).
-inline int colourDistance(const cv::Vec3b& a, const cv::Vec3b& b) {
-  return std::abs(int(a[0]) - b[0]) + std::abs(int(a[1]) - b[1]) + std::abs(int(a[2]) - b[2]);
-}
 
 // exp(-d / delta) for the whole scent distances of colour-only scents (0..765 in RGB units),
 // from a table: equation 4.10 exactly, without an exp() per prey.
@@ -177,6 +174,8 @@ class SwarmTracker : public Tracker {
   std::vector<double> weights_;
   int window_ = 11;  // the side in use: params_.window, or windowFor() the first box
   std::vector<float> window_weights_;
+  // Rule 1's scratch: the colour distances of one window row (the widest window is 101).
+  mutable std::array<uint16_t, 128> row_distances_;
   cv::Size frame_size_;
   cv::Size2d box_size_;
   Vec2 centre_ = Vec2::Zero();  // the last estimate's
