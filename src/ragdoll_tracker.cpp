@@ -12,6 +12,11 @@ constexpr double kScaleDeadZone = 0.02;  // strain below this is noise
 constexpr double kScaleRate = 0.5;       // fraction of the common strain adopted per frame
 constexpr double kRootWeight = 4.0;      // the root's mass over the sum of the others'
 constexpr double kPartnerMargin = 0.3;   // confidence one tracker needs over the other to lead
+// Mean link strain the parts of a ragdoll on its object stay within, and the strain beyond it
+// that costs a factor e of agreement (tools/experiments/changes.md, "the ragdoll's parts
+// agree").
+constexpr double kAgreedStrain = 0.12;
+constexpr double kStrainFall = 0.05;
 
 cv::Point2d toCv(const Vec2& v) { return {v.x(), v.y()}; }
 }  // namespace
@@ -21,6 +26,10 @@ cv::Point2d toCv(const Vec2& v) { return {v.x(), v.y()}; }
 // lost; 8 chosen on the tuning part, tools/experiments/changes.md).
 double peakConfidence(double sharpness) {
   return std::clamp((sharpness - 8.0) / (20.0 - 8.0), 0.0, 1.0);
+}
+
+double partsAgreement(double mean_strain) {
+  return mean_strain <= kAgreedStrain ? 1.0 : std::exp(-(mean_strain - kAgreedStrain) / kStrainFall);
 }
 
 PartnerMove partnerMove(const Estimate& ragdoll, const Estimate& swarm, double reach) {
@@ -341,10 +350,12 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
   if (swarm_) couple(frame, e);     // 7.3: the compound tracker
   // What the element reports: both the root's peak and the views' likeness (their geometric
   // mean). The peak ranks frames on and off the target better, the views see the object leave
-  // (tools/experiments/changes.md, "the ragdoll's reported confidence"). The motion decisions
-  // keep the views' likeness alone.
+  // (tools/experiments/changes.md, "the ragdoll's reported confidence"). No more than its
+  // parts agree: each can match a piece of background, but not all of them in the object's
+  // shape. The motion decisions keep the views' likeness alone.
   if (root_sharpness_ >= 0.0)
     e.confidence = std::sqrt(peakConfidence(root_sharpness_) * e.confidence);
+  e.confidence = std::min(e.confidence, partsAgreement(meanStrain()));
   return e;
 }
 

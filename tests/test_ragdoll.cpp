@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 
 #include <opencv2/imgproc.hpp>
@@ -561,6 +562,50 @@ TEST(RagdollTracker, PeakConfidenceRunsFromALostPeakToATrackedOne) {
   EXPECT_DOUBLE_EQ(peakConfidence(14.0), 0.5);
   EXPECT_DOUBLE_EQ(peakConfidence(20.0), 1.0);
   EXPECT_DOUBLE_EQ(peakConfidence(60.0), 1.0);
+}
+
+// Parts that each keep their own patch while the patches part: the ragdoll is stretched over
+// something that no longer has the object's shape, and says so although every part still
+// matches. Without the root and the partner swarm, which would hold the body together, the
+// parts follow the two halves until the body gives up one of them.
+TEST(RagdollTracker, ConfidenceFallsWhenItsPartsPullApart) {
+  const cv::Mat background = texture({320, 240}, 21), object = texture({60, 60}, 22);
+  auto frame = [&](int t, cv::Mat& f) {
+    background.copyTo(f);
+    const int apart = std::clamp(t - 10, 0, 30);  // from frame 10, 1 px a frame each way
+    object(cv::Rect(0, 0, 30, 60)).copyTo(f(cv::Rect(130 - apart, 90, 30, 60)));
+    object(cv::Rect(30, 0, 30, 60)).copyTo(f(cv::Rect(160 + apart, 90, 30, 60)));
+  };
+  RagdollParams p;
+  p.layout = Layout::DelaunayGrid;
+  p.layout_params.particle_fraction = 0.2;
+  p.root = false;
+  p.partner_swarm = false;
+  RagdollTracker r(p);
+  cv::Mat f;
+  frame(0, f);
+  r.init(f, cv::Rect2d(130, 90, 60, 60));
+  int whole = 0;
+  double most_strain = 0.0, least = 1.0;
+  for (int t = 1; t < 40; ++t) {
+    frame(t, f);
+    const Estimate e = r.update(f);
+    EXPECT_LE(e.confidence, partsAgreement(r.meanStrain())) << "frame " << t;
+    if (t < 10) whole += e.confidence > 0.9;
+    most_strain = std::max(most_strain, r.meanStrain());
+    least = std::min(least, e.confidence);
+  }
+  EXPECT_EQ(whole, 9) << "a rigid object: confident";
+  EXPECT_GT(most_strain, 0.15) << "the parts followed the halves";
+  EXPECT_LT(least, 0.4) << "the stretched body doubts itself";
+}
+
+TEST(RagdollTracker, PartsAgreementFallsAsTheLinksStrain) {
+  EXPECT_DOUBLE_EQ(partsAgreement(0.0), 1.0) << "the rest shape";
+  EXPECT_DOUBLE_EQ(partsAgreement(0.12), 1.0) << "what a deforming object does";
+  EXPECT_NEAR(partsAgreement(0.17), std::exp(-1.0), 1e-12);
+  EXPECT_LT(partsAgreement(0.3), 0.05);
+  for (double s = 0.0; s < 1.0; s += 0.01) EXPECT_GE(partsAgreement(s), partsAgreement(s + 0.01));
 }
 
 // The two trackers only correct each other when they see different places: more than half

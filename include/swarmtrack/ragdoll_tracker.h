@@ -42,7 +42,8 @@ struct RagdollParams {
   // Below this confidence the ragdoll waits where it is: no inertia, no move, no scale
   // change, no new views, so it does not wander off over the background. (A motion decision
   // on the views' likeness alone, apart from the `lost` the element reports, which reads the
-  // reported confidence: the views' likeness with the root's peak.)
+  // reported confidence: the views' likeness with the root's peak, no more than its parts
+  // agree.)
   double wait_below = 0.25;
   // A root whose canonic view answers below this (against its first frames' level) stays
   // where it was, leads nobody and learns nothing.
@@ -85,6 +86,10 @@ PartnerMove partnerMove(const Estimate& ragdoll, const Estimate& swarm, double r
 
 // The confidence a correlation root's peak-to-sidelobe ratio gives (0..1).
 double peakConfidence(double sharpness);
+// How far the ragdoll's parts agree, from the links' mean |strain| after relaxation (0..1):
+// full up to 12%, then falling by e every 5% more. Parts that each found their own patch
+// pull the body apart where they disagree; a body on its object keeps its shape.
+double partsAgreement(double mean_strain);
 
 class RagdollTracker : public Tracker {
  public:
