@@ -174,7 +174,8 @@ class SwarmTracker : public Tracker {
   std::vector<double> weights_;
   int window_ = 11;  // the side in use: params_.window, or windowFor() the first box
   std::vector<float> window_weights_;
-  // Rule 1's scratch: the colour distances of one window row (the widest window is 101).
+  // Rule 1's scratch: the colour distances of one window row (the widest window is 101), so
+  // one tracker's huntAt() must not run on two threads at once (huntAll() runs it in turn).
   mutable std::array<uint16_t, 128> row_distances_;
   cv::Size frame_size_;
   cv::Size2d box_size_;
