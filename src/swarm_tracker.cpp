@@ -160,16 +160,16 @@ HuntResult SwarmTracker::huntAt(const Particle& p, int stride) const {
   const cv::Rect& readable = maps_.region();
   if (params_.scent == kScentColour && !params_.intensity && !params_.weighted_windows) {
     // The default, one colour scent at stride 1: each window row's distances at once.
-    const int half = window_ / 2, cx = int(std::lround(p.x.x()));
-    const int first = std::max(cx - half, readable.x);
-    const int count = std::min(cx + half, readable.x + readable.width - 1) - first + 1;
-    if (p.scents.size() == 1 && stride == 1 && count <= int(row_distances_.size()))
-      return hunt(p.x, window_, stride, readable, [&, own = p.scents[0].colour](int qy) {
-        colourDistances(maps_.colourRow(qy) + (first - readable.x), count, own,
-                        row_distances_.data());
-        return [this, first](int qx) { return attraction_.whole(row_distances_[qx - first]); };
-      });
-    return hunt(p.x, window_, stride, readable, [&](int qy) {  // colour alone
+    if (p.scents.size() == 1 && stride == 1 && window_ <= int(row_distances_.size()))
+      return hunt(p.x, window_, stride, readable,
+                  [&, own = p.scents[0].colour](int qy, int first, int count) {
+                    colourDistances(maps_.colourRow(qy) + (first - readable.x), count, own,
+                                    row_distances_.data());
+                    return [this, first](int qx) {
+                      return attraction_.whole(row_distances_[qx - first]);
+                    };
+                  });
+    return hunt(p.x, window_, stride, readable, [&](int qy, int, int) {  // colour alone
       const cv::Vec3b* row = maps_.colourRow(qy);  // [0] is column readable.x
       return [this, &p, row, x0 = readable.x](int qx) { return colourAttraction(p, row[qx - x0]); };
     });

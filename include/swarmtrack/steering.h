@@ -25,8 +25,9 @@ struct HuntResult {
 
 // Rule 1, hunt: the interest-weighted mean offset to the preys of the n x n window around x
 // (every `stride` pixels, for pyramid-like wide searches), reading only the preys inside
-// `readable`. `rowInterest(qy)` returns the interest of row qy: a function of qx giving
-// beta_qp >= 0 (a row at a time, so a map's row is looked up once per row).
+// `readable`. `rowInterest(qy, first, count)` returns the interest of row qy: a function of
+// qx giving beta_qp >= 0, asked for the `count` columns first, first + stride, ... (a row at
+// a time, so a map's row is looked up, or the row's interests computed, once per row).
 template <class RowInterest>
 HuntResult hunt(const Vec2& x, int n, int stride, const cv::Rect& readable,
                 RowInterest&& rowInterest) {
@@ -45,7 +46,7 @@ HuntResult hunt(const Vec2& x, int n, int stride, const cv::Rect& readable,
   double sum = 0.0, sx = 0.0, sy = 0.0, comfort = 0.0;
   for (int j = j0; j <= j1 && i0 <= i1; ++j) {
     const int qy = cy + j * stride;
-    const auto interest = rowInterest(qy);
+    const auto interest = rowInterest(qy, cx + i0 * stride, i1 - i0 + 1);
     // Row by row: a row's preys share their vertical offset, so it multiplies their sum once.
     // No branch per prey: one that does not attract adds nothing (a zero) to the sums.
     double row_sum = 0.0, row_sx = 0.0;
@@ -69,7 +70,9 @@ HuntResult hunt(const Vec2& x, int n, int stride, const cv::Rect& readable,
 // The row interest of hunt() for an interest(qx, qy) of single pixels.
 template <class Interest>
 auto perPixel(const Interest& interest) {
-  return [&interest](int qy) { return [&interest, qy](int qx) { return interest(qx, qy); }; };
+  return [&interest](int qy, int, int) {
+    return [&interest, qy](int qx) { return interest(qx, qy); };
+  };
 }
 
 // Sums over the whole swarm, from which each particle's view of its flockmates (everyone but
