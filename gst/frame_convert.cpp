@@ -98,6 +98,7 @@ void yuv420ByCvtColor(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bg
 void yuv420Region(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
                   ConvertScratch& s, bool nv12) {
   const YuvCoding coding = yuvCoding(&frame->info);
+  prefetchRegion(planesOf(frame, nv12), r, bgr);
   if (coding.isBt601Limited())
     yuv420ByCvtColor(frame, r, bgr, s, nv12);
   else  // cvtColor knows only BT.601 limited range

@@ -1,5 +1,7 @@
 #include "yuv420_to_bgr.h"
 
+#include <algorithm>
+
 #include <opencv2/core/hal/intrin.hpp>
 
 namespace swarmtrack {
@@ -89,7 +91,25 @@ void pixels16(const Row& row, int x, const Lanes& k, uint8_t* out) {
 }
 #endif
 
+// `rows` rows of `bytes` bytes, `stride` apart: one prefetch per cache line.
+template <int kForWriting>
+void prefetchRows(const uint8_t* first, size_t stride, int rows, int bytes) {
+  for (int j = 0; j < rows; ++j, first += stride)
+    for (int k = 0; k < bytes + 63; k += 64)
+      __builtin_prefetch(first + std::min(k, bytes - 1), kForWriting);
+}
+
 }  // namespace
+
+void prefetchRegion(const Yuv420Planes& p, const cv::Rect& r, const cv::Mat& bgr) {
+  const int c_first = r.y / 2, c_rows = (r.y + r.height + 1) / 2 - c_first;
+  const int c_x = (r.x / 2) * p.c_step, c_bytes = ((r.x + r.width + 1) / 2) * p.c_step - c_x;
+  prefetchRows<0>(p.y + size_t(r.y) * p.y_stride + r.x, p.y_stride, r.height, r.width);
+  prefetchRows<0>(p.u + size_t(c_first) * p.c_stride + c_x, p.c_stride, c_rows, c_bytes);
+  if (p.c_step == 1)  // I420; NV12's V lies beside U
+    prefetchRows<0>(p.v + size_t(c_first) * p.c_stride + c_x, p.c_stride, c_rows, c_bytes);
+  prefetchRows<1>(bgr.ptr<uint8_t>(r.y) + 3 * r.x, bgr.step, r.height, 3 * r.width);
+}
 
 void yuv420ToBgr(const Yuv420Planes& p, const cv::Rect& r, const cv::Matx34f& m, cv::Mat& bgr) {
   CV_Assert(bgr.type() == CV_8UC3 && (r & cv::Rect(0, 0, bgr.cols, bgr.rows)) == r);

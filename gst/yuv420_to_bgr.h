@@ -24,4 +24,11 @@ struct Yuv420Planes {
 void yuv420ToBgr(const Yuv420Planes& planes, const cv::Rect& region, const cv::Matx34f& map,
                  cv::Mat& bgr);
 
+// Asks for every row of `region` in the planes (to read) and in `bgr` (to write) before a
+// conversion uses them. Otherwise the rows arrive one after another: at 4K each lies on pages
+// of its own and comes from memory, the frame having just been written by its producer.
+// Asked for at once, their misses overlap (tools/experiments/changes.md: 57 -> 37 us a frame
+// for the swarm's region of a 3840x2160 frame).
+void prefetchRegion(const Yuv420Planes& planes, const cv::Rect& region, const cv::Mat& bgr);
+
 }  // namespace swarmtrack

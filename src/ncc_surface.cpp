@@ -15,6 +15,15 @@ void widen(const uint8_t* from, int values, int16_t* to, int length) {
   for (int k = 0; k < values; ++k) to[k] = from[k];
   std::fill(to + values, to + length, int16_t(0));
 }
+
+// Adds (sign 1) or removes (-1) one image row's values and squares to the column sums.
+void addRow(const uint8_t* row, int values, int sign, int32_t* sums, int32_t* squares) {
+  for (int k = 0; k < values; ++k) {
+    const int v = row[k];
+    sums[k] += sign * v;
+    squares[k] += sign * v * v;
+  }
+}
 }  // namespace
 
 void NccSurface::setTemplate(const cv::Mat& templ) {
@@ -50,26 +59,17 @@ cv::Mat NccSurface::compute(const cv::Mat& image) {
   const double n = double(ts.area()), norm = norm_;
   const double* mean = mean_;
 
-  // Integral images of the image's values and squares, every channel apart.
-  const cv::Size isize(image.cols + 1, image.rows + 1);
-  cv::Mat sums = sums_.view(isize, CV_64FC(cn)), squares = squares_.view(isize, CV_64FC(cn));
-  sums.row(0).setTo(0.0);
-  squares.row(0).setTo(0.0);
-  for (int y = 0; y < image.rows; ++y) {
-    const uint8_t* p = image.ptr<uint8_t>(y);
-    const double *s0 = sums.ptr<double>(y), *q0 = squares.ptr<double>(y);
-    double *s1 = sums.ptr<double>(y + 1), *q1 = squares.ptr<double>(y + 1);
-    double line[4] = {0, 0, 0, 0}, line2[4] = {0, 0, 0, 0};
-    for (int c = 0; c < cn; ++c) s1[c] = q1[c] = 0.0;
-    for (int x = 0; x < image.cols; ++x)
-      for (int c = 0; c < cn; ++c) {
-        const double v = p[x * cn + c];
-        line[c] += v;
-        line2[c] += v * v;
-        s1[(x + 1) * cn + c] = s0[(x + 1) * cn + c] + line[c];
-        q1[(x + 1) * cn + c] = q0[(x + 1) * cn + c] + line2[c];
-      }
-  }
+  // The image's sums and sums of squares down the template's height, per column and channel,
+  // for the places of one output row: moved down a row at a time (add the row entering the
+  // window, drop the one leaving it). Integers, so every window sum is exact; they are small
+  // enough to stay in cache where integral images of doubles were not.
+  const int values = image.cols * cn;
+  cv::Mat columns = columns_.view(cv::Size(values, 2), CV_32S);
+  int32_t* column = columns.ptr<int32_t>(0);
+  int32_t* column2 = columns.ptr<int32_t>(1);
+  std::fill(column, column + values, 0);
+  std::fill(column2, column2 + values, 0);
+  for (int j = 0; j < ts.height; ++j) addRow(image.ptr<uint8_t>(j), values, 1, column, column2);
 
   // The cross term sum I T, by pairs of 16-bit products (v_dotprod): the image's rows widened
   // with room for the last place's padded template row, so every place reads whole vectors
@@ -83,11 +83,23 @@ cv::Mat NccSurface::compute(const cv::Mat& image) {
 
   const int w = image.cols - ts.width + 1, h = image.rows - ts.height + 1;
   cv::Mat surface = surface_.view(cv::Size(w, h), CV_32F);
+  const int window = ts.width * cn;
   for (int y = 0; y < h; ++y) {
+    if (y > 0) {
+      addRow(image.ptr<uint8_t>(y + ts.height - 1), values, 1, column, column2);
+      addRow(image.ptr<uint8_t>(y - 1), values, -1, column, column2);
+    }
+    // The first place's window sums, then each place's from the one before.
+    int64_t sum[4] = {0, 0, 0, 0}, sum2[4] = {0, 0, 0, 0};
+    for (int k = 0; k < window; ++k) sum[k % cn] += column[k], sum2[k % cn] += column2[k];
     float* out = surface.ptr<float>(y);
-    const double *top = sums.ptr<double>(y), *bottom = sums.ptr<double>(y + ts.height);
-    const double *top2 = squares.ptr<double>(y), *bottom2 = squares.ptr<double>(y + ts.height);
     for (int x = 0; x < w; ++x) {
+      if (x > 0)
+        for (int c = 0; c < cn; ++c) {
+          const int enter = (x + ts.width - 1) * cn + c, leave = (x - 1) * cn + c;
+          sum[c] += column[enter] - column[leave];
+          sum2[c] += column2[enter] - column2[leave];
+        }
       // Two sums, so that each product does not wait for the one before; at most 255^2 * 2
       // * (rows x vectors) / 2 in a lane.
       cv::v_int32x4 even = cv::v_setzero_s32(), odd = cv::v_setzero_s32();
@@ -104,10 +116,8 @@ cv::Mat NccSurface::compute(const cv::Mat& image) {
       const int64_t cross = int64_t(cv::v_reduce_sum(even)) + cv::v_reduce_sum(odd);
       // Centring: sum (I - mean I)(T - mean T) = sum I T - sum_c S_c mean_c.
       double num = double(cross), var = 0.0;
-      const int l = x * cn, r = (x + ts.width) * cn;
       for (int c = 0; c < cn; ++c) {
-        const double s = bottom[r + c] - bottom[l + c] - top[r + c] + top[l + c];
-        const double q = bottom2[r + c] - bottom2[l + c] - top2[r + c] + top2[l + c];
+        const double s = double(sum[c]), q = double(sum2[c]);
         num -= s * mean[c];
         var += q - s * s / n;
       }

@@ -30,7 +30,7 @@ class NccSurface {
   cv::Size templ_size_;
   int templ_type_ = -1, padded_ = 0;
   double mean_[4] = {0, 0, 0, 0}, norm_ = 0.0;
-  KeptBuffer surface_, sums_, squares_, templ16_, image16_;
+  KeptBuffer surface_, columns_, templ16_, image16_;
 };
 
 }  // namespace swarmtrack
