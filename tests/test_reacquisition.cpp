@@ -115,6 +115,20 @@ TEST(NccSurface, SameAsOpenCv) {
     }
 }
 
+// The first look searches a shrunk whole frame when it learns, for each target: the scratch
+// must stay a 16-bit copy of the image and the float answers (about 12 bytes a value with the
+// kept buffers' room to grow); integral images of doubles added 128 more.
+TEST(NccSurface, ScratchFollowsTheImage) {
+  NccSurface ncc;
+  cv::Mat templ(8, 8, CV_8UC3), image(270, 480, CV_8UC3);
+  cv::RNG rng(3);
+  rng.fill(templ, cv::RNG::UNIFORM, 0, 256);
+  rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+  ncc.compute(image, templ);
+  const size_t values = image.total() * image.channels();
+  EXPECT_LT(ncc.bytes(), values * 16);
+}
+
 // The look's evidence: full on the target wherever it goes, none on the background beside it.
 TEST(FirstLook, EvidenceOnTheTargetNotBesideIt) {
   for (unsigned seed = 1; seed <= kSeeds; ++seed) {

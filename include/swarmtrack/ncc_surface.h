@@ -23,6 +23,10 @@ class NccSurface {
     setTemplate(templ);
     return compute(image);
   }
+  // Bytes held by the buffers (for the memory test).
+  size_t bytes() const {
+    return surface_.bytes() + columns_.bytes() + templ16_.bytes() + image16_.bytes();
+  }
 
  private:
   // The template, as compute() reads it: its rows widened to 16 bits and padded with zeros
