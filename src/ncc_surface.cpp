@@ -27,7 +27,9 @@ void addRow(const uint8_t* row, int values, int sign, int32_t* sums, int32_t* sq
 }  // namespace
 
 void NccSurface::setTemplate(const cv::Mat& templ) {
-  CV_Assert(templ.depth() == CV_8U && templ.channels() <= 4 && !templ.empty());
+  // Column sums of squares are 32-bit: 255^2 times the template's height must fit.
+  CV_Assert(templ.depth() == CV_8U && templ.channels() <= 4 && !templ.empty() &&
+            templ.rows < 33000);
   const int cn = templ.channels(), row = templ.cols * cn;
   const double n = double(templ.total());
   templ_size_ = templ.size();
