@@ -70,6 +70,19 @@ TEST(Dataset, GroundTruthFormats) {
   EXPECT_FALSE(parseGroundTruth("", &t));
 }
 
+// --scale: the truth follows the upscaled frames, and a later start keeps the scale.
+TEST(Dataset, ScaledByMultipliesTheTruth) {
+  Sequence seq;
+  seq.truth = {cv::Rect2d(1, 2, 3, 4), cv::Rect2d(NAN, NAN, NAN, NAN), cv::Rect2d(5, 6, 7, 8)};
+  const Sequence twice = scaledBy(seq, 2);
+  EXPECT_EQ(twice.scale, 2);
+  EXPECT_EQ(twice.truth[0], cv::Rect2d(2, 4, 6, 8));
+  EXPECT_TRUE(std::isnan(twice.truth[1].x));
+  const Sequence later = startingAt(twice, 2);
+  EXPECT_EQ(later.scale, 2);
+  EXPECT_EQ(later.truth[0], cv::Rect2d(10, 12, 14, 16));
+}
+
 TEST(Metrics, RocAucCountsOrderedPairsAndHalfTies) {
   EXPECT_DOUBLE_EQ(rocAuc({0.9, 0.8}, {0.1, 0.2}), 1.0);
   EXPECT_DOUBLE_EQ(rocAuc({0.1, 0.2}, {0.9, 0.8}), 0.0);

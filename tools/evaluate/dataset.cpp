@@ -55,6 +55,14 @@ std::vector<std::string> listSequences(const std::string& root) {
   return names;
 }
 
+Sequence scaledBy(const Sequence& seq, int factor) {
+  Sequence out = seq;
+  out.scale = seq.scale * factor;
+  for (cv::Rect2d& b : out.truth)
+    b = cv::Rect2d(b.x * factor, b.y * factor, b.width * factor, b.height * factor);
+  return out;
+}
+
 Sequence startingAt(const Sequence& seq, size_t start) {
   Sequence out = seq;
   if (start == 0) return out;

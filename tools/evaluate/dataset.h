@@ -11,10 +11,14 @@ struct Sequence {
   std::string name, dir;
   std::vector<cv::Rect2d> truth;  // 0-based; NaN where the target is not visible
   int first = 1;                  // image number of truth[0] (later starts of --starts)
+  int scale = 1;                  // frames upscaled this many times before the tracker
 };
 
 // The sequence started again at truth index `start` (temporal robustness, OTB's TRE).
 Sequence startingAt(const Sequence& seq, size_t start);
+
+// The sequence as seen upscaled `factor` times: its boxes multiplied (NaN kept).
+Sequence scaledBy(const Sequence& seq, int factor);
 
 // Reads a ground-truth file's text (comma, tab or space separated). False when empty.
 bool parseGroundTruth(const std::string& text, std::vector<cv::Rect2d>* truth);

@@ -93,6 +93,7 @@ int main(int argc, char** argv) {
   gchar** trackers = nullptr;
   gint repeat = 1, starts = 1;
   gboolean gray = FALSE;
+  gint scale = 1;
   GOptionEntry entries[] = {
       {"datasets", 'd', 0, G_OPTION_ARG_STRING, &datasets, "Folder of OTB-style sequences", "DIR"},
       {"sequences", 's', 0, G_OPTION_ARG_STRING, &sequences,
@@ -109,6 +110,9 @@ int main(int argc, char** argv) {
       {"gray", 0, 0, G_OPTION_ARG_NONE, &gray,
        "Convert every frame to GRAY8 and back before the tracker (every tracker alike)",
        nullptr},
+      {"scale", 0, 0, G_OPTION_ARG_INT, &scale,
+       "Upscale every frame and its truth N times before the tracker (1-8; every tracker "
+       "alike): does a tracker hold on high-resolution video?", "N"},
       {"json", 'j', 0, G_OPTION_ARG_FILENAME, &json, "Write every score, per frame, here", "FILE"},
       {nullptr, 0, 0, G_OPTION_ARG_NONE, nullptr, nullptr, nullptr}};
   GOptionContext* ctx = g_option_context_new("- score trackers on annotated sequences");
@@ -120,6 +124,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   g_option_context_free(ctx);
+  if (scale < 1 || scale > 8) {
+    g_printerr("--scale %d: expected 1 to 8\n", scale);
+    return 2;
+  }
 
   std::vector<Config> configs;
   if (experiments && !readExperiments(experiments, &configs)) {
@@ -149,6 +157,7 @@ int main(int argc, char** argv) {
       g_printerr("skipping %s: no usable ground truth\n", n.c_str());
       continue;
     }
+    s = scaledBy(s, scale);
     for (int k = 0; k < std::max(1, starts); ++k) {
       size_t at = s.truth.size() * size_t(k) / size_t(std::max(1, starts));
       while (at < s.truth.size() && !(s.truth[at].area() > 0)) ++at;  // NaN: not visible
@@ -233,8 +242,8 @@ int main(int argc, char** argv) {
       g_printerr("cannot write %s\n", json);
       return 1;
     }
-    fprintf(f, "{\n\"datasets\": %s,\n\"repeat\": %d,\n\"gray\": %s,\n\"sequences\": [",
-            jsonString(datasets).c_str(), repeat, gray ? "true" : "false");
+    fprintf(f, "{\n\"datasets\": %s,\n\"repeat\": %d,\n\"gray\": %s,\n\"scale\": %d,\n\"sequences\": [",
+            jsonString(datasets).c_str(), repeat, gray ? "true" : "false", scale);
     for (size_t s = 0; s < seqs.size(); ++s)
       fprintf(f, "%s{\"name\": %s, \"frames\": %zu}", s ? ", " : "", jsonString(seqs[s].name).c_str(),
               seqs[s].truth.size());

@@ -5,6 +5,7 @@
 #include <gst/video/video.h>
 
 #include <cmath>
+#include <opencv2/imgcodecs.hpp>
 
 #include "gst/swarmtrack/particlemeta.h"
 #include "swarmtrack/camshift_tracker.h"
@@ -13,11 +14,21 @@ namespace swarmtrack::eval {
 
 namespace {
 
+// Upscaled frames (seq.scale > 1) keep their format: bilinear videoscale to the first
+// image's size times the scale.
+std::string upscale(const Sequence& seq) {
+  if (seq.scale <= 1) return "";
+  const cv::Mat first = cv::imread(cv::format("%s/img/%04d.jpg", seq.dir.c_str(), seq.first));
+  if (first.empty()) return "";
+  return " ! videoscale ! video/x-raw,width=" + std::to_string(first.cols * seq.scale) +
+         ",height=" + std::to_string(first.rows * seq.scale);
+}
+
 std::string source(const Sequence& seq, bool gray) {
   return "multifilesrc location=\"" + seq.dir + "/img/%04d.jpg\" index=" +
          std::to_string(seq.first) + " start-index=" + std::to_string(seq.first) +
          " caps=image/jpeg,framerate=30/1 ! jpegdec ! videoconvert" +
-         (gray ? " ! video/x-raw,format=GRAY8 ! videoconvert" : "") + " ! queue";
+         (gray ? " ! video/x-raw,format=GRAY8 ! videoconvert" : "") + upscale(seq) + " ! queue";
 }
 
 // Whether the element named first in `line` has property `name`.

@@ -20,7 +20,7 @@ struct Run {
 // `tracker` is a GStreamer element line (its initial box is filled in: `roi` for the swarmtrack
 // elements, `object-initial-*` for cvtracker) or `camshift` (the OpenCV baseline, run on the
 // decoded frames). With `gray`, every frame is converted to GRAY8 and back before the tracker
-// sees it (a camera without colour).
+// sees it (a camera without colour). A sequence scaled by scaledBy() is upscaled as it plays.
 Run runTracker(const Sequence& seq, const std::string& tracker, bool gray = false);
 
 // The element line with its initial box set: `roi` for the swarmtrack elements,
