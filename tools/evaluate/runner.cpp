@@ -5,6 +5,7 @@
 #include <gst/video/video.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <opencv2/imgcodecs.hpp>
 
 #include "gst/swarmtrack/particlemeta.h"
@@ -18,8 +19,12 @@ namespace {
 // image's size times the scale.
 std::string upscale(const Sequence& seq) {
   if (seq.scale <= 1) return "";
-  const cv::Mat first = cv::imread(cv::format("%s/img/%04d.jpg", seq.dir.c_str(), seq.first));
-  if (first.empty()) return "";
+  const std::string path = cv::format("%s/img/%04d.jpg", seq.dir.c_str(), seq.first);
+  const cv::Mat first = cv::imread(path);
+  if (first.empty()) {  // the truth is scaled already: never score unscaled frames against it
+    g_printerr("cannot read %s to upscale its sequence\n", path.c_str());
+    std::exit(1);
+  }
   return " ! videoscale ! video/x-raw,width=" + std::to_string(first.cols * seq.scale) +
          ",height=" + std::to_string(first.rows * seq.scale);
 }
