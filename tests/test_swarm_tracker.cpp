@@ -210,7 +210,8 @@ TEST(ColourDistances, SameAsOnePixelAtATime) {
   cv::Mat row(1, 48, CV_8UC3);
   uint16_t got[48];
   for (int n = 0; n <= 48; ++n)
-    for (const cv::Vec3b colour : {cv::Vec3b(0, 0, 0), cv::Vec3b(255, 255, 255), cv::Vec3b(7, 130, 201)}) {
+    for (const cv::Vec3b& colour :
+         {cv::Vec3b(0, 0, 0), cv::Vec3b(255, 255, 255), cv::Vec3b(7, 130, 201)}) {
       rng.fill(row, cv::RNG::UNIFORM, 0, 256);
       row.at<cv::Vec3b>(0, n / 2) = cv::Vec3b(255 - colour[0], 255 - colour[1], 255 - colour[2]);
       colourDistances(row.ptr<cv::Vec3b>(0), n, colour, got);
