@@ -100,6 +100,31 @@ void publishTracks(GstSwarmtrackBase* self) {
   st.ended_ids.clear();
 }
 
+// After a flush: whether the track goes on this frame. Its first look confirms the target
+// where the track was (it goes on at once), or the search finds it (the tracker is moved
+// there, and found again once its own confidence says so). Until then the core is not
+// stepped, so it learns nothing of what the box holds now, and the track reports its box
+// lost, with no confidence.
+bool resume(Track& t, const cv::Mat& bgr) {
+  if (!t.look.ready() || t.look.confirms(bgr, t.box)) {
+    // Without a look (a flat first box) only the tracker's confidence can tell: the
+    // verdict stays lost until it reaches found-threshold.
+    if (t.look.ready()) t.verdict.reset();
+    t.resuming = t.lost_at_flush = false;
+    return true;
+  }
+  t.estimate = Estimate();
+  t.estimate.box = t.box;
+  t.estimate.centre = (t.box.tl() + t.box.br()) * 0.5;
+  t.estimate.lost = true;
+  if (const auto found = t.look.step(bgr, true)) {
+    t.tracker->relocate(*found & cv::Rect2d(0, 0, bgr.cols, bgr.rows));
+    t.relocated = true;
+    t.resuming = false;
+  }
+  return false;
+}
+
 // One track's step on this frame; an OpenCV error is this track's failure, anything else
 // is the element's (`fatal`).
 void stepTrack(Track& t, const cv::Mat& bgr, bool reacquire, std::string* fatal) {
@@ -121,7 +146,7 @@ void stepTrack(Track& t, const cv::Mat& bgr, bool reacquire, std::string* fatal)
       t.verdict.reset();
       t.need_init = false;
       t.started = true;
-    } else {
+    } else if (!t.resuming || resume(t, bgr)) {
       t.estimate = t.tracker->update(bgr);
       t.hold.step(t.look, bgr, *t.tracker, t.estimate);
       t.verdict.judge(t.look, bgr, t.tracker->lookWeight(), t.estimate);
@@ -157,7 +182,7 @@ void prepareFrame(State& st, const GstVideoFrame* frame) {
     if (t.waiting) continue;
     const cv::Rect own = t.tracker->readRegion(st.size);
     region |= own;
-    if (st.reacquire && !t.need_init) {
+    if ((st.reacquire || t.resuming) && !t.need_init) {  // after a flush it searches anyway
       const cv::Rect tile = t.look.plan(st.size, own, t.box.size());
       if (!tile.empty()) st.search_tiles.push_back(tile);
     }
@@ -225,7 +250,9 @@ void postMessages(GstSwarmtrackBase* self, GstBuffer* buf) {
     if (st.post_messages) postTrack(GST_BASE_TRANSFORM(self), buf, name, t, nullptr);
     if (t.lost_changed) {
       GST_INFO_OBJECT(self, "track %u %s", t.id, t.lost ? "lost" : "found again");
-      postTrack(GST_BASE_TRANSFORM(self), buf, name, t, t.lost ? "lost" : "found");
+      postTrack(GST_BASE_TRANSFORM(self), buf, name, t, t.lost ? "lost" : "found",
+                t.lost && t.lost_at_flush ? "flush" : nullptr);
+      t.lost_at_flush = false;
     }
   }
 }

@@ -253,7 +253,7 @@ gst_swarmtrack_base_set_info (GstVideoFilter * filter, GstCaps *, GstVideoInfo *
       GST_INFO_OBJECT (self, "resolution %dx%d -> %dx%d: tracking again from the scaled boxes",
           st.size.width, st.size.height, size.width, size.height);
     } else {
-      st.tracks.rearm (false);
+      st.tracks.flush ();
     }
     st.size = size;
     st.bgr.create (size, CV_8UC3);
@@ -332,8 +332,9 @@ gst_swarmtrack_base_sink_event (GstBaseTransform * trans, GstEvent * event)
   GstSwarmtrackBase *self = GST_SWARMTRACK_BASE (trans);
   State & st = priv (self)->state;
   if (GST_EVENT_TYPE (event) == GST_EVENT_FLUSH_STOP) {
-    GST_DEBUG_OBJECT (self, "flush: tracking again from the last boxes");
-    st.tracks.rearm (false);
+    GST_DEBUG_OBJECT (self, "flush: every started track is lost until its look confirms "
+        "the target");
+    st.tracks.flush ();
   } else if (GST_EVENT_TYPE (event) == GST_EVENT_STREAM_START) {
     GST_DEBUG_OBJECT (self, "new stream: the user's targets start again");
     st.new_stream = true;

@@ -41,7 +41,16 @@ void Track::rearm(const cv::Rect2d& from, bool fresh) {
   lost = false;
   lost_for = 0;
   waiting = false;
+  resuming = lost_at_flush = false;
   if (fresh) started = warned_waiting = false;
+  trail.clear();
+}
+
+void Track::flush() {
+  if (!started || need_init || !tracker) return rearm(box);
+  resuming = true;
+  lost_at_flush = !lost;
+  verdict.markLost();
   trail.clear();
 }
 
@@ -92,6 +101,10 @@ void TrackSet::restart() {
 
 void TrackSet::rearm(bool from_start) {
   for (Track& t : tracks_) t.rearm(from_start ? t.target_box : t.box, from_start);
+}
+
+void TrackSet::flush() {
+  for (Track& t : tracks_) t.flush();
 }
 
 void TrackSet::rescale(cv::Size from, cv::Size to) {

@@ -77,11 +77,19 @@ struct Track {
   bool started = false;       // its core has been initialised from the box it was given
   bool waiting = false;       // that box is featureless: it waits for something to track
   bool warned_waiting = false;
+  // After a flush (a seek) the target may be anywhere: the core keeps what it learnt but is
+  // not stepped, so it learns nothing, and the track is reported lost, until its first look
+  // confirms a place (where it is, or found by the search).
+  bool resuming = false;
+  bool lost_at_flush = false;  // its lost message gives reason "flush"
 
   // Starts again on the next frame from `from`: as a new track from a box it was given
   // (`fresh`: the user's or a detection's), or going on from where it is (a new picture size,
   // a flush, new settings).
   void rearm(const cv::Rect2d& from, bool fresh = false);
+  // A flush: a started track waits for its look to confirm a place (`resuming`); one not
+  // started yet starts from its box.
+  void flush();
   // Takes the core tracker's estimate of this frame.
   void record(const Estimate& e);
 };
@@ -107,6 +115,8 @@ class TrackSet {
   void restart();
   // Every track starts again on the next frame, from its first box or from where it is.
   void rearm(bool from_start);
+  // A flush (a seek): every track as Track::flush().
+  void flush();
   // The picture changed size: boxes keep their place in it, and tracks start again there.
   void rescale(cv::Size from, cv::Size to);
   // Upstream detections start tracks where none is (up to `max_tracks`, ids from `new_id`)

@@ -3,6 +3,7 @@
 #include <map>
 
 #include "element_fixture.h"
+#include "track_set.h"
 
 using namespace swarmtrack;
 using namespace swarmtrack::test;
@@ -128,26 +129,74 @@ TEST_P(Element, RetargetBySignalAndReset) {
   gst_buffer_unref(out);
 }
 
-TEST_P(Element, FlushStartsTheTrackAgain) {
+// A flushing seek back to the start, where the object is elsewhere: the track keeps what it
+// learnt, says it is lost (reason "flush") with no confidence, never reports a place it has
+// not confirmed, and is found again on the object, with the same id.
+TEST_P(Element, SeekBackFindsTheTargetWithoutRelearning) {
+  constexpr int kBefore = 60;
+  ASSERT_EQ(overlap(scene_.box(0), scene_.box(kBefore)), 0.0) << "the scene must move away";
   set("roi", roiOf(0).c_str());
-  set("draw", "trails");
-  for (int t = 0; t < 20; ++t) gst_buffer_unref(push(t));
-  GstBuffer* before = push(20);
-  EXPECT_NE(roiParam(roiMeta(before), "velocity-x"), 0.0);  // tracking, not initialising
-  gst_buffer_unref(before);
+  set("reacquire", "false");  // after a flush it searches anyway
+  for (int t = 0; t <= kBefore; ++t) gst_buffer_unref(push(t));
+  countMessages("");
   ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_start()));
   ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_stop(TRUE)));
   GstSegment seg;
   gst_segment_init(&seg, GST_FORMAT_TIME);
   gst_harness_push_event(h_, gst_event_new_segment(&seg));
-  GstBuffer* after = push(21);
+
+  GstBuffer* first = push(0);
+  GstVideoRegionOfInterestMeta* m = roiMeta(first);
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->id, 1);
+  EXPECT_TRUE(roiParam(m, "lost") != 0.0) << "lost at once after the seek";
+  EXPECT_EQ(roiParam(m, "confidence"), 0.0);
+  gst_buffer_unref(first);
+  bool flush_reason = false;
+  while (GstMessage* msg = gst_bus_pop_filtered(bus_, GST_MESSAGE_ELEMENT)) {
+    const GstStructure* st = gst_message_get_structure(msg);
+    if (gst_structure_has_name(st, message("-lost").c_str()))
+      flush_reason |= g_strcmp0(gst_structure_get_string(st, "reason"), "flush") == 0;
+    gst_message_unref(msg);
+  }
+  EXPECT_TRUE(flush_reason) << "a lost message says why";
+
+  int found_at = -1;
+  for (int t = 1; t < 60; ++t) {
+    GstBuffer* out = push(t);
+    m = roiMeta(out);
+    ASSERT_NE(m, nullptr);
+    EXPECT_EQ(m->id, 1);
+    const bool lost = roiParam(m, "lost") != 0.0;
+    if (!lost) {
+      EXPECT_TRUE(centreInside(m, scene_.box(t))) << "reported found off the object, frame " << t;
+      if (found_at < 0) found_at = t;
+    } else if (found_at < 0) {
+      EXPECT_TRUE(roiParam(m, "confidence") == 0.0 ||
+                  centreInside(m, scene_.box(t))) << "confidence on an unconfirmed place, frame " << t;
+    }
+    gst_buffer_unref(out);
+  }
+  EXPECT_GE(found_at, 0) << "found again after the seek";
+  EXPECT_GE(countMessages(message("-found").c_str()), 1);
+}
+
+// A flush where the object still is (a seek to where the stream was): tracking goes on, with
+// no lost frame and the same id.
+TEST_P(Element, FlushWhereTheTargetIsGoesOn) {
+  set("roi", roiOf(0).c_str());
+  for (int t = 0; t < 20; ++t) gst_buffer_unref(push(t));
+  ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_start()));
+  ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_stop(TRUE)));
+  GstSegment seg;
+  gst_segment_init(&seg, GST_FORMAT_TIME);
+  gst_harness_push_event(h_, gst_event_new_segment(&seg));
+  GstBuffer* after = push(20);
   GstVideoRegionOfInterestMeta* m = roiMeta(after);
   ASSERT_NE(m, nullptr);
-  EXPECT_EQ(roiParam(m, "confidence"), 1.0);  // re-initialised on this frame
-  EXPECT_EQ(roiParam(m, "velocity-x"), 0.0);
-  EXPECT_EQ(roiParam(m, "velocity-y"), 0.0);
-  EXPECT_EQ(m->id, 1);                         // the same target
-  EXPECT_TRUE(centreInside(m, scene_.box(21)));
+  EXPECT_EQ(m->id, 1);
+  EXPECT_EQ(roiParam(m, "lost"), 0.0);
+  EXPECT_TRUE(centreInside(m, scene_.box(20)));
   gst_buffer_unref(after);
 }
 

@@ -49,6 +49,10 @@ class FirstLook {
 
   // The level a find must reach (normalised cross-correlation of the fine look).
   double fineLevel() const { return fine_level_; }
+  // Whether the look answers at `box` as well as a search's find must: the target is there.
+  bool confirms(const cv::Mat& frame, const cv::Rect2d& box) {
+    return ready() && answer(frame, box).score >= fine_level_;
+  }
 
  private:
   // How well the coarse look answers at every place of `area` of `frame`, at `zoom` of the

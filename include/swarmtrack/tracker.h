@@ -40,6 +40,8 @@ class LossDetector {
   int lost_frames = 3;
 
   void reset() { lost_ = false; below_ = 0; }
+  // Lost now, found again only at found_threshold (a flush: the target may be anywhere).
+  void markLost() { lost_ = true; below_ = lost_frames; }
   bool update(double confidence);
   bool lost() const { return lost_; }
 
