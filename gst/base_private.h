@@ -48,6 +48,7 @@ struct State {
   ConvertScratch scratch;
   Overlay overlay;
   bool new_stream = false;  // a STREAM_START came: restart before the next frame
+  bool failed = false;      // this buffer's preparation failed: its transform returns an error
   // This frame's snapshot of the settings, and buffers reused from frame to frame.
   guint draw = 0;
   gboolean post_messages = FALSE;
@@ -57,6 +58,7 @@ struct State {
   TargetChanges changes;
   std::vector<LiveTrack> live;
   std::vector<unsigned> ended_ids;
+  std::vector<unsigned> unbuilt;  // tracks whose core could not be built on this frame
   std::vector<std::string> fatals;  // per track, when several are stepped in parallel
   std::vector<cv::Rect> search_tiles;  // this frame's, of the lost tracks
 };

@@ -4,6 +4,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "base_private.h"
+#include "entry_guard.h"
 #include "track_output.h"
 
 #define GST_CAT_DEFAULT (GST_SWARMTRACK_BASE_GET_CLASS (self)->debug_category)
@@ -18,7 +19,8 @@ const char* elementName(GstSwarmtrackBase* self) {
 }
 
 // Object lock held. Takes the user's requests and this buffer's detections, then builds or
-// reconfigures each track's core tracker. False, with `error` set, if building failed.
+// reconfigures each track's core tracker. A track whose tracker cannot be built ends
+// (Failed); false, with `error` set, if one did.
 bool syncTracks(GstSwarmtrackBase* self, GstBuffer* buf, std::string* error) {
   auto* klass = GST_SWARMTRACK_BASE_GET_CLASS(self);
   Settings& s = priv(self)->settings;
@@ -40,8 +42,9 @@ bool syncTracks(GstSwarmtrackBase* self, GstBuffer* buf, std::string* error) {
   st.post_messages = s.post_messages;
   st.lost_timeout = s.lost_timeout;
   st.reacquire = s.reacquire;
-  try {
-    for (Track& t : st.tracks.tracks()) {
+  st.unbuilt.clear();
+  for (Track& t : st.tracks.tracks()) {
+    try {
       // New settings: a running core takes them in place if it can; otherwise, and for a
       // core not started yet, it is rebuilt (from where the target is now).
       if (t.tracker && s.params_dirty &&
@@ -49,15 +52,19 @@ bool syncTracks(GstSwarmtrackBase* self, GstBuffer* buf, std::string* error) {
         t.tracker.reset();
         t.need_init = true;
       }
-      if (!t.tracker) t.tracker.reset(klass->create_tracker(self));
+      if (!t.tracker) {
+        injectFault(Entry::BuildTracker);
+        t.tracker.reset(klass->create_tracker(self));
+      }
       t.verdict.setThresholds(s.lost_threshold, s.found_threshold);
+    } catch (const std::exception& ex) {
+      *error = ex.what();
+      st.unbuilt.push_back(t.id);
     }
-  } catch (const std::exception& ex) {
-    *error = ex.what();
-    return false;
   }
+  for (unsigned id : st.unbuilt) st.tracks.end(id, EndReason::Failed);
   s.params_dirty = false;
-  return true;
+  return st.unbuilt.empty();
 }
 
 // Reports every track that ended since the last call: a warning where the user has to act,
@@ -77,7 +84,7 @@ void reportEndings(GstSwarmtrackBase* self, GstBuffer* buf) {
           ("The target box %s lies outside the %dx%d frame (less than a pixel of it is "
            "inside): not tracking it. Set a box inside the frame.", box.c_str(),
            st.size.width, st.size.height), (NULL));
-    else if (e.reason == EndReason::Failed)
+    else if (e.reason == EndReason::Failed && !t.failure.empty())  // else the ERROR says it
       GST_ELEMENT_WARNING(self, LIBRARY, FAILED,
           ("Tracking failed on this frame; target %u is dropped and buffers keep flowing.",
            t.id), ("OpenCV: %s", t.failure.c_str()));
@@ -94,9 +101,10 @@ void publishTracks(GstSwarmtrackBase* self) {
   State& st = priv(self)->state;
   st.live.clear();
   for (const Track& t : st.tracks.tracks()) st.live.push_back({t.id, t.box, t.lost});
-  TRACKER_OBJECT_LOCK(self);
-  priv(self)->settings.requests.report(st.live, st.ended_ids);
-  TRACKER_OBJECT_UNLOCK(self);
+  {
+    ObjectLock lock(self);
+    priv(self)->settings.requests.report(st.live, st.ended_ids);
+  }
   st.ended_ids.clear();
 }
 
@@ -257,60 +265,97 @@ void postMessages(GstSwarmtrackBase* self, GstBuffer* buf) {
   }
 }
 
-}  // namespace
-
-void beforeTransform(GstBaseTransform* trans, GstBuffer* buf) {
-  GstSwarmtrackBase* self = GST_SWARMTRACK_BASE(trans);
+// Takes the settings and syncs the tracks; false, with the ERROR posted, if a tracker could
+// not be built (its track ended, with an -ended message, and left the targets).
+bool prepareTracks(GstSwarmtrackBase* self, GstBuffer* buf) {
   State& st = priv(self)->state;
   std::string error;
-  TRACKER_OBJECT_LOCK(self);
-  const bool ok = syncTracks(self, buf, &error);
-  TRACKER_OBJECT_UNLOCK(self);
+  bool ok;
+  {
+    ObjectLock lock(self);
+    ok = syncTracks(self, buf, &error);
+  }
   reportEndings(self, buf);
   if (!ok) {
     GST_ELEMENT_ERROR(self, LIBRARY, INIT,
         ("Could not set up the tracker: %s.", error.c_str()), (NULL));
-    st.tracks.endAll(EndReason::Failed);
-    st.tracks.clearEnded();
+    publishTracks(self);
   }
-  // A gap has no picture to track; without tracks there is nothing to do: either way the
-  // buffer passes as it is (not even made writable).
-  const bool idle = st.tracks.empty() || GST_BUFFER_FLAG_IS_SET(buf, GST_BUFFER_FLAG_GAP);
-  if (idle) publishTracks(self);
-  gst_base_transform_set_passthrough(trans, idle);
+  return ok;
 }
 
-GstFlowReturn transformIp(GstBaseTransform* trans, GstBuffer* buf) {
-  GstSwarmtrackBase* self = GST_SWARMTRACK_BASE(trans);
-  GstVideoFilter* filter = GST_VIDEO_FILTER(trans);
-  State& st = priv(self)->state;
-  if (!filter->negotiated) return GST_FLOW_NOT_NEGOTIATED;
-  if (st.tracks.empty()) return GST_FLOW_OK;
+// The frame mapped for as long as it is in scope (an exception unmaps it too).
+class MappedFrame {
+ public:
+  MappedFrame(GstVideoInfo* info, GstBuffer* buf, bool writable)
+      : mapped_(gst_video_frame_map(&frame_, info, buf,
+                                    GstMapFlags((writable ? GST_MAP_READWRITE : GST_MAP_READ) |
+                                                GST_VIDEO_FRAME_MAP_FLAG_NO_REF))) {}
+  ~MappedFrame() {
+    if (mapped_) gst_video_frame_unmap(&frame_);
+  }
+  MappedFrame(const MappedFrame&) = delete;
+  MappedFrame& operator=(const MappedFrame&) = delete;
+  bool mapped() const { return mapped_; }
+  GstVideoFrame* get() { return &frame_; }
 
-  GstVideoFrame frame;
+ private:
+  GstVideoFrame frame_;
+  bool mapped_;
+};
+
+GstFlowReturn trackFrame(GstSwarmtrackBase* self, GstBuffer* buf) {
+  GstVideoFilter* filter = GST_VIDEO_FILTER(self);
+  State& st = priv(self)->state;
   const bool drawing = st.draw != 0;
-  if (!gst_video_frame_map(&frame, &filter->in_info, buf,
-                           GstMapFlags((drawing ? GST_MAP_READWRITE : GST_MAP_READ) |
-                                       GST_VIDEO_FRAME_MAP_FLAG_NO_REF))) {
-    GST_ELEMENT_WARNING(self, STREAM, FAILED,
-        ("Could not map a video frame: it was passed on without tracking."), (NULL));
-    return GST_FLOW_OK;
+  {
+    MappedFrame frame(&filter->in_info, buf, drawing);
+    if (!frame.mapped()) {
+      GST_ELEMENT_WARNING(self, STREAM, FAILED,
+          ("Could not map a video frame: it was passed on without tracking."), (NULL));
+      return GST_FLOW_OK;
+    }
+    prepareFrame(st, frame.get());
+    const std::string fatal = stepTracks(st);
+    if (!fatal.empty()) {
+      GST_ELEMENT_ERROR(self, LIBRARY, FAILED, ("The tracker failed: %s.", fatal.c_str()),
+          ("an exception other than an OpenCV error came out of the core tracker"));
+      return GST_FLOW_ERROR;
+    }
+    publishFrame(self, buf, drawing ? frame.get() : nullptr);
   }
-  prepareFrame(st, &frame);
-  const std::string fatal = stepTracks(st);
-  if (!fatal.empty()) {
-    gst_video_frame_unmap(&frame);
-    GST_ELEMENT_ERROR(self, LIBRARY, FAILED, ("The tracker failed: %s.", fatal.c_str()),
-        ("an exception other than an OpenCV error came out of the core tracker"));
-    return GST_FLOW_ERROR;
-  }
-  publishFrame(self, buf, drawing ? &frame : nullptr);
-  gst_video_frame_unmap(&frame);
   postMessages(self, buf);
   st.tracks.endFailedAndTimedOut(st.lost_timeout);
   reportEndings(self, buf);
   publishTracks(self);
   return GST_FLOW_OK;
+}
+
+}  // namespace
+
+void beforeTransform(GstBaseTransform* trans, GstBuffer* buf) {
+  GstSwarmtrackBase* self = GST_SWARMTRACK_BASE(trans);
+  State& st = priv(self)->state;
+  bool ok = false;
+  st.failed = !guarded(self, Entry::Buffer, [&] { ok = prepareTracks(self, buf); }) || !ok;
+  // A gap has no picture to track; without tracks there is nothing to do: either way the
+  // buffer passes as it is (not even made writable). A failure goes to transformIp, which
+  // returns the error.
+  const bool idle =
+      !st.failed && (st.tracks.empty() || GST_BUFFER_FLAG_IS_SET(buf, GST_BUFFER_FLAG_GAP));
+  if (idle) guarded(self, Entry::Buffer, [&] { publishTracks(self); });
+  gst_base_transform_set_passthrough(trans, idle);
+}
+
+GstFlowReturn transformIp(GstBaseTransform* trans, GstBuffer* buf) {
+  GstSwarmtrackBase* self = GST_SWARMTRACK_BASE(trans);
+  State& st = priv(self)->state;
+  if (!GST_VIDEO_FILTER(trans)->negotiated) return GST_FLOW_NOT_NEGOTIATED;
+  if (st.failed) return GST_FLOW_ERROR;
+  if (st.tracks.empty()) return GST_FLOW_OK;
+  GstFlowReturn ret = GST_FLOW_ERROR;
+  guarded(self, Entry::Buffer, [&] { ret = trackFrame(self, buf); });
+  return ret;
 }
 
 }  // namespace swarmtrack::base

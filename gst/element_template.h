@@ -10,6 +10,7 @@
 #include <new>
 #include <string>
 
+#include "entry_guard.h"
 #include "gstswarmtrackbase.h"
 #include "object_lock.h"
 #include "property_table.h"
@@ -79,34 +80,39 @@ class TrackerElement {
 
   static void setProperty(GObject* object, guint id, const GValue* value, GParamSpec* pspec) {
     GstSwarmtrackBase* base = GST_SWARMTRACK_BASE(object);
-    std::string warning;
-    TRACKER_OBJECT_LOCK(object);
-    if (id == kPropDraw) {
-      gst_swarmtrack_base_set_draw(base, g_value_get_flags(value));
-    } else if (id == kPropFoundThreshold) {
-      gst_swarmtrack_base_set_found_threshold(base, g_value_get_double(value));
-    } else if (id >= kPropFirst && id < kPropFirst + kCount) {
-      property_set(kProperties[id - kPropFirst], params(object), value, &warning);
-      if (warning.empty() && kInfo.check) warning = kInfo.check(params(object));
-      gst_swarmtrack_base_settings_changed(base);
-    } else {
-      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
-    }
-    TRACKER_OBJECT_UNLOCK(object);
-    if (!warning.empty()) gst_swarmtrack_base_warn(base, warning.c_str());
+    base::guarded(base, base::Entry::Property, [&] {
+      std::string warning;
+      {
+        ObjectLock lock(object);
+        if (id == kPropDraw) {
+          gst_swarmtrack_base_set_draw(base, g_value_get_flags(value));
+        } else if (id == kPropFoundThreshold) {
+          gst_swarmtrack_base_set_found_threshold(base, g_value_get_double(value));
+        } else if (id >= kPropFirst && id < kPropFirst + kCount) {
+          property_set(kProperties[id - kPropFirst], params(object), value, &warning);
+          if (warning.empty() && kInfo.check) warning = kInfo.check(params(object));
+          gst_swarmtrack_base_settings_changed(base);
+        } else {
+          G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
+        }
+      }
+      if (!warning.empty()) gst_swarmtrack_base_warn(base, warning.c_str());
+    });
   }
 
   static void getProperty(GObject* object, guint id, GValue* value, GParamSpec* pspec) {
-    TRACKER_OBJECT_LOCK(object);
-    if (id == kPropDraw)
-      g_value_set_flags(value, gst_swarmtrack_base_get_draw(GST_SWARMTRACK_BASE(object)));
-    else if (id == kPropFoundThreshold)
-      g_value_set_double(value, gst_swarmtrack_base_get_found_threshold(GST_SWARMTRACK_BASE(object)));
-    else if (id >= kPropFirst && id < kPropFirst + kCount)
-      property_get(kProperties[id - kPropFirst], params(object), value);
-    else
-      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
-    TRACKER_OBJECT_UNLOCK(object);
+    GstSwarmtrackBase* base = GST_SWARMTRACK_BASE(object);
+    base::guarded(base, base::Entry::Property, [&] {
+      ObjectLock lock(object);
+      if (id == kPropDraw)
+        g_value_set_flags(value, gst_swarmtrack_base_get_draw(base));
+      else if (id == kPropFoundThreshold)
+        g_value_set_double(value, gst_swarmtrack_base_get_found_threshold(base));
+      else if (id >= kPropFirst && id < kPropFirst + kCount)
+        property_get(kProperties[id - kPropFirst], params(object), value);
+      else
+        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
+    });
   }
 
   static void classInit(gpointer klass, gpointer) {

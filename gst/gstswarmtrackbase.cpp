@@ -6,6 +6,7 @@
 
 #include "base_private.h"
 #include "base_types.h"
+#include "entry_guard.h"
 #include "roi_parse.h"
 
 #define GST_CAT_DEFAULT (GST_SWARMTRACK_BASE_GET_CLASS (self)->debug_category)
@@ -33,11 +34,13 @@ priv (GstSwarmtrackBase * self)
 void
 gst_swarmtrack_base_warn (GstSwarmtrackBase * self, const gchar * text)
 {
-  TRACKER_OBJECT_LOCK (self);
-  const bool in_pipeline = GST_ELEMENT_BUS (self) != NULL;
-  if (!in_pipeline)
-    priv (self)->settings.pending_warnings.push_back (text);
-  TRACKER_OBJECT_UNLOCK (self);
+  bool in_pipeline;
+  {
+    ObjectLock lock (self);
+    in_pipeline = GST_ELEMENT_BUS (self) != NULL;
+    if (!in_pipeline)
+      priv (self)->settings.pending_warnings.push_back (text);
+  }
   GST_WARNING_OBJECT (self, "%s", text);
   if (in_pipeline)
     GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS, ("%s", text), (NULL));
@@ -109,50 +112,57 @@ static void
 gst_swarmtrack_base_set_target (GstSwarmtrackBase * self, gdouble x, gdouble y, gdouble w,
     gdouble h)
 {
-  const std::string why = boxProblem (x, y, w, h);
-  if (!why.empty ())
-    return warn_refused (self, "set-target", x, y, w, h, why);
-  TRACKER_OBJECT_LOCK (self);
-  Settings & s = priv (self)->settings;
-  s.requests.set ({cv::Rect2d (x, y, w, h)}, s.max_targets);
-  TRACKER_OBJECT_UNLOCK (self);
+  guarded (self, Entry::Signal,[&] {
+        const std::string why = boxProblem (x, y, w, h);
+        if (!why.empty ())
+          return warn_refused (self, "set-target", x, y, w, h, why);
+        ObjectLock lock (self);
+        Settings & s = priv (self)->settings;
+        s.requests.set ({cv::Rect2d (x, y, w, h)}, s.max_targets);
+      });
 }
 
 static guint
 gst_swarmtrack_base_add_target (GstSwarmtrackBase * self, gdouble x, gdouble y, gdouble w,
     gdouble h)
 {
-  const std::string why = boxProblem (x, y, w, h);
-  if (!why.empty ()) {
-    warn_refused (self, "add-target", x, y, w, h, why);
-    return 0;
-  }
-  TRACKER_OBJECT_LOCK (self);
-  Settings & s = priv (self)->settings;
-  const guint max = s.max_targets;
-  const guint id = s.requests.add (cv::Rect2d (x, y, w, h), max);
-  TRACKER_OBJECT_UNLOCK (self);
-  if (!id)
-    warn_refused (self, "add-target", x, y, w, h,
-        "already " + std::to_string (max) + " tracks (max-targets)");
+  guint id = 0;
+  guarded (self, Entry::Signal,[&] {
+        const std::string why = boxProblem (x, y, w, h);
+        if (!why.empty ())
+          return warn_refused (self, "add-target", x, y, w, h, why);
+        guint max;
+        {
+          ObjectLock lock (self);
+          Settings & s = priv (self)->settings;
+          max = s.max_targets;
+          id = s.requests.add (cv::Rect2d (x, y, w, h), max);
+        }
+        if (!id)
+          warn_refused (self, "add-target", x, y, w, h,
+              "already " + std::to_string (max) + " tracks (max-targets)");
+      });
   return id;
 }
 
 static gboolean
 gst_swarmtrack_base_remove_target (GstSwarmtrackBase * self, guint id)
 {
-  TRACKER_OBJECT_LOCK (self);
-  const bool removed = priv (self)->settings.requests.remove (id);
-  TRACKER_OBJECT_UNLOCK (self);
+  bool removed = false;
+  guarded (self, Entry::Signal,[&] {
+        ObjectLock lock (self);
+        removed = priv (self)->settings.requests.remove (id);
+      });
   return removed;
 }
 
 static void
 gst_swarmtrack_base_reset (GstSwarmtrackBase * self)
 {
-  TRACKER_OBJECT_LOCK (self);
-  priv (self)->settings.requests.clear ();
-  TRACKER_OBJECT_UNLOCK (self);
+  guarded (self, Entry::Signal,[&] {
+        ObjectLock lock (self);
+        priv (self)->settings.requests.clear ();
+      });
 }
 
 static void
@@ -168,14 +178,16 @@ set_roi (GstSwarmtrackBase * self, const gchar * text)
     g_free (msg);
     return;
   }
-  TRACKER_OBJECT_LOCK (self);
-  Settings & s = priv (self)->settings;
-  const guint max = s.max_targets;
-  if (boxes.empty ())
-    s.requests.clear ();
-  else
-    s.requests.set (boxes, max);
-  TRACKER_OBJECT_UNLOCK (self);
+  guint max;
+  {
+    ObjectLock lock (self);
+    Settings & s = priv (self)->settings;
+    max = s.max_targets;
+    if (boxes.empty ())
+      s.requests.clear ();
+    else
+      s.requests.set (boxes, max);
+  }
   if (boxes.size () > max) {
     gchar *msg = g_strdup_printf ("roi has %zu boxes: only the first %u are tracked "
         "(max-targets).", boxes.size (), max);
@@ -184,16 +196,32 @@ set_roi (GstSwarmtrackBase * self, const gchar * text)
   }
 }
 
+static void set_base_property (GstSwarmtrackBase * self, guint prop_id, const GValue * value,
+    GParamSpec * pspec);
+static void get_base_property (GstSwarmtrackBase * self, guint prop_id, GValue * value,
+    GParamSpec * pspec);
+
+/* GObject's entries: the work is done inside the exception boundary. */
 static void
 gst_swarmtrack_base_set_property (GObject * object, guint prop_id, const GValue * value,
     GParamSpec * pspec)
 {
   GstSwarmtrackBase *self = GST_SWARMTRACK_BASE (object);
+  guarded (self, Entry::Property,[&] {
+        set_base_property (self, prop_id, value, pspec);
+      });
+}
+
+static void
+set_base_property (GstSwarmtrackBase * self, guint prop_id, const GValue * value,
+    GParamSpec * pspec)
+{
+  GObject *object = G_OBJECT (self);
   Settings & s = priv (self)->settings;
   if (prop_id == PROP_ROI)      /* may warn: not under the lock */
     return set_roi (self, g_value_get_string (value));
 
-  TRACKER_OBJECT_LOCK (self);
+  ObjectLock lock (self);
   switch (prop_id) {
     case PROP_POST_MESSAGES: s.post_messages = g_value_get_boolean (value); break;
     case PROP_MAX_TARGETS: s.max_targets = g_value_get_uint (value); break;
@@ -212,7 +240,6 @@ gst_swarmtrack_base_set_property (GObject * object, guint prop_id, const GValue 
     case PROP_LOST_THRESHOLD: s.lost_threshold = g_value_get_double (value); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec); break;
   }
-  TRACKER_OBJECT_UNLOCK (self);
 }
 
 static void
@@ -220,8 +247,18 @@ gst_swarmtrack_base_get_property (GObject * object, guint prop_id, GValue * valu
     GParamSpec * pspec)
 {
   GstSwarmtrackBase *self = GST_SWARMTRACK_BASE (object);
+  guarded (self, Entry::Property,[&] {
+        get_base_property (self, prop_id, value, pspec);
+      });
+}
+
+static void
+get_base_property (GstSwarmtrackBase * self, guint prop_id, GValue * value,
+    GParamSpec * pspec)
+{
+  GObject *object = G_OBJECT (self);
   const Settings & s = priv (self)->settings;
-  TRACKER_OBJECT_LOCK (self);
+  ObjectLock lock (self);
   switch (prop_id) {
     case PROP_ROI: g_value_set_string (value, s.requests.roi ().c_str ()); break;
     case PROP_TRACKS: g_value_set_string (value, s.requests.tracks ().c_str ()); break;
@@ -237,7 +274,6 @@ gst_swarmtrack_base_get_property (GObject * object, guint prop_id, GValue * valu
     case PROP_LOST_THRESHOLD: g_value_set_double (value, s.lost_threshold); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec); break;
   }
-  TRACKER_OBJECT_UNLOCK (self);
 }
 
 static gboolean
@@ -247,18 +283,19 @@ gst_swarmtrack_base_set_info (GstVideoFilter * filter, GstCaps *, GstVideoInfo *
   GstSwarmtrackBase *self = GST_SWARMTRACK_BASE (filter);
   State & st = priv (self)->state;
   const cv::Size size (GST_VIDEO_INFO_WIDTH (out_info), GST_VIDEO_INFO_HEIGHT (out_info));
-  if (st.size != size) {
-    if (st.size.area () > 0) {
-      st.tracks.rescale (st.size, size);  // the same place in the picture
-      GST_INFO_OBJECT (self, "resolution %dx%d -> %dx%d: tracking again from the scaled boxes",
-          st.size.width, st.size.height, size.width, size.height);
-    } else {
-      st.tracks.flush ();
-    }
-    st.size = size;
-    st.bgr.create (size, CV_8UC3);
-  }
-  return TRUE;
+  return guarded (self, Entry::Caps,[&] {
+        if (st.size == size)
+          return;
+        if (st.size.area () > 0) {
+          st.tracks.rescale (st.size, size);    // the same place in the picture
+          GST_INFO_OBJECT (self, "resolution %dx%d -> %dx%d: tracking again from the scaled "
+              "boxes", st.size.width, st.size.height, size.width, size.height);
+        } else {
+          st.tracks.rearm (false);
+        }
+        st.size = size;
+        st.bgr.create (size, CV_8UC3);
+      });
 }
 
 static gboolean
@@ -271,12 +308,14 @@ gst_swarmtrack_base_start (GstBaseTransform * trans)
 static gboolean
 gst_swarmtrack_base_stop (GstBaseTransform * trans)
 {
-  State & st = priv (GST_SWARMTRACK_BASE (trans))->state;
-  st.tracks.rearm (true);       // back to READY: the next run starts from the first boxes
-  st.bgr.release ();
-  st.scratch = ConvertScratch ();
-  st.size = cv::Size ();
-  return TRUE;
+  GstSwarmtrackBase *self = GST_SWARMTRACK_BASE (trans);
+  State & st = priv (self)->state;
+  return guarded (self, Entry::StateChange,[&] {
+        st.tracks.rearm (true); // back to READY: the next run starts from the first boxes
+        st.bgr.release ();
+        st.scratch = ConvertScratch ();
+        st.size = cv::Size ();
+      });
 }
 
 static GstStateChangeReturn
@@ -286,12 +325,17 @@ gst_swarmtrack_base_change_state (GstElement * element, GstStateChange transitio
   if (transition == GST_STATE_CHANGE_NULL_TO_READY) {
     // Warnings about settings given before the element had a bus (gst-launch-1.0 sets
     // properties first) go out now that it has one.
-    std::vector < std::string > pending;
-    TRACKER_OBJECT_LOCK (self);
-    pending.swap (priv (self)->settings.pending_warnings);
-    TRACKER_OBJECT_UNLOCK (self);
-    for (const std::string & text:pending)
-      GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS, ("%s", text.c_str ()), (NULL));
+    const bool ok = guarded (self, Entry::StateChange,[&] {
+          std::vector < std::string > pending;
+          {
+            ObjectLock lock (self);
+            pending.swap (priv (self)->settings.pending_warnings);
+          }
+          for (const std::string & text:pending)
+            GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS, ("%s", text.c_str ()), (NULL));
+        });
+    if (!ok)
+      return GST_STATE_CHANGE_FAILURE;
   }
   return GST_ELEMENT_CLASS (gst_swarmtrack_base_parent_class)->change_state (element,
       transition);
@@ -304,25 +348,27 @@ static gboolean
 gst_swarmtrack_base_src_event (GstBaseTransform * trans, GstEvent * event)
 {
   GstSwarmtrackBase *self = GST_SWARMTRACK_BASE (trans);
-  gint button = 0;
-  gdouble x = 0, y = 0;
-  if (GST_EVENT_TYPE (event) == GST_EVENT_NAVIGATION &&
-      gst_navigation_event_parse_mouse_button_event (event, &button, &x, &y) && button == 1) {
-    const bool press =
-        gst_navigation_event_get_type (event) == GST_NAVIGATION_EVENT_MOUSE_BUTTON_PRESS;
-    TRACKER_OBJECT_LOCK (self);
-    Settings & s = priv (self)->settings;
-    if (s.mouse_select && press) {
-      s.mouse.press (cv::Point2d (x, y));
-    } else if (s.mouse_select) {
-      if (auto box = s.mouse.release (cv::Point2d (x, y))) {
-        GST_INFO_OBJECT (self, "target selected with the mouse: %s",
-            boxToString (*box).c_str ());
-        s.requests.set ({*box}, s.max_targets);
-      }
-    }
-    TRACKER_OBJECT_UNLOCK (self);
-  }
+  guarded (self, Entry::Event,[&] {
+        gint button = 0;
+        gdouble x = 0, y = 0;
+        if (GST_EVENT_TYPE (event) != GST_EVENT_NAVIGATION ||
+            !gst_navigation_event_parse_mouse_button_event (event, &button, &x, &y) ||
+            button != 1)
+          return;
+        const bool press =
+            gst_navigation_event_get_type (event) == GST_NAVIGATION_EVENT_MOUSE_BUTTON_PRESS;
+        ObjectLock lock (self);
+        Settings & s = priv (self)->settings;
+        if (s.mouse_select && press) {
+          s.mouse.press (cv::Point2d (x, y));
+        } else if (s.mouse_select) {
+          if (auto box = s.mouse.release (cv::Point2d (x, y))) {
+            GST_INFO_OBJECT (self, "target selected with the mouse: %s",
+                boxToString (*box).c_str ());
+            s.requests.set ({*box}, s.max_targets);
+          }
+        }
+      });
   return GST_BASE_TRANSFORM_CLASS (gst_swarmtrack_base_parent_class)->src_event (trans, event);
 }
 
@@ -331,14 +377,16 @@ gst_swarmtrack_base_sink_event (GstBaseTransform * trans, GstEvent * event)
 {
   GstSwarmtrackBase *self = GST_SWARMTRACK_BASE (trans);
   State & st = priv (self)->state;
-  if (GST_EVENT_TYPE (event) == GST_EVENT_FLUSH_STOP) {
-    GST_DEBUG_OBJECT (self, "flush: every started track is lost until its look confirms "
-        "the target");
-    st.tracks.flush ();
-  } else if (GST_EVENT_TYPE (event) == GST_EVENT_STREAM_START) {
-    GST_DEBUG_OBJECT (self, "new stream: the user's targets start again");
-    st.new_stream = true;
-  }
+  guarded (self, Entry::Event,[&] {
+        if (GST_EVENT_TYPE (event) == GST_EVENT_FLUSH_STOP) {
+          GST_DEBUG_OBJECT (self, "flush: every started track is lost until its look "
+              "confirms the target");
+          st.tracks.flush ();
+        } else if (GST_EVENT_TYPE (event) == GST_EVENT_STREAM_START) {
+          GST_DEBUG_OBJECT (self, "new stream: the user's targets start again");
+          st.new_stream = true;
+        }
+      });
   return GST_BASE_TRANSFORM_CLASS (gst_swarmtrack_base_parent_class)->sink_event (trans, event);
 }
 

@@ -23,6 +23,7 @@ gst_shell_sources = files(
   'base_types.cpp',         # shared enum and flags GTypes
   'base_interface.cpp',     # the base's properties and signals
   'base_streaming.cpp',     # the per-frame step
+  'entry_guard.cpp',        # the exception boundary of every entry from GStreamer
   'gstswarmtrackbase.cpp',  # the base GObject
   'gstswarmtrack.cpp',
   'gstragdolltrack.cpp',

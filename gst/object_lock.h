@@ -23,3 +23,22 @@
 #define TRACKER_OBJECT_LOCK(obj) GST_OBJECT_LOCK (obj)
 #define TRACKER_OBJECT_UNLOCK(obj) GST_OBJECT_UNLOCK (obj)
 #endif
+
+namespace swarmtrack {
+
+// The object lock for a scope: released however the scope is left, an exception included
+// (posting the error that reports it takes the same lock).
+class ObjectLock {
+ public:
+  explicit ObjectLock(gpointer object) : object_(GST_OBJECT(object)) {
+    TRACKER_OBJECT_LOCK(object_);
+  }
+  ~ObjectLock() { TRACKER_OBJECT_UNLOCK(object_); }
+  ObjectLock(const ObjectLock&) = delete;
+  ObjectLock& operator=(const ObjectLock&) = delete;
+
+ private:
+  GstObject* object_;
+};
+
+}  // namespace swarmtrack

@@ -7,6 +7,7 @@
 #include "element_fixture.h"
 #include "base_types.h"
 #include "element_template.h"
+#include "entry_guard.h"
 #include "swarmtrack/tracker.h"
 
 using namespace swarmtrack;
@@ -257,34 +258,51 @@ INSTANTIATE_TEST_SUITE_P(Both, Rules, ::testing::Values("swarmtrack", "ragdolltr
 
 namespace swarmtrack::test {
 
+// Where the core throws: in update() (default), its constructor, readRegion() (while the
+// element prepares the frame) or particles() (while it publishes the frame).
+enum ThrowWhere { kInUpdate, kInConstructor, kInReadRegion, kInParticles };
 struct ThrowingParams {
   bool opencv = false;  // throw a cv::Exception (a failure of this frame) or a std::exception
+  int where = kInUpdate;
 };
 bool needsReinit(const ThrowingParams&, const ThrowingParams&) { return false; }
 
 // Starts fine, then throws on the first update.
 class ThrowingTracker : public Tracker {
  public:
-  explicit ThrowingTracker(const ThrowingParams& p) : p_(p) { ++built; }
+  explicit ThrowingTracker(const ThrowingParams& p) : p_(p) {
+    if (p_.where == kInConstructor) throw std::runtime_error("no room for the core");
+    ++built;
+  }
   static inline int built = 0;  // cores built so far
-  void init(const cv::Mat&, const cv::Rect2d&) override {}
+  void init(const cv::Mat&, const cv::Rect2d&) override { started_ = true; }
   Estimate update(const cv::Mat&) override {
+    if (p_.where != kInUpdate) return Estimate();
     if (p_.opencv) CV_Error(cv::Error::StsInternal, "the core could not go on");
     throw std::runtime_error("the core ran out of something");
   }
-  cv::Rect readRegion(const cv::Size& size) const override { return cv::Rect(cv::Point(), size); }
+  cv::Rect readRegion(const cv::Size& size) const override {
+    if (p_.where == kInReadRegion && started_) throw std::length_error("region too long");
+    return cv::Rect(cv::Point(), size);
+  }
   void relocate(const cv::Rect2d&) override {}
-  void particles(std::vector<ParticleSample>& out) const override { out.clear(); }
+  void particles(std::vector<ParticleSample>& out) const override {
+    if (p_.where == kInParticles) throw std::bad_alloc();
+    out.clear();
+  }
   const ThrowingParams& params() const { return p_; }
   void setParams(const ThrowingParams& p) { p_ = p; }
 
  private:
   ThrowingParams p_;
+  bool started_ = false;
 };
 
 const Property<ThrowingParams> kThrowingProperties[] = {
     {PropertyKind::Boolean, "opencv", "OpenCV", "Throw a cv::Exception", 0, 0, nullptr,
      SWARMTRACK_FIELD(ThrowingParams, opencv)},
+    {PropertyKind::Int, "where", "Where", "Where the core throws (ThrowWhere)", 0, 3, nullptr,
+     SWARMTRACK_FIELD(ThrowingParams, where)},
 };
 const ElementInfo<ThrowingParams> kThrowingInfo = {
     "throwingtrack", "GstThrowingtrack", "Throwing tracker", "A core that throws",
@@ -356,3 +374,171 @@ TEST_F(Throwing, AnOpenCvErrorEndsTheTrackAndBuffersFlow) {
   gst_buffer_unref(out);
   EXPECT_FALSE(popWarning(&text)) << "warned once";
 }
+
+// ---- The exception boundary: every entry from GStreamer ----
+
+namespace {
+
+std::string errorText(GstBus* bus, GstMessageType type) {
+  GstMessage* m = gst_bus_pop_filtered(bus, type);
+  if (!m) return "";
+  GError* err = nullptr;
+  if (type == GST_MESSAGE_ERROR) gst_message_parse_error(m, &err, nullptr);
+  else gst_message_parse_warning(m, &err, nullptr);
+  std::string text = err->message;
+  g_error_free(err);
+  gst_message_unref(m);
+  return text;
+}
+
+}  // namespace
+
+// A core whose constructor throws: its track ends through the one path (an -ended message,
+// reason "failed", the target gone from roi) and the ERROR stops the stream.
+TEST_F(Throwing, ATrackerThatCannotBeBuiltEndsItsTrackAndStopsTheStream) {
+  set("where", "1");
+  set("roi", "10,10,40,40");
+  cv::Mat bgr;
+  scene_.render(0, bgr);
+  EXPECT_EQ(gst_harness_push(h_, makeBuffer(bgr, info_, 0)), GST_FLOW_ERROR);
+  std::string reason, error, warning;
+  while (GstMessage* m = gst_bus_pop(bus_)) {
+    GError* err = nullptr;
+    if (GST_MESSAGE_TYPE(m) == GST_MESSAGE_ELEMENT &&
+        gst_structure_has_name(gst_message_get_structure(m), "throwingtrack-ended"))
+      reason = gst_structure_get_string(gst_message_get_structure(m), "reason");
+    if (GST_MESSAGE_TYPE(m) == GST_MESSAGE_ERROR) gst_message_parse_error(m, &err, nullptr);
+    if (GST_MESSAGE_TYPE(m) == GST_MESSAGE_WARNING) gst_message_parse_warning(m, &err, nullptr);
+    if (err) (GST_MESSAGE_TYPE(m) == GST_MESSAGE_ERROR ? error : warning) = err->message;
+    if (err) g_error_free(err);
+    gst_message_unref(m);
+  }
+  EXPECT_NE(error.find("no room for the core"), std::string::npos) << error;
+  EXPECT_EQ(reason, "failed");
+  gchar* roi = nullptr;
+  g_object_get(h_->element, "roi", &roi, NULL);
+  EXPECT_STREQ(roi, "") << "the target never started: it leaves roi";
+  g_free(roi);
+  EXPECT_EQ(warning, "") << "no 'buffers keep flowing' warning";
+}
+
+// Exceptions from the element's own steps around the core: preparing the frame (the region
+// it reads) and publishing it (its particles).
+TEST_F(Throwing, AnExceptionWhilePreparingOrPublishingIsAnError) {
+  for (const char* where : {"2", "3"}) {
+    SCOPED_TRACE(where);
+    set("where", where);
+    set("roi", "10,10,40,40");
+    cv::Mat bgr;
+    GstFlowReturn flow = GST_FLOW_OK;
+    for (int t = 0; t < 3 && flow == GST_FLOW_OK; ++t) {
+      scene_.render(t, bgr);
+      flow = gst_harness_push(h_, makeBuffer(bgr, info_, t));
+      if (flow == GST_FLOW_OK) gst_buffer_unref(gst_harness_pull(h_));
+    }
+    EXPECT_EQ(flow, GST_FLOW_ERROR);
+    EXPECT_NE(errorText(bus_, GST_MESSAGE_ERROR).find("while tracking a frame"), std::string::npos);
+    set("roi", "");
+  }
+}
+
+// A throw in every other family of entries, through the test seam that every guarded entry
+// calls: caps and state changes fail with an ERROR; properties, events and action signals
+// warn, and buffers keep flowing.
+class Boundary : public ElementTest, public ::testing::WithParamInterface<const char*> {
+ protected:
+  std::string factory() const override { return GetParam(); }
+  void TearDown() override {
+    base::setFaultHook(nullptr);
+    ElementTest::TearDown();
+  }
+  static inline base::Entry failing;
+  static void failIn(base::Entry entry) {
+    failing = entry;
+    base::setFaultHook([](base::Entry e) {
+      if (e == failing) throw std::runtime_error("injected");
+    });
+  }
+  GstFlowReturn pushFrame(int t) {
+    cv::Mat bgr;
+    scene_.render(t, bgr);
+    const GstFlowReturn flow = gst_harness_push(h_, makeBuffer(bgr, info_, GstClockTime(t)));
+    if (flow == GST_FLOW_OK) gst_buffer_unref(gst_harness_pull(h_));
+    return flow;
+  }
+};
+
+TEST_P(Boundary, PropertiesWarnAndTheStreamGoesOn) {
+  set("roi", roiOf(0).c_str());
+  ASSERT_EQ(pushFrame(0), GST_FLOW_OK);
+  failIn(base::Entry::Property);
+  g_object_set(h_->element, "lost-threshold", 0.5, "max-targets", 3u, NULL);
+  gdouble threshold = -1;
+  g_object_get(h_->element, "lost-threshold", &threshold, NULL);
+  EXPECT_NE(errorText(bus_, GST_MESSAGE_WARNING).find("while setting or reading a property"),
+            std::string::npos);
+  base::setFaultHook(nullptr);
+  g_object_get(h_->element, "lost-threshold", &threshold, NULL);
+  EXPECT_EQ(threshold, 0.25) << "the failed set changed nothing";
+  EXPECT_EQ(pushFrame(1), GST_FLOW_OK);
+}
+
+TEST_P(Boundary, SignalsWarnAndTheStreamGoesOn) {
+  set("roi", roiOf(0).c_str());
+  ASSERT_EQ(pushFrame(0), GST_FLOW_OK);
+  failIn(base::Entry::Signal);
+  guint id = 99;
+  g_signal_emit_by_name(h_->element, "add-target", 10.0, 10.0, 20.0, 20.0, &id);
+  EXPECT_EQ(id, 0u);
+  gboolean removed = TRUE;
+  g_signal_emit_by_name(h_->element, "remove-target", 1u, &removed);
+  EXPECT_FALSE(removed);
+  g_signal_emit_by_name(h_->element, "reset");
+  EXPECT_NE(errorText(bus_, GST_MESSAGE_WARNING).find("action signal"), std::string::npos);
+  EXPECT_EQ(pushFrame(1), GST_FLOW_OK);
+}
+
+TEST_P(Boundary, EventsWarnAndTheStreamGoesOn) {
+  set("roi", roiOf(0).c_str());
+  ASSERT_EQ(pushFrame(0), GST_FLOW_OK);
+  failIn(base::Entry::Event);
+  EXPECT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_start()));
+  EXPECT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_stop(TRUE)));
+  gst_harness_push_upstream_event(h_, gst_navigation_event_new_mouse_button_press(1, 5, 5,
+                                                                                 GST_NAVIGATION_MODIFIER_NONE));
+  EXPECT_NE(errorText(bus_, GST_MESSAGE_WARNING).find("handling an event"), std::string::npos);
+  base::setFaultHook(nullptr);
+  GstSegment seg;
+  gst_segment_init(&seg, GST_FORMAT_TIME);
+  gst_harness_push_event(h_, gst_event_new_segment(&seg));
+  EXPECT_EQ(pushFrame(1), GST_FLOW_OK);
+}
+
+TEST_P(Boundary, ABufferEntryIsAnErrorNotATerminate) {
+  set("roi", roiOf(0).c_str());
+  ASSERT_EQ(pushFrame(0), GST_FLOW_OK);
+  failIn(base::Entry::Buffer);
+  EXPECT_EQ(pushFrame(1), GST_FLOW_ERROR);
+  EXPECT_NE(errorText(bus_, GST_MESSAGE_ERROR).find("while tracking a frame"), std::string::npos);
+}
+
+TEST_P(Boundary, CapsAndStateChangesFailWithAnError) {
+  failIn(base::Entry::Caps);
+  set("roi", roiOf(0).c_str());
+  gst_harness_set_src_caps_str(h_, capsString(makeInfo(GST_VIDEO_FORMAT_BGRx, 160, 120, false)).c_str());
+  EXPECT_NE(pushFrame(0), GST_FLOW_OK);
+  EXPECT_NE(errorText(bus_, GST_MESSAGE_ERROR).find("new caps"), std::string::npos);
+
+  failIn(base::Entry::StateChange);
+  GstElement* fresh = gst_element_factory_make(GetParam(), nullptr);
+  GstBus* bus = gst_bus_new();
+  gst_element_set_bus(fresh, bus);
+  EXPECT_EQ(gst_element_set_state(fresh, GST_STATE_READY), GST_STATE_CHANGE_FAILURE);
+  EXPECT_NE(errorText(bus, GST_MESSAGE_ERROR).find("changing state"), std::string::npos);
+  base::setFaultHook(nullptr);
+  gst_element_set_state(fresh, GST_STATE_NULL);
+  gst_object_unref(fresh);
+  gst_object_unref(bus);
+}
+
+INSTANTIATE_TEST_SUITE_P(Both, Boundary, ::testing::Values("swarmtrack", "ragdolltrack"));
