@@ -390,14 +390,27 @@ gst_swarmtrack_base_sink_event (GstBaseTransform * trans, GstEvent * event)
   return GST_BASE_TRANSFORM_CLASS (gst_swarmtrack_base_parent_class)->sink_event (trans, event);
 }
 
+/* QoS would drop frames, and the trackers' motion models step once a frame: a dropped frame
+ * would be a jump they do not expect. qos=true is refused, with a warning. */
+static void
+refuse_qos (GObject * object, GParamSpec *, gpointer)
+{
+  GstBaseTransform *trans = GST_BASE_TRANSFORM (object);
+  if (!gst_base_transform_is_qos_enabled (trans))
+    return;
+  gst_base_transform_set_qos_enabled (trans, FALSE);
+  gst_swarmtrack_base_warn (GST_SWARMTRACK_BASE (object), "qos=true refused: the trackers' "
+      "motion models step once a frame, so every frame is tracked and none is dropped for "
+      "QoS. qos stays false.");
+}
+
 static void
 gst_swarmtrack_base_init (GstSwarmtrackBase * self)
 {
   new (gst_swarmtrack_base_get_instance_private (self)) GstSwarmtrackBasePrivate ();
   gst_base_transform_set_in_place (GST_BASE_TRANSFORM (self), TRUE);
-  // Velocities and motion models are per frame: a frame dropped for QoS would be a jump the
-  // trackers do not expect. Every frame is tracked (the qos property can turn dropping on).
   gst_base_transform_set_qos_enabled (GST_BASE_TRANSFORM (self), FALSE);
+  g_signal_connect (self, "notify::qos", G_CALLBACK (refuse_qos), NULL);
 }
 
 static void

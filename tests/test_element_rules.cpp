@@ -252,6 +252,19 @@ TEST_P(Rules, DrawFlagsAreOnlyWhatTheElementDraws) {
   EXPECT_EQ(g_flags_get_value_by_nick(flags, "masses") != nullptr, !isSwarm());
 }
 
+// Frames dropped for QoS would be jumps the per-frame motion models do not expect.
+TEST_P(Rules, QosStaysOff) {
+  set("qos", "true");
+  gboolean qos = TRUE;
+  g_object_get(h_->element, "qos", &qos, NULL);
+  EXPECT_FALSE(qos);
+  set("roi", "10,10,40,40");
+  gst_buffer_unref(push(0));
+  std::string text;
+  ASSERT_TRUE(popWarning(&text));
+  EXPECT_NE(text.find("qos=true refused"), std::string::npos) << text;
+}
+
 INSTANTIATE_TEST_SUITE_P(Both, Rules, ::testing::Values("swarmtrack", "ragdolltrack"));
 
 // ---- What comes out of the core when it throws ----
