@@ -5,51 +5,68 @@
 
 namespace swarmtrack::base {
 
+namespace {
+GParamSpec *base_pspecs[PROP_LAST];
+
+void
+install (GObjectClass * klass, guint prop_id, GParamSpec * pspec)
+{
+  base_pspecs[prop_id] = pspec;
+  g_object_class_install_property (klass, prop_id, pspec);
+}
+}
+
+void
+notify (GstSwarmtrackBase * self, guint prop_id)
+{
+  g_object_notify_by_pspec (G_OBJECT (self), base_pspecs[prop_id]);
+}
+
 void
 install_properties (GObjectClass * gobject_class)
 {
   const GParamFlags rw = GParamFlags (G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
       GST_PARAM_MUTABLE_PLAYING);
-  g_object_class_install_property (gobject_class, PROP_ROI,
+  install (gobject_class, PROP_ROI,
       g_param_spec_string ("roi", "Region of interest",
           "The targets as \"x,y,w,h\" in pixels of the incoming frames, several separated by "
           "\";\". Setting it (also while playing) starts new tracks on the next frame, with "
           "new ids (see tracks); an empty string stops tracking. A box partly outside the "
           "frame is clipped; a malformed value is refused with a warning.", "", rw));
-  g_object_class_install_property (gobject_class, PROP_TRACKS,
+  install (gobject_class, PROP_TRACKS,
       g_param_spec_string ("tracks", "Tracks",
           "The live tracks as \"id:x,y,w,h\" separated by \";\" (after the last frame), then "
           "the targets set and not started yet. The id is the ROI meta's id.", "",
           GParamFlags (G_PARAM_READABLE | G_PARAM_STATIC_STRINGS)));
-  g_object_class_install_property (gobject_class, PROP_POST_MESSAGES,
+  install (gobject_class, PROP_POST_MESSAGES,
       g_param_spec_boolean ("post-messages", "Post messages",
           "Post an element message (named after the element) with the track on every frame. "
           "Lost, found and ended messages are always posted.", FALSE, rw));
-  g_object_class_install_property (gobject_class, PROP_LOST_THRESHOLD,
+  install (gobject_class, PROP_LOST_THRESHOLD,
       g_param_spec_double ("lost-threshold", "Lost threshold",
           "The target counts as lost after 3 frames with confidence below this", 0.0, 1.0,
           kDefaultLostThreshold, rw));
-  g_object_class_install_property (gobject_class, PROP_MAX_TARGETS,
+  install (gobject_class, PROP_MAX_TARGETS,
       g_param_spec_uint ("max-targets", "Maximum targets",
           "How many targets are tracked at most (roi boxes beyond are ignored, add-target "
           "refuses more)", 1, kMaxTargets, kDefaultMaxTargets, rw));
-  g_object_class_install_property (gobject_class, PROP_ROI_FROM,
+  install (gobject_class, PROP_ROI_FROM,
       g_param_spec_string ("roi-from", "ROI from",
           "roi_type of upstream GstVideoRegionOfInterestMeta (e.g. \"face\" from facedetect) "
           "whose detections start a track where none is; empty: none", "", rw));
-  g_object_class_install_property (gobject_class, PROP_CORRECTION,
+  install (gobject_class, PROP_CORRECTION,
       g_param_spec_enum ("correction", "Correction",
           "What a roi-from detection does to a track it overlaps",
           gst_swarmtrack_correction_get_type (), GST_SWARMTRACK_CORRECT_WHEN_LOST, rw));
-  g_object_class_install_property (gobject_class, PROP_LOST_TIMEOUT,
+  install (gobject_class, PROP_LOST_TIMEOUT,
       g_param_spec_uint ("lost-timeout", "Lost timeout",
           "A track lost for this many frames in a row ends, with an <element>-ended message "
           "(0: tracks never end by themselves)", 0, G_MAXUINT, 0, rw));
-  g_object_class_install_property (gobject_class, PROP_MOUSE_SELECT,
+  install (gobject_class, PROP_MOUSE_SELECT,
       g_param_spec_boolean ("mouse-select", "Mouse select",
           "Pressing, dragging and releasing the first mouse button in the video window sets "
           "the target (GstNavigation events from the display sink)", TRUE, rw));
-  g_object_class_install_property (gobject_class, PROP_REACQUIRE,
+  install (gobject_class, PROP_REACQUIRE,
       g_param_spec_boolean ("reacquire", "Re-acquire",
           "While a track is lost, search the whole frame for the target's first look (a tile "
           "per frame, up to 256x256 pixels or what tracking reads), and put the tracker there "

@@ -83,9 +83,13 @@ enum {
   PROP_LOST_TIMEOUT,
   PROP_MOUSE_SELECT,
   PROP_REACQUIRE,
+  PROP_LAST
 };
 void install_properties(GObjectClass* klass);
 void install_signals(GstSwarmtrackBaseClass* klass);
+// g_object_notify for a base property whose value changed other than by g_object_set (the
+// targets by a signal or the mouse, the tracks after a frame). Without the object lock.
+void notify(GstSwarmtrackBase* self, guint prop_id);
 
 // base_streaming.cpp: the GstBaseTransform steps.
 void beforeTransform(GstBaseTransform* trans, GstBuffer* buf);

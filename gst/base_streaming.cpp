@@ -101,11 +101,14 @@ void publishTracks(GstSwarmtrackBase* self) {
   State& st = priv(self)->state;
   st.live.clear();
   for (const Track& t : st.tracks.tracks()) st.live.push_back({t.id, t.box, t.lost});
+  ReportChanges changed;
   {
     ObjectLock lock(self);
-    priv(self)->settings.requests.report(st.live, st.ended_ids);
+    changed = priv(self)->settings.requests.report(st.live, st.ended_ids);
   }
   st.ended_ids.clear();
+  if (changed.roi) notify(self, PROP_ROI);
+  if (changed.tracks) notify(self, PROP_TRACKS);
 }
 
 // After a flush: whether the track goes on this frame. Its first look confirms the target

@@ -98,6 +98,14 @@ gst_swarmtrack_base_class_install_found_threshold (GObjectClass * klass, guint p
               GST_PARAM_MUTABLE_PLAYING)));
 }
 
+/* roi and tracks changed other than by g_object_set. */
+static void
+notify_targets (GstSwarmtrackBase * self)
+{
+  notify (self, PROP_ROI);
+  notify (self, PROP_TRACKS);
+}
+
 static void
 warn_refused (GstSwarmtrackBase * self, const gchar * what, gdouble x, gdouble y, gdouble w,
     gdouble h, const std::string & why)
@@ -116,9 +124,12 @@ gst_swarmtrack_base_set_target (GstSwarmtrackBase * self, gdouble x, gdouble y, 
         const std::string why = boxProblem (x, y, w, h);
         if (!why.empty ())
           return warn_refused (self, "set-target", x, y, w, h, why);
-        ObjectLock lock (self);
-        Settings & s = priv (self)->settings;
-        s.requests.set ({cv::Rect2d (x, y, w, h)}, s.max_targets);
+        {
+          ObjectLock lock (self);
+          Settings & s = priv (self)->settings;
+          s.requests.set ({cv::Rect2d (x, y, w, h)}, s.max_targets);
+        }
+        notify_targets (self);
       });
 }
 
@@ -141,6 +152,8 @@ gst_swarmtrack_base_add_target (GstSwarmtrackBase * self, gdouble x, gdouble y, 
         if (!id)
           warn_refused (self, "add-target", x, y, w, h,
               "already " + std::to_string (max) + " tracks (max-targets)");
+        else
+          notify_targets (self);
       });
   return id;
 }
@@ -150,8 +163,12 @@ gst_swarmtrack_base_remove_target (GstSwarmtrackBase * self, guint id)
 {
   bool removed = false;
   guarded (self, Entry::Signal,[&] {
-        ObjectLock lock (self);
-        removed = priv (self)->settings.requests.remove (id);
+        {
+          ObjectLock lock (self);
+          removed = priv (self)->settings.requests.remove (id);
+        }
+        if (removed)
+          notify_targets (self);
       });
   return removed;
 }
@@ -160,8 +177,11 @@ static void
 gst_swarmtrack_base_reset (GstSwarmtrackBase * self)
 {
   guarded (self, Entry::Signal,[&] {
-        ObjectLock lock (self);
-        priv (self)->settings.requests.clear ();
+        {
+          ObjectLock lock (self);
+          priv (self)->settings.requests.clear ();
+        }
+        notify_targets (self);
       });
 }
 
@@ -188,6 +208,7 @@ set_roi (GstSwarmtrackBase * self, const gchar * text)
     else
       s.requests.set (boxes, max);
   }
+  notify (self, PROP_TRACKS);   /* roi itself: GObject notifies it after set_property */
   if (boxes.size () > max) {
     gchar *msg = g_strdup_printf ("roi has %zu boxes: only the first %u are tracked "
         "(max-targets).", boxes.size (), max);
@@ -357,17 +378,23 @@ gst_swarmtrack_base_src_event (GstBaseTransform * trans, GstEvent * event)
           return;
         const bool press =
             gst_navigation_event_get_type (event) == GST_NAVIGATION_EVENT_MOUSE_BUTTON_PRESS;
-        ObjectLock lock (self);
-        Settings & s = priv (self)->settings;
-        if (s.mouse_select && press) {
-          s.mouse.press (cv::Point2d (x, y));
-        } else if (s.mouse_select) {
-          if (auto box = s.mouse.release (cv::Point2d (x, y))) {
-            GST_INFO_OBJECT (self, "target selected with the mouse: %s",
-                boxToString (*box).c_str ());
-            s.requests.set ({*box}, s.max_targets);
+        bool selected = false;
+        {
+          ObjectLock lock (self);
+          Settings & s = priv (self)->settings;
+          if (s.mouse_select && press) {
+            s.mouse.press (cv::Point2d (x, y));
+          } else if (s.mouse_select) {
+            if (auto box = s.mouse.release (cv::Point2d (x, y))) {
+              GST_INFO_OBJECT (self, "target selected with the mouse: %s",
+                  boxToString (*box).c_str ());
+              s.requests.set ({*box}, s.max_targets);
+              selected = true;
+            }
           }
         }
+        if (selected)
+          notify_targets (self);
       });
   return GST_BASE_TRANSFORM_CLASS (gst_swarmtrack_base_parent_class)->src_event (trans, event);
 }

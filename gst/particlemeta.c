@@ -82,6 +82,10 @@ particle_meta_transform (GstBuffer * dest, GstMeta * meta, GstBuffer * buffer,
     dst->estimate.velocity_x *= sx;
     dst->estimate.velocity_y *= sy;
     dst->estimate.dispersion *= sqrt (sx * sy);
+    dst->estimate.x *= sx;
+    dst->estimate.y *= sy;
+    dst->estimate.width *= sx;
+    dst->estimate.height *= sy;
     for (i = 0; i < src->n_particles; i++) {
       dst->particles[i] = src->particles[i];
       dst->particles[i].x = (gfloat) (src->particles[i].x * sx);
@@ -143,6 +147,20 @@ gst_buffer_get_swarmtrack_particle_meta_id (GstBuffer * buffer, guint track_id)
     if (((GstSwarmtrackParticleMeta *) meta)->track_id == track_id)
       return (GstSwarmtrackParticleMeta *) meta;
   return NULL;
+}
+
+GList *
+gst_buffer_get_swarmtrack_tracks (GstBuffer * buffer)
+{
+  gpointer state = NULL;
+  GstMeta *meta;
+  GList *tracks = NULL;
+
+  g_return_val_if_fail (GST_IS_BUFFER (buffer), NULL);
+  while ((meta = gst_buffer_iterate_meta_filtered (buffer, &state,
+              GST_SWARMTRACK_PARTICLE_META_API_TYPE)))
+    tracks = g_list_prepend (tracks, meta);
+  return g_list_reverse (tracks);
 }
 
 GstSwarmtrackParticle *

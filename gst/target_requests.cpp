@@ -51,16 +51,16 @@ unsigned TargetRequests::add(const cv::Rect2d& box, size_t max) {
 bool TargetRequests::remove(unsigned id) {
   auto it = std::find_if(targets_.begin(), targets_.end(),
                          [id](const TargetRequest& r) { return r.id == id; });
+  auto live = std::find_if(live_.begin(), live_.end(), [id](const LiveTrack& t) { return t.id == id; });
+  const bool found = it != targets_.end() || live != live_.end();
   if (it != targets_.end()) {
     targets_.erase(it);
     targets_changed_ = true;
-    return true;
-  }
-  const bool live = std::any_of(live_.begin(), live_.end(),
-                                [id](const LiveTrack& t) { return t.id == id; });
-  if (live && std::find(removed_.begin(), removed_.end(), id) == removed_.end())
+  } else if (live != live_.end() && std::find(removed_.begin(), removed_.end(), id) == removed_.end()) {
     removed_.push_back(id);
-  return live;
+  }
+  if (live != live_.end()) live_.erase(live);  // it ends on the next frame: not listed now
+  return found;
 }
 
 bool TargetRequests::takeChanges(TargetChanges* out) {
@@ -74,16 +74,21 @@ bool TargetRequests::takeChanges(TargetChanges* out) {
   return true;
 }
 
-void TargetRequests::report(const std::vector<LiveTrack>& live,
-                            const std::vector<unsigned>& ended) {
+ReportChanges TargetRequests::report(const std::vector<LiveTrack>& live,
+                                     const std::vector<unsigned>& ended) {
+  ReportChanges changes;
+  changes.tracks = live != live_ || !ended.empty();
   live_.assign(live.begin(), live.end());  // keeps its capacity: no allocation per frame
-  if (ended.empty()) return;
+  if (ended.empty()) return changes;
+  const size_t before = targets_.size();
   targets_.erase(std::remove_if(targets_.begin(), targets_.end(),
                                 [&](const TargetRequest& r) {
                                   return std::find(ended.begin(), ended.end(), r.id) !=
                                          ended.end();
                                 }),
                  targets_.end());
+  changes.roi = targets_.size() != before;
+  return changes;
 }
 
 std::string TargetRequests::roi() const {

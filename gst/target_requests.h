@@ -19,6 +19,13 @@ struct LiveTrack {
   unsigned id = 0;
   cv::Rect2d box;
   bool lost = false;
+  bool operator==(const LiveTrack& o) const { return id == o.id && box == o.box && lost == o.lost; }
+};
+
+// Which of the user-visible lists a report changed (for `notify`).
+struct ReportChanges {
+  bool roi = false;     // targets ended and left the user's targets
+  bool tracks = false;  // the live tracks moved, started, ended or changed lost
 };
 
 // What the streaming thread takes before a frame.
@@ -38,7 +45,8 @@ class TargetRequests {
   void clear();
   // One more target; its id, or 0 when `max` tracks already run or are asked for.
   unsigned add(const cv::Rect2d& box, size_t max);
-  // Ends the target or detection-seeded track with this id; whether there was one.
+  // Ends the target or detection-seeded track with this id (it leaves `tracks` at once);
+  // whether there was one.
   bool remove(unsigned id);
   // An id for a track the element starts itself (from an upstream detection).
   unsigned newId() { return next_id_++; }
@@ -47,7 +55,7 @@ class TargetRequests {
   bool takeChanges(TargetChanges* out);
   // Streaming thread, after a frame: the live tracks, and the ids that ended on it (they
   // leave the user's targets, so they do not start again).
-  void report(const std::vector<LiveTrack>& live, const std::vector<unsigned>& ended);
+  ReportChanges report(const std::vector<LiveTrack>& live, const std::vector<unsigned>& ended);
 
   // The `roi` property: the user's targets as "x,y,w,h;...".
   std::string roi() const;

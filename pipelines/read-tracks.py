@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Reads the tracking metadata of every buffer from Python (PyGObject): the ROI meta (GstVideo)
-and the particle meta (GstSwarmtrack-1.0 typelib, built with the project). Prints one line per
+"""Reads the tracking metadata of every buffer from Python (PyGObject): every track on it, with
+GstSwarmtrack.buffer_get_swarmtrack_tracks() (GstSwarmtrack-1.0 typelib, built with the project). Prints one line per
 buffer and, with --plot FILE.png, draws the track and the last particles.
 
 Usage: read-tracks.py [--input VIDEO] [--roi x,y,w,h] [--tracker ragdolltrack|swarmtrack ...]
@@ -14,9 +14,8 @@ import sys
 import gi
 
 gi.require_version("Gst", "1.0")
-gi.require_version("GstVideo", "1.0")
 gi.require_version("GstSwarmtrack", "1.0")
-from gi.repository import Gst, GstSwarmtrack, GstVideo  # noqa: E402
+from gi.repository import Gst, GstSwarmtrack  # noqa: E402
 
 
 def main():
@@ -41,17 +40,15 @@ def main():
 
     def on_buffer(pad, info):
         buf = info.get_buffer()
-        # The ROI meta: one per track, id = track id (1 for the first target set).
-        for track_id in range(1, 65):
-            roi = GstVideo.buffer_get_video_region_of_interest_meta_id(buf, track_id)
-            if not roi:
-                continue
-            meta = GstSwarmtrack.buffer_get_swarmtrack_particle_meta_id(buf, track_id)
-            if not meta:
-                continue
+        # Every track on the buffer, whatever its id (ids grow: each target set, each
+        # detection that starts a track takes the next one). Each is the track's particle
+        # meta: its id (the id of its ROI meta), its estimate (box, confidence, lost...) and
+        # its particles.
+        for meta in GstSwarmtrack.buffer_get_swarmtrack_tracks(buf):
             e = meta.estimate
             particles = [meta.get_particle(i) for i in range(meta.n_particles)]
-            print(f"pts={buf.pts} track={track_id} box={roi.x},{roi.y},{roi.w},{roi.h} "
+            print(f"pts={buf.pts} track={meta.track_id} "
+                  f"box={e.x:.0f},{e.y:.0f},{e.width:.0f},{e.height:.0f} "
                   f"centre={e.centre_x:.1f},{e.centre_y:.1f} confidence={e.confidence:.3f} "
                   f"lost={bool(e.lost)} particles={len(particles)}", flush=True)
             path.append((e.centre_x, e.centre_y))

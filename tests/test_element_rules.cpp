@@ -159,6 +159,35 @@ TEST_P(Rules, TracksPropertyListsIdsAndBoxes) {
   EXPECT_EQ(tracks(), "1:10,20,30,40;2:200,100,20,20;3:50,50,10,10");
 }
 
+// roi and tracks notify whenever they change (a signal, a frame that moved the tracks, a
+// track that ended), and a removed track leaves tracks at once.
+TEST_P(Rules, RoiAndTracksNotifyWhenTheyChange) {
+  int roi_notes = 0, tracks_notes = 0;
+  auto count = +[](GObject*, GParamSpec*, gpointer n) { ++*static_cast<int*>(n); };
+  g_signal_connect(h_->element, "notify::roi", G_CALLBACK(count), &roi_notes);
+  g_signal_connect(h_->element, "notify::tracks", G_CALLBACK(count), &tracks_notes);
+  set("roi", roiOf(0).c_str());
+  EXPECT_EQ(roi_notes, 1);
+  EXPECT_EQ(tracks_notes, 1);
+  gst_buffer_unref(push(0));
+  const int after_start = tracks_notes;
+  gst_buffer_unref(push(1));
+  EXPECT_GT(tracks_notes, after_start) << "the track moved";
+  guint id = 0;
+  g_signal_emit_by_name(h_->element, "add-target", 200.0, 150.0, 30.0, 30.0, &id);
+  EXPECT_EQ(roi_notes, 2) << "add-target changes roi";
+  gst_buffer_unref(push(2));
+  gboolean removed = FALSE;
+  const int before_remove = roi_notes;
+  g_signal_emit_by_name(h_->element, "remove-target", id, &removed);
+  EXPECT_TRUE(removed);
+  EXPECT_EQ(roi_notes, before_remove + 1);
+  EXPECT_EQ(tracks().find(std::to_string(id) + ":"), std::string::npos)
+      << "a removed track is not listed until the next frame: " << tracks();
+  g_signal_emit_by_name(h_->element, "reset");
+  EXPECT_EQ(roi_notes, before_remove + 2);
+}
+
 // draw=ids alone: what changes is each track's id, on a dark plate just above its box, in the
 // box's colour (green: not lost), with different digits for different ids.
 TEST_P(Rules, IdsAreWrittenBesideTheBoxes) {

@@ -1,3 +1,4 @@
+#include <vector>
 // The tracking metadata through other elements: copied by videoconvert, rescaled by
 // videoscale (the particle meta by its own transform, the ROI meta by GstVideo's).
 #include <gst/check/gstharness.h>
@@ -49,7 +50,7 @@ GstBuffer* trackedBuffer() {
       roi, gst_structure_new("tracking", "confidence", G_TYPE_DOUBLE, 0.8, NULL));
   GstSwarmtrackParticleMeta* m = gst_buffer_add_swarmtrack_particle_meta(in, 3, 1, 0);
   m->particles[0] = {110.f, 60.f, 0.5f, 1.f};
-  m->estimate = {0.8, FALSE, 120.0, 65.0, 2.0, -1.0, 9.0};
+  m->estimate = {0.8, FALSE, 120.0, 65.0, 2.0, -1.0, 9.0, 100.0, 50.0, 40.0, 30.0};
   return in;
 }
 
@@ -107,8 +108,27 @@ TEST(ParticleMeta, RescaledThroughVideoconvertAndVideoscale) {
   EXPECT_FALSE(o->estimate.lost);
   EXPECT_DOUBLE_EQ(o->estimate.centre_x, 240.0);
   EXPECT_DOUBLE_EQ(o->estimate.centre_y, 130.0);
+  EXPECT_DOUBLE_EQ(o->estimate.x, 200.0);
+  EXPECT_DOUBLE_EQ(o->estimate.y, 100.0);
+  EXPECT_DOUBLE_EQ(o->estimate.width, 80.0);
+  EXPECT_DOUBLE_EQ(o->estimate.height, 60.0);
   EXPECT_DOUBLE_EQ(o->estimate.velocity_x, 4.0);
   EXPECT_DOUBLE_EQ(o->estimate.velocity_y, -2.0);
   EXPECT_DOUBLE_EQ(o->estimate.dispersion, 18.0);
   gst_buffer_unref(out);
+}
+
+// Every track of a buffer, without knowing its ids, in the order they were added.
+TEST(ParticleMeta, TracksListsEveryTrack) {
+  gst_init(nullptr, nullptr);
+  GstBuffer* buf = gst_buffer_new();
+  EXPECT_EQ(gst_buffer_get_swarmtrack_tracks(buf), nullptr);
+  for (guint id : {7u, 2u, 40u}) gst_buffer_add_swarmtrack_particle_meta(buf, id, 0, 0);
+  GList* tracks = gst_buffer_get_swarmtrack_tracks(buf);
+  std::vector<guint> ids;
+  for (GList* l = tracks; l; l = l->next)
+    ids.push_back(static_cast<GstSwarmtrackParticleMeta*>(l->data)->track_id);
+  EXPECT_EQ(ids, (std::vector<guint>{7u, 2u, 40u}));
+  g_list_free(tracks);
+  gst_buffer_unref(buf);
 }

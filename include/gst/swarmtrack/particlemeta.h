@@ -29,6 +29,7 @@ typedef struct {
   gdouble centre_x, centre_y;      /* frame pixels */
   gdouble velocity_x, velocity_y;  /* pixels per frame */
   gdouble dispersion;              /* the particles' RMS distance to the centre, pixels */
+  gdouble x, y, width, height;     /* the box, frame pixels (as the ROI meta's) */
 } GstSwarmtrackEstimate;
 
 typedef struct {
@@ -84,6 +85,21 @@ GstSwarmtrackParticle *gst_swarmtrack_particle_meta_get_particle (GstSwarmtrackP
  */
 GstSwarmtrackLink *gst_swarmtrack_particle_meta_get_link (GstSwarmtrackParticleMeta *meta,
     guint index);
+
+/**
+ * gst_buffer_get_swarmtrack_tracks:
+ * @buffer: a #GstBuffer
+ *
+ * Every track on the buffer, in the order the element added them: each particle meta holds
+ * the track's id (the id of its ROI meta), its estimate (box, confidence, lost, centre,
+ * velocity) and its particles and links. For applications that cannot iterate a buffer's
+ * metas (PyGObject on GStreamer 1.22) or do not know the ids, which grow as targets are set
+ * and detections start tracks.
+ *
+ * Returns: (transfer container) (element-type GstSwarmtrackParticleMeta): the tracks; free
+ *   the list with g_list_free(), the metas belong to the buffer.
+ */
+GList *gst_buffer_get_swarmtrack_tracks (GstBuffer *buffer);
 
 /* The first particle meta of the buffer, or NULL. Iterate with
  * gst_buffer_iterate_meta_filtered() and GST_SWARMTRACK_PARTICLE_META_API_TYPE for several. */
