@@ -1,5 +1,6 @@
 #include "frame_convert.h"
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 
 #include "yuv420_to_bgr.h"
@@ -105,7 +106,58 @@ void yuv420Region(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
     yuv420ToBgr(planesOf(frame, nv12), r, yuvToBgrMap(coding), bgr);
 }
 
+// Gray: the level in every channel, from the caps' range to 0..255.
+void grayRegion(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr) {
+  const YuvCoding c = yuvCoding(&frame->info);
+  cv::Mat src = plane(frame, 0, CV_8UC1, 0)(r);
+  cv::Mat dst = bgr(r);
+  if (c.y_offset == 0 && c.y_scale == 255) {
+    cv::cvtColor(src, dst, cv::COLOR_GRAY2BGR);
+    return;
+  }
+  const double gain = 255.0 / c.y_scale;
+  cv::Mat levels;
+  src.convertTo(levels, CV_8U, gain, -c.y_offset * gain);
+  cv::cvtColor(levels, dst, cv::COLOR_GRAY2BGR);
+}
+
+// Packed 4:2:2 (YUY2, UYVY): the macropixels covering the region unpacked to 4:4:4, then the
+// caps' affine map per pixel (cv::transform), and the region's part kept.
+void yuv422Region(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
+                  ConvertScratch& s) {
+  const int pairs = (GST_VIDEO_FRAME_WIDTH(frame) + 1) / 2;
+  const cv::Mat packed(GST_VIDEO_FRAME_HEIGHT(frame), pairs, CV_8UC4,
+                       GST_VIDEO_FRAME_PLANE_DATA(frame, 0),
+                       size_t(GST_VIDEO_FRAME_PLANE_STRIDE(frame, 0)));
+  const int x0 = r.x & ~1, x1 = std::min(2 * pairs, (r.x + r.width + 1) & ~1);
+  unpackYuv422(packed.rowRange(r.y, r.y + r.height), x0, x1,
+               yuv422Layout(GST_VIDEO_FRAME_FORMAT(frame)), s.yuv);
+  cv::transform(s.yuv, s.bgr, yuvToBgrMap(yuvCoding(&frame->info)));
+  s.bgr(cv::Rect(r.x - x0, 0, r.width, r.height)).copyTo(bgr(r));
+}
+
 }  // namespace
+
+Yuv422Layout yuv422Layout(GstVideoFormat format) {
+  return format == GST_VIDEO_FORMAT_UYVY ? Yuv422Layout{1, 0, 3, 2} : Yuv422Layout{0, 1, 2, 3};
+}
+
+void unpackYuv422(const cv::Mat& rows, int x0, int x1, const Yuv422Layout& l, cv::Mat& yuv) {
+  const int pairs = (x1 - x0 + 1) / 2;
+  const cv::Mat src = rows.colRange(x0 / 2, x0 / 2 + pairs);
+  yuv.create(rows.rows, 2 * pairs, CV_8UC3);
+  cv::Mat dst(rows.rows, pairs, CV_8UC(6), yuv.data, yuv.step);  // a pair: Y U V Y U V
+  const int from_to[] = {l.y0, 0, l.u, 1, l.v, 2, l.y1, 3, l.u, 4, l.v, 5};
+  cv::mixChannels(&src, 1, &dst, 1, from_to, 6);
+}
+
+void packYuv422(const cv::Mat& yuv, int x0, const Yuv422Layout& l, cv::Mat rows) {
+  const int pairs = yuv.cols / 2;
+  const cv::Mat src(yuv.rows, pairs, CV_8UC(6), yuv.data, yuv.step);
+  cv::Mat dst = rows.colRange(x0 / 2, x0 / 2 + pairs);
+  const int from_to[] = {0, l.y0, 1, l.u, 2, l.v, 3, l.y1};
+  cv::mixChannels(&src, 1, &dst, 1, from_to, 4);
+}
 
 bool YuvCoding::isBt601Limited() const {
   return kr == 0.299 && kb == 0.114 && y_offset == 16 && y_scale == 219 && c_offset == 128 &&
@@ -139,6 +191,9 @@ void frameRegionToBgr(const GstVideoFrame* frame, const cv::Rect& region, cv::Ma
   switch (GST_VIDEO_FRAME_FORMAT(frame)) {
     case GST_VIDEO_FORMAT_I420: yuv420Region(frame, r, bgr, scratch, false); break;
     case GST_VIDEO_FORMAT_NV12: yuv420Region(frame, r, bgr, scratch, true); break;
+    case GST_VIDEO_FORMAT_YUY2:
+    case GST_VIDEO_FORMAT_UYVY: yuv422Region(frame, r, bgr, scratch); break;
+    case GST_VIDEO_FORMAT_GRAY8: grayRegion(frame, r, bgr); break;
     default: packedToBgr(frame, r, bgr); break;
   }
 }

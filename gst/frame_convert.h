@@ -19,11 +19,27 @@ YuvCoding yuvCoding(const GstVideoInfo* info);
 // Buffers kept between calls, so conversion allocates only when the region grows.
 struct ConvertScratch {
   cv::Mat i420;  // the region gathered for cvtColor
+  cv::Mat yuv;   // a 4:2:2 region unpacked to 4:4:4
+  cv::Mat bgr;   // ... and converted, before the part asked for is kept
 };
+
+// Whether the packed 4:2:2 format puts luma first in each pair (YUY2) or second (UYVY), and
+// where U and V sit in its 4-byte macropixel.
+struct Yuv422Layout {
+  int y0, u, y1, v;
+};
+Yuv422Layout yuv422Layout(GstVideoFormat format);
+
+// The 4:2:2 macropixels covering columns [x0, x1) of `rows` (rows of the packed plane, x0
+// even) unpacked to Y, U, V per pixel (chroma repeated over each pair) into `yuv`.
+void unpackYuv422(const cv::Mat& rows, int x0, int x1, const Yuv422Layout& layout, cv::Mat& yuv);
+// The reverse, into the same columns of `rows` (each pair's chroma from its first pixel).
+void packYuv422(const cv::Mat& yuv, int x0, const Yuv422Layout& layout, cv::Mat rows);
 
 // Converts `region` (clipped to the frame) of `frame` into the same region of `bgr`, which must
 // have the frame's size and type CV_8UC3. Honours plane strides, odd sizes and the caps'
-// colorimetry (BT.601 or BT.709 or BT.2020 matrix, limited or full range).
+// colorimetry (BT.601 or BT.709 or BT.2020 matrix, limited or full range). Formats: packed RGB
+// in any order, I420, NV12, YUY2, UYVY and GRAY8 (every channel the gray level).
 void frameRegionToBgr(const GstVideoFrame* frame, const cv::Rect& region, cv::Mat& bgr,
                       ConvertScratch& scratch);
 

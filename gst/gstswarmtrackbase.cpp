@@ -18,7 +18,7 @@ using namespace swarmtrack::base;
 struct GstSwarmtrackBasePrivate : Private {};
 
 #define VIDEO_FORMATS \
-  "{ RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, ARGB, ABGR, I420, NV12 }"
+  "{ RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, ARGB, ABGR, I420, NV12, YUY2, UYVY, GRAY8 }"
 
 G_DEFINE_ABSTRACT_TYPE_WITH_PRIVATE (GstSwarmtrackBase, gst_swarmtrack_base,
     GST_TYPE_VIDEO_FILTER);

@@ -1,5 +1,7 @@
 #include "overlay.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 
@@ -78,7 +80,7 @@ int Overlay::labelWidth(const char* text, double size) {
 // `offsets[k]` is the channel that receives value k (R,G,B or Y/U/V), or -1; channels not named
 // (alpha, padding) are set to 255 so the drawing is opaque.
 void Overlay::renderPlane(cv::Mat plane, double scale, const int* offsets, bool yuv,
-                          const GstVideoInfo* info) const {
+                          const GstVideoInfo* info, cv::Point2f origin) const {
   const YuvCoding coding = yuvCoding(info);
   for (const Shape& s : shapes_) {
     const cv::Scalar v = yuv ? rgbToYuv(s.rgb, coding) : s.rgb;
@@ -88,7 +90,7 @@ void Overlay::renderPlane(cv::Mat plane, double scale, const int* offsets, bool 
     const int thickness =
         s.thickness == cv::FILLED ? cv::FILLED : std::max(1, int(std::lround(s.thickness * scale)));
     auto at = [&](size_t i) {
-      const cv::Point2f& p = points_[s.first + i];
+      const cv::Point2f p = points_[s.first + i] - origin;
       return cv::Point(int(std::lround(p.x * scale)), int(std::lround(p.y * scale)));
     };
     switch (s.kind) {
@@ -111,6 +113,38 @@ void Overlay::renderPlane(cv::Mat plane, double scale, const int* offsets, bool 
   }
 }
 
+cv::Rect Overlay::bounds(cv::Size frame) const {
+  cv::Rect box;
+  for (const Shape& s : shapes_) {
+    const int pad = int(std::ceil(s.radius)) + s.thickness + 2;
+    for (size_t i = 0; i < s.count; ++i) {
+      const cv::Point p(cvFloor(points_[s.first + i].x), cvFloor(points_[s.first + i].y));
+      cv::Rect around(p.x - pad, p.y - pad, 2 * pad + 1, 2 * pad + 1);
+      if (s.kind == Kind::Label)  // text runs right of and above its corner
+        around |= cv::Rect(p.x - 2, p.y - labelHeight(s.radius) - 2,
+                           labelWidth(s.text.data(), s.radius) + 4, labelHeight(s.radius) + 4);
+      box |= around;
+    }
+  }
+  return box & cv::Rect(cv::Point(), frame);
+}
+
+void Overlay::renderYuv422(GstVideoFrame* frame) const {
+  const int width = GST_VIDEO_FRAME_WIDTH(frame), pairs = (width + 1) / 2;
+  const cv::Rect r = bounds({width, GST_VIDEO_FRAME_HEIGHT(frame)});
+  if (r.empty()) return;
+  cv::Mat packed(GST_VIDEO_FRAME_HEIGHT(frame), pairs, CV_8UC4,
+                 GST_VIDEO_FRAME_PLANE_DATA(frame, 0),
+                 size_t(GST_VIDEO_FRAME_PLANE_STRIDE(frame, 0)));
+  const Yuv422Layout layout = yuv422Layout(GST_VIDEO_FRAME_FORMAT(frame));
+  const int x0 = r.x & ~1, x1 = std::min(2 * pairs, (r.x + r.width + 1) & ~1);
+  cv::Mat rows = packed.rowRange(r.y, r.y + r.height);
+  unpackYuv422(rows, x0, x1, layout, yuv444_);
+  const int yuv[3] = {0, 1, 2};
+  renderPlane(yuv444_, 1.0, yuv, true, &frame->info, cv::Point2f(float(x0), float(r.y)));
+  packYuv422(yuv444_, x0, layout, rows);
+}
+
 void Overlay::render(GstVideoFrame* frame) const {
   if (shapes_.empty()) return;
   const GstVideoInfo* info = &frame->info;
@@ -128,6 +162,15 @@ void Overlay::render(GstVideoFrame* frame) const {
       renderPlane(planeMat(frame, 1, 1, 2), 0.5, uv, true, info);
       break;
     }
+    case GST_VIDEO_FORMAT_GRAY8: {
+      const int y[3] = {0, -1, -1};
+      renderPlane(planeMat(frame, 0, 0, 1), 1.0, y, true, info);
+      break;
+    }
+    case GST_VIDEO_FORMAT_YUY2:
+    case GST_VIDEO_FORMAT_UYVY:
+      renderYuv422(frame);
+      break;
     default: {
       const int channels = GST_VIDEO_FRAME_COMP_PSTRIDE(frame, 0);
       const int rgb[3] = {int(GST_VIDEO_FRAME_COMP_POFFSET(frame, 0)),

@@ -45,10 +45,16 @@ class Overlay {
     std::array<char, 16> text;
   };
   void add(Kind kind, size_t count, float radius, cv::Scalar rgb, int thickness);
+  // Draws every shape on `plane`, whose pixel (0, 0) is frame point `origin` * `scale`.
   void renderPlane(cv::Mat plane, double scale, const int* offsets, bool yuv,
-                   const GstVideoInfo* info) const;
+                   const GstVideoInfo* info, cv::Point2f origin = {}) const;
+  // Packed 4:2:2: the shapes' bounding region unpacked to 4:4:4, drawn, packed back.
+  void renderYuv422(GstVideoFrame* frame) const;
+  // The frame pixels the shapes may touch.
+  cv::Rect bounds(cv::Size frame) const;
   std::vector<Shape> shapes_;
   std::vector<cv::Point2f> points_;
+  mutable cv::Mat yuv444_;  // renderYuv422's scratch
 };
 
 }  // namespace swarmtrack

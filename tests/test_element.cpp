@@ -342,7 +342,9 @@ TEST_P(Element, TracksInEveryFormat) {
                                     GST_VIDEO_FORMAT_xRGB, GST_VIDEO_FORMAT_xBGR,
                                     GST_VIDEO_FORMAT_RGBA, GST_VIDEO_FORMAT_BGRA,
                                     GST_VIDEO_FORMAT_ARGB, GST_VIDEO_FORMAT_ABGR,
-                                    GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_NV12};
+                                    GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_NV12,
+                                    GST_VIDEO_FORMAT_YUY2, GST_VIDEO_FORMAT_UYVY,
+                                    GST_VIDEO_FORMAT_GRAY8};
   for (GstVideoFormat f : formats) {
     SCOPED_TRACE(gst_video_format_to_string(f));
     setFormat(f, 318, 238, true);  // padded strides, width not a multiple of 4

@@ -16,9 +16,14 @@ namespace {
 const GstVideoFormat kFormats[] = {
     GST_VIDEO_FORMAT_RGB,  GST_VIDEO_FORMAT_BGR,  GST_VIDEO_FORMAT_RGBx, GST_VIDEO_FORMAT_BGRx,
     GST_VIDEO_FORMAT_xRGB, GST_VIDEO_FORMAT_xBGR, GST_VIDEO_FORMAT_RGBA, GST_VIDEO_FORMAT_BGRA,
-    GST_VIDEO_FORMAT_ARGB, GST_VIDEO_FORMAT_ABGR, GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_NV12};
+    GST_VIDEO_FORMAT_ARGB, GST_VIDEO_FORMAT_ABGR, GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_NV12,
+    GST_VIDEO_FORMAT_YUY2, GST_VIDEO_FORMAT_UYVY, GST_VIDEO_FORMAT_GRAY8};
 
-bool isYuv(GstVideoFormat f) { return f == GST_VIDEO_FORMAT_I420 || f == GST_VIDEO_FORMAT_NV12; }
+bool isYuv(GstVideoFormat f) {
+  return f == GST_VIDEO_FORMAT_I420 || f == GST_VIDEO_FORMAT_NV12 || f == GST_VIDEO_FORMAT_YUY2 ||
+         f == GST_VIDEO_FORMAT_UYVY;
+}
+bool isGray(GstVideoFormat f) { return f == GST_VIDEO_FORMAT_GRAY8; }
 
 struct Case {
   GstVideoFormat format;
@@ -112,7 +117,11 @@ TEST_P(Layouts, FlatColoursExact) {
     frameRegionToBgr(&frame, cv::Rect(31, 17, 40, 33), out, scratch);
     gst_video_frame_unmap(&frame);
     const cv::Vec3b px = out.at<cv::Vec3b>(30, 50);
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(px[k], colour[k], isYuv(c.format) ? 4 : 0) << k;
+    // Gray keeps the colour's luma (as GStreamer codes it) in every channel.
+    const cv::Vec3b want = isGray(c.format) ? toBgr(buf, info).at<cv::Vec3b>(30, 50)
+                                            : cv::Vec3b(uchar(colour[0]), uchar(colour[1]),
+                                                        uchar(colour[2]));
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(px[k], want[k], isYuv(c.format) ? 4 : 0) << k;
     gst_buffer_unref(buf);
   }
 }
@@ -132,6 +141,14 @@ TEST_P(Layouts, OverlayDrawsInTheRightColour) {
   const cv::Mat out = toBgr(buf, info);
   const cv::Vec3b edge = out.at<cv::Vec3b>(21, 50), inside = out.at<cv::Vec3b>(40, 50),
                   dot = out.at<cv::Vec3b>(60, 110);
+  if (isGray(c.format)) {  // the colours' BT.601 luma: green 0.587, red 0.299 of white
+    EXPECT_NEAR(edge[1], 0.587 * 255, 2) << "green's level on the box edge";
+    EXPECT_NEAR(inside[1], 128, 1) << "untouched inside the box";
+    EXPECT_NEAR(dot[1], 0.299 * 255, 2) << "red's level in the dot";
+    EXPECT_EQ(edge[0], edge[2]);
+    gst_buffer_unref(buf);
+    return;
+  }
   // In the frame's own matrix and range: a colour coded for another matrix decodes well off.
   const int tolerance = isYuv(c.format) ? 6 : 0;
   EXPECT_NEAR(edge[1], 255, tolerance) << "green on the box edge";
