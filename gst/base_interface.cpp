@@ -66,6 +66,10 @@ install_properties (GObjectClass * gobject_class)
       g_param_spec_boolean ("mouse-select", "Mouse select",
           "Pressing, dragging and releasing the first mouse button in the video window sets "
           "the target (GstNavigation events from the display sink)", TRUE, rw));
+  install (gobject_class, PROP_TRAIL_LENGTH,
+      g_param_spec_uint ("trail-length", "Trail length",
+          "How many of the centroid's last positions draw=trails draws", 0, Trail::kLength,
+          kDefaultTrailLength, rw));
   install (gobject_class, PROP_REACQUIRE,
       g_param_spec_boolean ("reacquire", "Re-acquire",
           "While a track is lost, search the whole frame for the target's first look (a tile "

@@ -36,6 +36,11 @@ struct Settings {
   guint lost_timeout = 0;        // frames lost after which a track ends (0: never)
   gboolean mouse_select = TRUE;  // press-drag-release in the video window sets the target
   gboolean reacquire = TRUE;     // a lost track searches the whole frame
+  guint trail_length = kDefaultTrailLength;
+  // The last lost and found thresholds that made sense together (found not below lost), to
+  // go back to when a setting crosses them (refuseCrossedThresholds).
+  bool valid_thresholds_known = false;
+  double valid_lost = 0.0, valid_found = 0.0;
   std::vector<std::string> pending_warnings;  // for when the element joins a pipeline
 };
 
@@ -54,6 +59,7 @@ struct State {
   gboolean post_messages = FALSE;
   guint lost_timeout = 0;
   gboolean reacquire = TRUE;
+  guint trail_length = kDefaultTrailLength;
   std::vector<Detection> detections;
   TargetChanges changes;
   std::vector<LiveTrack> live;
@@ -83,6 +89,7 @@ enum {
   PROP_LOST_TIMEOUT,
   PROP_MOUSE_SELECT,
   PROP_REACQUIRE,
+  PROP_TRAIL_LENGTH,
   PROP_LAST
 };
 void install_properties(GObjectClass* klass);
@@ -90,6 +97,11 @@ void install_signals(GstSwarmtrackBaseClass* klass);
 // g_object_notify for a base property whose value changed other than by g_object_set (the
 // targets by a signal or the mouse, the tracks after a frame). Without the object lock.
 void notify(GstSwarmtrackBase* self, guint prop_id);
+
+// gstswarmtrackbase.cpp, object lock held: when found-threshold is below lost-threshold
+// (a lost track would be found again while still below the lost level), both go back to the
+// last pair that made sense; the warning to give then, or "".
+std::string refuseCrossedThresholds(GstSwarmtrackBase* self);
 
 // base_streaming.cpp: the GstBaseTransform steps.
 void beforeTransform(GstBaseTransform* trans, GstBuffer* buf);

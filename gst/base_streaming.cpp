@@ -42,6 +42,7 @@ bool syncTracks(GstSwarmtrackBase* self, GstBuffer* buf, std::string* error) {
   st.post_messages = s.post_messages;
   st.lost_timeout = s.lost_timeout;
   st.reacquire = s.reacquire;
+  st.trail_length = s.trail_length;
   st.unbuilt.clear();
   for (Track& t : st.tracks.tracks()) {
     try {
@@ -236,7 +237,7 @@ void publishFrame(GstSwarmtrackBase* self, GstBuffer* buf, GstVideoFrame* frame)
     t.tracker->particles(t.particles);
     t.tracker->links(t.links);
     attachTrackMeta(buf, name, t, st.size);
-    if (frame) drawTrack(st.overlay, t, st.draw, st.size);
+    if (frame) drawTrack(st.overlay, t, st.draw, st.size, st.trail_length);
   }
   if (frame) st.overlay.render(frame);
 }
@@ -272,12 +273,14 @@ void postMessages(GstSwarmtrackBase* self, GstBuffer* buf) {
 // not be built (its track ended, with an -ended message, and left the targets).
 bool prepareTracks(GstSwarmtrackBase* self, GstBuffer* buf) {
   State& st = priv(self)->state;
-  std::string error;
+  std::string error, crossed;
   bool ok;
   {
     ObjectLock lock(self);
+    crossed = refuseCrossedThresholds(self);
     ok = syncTracks(self, buf, &error);
   }
+  if (!crossed.empty()) gst_swarmtrack_base_warn(self, crossed.c_str());
   reportEndings(self, buf);
   if (!ok) {
     GST_ELEMENT_ERROR(self, LIBRARY, INIT,

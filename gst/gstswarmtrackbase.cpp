@@ -46,6 +46,35 @@ gst_swarmtrack_base_warn (GstSwarmtrackBase * self, const gchar * text)
     GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS, ("%s", text), (NULL));
 }
 
+namespace swarmtrack::base {
+std::string
+refuseCrossedThresholds (GstSwarmtrackBase * self)
+{
+  Settings & s = priv (self)->settings;
+  if (!s.valid_thresholds_known) {      // the defaults: each element's found-threshold
+    GParamSpec *found = g_object_class_find_property (G_OBJECT_GET_CLASS (self),
+        "found-threshold");
+    s.valid_lost = kDefaultLostThreshold;
+    s.valid_found = found ? G_PARAM_SPEC_DOUBLE (found)->default_value : 1.0;
+    s.valid_thresholds_known = true;
+  }
+  if (s.found_threshold >= s.lost_threshold) {
+    s.valid_lost = s.lost_threshold;
+    s.valid_found = s.found_threshold;
+    return "";
+  }
+  gchar *text = g_strdup_printf ("found-threshold %g is below lost-threshold %g: a lost "
+      "track would count as found while its confidence is still below the lost level. "
+      "Refused: they stay %g and %g.", s.found_threshold, s.lost_threshold, s.valid_found,
+      s.valid_lost);
+  const std::string out = text;
+  g_free (text);
+  s.lost_threshold = s.valid_lost;
+  s.found_threshold = s.valid_found;
+  return out;
+}
+}  // namespace swarmtrack::base
+
 void
 gst_swarmtrack_base_settings_changed (GstSwarmtrackBase * self)
 {
@@ -259,6 +288,7 @@ set_base_property (GstSwarmtrackBase * self, guint prop_id, const GValue * value
       s.mouse.cancel ();
       break;
     case PROP_LOST_THRESHOLD: s.lost_threshold = g_value_get_double (value); break;
+    case PROP_TRAIL_LENGTH: s.trail_length = g_value_get_uint (value); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec); break;
   }
 }
@@ -293,6 +323,7 @@ get_base_property (GstSwarmtrackBase * self, guint prop_id, GValue * value,
     case PROP_REACQUIRE: g_value_set_boolean (value, s.reacquire); break;
     case PROP_MOUSE_SELECT: g_value_set_boolean (value, s.mouse_select); break;
     case PROP_LOST_THRESHOLD: g_value_set_double (value, s.lost_threshold); break;
+    case PROP_TRAIL_LENGTH: g_value_set_uint (value, s.trail_length); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec); break;
   }
 }
@@ -350,7 +381,10 @@ gst_swarmtrack_base_change_state (GstElement * element, GstStateChange transitio
           std::vector < std::string > pending;
           {
             ObjectLock lock (self);
+            const std::string crossed = refuseCrossedThresholds (self);
             pending.swap (priv (self)->settings.pending_warnings);
+            if (!crossed.empty ())
+              pending.push_back (crossed);
           }
           for (const std::string & text:pending)
             GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS, ("%s", text.c_str ()), (NULL));

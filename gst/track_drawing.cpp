@@ -21,11 +21,12 @@ const cv::Scalar kOnTarget(40, 255, 40), kLost(255, 40, 40);
 
 }  // namespace
 
-void drawTrack(Overlay& o, const Track& t, unsigned draw, cv::Size frame) {
+void drawTrack(Overlay& o, const Track& t, unsigned draw, cv::Size frame, size_t trail) {
   const Estimate& e = t.estimate;
-  if (draw & kDrawTrails && t.trail.size() >= 2) {
+  const size_t points = std::min(trail, t.trail.size());
+  if (draw & kDrawTrails && points >= 2) {
     o.beginPath(cv::Scalar(0, 200, 255), 1);
-    for (size_t i = 0; i < t.trail.size(); ++i) o.point(t.trail[i]);
+    for (size_t i = t.trail.size() - points; i < t.trail.size(); ++i) o.point(t.trail[i]);
   }
   if (draw & kDrawLinks)
     for (const auto& l : t.links) {

@@ -17,7 +17,13 @@ enum DrawPart : unsigned {
   kDrawIds = 1u << 6,
 };
 
+// Points of the centroid's path drawn as its trail (the trail-length property's default):
+// about two seconds at 30 frames per second.
+constexpr size_t kDefaultTrailLength = 64;
+
 // Adds track `t`'s parts named in `draw` to the overlay, within a `frame`-sized picture.
-void drawTrack(Overlay& overlay, const Track& t, unsigned draw, cv::Size frame);
+// `trail` points of the centroid's path at most.
+void drawTrack(Overlay& overlay, const Track& t, unsigned draw, cv::Size frame,
+               size_t trail = kDefaultTrailLength);
 
 }  // namespace swarmtrack

@@ -39,7 +39,7 @@ struct Detection {
 // The centroid's recent path, oldest first, in a fixed ring (no allocation per frame).
 class Trail {
  public:
-  static constexpr size_t kLength = 64;
+  static constexpr size_t kLength = 256;  // the most trail-length can ask for
   void clear() { size_ = 0; }
   void push(cv::Point2f p) {
     points_[(head_ + size_) % kLength] = p;

@@ -281,6 +281,55 @@ TEST_P(Rules, DrawFlagsAreOnlyWhatTheElementDraws) {
   EXPECT_EQ(g_flags_get_value_by_nick(flags, "masses") != nullptr, !isSwarm());
 }
 
+// found-threshold below lost-threshold makes no sense (a lost track would count as found
+// while still below the lost level): refused with a warning, whichever is set first; a pair
+// that makes sense is taken in any order.
+TEST_P(Rules, CrossedThresholdsAreRefused) {
+  set("lost-threshold", "0.5");
+  set("found-threshold", "0.6");  // fine together, though lost 0.5 was above the default found
+  set("roi", roiOf(0).c_str());
+  gst_buffer_unref(push(0));
+  std::string text;
+  EXPECT_FALSE(popWarning(&text)) << text;
+  set("found-threshold", "0.3");
+  gst_buffer_unref(push(1));
+  ASSERT_TRUE(popWarning(&text));
+  EXPECT_NE(text.find("found-threshold 0.3 is below lost-threshold 0.5"), std::string::npos) << text;
+  gdouble lost = 0, found = 0;
+  g_object_get(h_->element, "lost-threshold", &lost, "found-threshold", &found, NULL);
+  EXPECT_EQ(lost, 0.5);
+  EXPECT_EQ(found, 0.6) << "the last pair that made sense";
+  gst_buffer_unref(push(2));
+  EXPECT_FALSE(popWarning(&text)) << "warned once";
+}
+
+// trail-length bounds the path drawn: none at 0, a longer line for more.
+TEST_P(Rules, TrailLengthBoundsTheTrail) {
+  auto drawn = [&](const char* length) {
+    set("roi", "");
+    set("draw", "trails");
+    set("trail-length", length);
+    set("roi", roiOf(0).c_str());
+    int changed = 0;
+    for (int t = 0; t < 40; ++t) {
+      cv::Mat bgr;
+      scene_.render(t, bgr);
+      GstBuffer* out = gst_harness_push_and_pull(h_, makeBuffer(bgr, info_, GstClockTime(t)));
+      if (t == 39) {
+        cv::Mat diff;
+        cv::absdiff(toBgr(out, info_), bgr, diff);
+        changed = cv::countNonZero(diff.reshape(1) > 0);
+      }
+      gst_buffer_unref(out);
+    }
+    return changed;
+  };
+  EXPECT_EQ(drawn("0"), 0);
+  const int short_trail = drawn("4"), long_trail = drawn("40");
+  EXPECT_GT(short_trail, 0);
+  EXPECT_GT(long_trail, 3 * short_trail);
+}
+
 // Frames dropped for QoS would be jumps the per-frame motion models do not expect.
 TEST_P(Rules, QosStaysOff) {
   set("qos", "true");

@@ -7,15 +7,34 @@ render="$1"
 main_job="${2:-}"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-"$render" --quiet --frames 120 --output "$dir/r.webm" --track "$dir/t.json" > "$dir/log"
+"$render" --frames 120 --output "$dir/r.webm" --track "$dir/t.json" > "$dir/log" 2> /dev/null
 cat "$dir/log"
 [ -s "$dir/r.webm" ] || { echo "no render"; exit 1; }
 grep -q '"track_id": 1' "$dir/t.json" || { echo "no track in the JSON"; exit 1; }
 [ "$(grep -c '"frame"' "$dir/t.json")" = 120 ] || { echo "not one row per frame"; exit 1; }
 pct=$(sed -n 's/.*(\([0-9.]*\)%).*/\1/p' "$dir/log")
 awk -v p="$pct" 'BEGIN { exit !(p >= 95) }' || { echo "centre inside on only $pct%"; exit 1; }
-"$render" --quiet --frames 30 --output "$dir/r2.webm" --track "$dir/t.csv" > /dev/null
+"$render" --quiet --frames 30 --output "$dir/r2.webm" --track "$dir/t.csv" > "$dir/quiet" 2>&1
 [ "$(wc -l < "$dir/t.csv")" = 31 ] || { echo "CSV rows"; exit 1; }
+[ ! -s "$dir/quiet" ] || { cat "$dir/quiet"; echo "--quiet printed"; exit 1; }
+"$render" --quiet --frames 10 --output "$dir/r3.mkv" --track "$dir/t3.csv" --bitrate 500
+[ -s "$dir/r3.mkv" ] || { echo "no Matroska render"; exit 1; }
+# Wrong arguments: exit 2, saying which.
+refused() {
+  local want="$1"; shift
+  status=0; "$render" --frames 5 --output "$dir/bad.webm" --track "$dir/bad.csv" "$@" > "$dir/log" 2>&1 || status=$?
+  [ "$status" = 2 ] && grep -q -- "$want" "$dir/log" || { cat "$dir/log"; echo "$*: status $status"; exit 1; }
+}
+refused "give a number of frames" --frames -5
+refused "give kbit/s" --bitrate 0
+refused "container follows the output's extension" --output "$dir/x.avi"
+refused "property particles: 999999 is out of its range" --tracker "swarmtrack particles=999999"
+refused 'no property "nosuch"' --tracker "swarmtrack nosuch=1"
+refused "template-size must be odd" --tracker "ragdolltrack template-size=10"
+refused "does not go in WebM" --codec h264
+if ! gst-inspect-1.0 x264enc > /dev/null 2>&1; then
+  refused "gstreamer1.0-plugins-ugly" --output "$dir/x.mp4"
+fi
 if [ -n "$main_job" ]; then
   mkdir "$dir/elsewhere"
   cd "$dir/elsewhere"

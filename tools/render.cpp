@@ -9,6 +9,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,13 +27,15 @@ struct Options {
   gchar* output = nullptr;
   gchar* track = nullptr;
   gchar* tracker = nullptr;
+  gchar* codec = nullptr;
   gint frames = 300;
+  gint bitrate = 2000;  // kbit/s: vp8enc's own default (256) is blocky at 640x480
   gboolean quiet = FALSE;
   Options() = default;
   Options(const Options&) = delete;
   Options& operator=(const Options&) = delete;
   ~Options() {  // GOption hands over newly allocated strings
-    for (gchar* s : {input, roi, output, track, tracker}) g_free(s);
+    for (gchar* s : {input, roi, output, track, tracker, codec}) g_free(s);
   }
 };
 
@@ -210,6 +213,115 @@ std::string otbFirstBox(const gchar* input) {
   return roi;
 }
 
+// The encoder and muxer for `output`, chosen by its extension; "" with `why` set when there
+// is none.
+std::string encoderFor(const std::string& output, const char* codec, int kbps, std::string* why) {
+  gchar* lower = g_ascii_strdown(output.c_str(), -1);
+  const std::string name = lower;
+  g_free(lower);
+  auto has = [](const char* factory) {
+    GstElementFactory* f = gst_element_factory_find(factory);
+    if (f) gst_object_unref(f);
+    return f != nullptr;
+  };
+  const std::string want = codec ? codec : "";
+  const bool webm = g_str_has_suffix(name.c_str(), ".webm"), mkv = g_str_has_suffix(name.c_str(), ".mkv");
+  if (webm || mkv) {
+    if (!want.empty() && want != "vp8" && want != "vp9") {
+      *why = "--codec " + want + " does not go in " + (webm ? "WebM" : "Matroska") +
+             ": use vp8 or vp9";
+      return "";
+    }
+    const std::string enc = want == "vp9" ? "vp9enc" : "vp8enc";
+    if (!has(enc.c_str())) {
+      *why = enc + " is not installed (Debian: apt-get install gstreamer1.0-plugins-good)";
+      return "";
+    }
+    return enc + " deadline=1 cpu-used=8 target-bitrate=" + std::to_string(kbps * 1000) + " ! " +
+           (webm ? "webmmux" : "matroskamux");
+  }
+  if (g_str_has_suffix(name.c_str(), ".mp4")) {
+    if (!want.empty() && want != "h264") {
+      *why = "--codec " + want + " does not go in MP4 here: use h264 (or write .webm)";
+      return "";
+    }
+    if (!has("x264enc")) {
+      *why = "writing " + output + " (MP4, H.264) needs x264enc, from Debian's "
+             "gstreamer1.0-plugins-ugly (apt-get install gstreamer1.0-plugins-ugly); or "
+             "write .webm";
+      return "";
+    }
+    return "x264enc speed-preset=veryfast bitrate=" + std::to_string(kbps) +
+           " ! video/x-h264,profile=high ! mp4mux";
+  }
+  *why = "the container follows the output's extension: .webm (VP8 or VP9), .mkv (VP8 or "
+         "VP9) or .mp4 (H.264), not " + output;
+  return "";
+}
+
+// Whether every property of the --tracker line is one the element has, with a value it
+// takes as given (GLib would only warn, and keep the default, for one out of range).
+bool checkTracker(const std::string& line, std::string* why) {
+  gchar** argv = nullptr;
+  GError* err = nullptr;
+  if (!g_shell_parse_argv(line.c_str(), nullptr, &argv, &err)) {
+    *why = err->message;
+    g_error_free(err);
+    return false;
+  }
+  GstElement* element = gst_element_factory_make(argv[0], nullptr);
+  bool ok = element != nullptr;
+  if (!ok) *why = std::string("no element \"") + argv[0] + "\"";
+  for (int i = 1; ok && argv[i]; ++i) {
+    const gchar* eq = strchr(argv[i], '=');
+    const std::string key = eq ? std::string(argv[i], size_t(eq - argv[i])) : std::string(argv[i]);
+    GParamSpec* spec = g_object_class_find_property(G_OBJECT_GET_CLASS(element), key.c_str());
+    if (!eq || !spec) {
+      *why = std::string(argv[0]) + " has no property \"" + key + "\" (gst-inspect-1.0 " +
+             argv[0] + " lists them)";
+      ok = false;
+      break;
+    }
+    GValue v = G_VALUE_INIT;
+    g_value_init(&v, G_PARAM_SPEC_VALUE_TYPE(spec));
+    if (!gst_value_deserialize(&v, eq + 1)) {
+      *why = "property " + key + ": \"" + (eq + 1) + "\" is not a " +
+             g_type_name(G_PARAM_SPEC_VALUE_TYPE(spec));
+      ok = false;
+    } else if (g_param_value_validate(spec, &v)) {
+      *why = "property " + key + ": " + (eq + 1) + " is out of its range (gst-inspect-1.0 " +
+             argv[0] + " gives it)";
+      ok = false;
+    }
+    g_value_unset(&v);
+  }
+  if (element) gst_object_unref(element);
+  g_strfreev(argv);
+  return ok;
+}
+
+// Warnings the tracker posted about its settings when it joined the pipeline (a refused or
+// adjusted value): printed; false when there was one.
+bool settingsAccepted(GstElement* pipeline, GstElement* tracker) {
+  GstBus* bus = gst_element_get_bus(pipeline);
+  bool ok = true;
+  while (GstMessage* m = gst_bus_pop_filtered(bus, GST_MESSAGE_WARNING)) {
+    GError* err = nullptr;
+    gst_message_parse_warning(m, &err, nullptr);
+    if (GST_MESSAGE_SRC(m) == GST_OBJECT(tracker) && err->domain == GST_RESOURCE_ERROR &&
+        err->code == GST_RESOURCE_ERROR_SETTINGS) {
+      g_printerr("--tracker: %s\n", err->message);
+      ok = false;
+    } else {
+      g_printerr("warning from %s: %s\n", GST_OBJECT_NAME(GST_MESSAGE_SRC(m)), err->message);
+    }
+    g_error_free(err);
+    gst_message_unref(m);
+  }
+  gst_object_unref(bus);
+  return ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -226,14 +338,21 @@ int main(int argc, char** argv) {
        "Target on the first frame, x,y,w,h (default: the generated object, or the OTB box)",
        "BOX"},
       {"output", 'o', 0, G_OPTION_ARG_STRING, &o.output,
-       "Annotated video, WebM (default: out/render.webm)", "FILE"},
+       "Annotated video; its extension picks the container: .webm, .mkv (VP8, or VP9 with "
+       "--codec vp9) or .mp4 (H.264, needs x264enc) (default: out/render.webm)", "FILE"},
+      {"bitrate", 'b', 0, G_OPTION_ARG_INT, &o.bitrate,
+       "Video bitrate in kbit/s, 50..100000 (2000)", "KBPS"},
+      {"codec", 'c', 0, G_OPTION_ARG_STRING, &o.codec, "vp8, vp9 or h264 (by the extension)",
+       "CODEC"},
       {"track", 't', 0, G_OPTION_ARG_STRING, &o.track,
        "Track file, .csv or .json (default: out/track.csv)", "FILE"},
       {"tracker", 'e', 0, G_OPTION_ARG_STRING, &o.tracker,
        "Tracker element with properties (default: \"swarmtrack draw=box+centroid+particles+trails\")",
        "ELEMENT"},
-      {"frames", 'n', 0, G_OPTION_ARG_INT, &o.frames, "Frames of the generated clip (300)", "N"},
-      {"quiet", 'q', 0, G_OPTION_ARG_NONE, &o.quiet, "No progress", nullptr},
+      {"frames", 'n', 0, G_OPTION_ARG_INT, &o.frames,
+       "Frames of the generated clip, 1..1000000 (300)", "N"},
+      {"quiet", 'q', 0, G_OPTION_ARG_NONE, &o.quiet,
+       "Print nothing but warnings and errors", nullptr},
       {nullptr, 0, 0, G_OPTION_ARG_NONE, nullptr, nullptr, nullptr}};
   GOptionContext* ctx = g_option_context_new("- render a tracked, annotated copy of a video");
   g_option_context_add_main_entries(ctx, entries, nullptr);
@@ -246,6 +365,18 @@ int main(int argc, char** argv) {
     return 2;
   }
   g_option_context_free(ctx);
+  if (argc > 1) {
+    g_printerr("unexpected argument \"%s\" (see --help)\n", argv[1]);
+    return 2;
+  }
+  if (o.frames < 1 || o.frames > 1000000) {
+    g_printerr("--frames %d: give a number of frames from 1 to 1000000\n", o.frames);
+    return 2;
+  }
+  if (o.bitrate < 50 || o.bitrate > 100000) {
+    g_printerr("--bitrate %d: give kbit/s from 50 to 100000\n", o.bitrate);
+    return 2;
+  }
   // Not installed nor on GST_PLUGIN_PATH: use the linked-in elements.
   if (!gst_element_factory_find("swarmtrack"))
     gst_element_register(nullptr, "swarmtrack", GST_RANK_NONE, GST_TYPE_SWARMTRACK);
@@ -256,6 +387,20 @@ int main(int argc, char** argv) {
   const std::string track = o.track ? o.track : "out/track.csv";
   const std::string tracker = o.tracker ? o.tracker
                                         : "swarmtrack draw=box+ids+centroid+particles+trails";
+  std::string why;
+  const std::string encoder = encoderFor(output, o.codec, o.bitrate, &why);
+  if (encoder.empty()) {
+    g_printerr("-o %s: %s\n", output.c_str(), why.c_str());
+    return 2;
+  }
+  if (!g_str_has_suffix(track.c_str(), ".csv") && !g_str_has_suffix(track.c_str(), ".json")) {
+    g_printerr("--track %s: the track file is .csv or .json\n", track.c_str());
+    return 2;
+  }
+  if (!checkTracker(tracker, &why)) {
+    g_printerr("--tracker \"%s\": %s\n", tracker.c_str(), why.c_str());
+    return 2;
+  }
   for (const std::string& p : {output, track}) {
     gchar* dir = g_path_get_dirname(p.c_str());
     g_mkdir_with_parents(dir, 0755);
@@ -264,7 +409,6 @@ int main(int argc, char** argv) {
 
   std::string roi = o.roi ? o.roi : "";
   std::vector<cv::Rect2d> boxes;
-  std::string why;
   if (!roi.empty() && !swarmtrack::parseRois(roi.c_str(), &boxes, &why)) {
     g_printerr("--roi \"%s\": %s. Give the target as x,y,w,h in pixels (several separated "
                "by \";\").\n", roi.c_str(), why.c_str());
@@ -287,14 +431,15 @@ int main(int argc, char** argv) {
     g_free(s);
     source = "appsrc name=clip format=time is-live=false "
              "caps=video/x-raw,format=BGR,width=640,height=480,framerate=30/1";
-    g_printerr("no --input: tracking a generated %d-frame clip, target %s\n", o.frames,
-               roi.c_str());
+    if (!o.quiet)
+      g_printerr("no --input: tracking a generated %d-frame clip, target %s\n", o.frames,
+                 roi.c_str());
   }
 
   gchar* launch = g_strdup_printf(
-      "%s ! videoconvert ! %s name=tracker roi=\"%s\" ! videoconvert ! "
-      "vp8enc deadline=1 cpu-used=8 ! webmmux ! filesink location=\"%s\"",
-      source.c_str(), tracker.c_str(), roi.c_str(), output.c_str());
+      "%s ! videoconvert ! %s name=tracker roi=\"%s\" ! videoconvert ! %s ! "
+      "filesink location=\"%s\"",
+      source.c_str(), tracker.c_str(), roi.c_str(), encoder.c_str(), output.c_str());
   job.pipeline = gst_parse_launch(launch, &err);
   g_free(launch);
   if (!job.pipeline || err) {
@@ -303,6 +448,15 @@ int main(int argc, char** argv) {
   }
   GstElement* element = gst_bin_get_by_name(GST_BIN(job.pipeline), "tracker");
   job.roi_type = GST_OBJECT_NAME(gst_element_get_factory(element));
+  // Settings the element refused or adjusted are posted when it joins the pipeline: a run
+  // with other settings than asked for would mislead.
+  gst_element_set_state(job.pipeline, GST_STATE_READY);
+  if (!settingsAccepted(job.pipeline, element)) {
+    gst_element_set_state(job.pipeline, GST_STATE_NULL);
+    gst_object_unref(element);
+    gst_object_unref(job.pipeline);
+    return 2;
+  }
   GstPad* pad = gst_element_get_static_pad(element, "src");
   gst_pad_add_probe(pad, GST_PAD_PROBE_TYPE_BUFFER, onBuffer, &job, nullptr);
   gst_object_unref(pad);
@@ -334,8 +488,9 @@ int main(int argc, char** argv) {
     g_printerr("could not write %s\n", track.c_str());
     return 1;
   }
-  g_printerr("\r%" G_GUINT64_FORMAT " frames in %.1f s -> %s, %s\n", job.frames.load(), seconds,
-             output.c_str(), track.c_str());
+  if (!o.quiet)
+    g_printerr("\r%" G_GUINT64_FORMAT " frames in %.1f s -> %s, %s\n", job.frames.load(),
+               seconds, output.c_str(), track.c_str());
   const bool tracked = std::any_of(job.rows.begin(), job.rows.end(),
                                    [](const Row& r) { return r.has_track; });
   if (!tracked) {
@@ -343,7 +498,7 @@ int main(int argc, char** argv) {
                "warnings above).\n", roi.c_str(), o.input ? o.input : "the generated clip");
     return 3;
   }
-  if (job.scene) {  // the generated clip has a ground truth: say how it went
+  if (job.scene && !o.quiet) {  // the generated clip has a ground truth: say how it went
     int inside = 0, scored = 0;
     double error = 0.0;
     for (const Row& r : job.rows) {
