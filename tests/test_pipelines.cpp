@@ -255,9 +255,9 @@ TEST_F(Pipelines, PrintMetadataPrintsTheTrack) {
 }
 
 // Lost, found and ended messages are printed too (a lost-threshold of 1 makes the track lost
-// after 3 frames below a perfect confidence).
+// after 3 frames below a perfect confidence; found-threshold may not be below it).
 TEST_F(Pipelines, PrintMetadataPrintsLostMessages) {
-  const std::string log = printMetadata(clip_, "swarmtrack lost-threshold=1");
+  const std::string log = printMetadata(clip_, "swarmtrack lost-threshold=1 found-threshold=1");
   EXPECT_GE(count(log, "swarmtrack-lost, timestamp"), 1) << log.substr(0, 2000);
 }
 

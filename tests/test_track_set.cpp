@@ -108,10 +108,10 @@ TEST(TrackSet, FailedAndTimedOutTracksEnd) {
 
 TEST(TrackSet, TrailKeepsTheLastPointsInOrder) {
   Trail trail;
-  for (int i = 0; i < 100; ++i) trail.push(cv::Point2f(float(i), 0));
+  for (int i = 0; i < 300; ++i) trail.push(cv::Point2f(float(i), 0));
   ASSERT_EQ(trail.size(), Trail::kLength);
-  EXPECT_EQ(trail[0].x, 100 - float(Trail::kLength));
-  EXPECT_EQ(trail[Trail::kLength - 1].x, 99);
+  EXPECT_EQ(trail[0].x, 300 - float(Trail::kLength));
+  EXPECT_EQ(trail[Trail::kLength - 1].x, 299);
 }
 
 TEST(TargetRequests, IdsRoiAndTracks) {
