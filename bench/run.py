@@ -65,13 +65,66 @@ def spread(x):
     return f'{x["ms"]:.3f} ({x["min"]:.3f}–{x["max"]:.3f})'
 
 
+def extremes(w, repeat):
+    """Settings at their extremes (issue 39): a whole-frame box on 4000x3000 frames, tracked
+    at its working scale, against a 200x200 one; and the dearest settings in range, beside the
+    cost the elements expect of them when they warn (gst/gstragdolltrack.cpp, gstswarmtrack.cpp)."""
+    w("## Settings at their extremes\n")
+    w("A box larger than 200×200 pixels is tracked on the frame scaled down to that area "
+      "(include/swarmtrack/working_scale.h), converted straight to that scale. 4000×3000 I420 frames:\n")
+    jobs = {}
+    for t in ["identity"] + OURS:
+        for side in (200, 2900):
+            if t == "identity" and side == 2900:
+                continue
+            jobs[(t, side)] = lambda t=t, side=side: bench(t, 4000, 3000, target=side, frames=30)
+    big = interleaved(jobs, repeat)
+    w("| element | 200×200 box ms/frame | 2900×2900 box ms/frame | ratio | peak MiB (2900) | over identity |")
+    w("|---|---|---|---|---|---|")
+    for t in OURS:
+        small, whole = big[(t, 200)], big[(t, 2900)]
+        w(f"| {t} | {spread(small)} | {spread(whole)} | {whole['ms'] / small['ms']:.2f} | "
+          f"{whole['rss']:.0f} | {whole['rss'] - big[('identity', 200)]['rss']:.0f} |")
+    w("")
+    w("Settings in range that cost more than a frame lasts at 30 fps warn once with the cost "
+      "expected by each element's model (320×240, 64×64 target):\n")
+    lines = ["ragdolltrack", "ragdolltrack search-factor=9", "ragdolltrack template-size=31 search-factor=5",
+             "ragdolltrack template-size=63", "ragdolltrack template-size=63 search-factor=9",
+             "swarmtrack", "swarmtrack particles=2000", "swarmtrack particles=20000",
+             "swarmtrack particles=20000 window=101"]
+    dear = interleaved({l: (lambda l=l: bench(l, 320, 240, target=64, frames=25)) for l in lines}, repeat)
+    w("| element line | ms/frame | peak MiB |")
+    w("|---|---|---|")
+    for l in lines:
+        w(f"| {l} | {spread(dear[l])} | {dear[l]['rss']:.0f} |")
+    w("")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--datasets", default=os.path.join(ROOT, "..", "shared", "datasets"))
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--quick", action="store_true", help="fewer points, for a smoke run")
     ap.add_argument("--out", default=os.path.join(ROOT, "docs"))
+    ap.add_argument("--extremes-only", action="store_true",
+                    help="only the extremes' section, replaced in the PERFORMANCE.md there is")
     a = ap.parse_args()
+    if a.extremes_only:
+        part = []
+        extremes(part.append, a.repeat)
+        path = os.path.join(a.out, "PERFORMANCE.md")
+        text = open(path).read()
+        head = "## Settings at their extremes"
+        if head in text:
+            start = text.index(head)
+            end = text.find("\n## ", start + len(head))
+            text = text[:start] + text[end + 1:] if end >= 0 else text[:start]
+        at = text.find("## Parallel matching")
+        new = "\n".join(part) + "\n"
+        text = text[:at] + new + text[at:] if at >= 0 else text + new
+        open(path, "w").write(text)
+        print(f"wrote the extremes into {path}")
+        return
     plots = os.path.join(a.out, "performance")
     os.makedirs(plots, exist_ok=True)
     md = []
@@ -227,6 +280,9 @@ def main():
             w(f"| {t} | {wd}×{ht} | {spread(tr)} | {spread(lo)} | {spread(off)} | "
               f"{lo['ms'] / tr['ms']:.2f} |")
     w("")
+
+    # 3e. Settings at their extremes.
+    extremes(w, a.repeat)
 
     # 4. Threads.
     line = "ragdolltrack layout=delaunay-grid particle-size=0.05 max-particles=200"

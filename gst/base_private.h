@@ -21,6 +21,12 @@ constexpr double kDefaultLostThreshold = 0.25;
 constexpr guint kDefaultMaxTargets = 16;
 constexpr guint kMaxTargets = 256;
 
+// A warning about a setting given before the element had a bus.
+struct PendingWarning {
+  std::string text;
+  bool refused;  // refused or adjusted (else: used, but expected to be slow)
+};
+
 // What the user asked for; read and written under the object lock.
 struct Settings {
   TargetRequests requests;
@@ -41,7 +47,7 @@ struct Settings {
   // go back to when a setting crosses them (refuseCrossedThresholds).
   bool valid_thresholds_known = false;
   double valid_lost = 0.0, valid_found = 0.0;
-  std::vector<std::string> pending_warnings;  // for when the element joins a pipeline
+  std::vector<PendingWarning> pending_warnings;  // for when the element joins a pipeline
 };
 
 // What the stream built; touched only by the streaming thread (and by state changes, when

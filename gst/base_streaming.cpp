@@ -118,7 +118,7 @@ void publishTracks(GstSwarmtrackBase* self) {
 // stepped, so it learns nothing of what the box holds now, and the track reports its box
 // lost, with no confidence.
 bool resume(Track& t, const cv::Mat& bgr) {
-  if (!t.look.ready() || t.look.confirms(bgr, t.box)) {
+  if (!t.look.ready() || t.look.confirms(bgr, t.work.in(t.box))) {
     // Without a look (a flat first box) only the tracker's confidence can tell: the
     // verdict stays lost until it reaches found-threshold.
     if (t.look.ready()) t.verdict.reset();
@@ -137,11 +137,12 @@ bool resume(Track& t, const cv::Mat& bgr) {
   return false;
 }
 
-// One track's step on this frame; an OpenCV error is this track's failure, anything else
-// is the element's (`fatal`).
-void stepTrack(Track& t, const cv::Mat& bgr, bool reacquire, std::string* fatal) {
+// One track's step on this frame (on `shared`, or on its own working picture); an OpenCV
+// error is this track's failure, anything else is the element's (`fatal`).
+void stepTrack(Track& t, const cv::Mat& shared, bool reacquire, std::string* fatal) {
   t.failure.clear();
   t.relocated = false;
+  const cv::Mat& bgr = t.work.active() ? t.working : shared;
   try {
     if (t.need_init) {
       // A waiting track (see prepareFrame) reports its box as lost, with no confidence, and
@@ -152,22 +153,25 @@ void stepTrack(Track& t, const cv::Mat& bgr, bool reacquire, std::string* fatal)
       t.estimate.confidence = t.waiting ? 0.0 : 1.0;
       t.estimate.lost = t.waiting;
       if (t.waiting) return;
-      t.tracker->init(bgr, t.box);
-      t.look.learn(bgr, t.box);  // the whole first frame is converted
-      t.hold.start(t.box);
+      const cv::Rect2d box = t.work.in(t.box);
+      t.tracker->init(bgr, box);
+      t.look.learn(bgr, box);  // the whole first frame is converted
+      t.hold.start(box);
       t.verdict.reset();
       t.need_init = false;
       t.started = true;
     } else if (!t.resuming || resume(t, bgr)) {
-      t.estimate = t.tracker->update(bgr);
-      t.hold.step(t.look, bgr, *t.tracker, t.estimate);
-      t.verdict.judge(t.look, bgr, t.tracker->lookWeight(), t.estimate);
+      Estimate& e = t.estimate;
+      e = t.tracker->update(bgr);
+      t.hold.step(t.look, bgr, *t.tracker, e);
+      t.verdict.judge(t.look, bgr, t.tracker->lookWeight(), e);
       if (!reacquire) {
         t.look.stop();
-      } else if (const auto found = t.look.step(bgr, t.estimate.lost)) {
+      } else if (const auto found = t.look.step(bgr, e.lost)) {
         t.tracker->relocate(*found & cv::Rect2d(0, 0, bgr.cols, bgr.rows));
         t.relocated = true;
       }
+      t.work.out(e);
     }
   } catch (const cv::Exception& ex) {
     t.failure = ex.what();
@@ -182,11 +186,37 @@ void stepTrack(Track& t, const cv::Mat& bgr, bool reacquire, std::string* fatal)
 // from a box it was given looks at that box first: with nothing to follow there (a black or
 // fading-in picture) it waits, and the rest of the frame is not converted for it. The tiles
 // lost tracks search are converted on their own (they may lie anywhere in the frame).
+// A track on a working picture converts what it reads straight into it, scaled: the whole
+// picture as it starts (its first look learns on all of it), then its tracker's region and
+// its search tile.
+void prepareWorking(State& st, Track& t, const GstVideoFrame* frame) {
+  const double s = t.work.scale();
+  const cv::Size size = t.work.picture(st.size);
+  t.working.create(size, CV_8UC3);
+  if (t.need_init) {
+    frameRegionToScaledBgr(frame, cv::Rect(cv::Point(), size), s, t.working, st.scratch);
+    if (!t.started) t.waiting = isFeatureless(t.working, t.work.in(t.box));
+    return;
+  }
+  const cv::Rect own = t.tracker->readRegion(size);
+  frameRegionToScaledBgr(frame, own, s, t.working, st.scratch);
+  if (st.reacquire || t.resuming) {
+    const cv::Rect tile = t.look.plan(size, own, t.work.in(t.box).size());
+    if ((tile & own) != tile) frameRegionToScaledBgr(frame, tile, s, t.working, st.scratch);
+  }
+}
+
 void prepareFrame(State& st, const GstVideoFrame* frame) {
   cv::Rect region;
   st.search_tiles.clear();
   for (Track& t : st.tracks.tracks()) {
     t.waiting = false;
+    if (t.need_init) t.work = WorkingScale::forBox(t.box);  // each start chooses its scale
+    if (t.work.active()) {
+      prepareWorking(st, t, frame);
+      continue;
+    }
+    st.bgr.create(st.size, CV_8UC3);  // made when a track works at full resolution
     if (t.need_init && !t.started) {
       frameRegionToBgr(frame, cv::Rect(t.box), st.bgr, st.scratch);
       t.waiting = isFeatureless(st.bgr, t.box);
@@ -236,6 +266,8 @@ void publishFrame(GstSwarmtrackBase* self, GstBuffer* buf, GstVideoFrame* frame)
     t.record(t.estimate);
     t.tracker->particles(t.particles);
     t.tracker->links(t.links);
+    t.work.out(t.particles);
+    t.work.out(t.links);
     attachTrackMeta(buf, name, t, st.size);
     if (frame) drawTrack(st.overlay, t, st.draw, st.size, st.trail_length);
   }
@@ -272,7 +304,6 @@ void postMessages(GstSwarmtrackBase* self, GstBuffer* buf) {
 // Takes the settings and syncs the tracks; false, with the ERROR posted, if a tracker could
 // not be built (its track ended, with an -ended message, and left the targets).
 bool prepareTracks(GstSwarmtrackBase* self, GstBuffer* buf) {
-  State& st = priv(self)->state;
   std::string error, crossed;
   bool ok;
   {

@@ -31,7 +31,17 @@ struct ElementInfo {
   GType (*api_types[6])(void);  // its own enum and flags types, for the documentation
   // Fixes a parameter set that cannot work, and says how; "" when it can (nullptr: always).
   std::string (*check)(Params&);
+  // The expected cost of a frame, in ms, for a 64-pixel target on a 2-core machine, by a
+  // model measured with swarmtrack-bench (docs/PERFORMANCE.md, "Settings at their extremes");
+  // nullptr: no model. A setting that takes it past kSlowFrameMs warns once.
+  double (*frame_ms)(const Params&);
 };
+
+// A frame's time at 30 frames per second: settings expected to cost more warn.
+constexpr double kSlowFrameMs = 33.0;
+
+// The warning for settings whose expected cost crossed kSlowFrameMs, or "".
+std::string slowSettingsWarning(const char* element, double before_ms, double after_ms);
 
 template <class Core, class Params, const ElementInfo<Params>& kInfo, const auto& kProperties>
 class TrackerElement {
@@ -81,7 +91,7 @@ class TrackerElement {
   static void setProperty(GObject* object, guint id, const GValue* value, GParamSpec* pspec) {
     GstSwarmtrackBase* base = GST_SWARMTRACK_BASE(object);
     base::guarded(base, base::Entry::Property, [&] {
-      std::string warning;
+      std::string warning, cost;
       {
         ObjectLock lock(object);
         if (id == kPropDraw) {
@@ -89,14 +99,18 @@ class TrackerElement {
         } else if (id == kPropFoundThreshold) {
           gst_swarmtrack_base_set_found_threshold(base, g_value_get_double(value));
         } else if (id >= kPropFirst && id < kPropFirst + kCount) {
+          const double before_ms = kInfo.frame_ms ? kInfo.frame_ms(params(object)) : 0.0;
           property_set(kProperties[id - kPropFirst], params(object), value, &warning);
           if (warning.empty() && kInfo.check) warning = kInfo.check(params(object));
+          if (kInfo.frame_ms)
+            cost = slowSettingsWarning(kInfo.name, before_ms, kInfo.frame_ms(params(object)));
           gst_swarmtrack_base_settings_changed(base);
         } else {
           G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
         }
       }
       if (!warning.empty()) gst_swarmtrack_base_warn(base, warning.c_str());
+      if (!cost.empty()) gst_swarmtrack_base_warn_cost(base, cost.c_str());
     });
   }
 

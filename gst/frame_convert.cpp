@@ -136,7 +136,104 @@ void yuv422Region(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
   s.bgr(cv::Rect(r.x - x0, 0, r.width, r.height)).copyTo(bgr(r));
 }
 
+// Samples `region` of the scaled picture from `plane`, whose pixel k covers frame pixels
+// [k, k + 1) * step (each axis): the plane's area under the region resized bilinearly
+// (cv::resize reads only the rows and columns it samples, so the cost follows the region).
+// The area's edges are whole plane pixels: a region is off by less than one of them.
+void sampleScaled(const cv::Mat& plane, const cv::Rect& region, double scale, cv::Point2d step,
+                  cv::Mat& out) {
+  auto span = [&](int lo, int hi, double st, int limit, int* a, int* b) {
+    *a = std::clamp(int(std::floor(lo / (scale * st))), 0, limit - 1);
+    *b = std::clamp(int(std::ceil(hi / (scale * st))), *a + 1, limit);
+  };
+  int x0, x1, y0, y1;
+  span(region.x, region.br().x, step.x, plane.cols, &x0, &x1);
+  span(region.y, region.br().y, step.y, plane.rows, &y0, &y1);
+  cv::resize(plane(cv::Rect(x0, y0, x1 - x0, y1 - y0)), out, region.size(), 0, 0,
+             cv::INTER_LINEAR);
+}
+
 }  // namespace
+
+void frameRegionToScaledBgr(const GstVideoFrame* frame, const cv::Rect& region, double scale,
+                            cv::Mat& scaled, ConvertScratch& s) {
+  const cv::Rect r = region & cv::Rect(0, 0, scaled.cols, scaled.rows);
+  if (r.empty()) return;
+  cv::Mat dst = scaled(r);
+  const GstVideoFormat format = GST_VIDEO_FRAME_FORMAT(frame);
+  const YuvCoding coding = yuvCoding(&frame->info);
+  const cv::Point2d whole(1, 1), half(2, 1);
+  switch (format) {
+    case GST_VIDEO_FORMAT_I420:
+    case GST_VIDEO_FORMAT_NV12: {
+      // The scaled picture stays 4:2:0: its luma, and its chroma at half that (from even
+      // bounds), sampled, then the one-pass kernel.
+      const bool nv12 = format == GST_VIDEO_FORMAT_NV12;
+      const cv::Rect even(r.x & ~1, r.y & ~1, r.br().x - (r.x & ~1), r.br().y - (r.y & ~1));
+      const cv::Rect chroma(even.x / 2, even.y / 2, (even.width + 1) / 2, (even.height + 1) / 2);
+      sampleScaled(plane(frame, 0, CV_8UC1, 0), even, scale, whole, s.planes[0]);
+      Yuv420Planes p;
+      p.y = s.planes[0].data;
+      p.y_stride = s.planes[0].step;
+      if (nv12) {  // chroma pixels cover as many frame chroma pixels as luma ones do
+        sampleScaled(plane(frame, 1, CV_8UC2, 1), chroma, scale, whole, s.packed);
+        p.u = s.packed.data;
+        p.v = p.u + 1;
+        p.c_stride = s.packed.step;
+        p.c_step = 2;
+      } else {
+        sampleScaled(plane(frame, 1, CV_8UC1, 1), chroma, scale, whole, s.planes[1]);
+        sampleScaled(plane(frame, 2, CV_8UC1, 2), chroma, scale, whole, s.planes[2]);
+        p.u = s.planes[1].data;
+        p.v = s.planes[2].data;
+        p.c_stride = s.planes[1].step;
+        p.c_step = 1;
+      }
+      cv::Mat into = scaled(even);
+      yuv420ToBgr(p, cv::Rect(cv::Point(), even.size()), yuvToBgrMap(coding), into);
+      break;
+    }
+    case GST_VIDEO_FORMAT_YUY2:
+    case GST_VIDEO_FORMAT_UYVY: {
+      // A macropixel (Y0 U Y1 V) sampled as one: its luma the pair's mean.
+      const int pairs = (GST_VIDEO_FRAME_WIDTH(frame) + 1) / 2;
+      const cv::Mat macro(GST_VIDEO_FRAME_HEIGHT(frame), pairs, CV_8UC4,
+                          GST_VIDEO_FRAME_PLANE_DATA(frame, 0),
+                          size_t(GST_VIDEO_FRAME_PLANE_STRIDE(frame, 0)));
+      sampleScaled(macro, r, scale, half, s.packed);
+      const Yuv422Layout l = yuv422Layout(format);
+      s.yuv.create(r.size(), CV_8UC3);
+      for (int y = 0; y < r.height; ++y) {
+        const uchar* in = s.packed.ptr(y);
+        uchar* out = s.yuv.ptr(y);
+        for (int x = 0; x < r.width; ++x, in += 4, out += 3) {
+          out[0] = uchar((in[l.y0] + in[l.y1] + 1) / 2);
+          out[1] = in[l.u];
+          out[2] = in[l.v];
+        }
+      }
+      cv::transform(s.yuv, dst, yuvToBgrMap(coding));
+      break;
+    }
+    case GST_VIDEO_FORMAT_GRAY8: {
+      sampleScaled(plane(frame, 0, CV_8UC1, 0), r, scale, whole, s.planes[0]);
+      const double gain = 255.0 / coding.y_scale;
+      if (coding.y_offset != 0 || coding.y_scale != 255)
+        s.planes[0].convertTo(s.planes[0], CV_8U, gain, -coding.y_offset * gain);
+      cv::cvtColor(s.planes[0], dst, cv::COLOR_GRAY2BGR);
+      break;
+    }
+    default: {  // packed RGB in any order
+      const int pstride = GST_VIDEO_FRAME_COMP_PSTRIDE(frame, 0);
+      sampleScaled(plane(frame, 0, CV_8UC(pstride), 0), r, scale, whole, s.packed);
+      const int from_to[] = {int(GST_VIDEO_FRAME_COMP_POFFSET(frame, 2)), 0,
+                             int(GST_VIDEO_FRAME_COMP_POFFSET(frame, 1)), 1,
+                             int(GST_VIDEO_FRAME_COMP_POFFSET(frame, 0)), 2};
+      cv::mixChannels(&s.packed, 1, &dst, 1, from_to, 3);
+      break;
+    }
+  }
+}
 
 Yuv422Layout yuv422Layout(GstVideoFormat format) {
   return format == GST_VIDEO_FORMAT_UYVY ? Yuv422Layout{1, 0, 3, 2} : Yuv422Layout{0, 1, 2, 3};

@@ -21,6 +21,7 @@ struct ConvertScratch {
   cv::Mat i420;  // the region gathered for cvtColor
   cv::Mat yuv;   // a 4:2:2 region unpacked to 4:4:4
   cv::Mat bgr;   // ... and converted, before the part asked for is kept
+  cv::Mat planes[3], packed;  // frameRegionToScaledBgr's samples
 };
 
 // Whether the packed 4:2:2 format puts luma first in each pair (YUY2) or second (UYVY), and
@@ -42,5 +43,13 @@ void packYuv422(const cv::Mat& yuv, int x0, const Yuv422Layout& layout, cv::Mat 
 // in any order, I420, NV12, YUY2, UYVY and GRAY8 (every channel the gray level).
 void frameRegionToBgr(const GstVideoFrame* frame, const cv::Rect& region, cv::Mat& bgr,
                       ConvertScratch& scratch);
+
+// `region` (in pixels of `scaled`, clipped to it) of the frame scaled by `scale` (< 1), into
+// `scaled` (CV_8UC3, the frame's size times `scale`, rounded down): each pixel sampled
+// bilinearly where it falls in the frame, so the cost follows the scaled region, not the
+// frame's; a region lands within one frame pixel of where the whole picture's would. Same
+// formats and colorimetry as frameRegionToBgr.
+void frameRegionToScaledBgr(const GstVideoFrame* frame, const cv::Rect& region, double scale,
+                            cv::Mat& scaled, ConvertScratch& scratch);
 
 }  // namespace swarmtrack

@@ -132,6 +132,17 @@ const Property < RagdollParams > kProperties[] = {
       SWARMTRACK_FIELD (RagdollParams, partner_swarm)},
 };
 
+/* Every particle matches its template (side T) at each place of its search window (side T
+ * times the search factor F): T^2 (T (F - 1) + 1)^2 pixel differences. Measured with
+ * swarmtrack-bench at 320x240, 64-pixel target: 1.0 ms a frame at the defaults (11, 3), 37 at
+ * (63, 3), 579 at (63, 9), 10 at (31, 5): 1 ms plus 0.57 ns per difference. */
+double
+frameMs (const RagdollParams & p)
+{
+  const double t = p.template_size, window = t * (p.search_factor - 1) + 1;
+  return 1.0 + 5.7e-7 * t * t * window * window;
+}
+
 const ElementInfo < RagdollParams > kInfo = {
   "ragdolltrack", "GstRagdolltrack", "Ragdoll tracker",
   "Tracks objects with a sentient ragdoll: template-matching particles held together by "
@@ -141,6 +152,7 @@ const ElementInfo < RagdollParams > kInfo = {
   0.55,  // its confidence climbs back part way while still off the target
   {layout_get_type, update_get_type, mass_get_type, visual_get_type},
   nullptr,
+  frameMs,
 };
 
 }  // namespace

@@ -140,6 +140,17 @@ check (SwarmParams & p)
   return "scent is empty, which leaves the particles nothing to hunt: colour is used.";
 }
 
+/* Every particle hunts its window (side n; 0: from the box, 47 for a 64-pixel one): cost
+ * grows with particles times n^2. Measured with swarmtrack-bench at 320x240, 64-pixel target:
+ * 0.08 ms a frame at the defaults, 6.1 with 2000 particles, 21 with 2000 and n = 101, 60 with
+ * 20000, 173 with 20000 and n = 101: about 1.2 ns per particle and window pixel. */
+double
+frameMs (const SwarmParams & p)
+{
+  const double n = p.window > 0 ? p.window : 47.0;
+  return 0.08 + 1.2e-6 * p.particles * n * n;
+}
+
 const ElementInfo < SwarmParams > kInfo = {
   "swarmtrack", "GstSwarmtrack", "Swarm tracker",
   "Tracks objects with a swarm of predator particles (boids) that hunt their colours and "
@@ -149,6 +160,7 @@ const ElementInfo < SwarmParams > kInfo = {
   {scent_flags_get_type, intensity_flags_get_type, combination_get_type, weighting_get_type,
       preprocess_get_type},
   check,
+  frameMs,
 };
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "base_private.h"
 #include "base_types.h"
+#include "element_template.h"
 #include "entry_guard.h"
 #include "roi_parse.h"
 
@@ -31,20 +32,59 @@ priv (GstSwarmtrackBase * self)
 }
 }  // namespace swarmtrack::base
 
-void
-gst_swarmtrack_base_warn (GstSwarmtrackBase * self, const gchar * text)
+/* A refused or adjusted setting is a RESOURCE SETTINGS warning; settings used as given but
+ * expected to be slow are a CORE FAILED one (an application can tell them apart). */
+static void
+post_setting_warning (GstSwarmtrackBase * self, const PendingWarning & w)
+{
+  if (w.refused)
+    GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS, ("%s", w.text.c_str ()), (NULL));
+  else
+    GST_ELEMENT_WARNING (self, CORE, FAILED, ("%s", w.text.c_str ()), (NULL));
+}
+
+static void
+warn_setting (GstSwarmtrackBase * self, const gchar * text, bool refused)
 {
   bool in_pipeline;
   {
     ObjectLock lock (self);
     in_pipeline = GST_ELEMENT_BUS (self) != NULL;
     if (!in_pipeline)
-      priv (self)->settings.pending_warnings.push_back (text);
+      priv (self)->settings.pending_warnings.push_back ({text, refused});
   }
   GST_WARNING_OBJECT (self, "%s", text);
   if (in_pipeline)
-    GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS, ("%s", text), (NULL));
+    post_setting_warning (self, {text, refused});
 }
+
+void
+gst_swarmtrack_base_warn (GstSwarmtrackBase * self, const gchar * text)
+{
+  warn_setting (self, text, true);
+}
+
+void
+gst_swarmtrack_base_warn_cost (GstSwarmtrackBase * self, const gchar * text)
+{
+  warn_setting (self, text, false);
+}
+
+namespace swarmtrack {
+std::string
+slowSettingsWarning (const char *element, double before_ms, double after_ms)
+{
+  if (after_ms <= kSlowFrameMs || before_ms > kSlowFrameMs)
+    return "";
+  gchar *text = g_strdup_printf ("These %s settings are expected to cost about %.0f ms a "
+      "frame for a 64-pixel target on a 2-core machine, more than a frame lasts at 30 fps: "
+      "frames will queue. They are within range and used; see docs/PERFORMANCE.md, "
+      "\"Settings at their extremes\".", element, after_ms);
+  const std::string out = text;
+  g_free (text);
+  return out;
+}
+}  // namespace swarmtrack
 
 namespace swarmtrack::base {
 std::string
@@ -346,7 +386,7 @@ gst_swarmtrack_base_set_info (GstVideoFilter * filter, GstCaps *, GstVideoInfo *
           st.tracks.rearm (false);
         }
         st.size = size;
-        st.bgr.create (size, CV_8UC3);
+        st.bgr.release ();      // made at this size for the first track at full resolution
       });
 }
 
@@ -378,16 +418,16 @@ gst_swarmtrack_base_change_state (GstElement * element, GstStateChange transitio
     // Warnings about settings given before the element had a bus (gst-launch-1.0 sets
     // properties first) go out now that it has one.
     const bool ok = guarded (self, Entry::StateChange,[&] {
-          std::vector < std::string > pending;
+          std::vector < PendingWarning > pending;
           {
             ObjectLock lock (self);
             const std::string crossed = refuseCrossedThresholds (self);
             pending.swap (priv (self)->settings.pending_warnings);
             if (!crossed.empty ())
-              pending.push_back (crossed);
+              pending.push_back ({crossed, true});
           }
-          for (const std::string & text:pending)
-            GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS, ("%s", text.c_str ()), (NULL));
+          for (const PendingWarning & w:pending)
+            post_setting_warning (self, w);
         });
     if (!ok)
       return GST_STATE_CHANGE_FAILURE;

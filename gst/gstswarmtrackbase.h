@@ -60,5 +60,8 @@ gdouble gst_swarmtrack_base_get_found_threshold (GstSwarmtrackBase * base);
  * when the element is in a pipeline, or when it joins one (properties given to
  * gst-launch-1.0 are set before). Without the object lock held. */
 void gst_swarmtrack_base_warn (GstSwarmtrackBase * base, const gchar * text);
+/* The same for settings used as given but expected to cost more than real time allows (a
+ * GST_CORE_ERROR_FAILED warning rather than GST_RESOURCE_ERROR_SETTINGS). */
+void gst_swarmtrack_base_warn_cost (GstSwarmtrackBase * base, const gchar * text);
 
 G_END_DECLS

@@ -14,6 +14,7 @@
 #include "swarmtrack/look_hold.h"
 #include "swarmtrack/track_verdict.h"
 #include "swarmtrack/tracker.h"
+#include "swarmtrack/working_scale.h"
 #include "target_requests.h"
 
 namespace swarmtrack {
@@ -57,6 +58,10 @@ class Trail {
 struct Track {
   unsigned id = 0;
   std::unique_ptr<Tracker> tracker;
+  // A large target works on the frame scaled down (chosen as it starts): its tracker, look,
+  // hold and verdict see `working`, in its pixels; the rest of the track is in frame pixels.
+  WorkingScale work;
+  cv::Mat working;
   FirstLook look;        // checked at the box, and searched for while the track is lost
   TrackVerdict verdict;  // the confidence and lost reported
   LookHold hold;         // the box held on the look, for trackers that ask for it

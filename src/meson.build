@@ -25,6 +25,7 @@ core_sources = files(
   'tracker.cpp',
   'track_verdict.cpp',
   'view_bank.cpp',
+  'working_scale.cpp',
 )
 
 core_lib = static_library('swarmtrack-core', core_sources,

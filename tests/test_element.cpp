@@ -336,6 +336,32 @@ TEST_P(Element, PostsTrackLostAndFoundMessages) {
   EXPECT_EQ(found, 1);
 }
 
+// A target larger than the working area (200 x 200 pixels) is tracked on the frame scaled
+// down: its box, centre and particles still come out in frame pixels, on the object.
+TEST_P(Element, ALargeTargetIsTrackedAtItsWorkingScale) {
+  info_ = makeInfo(GST_VIDEO_FORMAT_I420, 960, 720, false);
+  scene_ = SyntheticScene({960, 720}, {320, 320}, 3);
+  gst_harness_set_src_caps_str(h_, capsString(info_).c_str());
+  ASSERT_LT(WorkingScale::forBox(scene_.box(0)).scale(), 1.0);
+  set("roi", roiOf(0).c_str());
+  int inside = 0, particles_inside = 0, particles = 0;
+  for (int t = 0; t < 40; ++t) {
+    GstBuffer* out = push(t);
+    GstVideoRegionOfInterestMeta* m = roiMeta(out);
+    ASSERT_NE(m, nullptr);
+    inside += centreInside(m, scene_.box(t));
+    EXPECT_NEAR(m->w, scene_.box(t).width, 0.25 * scene_.box(t).width) << t;
+    const GstSwarmtrackParticleMeta* pm = gst_buffer_get_swarmtrack_particle_meta(out);
+    for (guint i = 0; pm && i < pm->n_particles; ++i) {
+      particles_inside += scene_.box(t).contains({pm->particles[i].x, pm->particles[i].y});
+      ++particles;
+    }
+    gst_buffer_unref(out);
+  }
+  EXPECT_GE(inside, 38);
+  EXPECT_GT(particles_inside, 0.8 * particles) << "particles in frame pixels, on the object";
+}
+
 TEST_P(Element, TracksInEveryFormat) {
   const GstVideoFormat formats[] = {GST_VIDEO_FORMAT_RGB,  GST_VIDEO_FORMAT_BGR,
                                     GST_VIDEO_FORMAT_RGBx, GST_VIDEO_FORMAT_BGRx,

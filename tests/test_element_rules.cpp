@@ -330,6 +330,20 @@ TEST_P(Rules, TrailLengthBoundsTheTrail) {
   EXPECT_GT(long_trail, 3 * short_trail);
 }
 
+// Settings in range that are expected to cost more than a frame lasts at 30 fps warn once,
+// with the expected cost; the defaults and ordinary changes do not.
+TEST_P(Rules, SlowSettingsWarnOnceWithTheirCost) {
+  std::string text;
+  set(isSwarm() ? "particles" : "search-factor", isSwarm() ? "200" : "5");
+  EXPECT_FALSE(popWarning(&text)) << text;
+  set(isSwarm() ? "particles" : "template-size", isSwarm() ? "20000" : "63");
+  ASSERT_TRUE(popWarning(&text));
+  EXPECT_NE(text.find("expected to cost about"), std::string::npos) << text;
+  EXPECT_NE(text.find("ms a frame"), std::string::npos) << text;
+  set(isSwarm() ? "window" : "search-factor", isSwarm() ? "101" : "9");  // dearer still
+  EXPECT_FALSE(popWarning(&text)) << "warned once: " << text;
+}
+
 // Frames dropped for QoS would be jumps the per-frame motion models do not expect.
 TEST_P(Rules, QosStaysOff) {
   set("qos", "true");
@@ -397,7 +411,7 @@ const Property<ThrowingParams> kThrowingProperties[] = {
 };
 const ElementInfo<ThrowingParams> kThrowingInfo = {
     "throwingtrack", "GstThrowingtrack", "Throwing tracker", "A core that throws",
-    gst_swarmtrack_draw_flags_get_type, 0.4, {}, nullptr};
+    gst_swarmtrack_draw_flags_get_type, 0.4, {}, nullptr, nullptr};
 using ThrowingElement =
     TrackerElement<ThrowingTracker, ThrowingParams, kThrowingInfo, kThrowingProperties>;
 

@@ -161,6 +161,45 @@ TEST_P(Layouts, OverlayDrawsInTheRightColour) {
   gst_buffer_unref(buf);
 }
 
+// A large target's working picture: the frame scaled down, sampled region by region, as
+// GStreamer's picture resized bilinearly, and two halves converted apart as the whole.
+TEST_P(Layouts, ScaledRegionsMatchTheResizedFrame) {
+  const Case c = GetParam();
+  SyntheticScene scene({c.width, c.height}, {30, 30}, 2);
+  cv::Mat bgr;
+  scene.render(0, bgr);
+  cv::GaussianBlur(bgr, bgr, cv::Size(0, 0), 2.0);  // what survives a 3x downscale
+  const GstVideoInfo info = infoFor(c);
+  GstBuffer* buf = makeBuffer(bgr, info, 0);
+  const double scale = 1.0 / 3;
+  const cv::Size size(int(c.width * scale), int(c.height * scale));
+  cv::Mat reference;  // over the frame's whole working pixels
+  cv::resize(toBgr(buf, info)(cv::Rect(0, 0, int(size.width / scale), int(size.height / scale))),
+             reference, size, 0, 0, cv::INTER_LINEAR);
+
+  GstVideoFrame frame;
+  ASSERT_TRUE(gst_video_frame_map(&frame, &info, buf, GST_MAP_READ));
+  cv::Mat whole(size, CV_8UC3, cv::Scalar::all(0)), halves(size, CV_8UC3, cv::Scalar::all(0));
+  swarmtrack::ConvertScratch scratch;
+  frameRegionToScaledBgr(&frame, cv::Rect(cv::Point(), size), scale, whole, scratch);
+  const cv::Rect left(0, 0, size.width / 2 + 1, size.height), right(left.width, 0,
+                                                                  size.width - left.width, size.height);
+  frameRegionToScaledBgr(&frame, left, scale, halves, scratch);
+  frameRegionToScaledBgr(&frame, right, scale, halves, scratch);
+  gst_video_frame_unmap(&frame);
+
+  const cv::Rect inner(1, 1, size.width - 2, size.height - 2);  // the edges replicate differently
+  cv::Mat diff;
+  cv::absdiff(whole(inner), reference(inner), diff);
+  // A 4:2:0 working picture is 4:2:0 itself: its chroma at half its resolution, a third
+  // of the reference's here; colour edges blur (a swapped or misplaced plane is far off).
+  const bool yuv420 = c.format == GST_VIDEO_FORMAT_I420 || c.format == GST_VIDEO_FORMAT_NV12;
+  EXPECT_LT(cv::mean(diff.reshape(1))[0], yuv420 ? 8.0 : isYuv(c.format) ? 6.0 : 3.0);
+  cv::absdiff(whole, halves, diff);
+  EXPECT_LT(cv::mean(diff.reshape(1))[0], 2.0) << "regions land where the whole picture's do";
+  gst_buffer_unref(buf);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllFormats, Layouts, ::testing::ValuesIn(cases()), name);
 
 // The one-pass 4:2:0 kernel against the affine map evaluated exactly, pixel by pixel, on

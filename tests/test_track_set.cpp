@@ -194,3 +194,31 @@ TEST(TrackSet, FeaturelessBoxesAndFreshStarts) {
   t.rearm({0, 0, 5, 5}, true);
   EXPECT_FALSE(t.started) << "a box given anew";
 }
+
+// Boxes up to the working area are tracked at full resolution; larger ones at the scale that
+// brings them to it, and what comes back is in frame pixels.
+TEST(WorkingScale, BoundsTheAreaAndMapsBack) {
+  EXPECT_FALSE(WorkingScale::forBox({0, 0, 200, 200}).active());
+  const WorkingScale w = WorkingScale::forBox({100, 50, 400, 400});
+  EXPECT_DOUBLE_EQ(w.scale(), 0.5);
+  EXPECT_EQ(w.picture({4000, 3000}), cv::Size(2000, 1500));
+  EXPECT_EQ(w.in({100, 50, 400, 400}), cv::Rect2d(50, 25, 200, 200));
+  Estimate e;
+  e.box = {50, 25, 200, 200};
+  e.centre = {150, 125};
+  e.velocity = {1, -2};
+  e.dispersion = 10;
+  w.out(e);
+  EXPECT_EQ(e.box, cv::Rect2d(100, 50, 400, 400));
+  EXPECT_EQ(e.centre, cv::Point2d(300, 250));
+  EXPECT_EQ(e.velocity, cv::Point2d(2, -4));
+  EXPECT_EQ(e.dispersion, 20);
+  std::vector<ParticleSample> p{{10.f, 20.f, 1.f, 0.f}};
+  w.out(p);
+  EXPECT_EQ(p[0].x, 20.f);
+  EXPECT_EQ(p[0].y, 40.f);
+  std::vector<LinkSample> l{{0, 1, 5.f, 0.1f}};
+  w.out(l);
+  EXPECT_EQ(l[0].rest, 10.f);
+  EXPECT_EQ(l[0].strain, 0.1f);
+}
