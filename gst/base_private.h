@@ -2,6 +2,7 @@
  * GObject: properties, signals, events) and base_streaming.cpp (the per-frame step). */
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,7 @@ struct State {
   TrackSet tracks;
   cv::Size size;
   cv::Mat bgr;
+  std::array<cv::Mat, WorkingScale::kSteps + 1> working;  // a picture per working scale
   ConvertScratch scratch;
   Overlay overlay;
   bool new_stream = false;  // a STREAM_START came: restart before the next frame

@@ -192,7 +192,9 @@ void stepTrack(Track& t, const cv::Mat& shared, bool reacquire, std::string* fat
 void prepareWorking(State& st, Track& t, const GstVideoFrame* frame) {
   const double s = t.work.scale();
   const cv::Size size = t.work.picture(st.size);
-  t.working.create(size, CV_8UC3);
+  cv::Mat& picture = st.working[size_t(t.work.step())];
+  picture.create(size, CV_8UC3);
+  t.working = picture;  // the same pixels
   if (t.need_init) {
     frameRegionToScaledBgr(frame, cv::Rect(cv::Point(), size), s, t.working, st.scratch);
     if (!t.started) t.waiting = isFeatureless(t.working, t.work.in(t.box));
@@ -311,7 +313,11 @@ bool prepareTracks(GstSwarmtrackBase* self, GstBuffer* buf) {
     crossed = refuseCrossedThresholds(self);
     ok = syncTracks(self, buf, &error);
   }
-  if (!crossed.empty()) gst_swarmtrack_base_warn(self, crossed.c_str());
+  if (!crossed.empty()) {
+    gst_swarmtrack_base_warn(self, crossed.c_str());
+    notify(self, PROP_LOST_THRESHOLD);
+    g_object_notify(G_OBJECT(self), "found-threshold");
+  }
   reportEndings(self, buf);
   if (!ok) {
     GST_ELEMENT_ERROR(self, LIBRARY, INIT,

@@ -248,12 +248,23 @@ void unpackYuv422(const cv::Mat& rows, int x0, int x1, const Yuv422Layout& l, cv
   cv::mixChannels(&src, 1, &dst, 1, from_to, 6);
 }
 
-void packYuv422(const cv::Mat& yuv, int x0, const Yuv422Layout& l, cv::Mat rows) {
+void packYuv422(const cv::Mat& yuv, const cv::Mat& before, int x0, const Yuv422Layout& l,
+                cv::Mat rows) {
   const int pairs = yuv.cols / 2;
-  const cv::Mat src(yuv.rows, pairs, CV_8UC(6), yuv.data, yuv.step);
-  cv::Mat dst = rows.colRange(x0 / 2, x0 / 2 + pairs);
-  const int from_to[] = {0, l.y0, 1, l.u, 2, l.v, 3, l.y1};
-  cv::mixChannels(&src, 1, &dst, 1, from_to, 4);
+  for (int y = 0; y < yuv.rows; ++y) {
+    const uchar* in = yuv.ptr(y);
+    const uchar* was = before.ptr(y);
+    uchar* out = rows.ptr(y) + 4 * (x0 / 2);
+    for (int k = 0; k < pairs; ++k, in += 6, was += 6, out += 4) {
+      const bool first_same = in[0] == was[0] && in[1] == was[1] && in[2] == was[2];
+      const bool second_same = in[3] == was[3] && in[4] == was[4] && in[5] == was[5];
+      const uchar* chroma = first_same && !second_same ? in + 3 : in;
+      out[l.y0] = in[0];
+      out[l.y1] = in[3];
+      out[l.u] = chroma[1];
+      out[l.v] = chroma[2];
+    }
+  }
 }
 
 bool YuvCoding::isBt601Limited() const {

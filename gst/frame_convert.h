@@ -34,8 +34,11 @@ Yuv422Layout yuv422Layout(GstVideoFormat format);
 // The 4:2:2 macropixels covering columns [x0, x1) of `rows` (rows of the packed plane, x0
 // even) unpacked to Y, U, V per pixel (chroma repeated over each pair) into `yuv`.
 void unpackYuv422(const cv::Mat& rows, int x0, int x1, const Yuv422Layout& layout, cv::Mat& yuv);
-// The reverse, into the same columns of `rows` (each pair's chroma from its first pixel).
-void packYuv422(const cv::Mat& yuv, int x0, const Yuv422Layout& layout, cv::Mat rows);
+// The reverse, into the same columns of `rows`: each pair's chroma from its first pixel, or
+// from its second where only that one differs from `before` (what was unpacked: a line one
+// pixel wide on an odd column keeps its colour).
+void packYuv422(const cv::Mat& yuv, const cv::Mat& before, int x0, const Yuv422Layout& layout,
+                cv::Mat rows);
 
 // Converts `region` (clipped to the frame) of `frame` into the same region of `bgr`, which must
 // have the frame's size and type CV_8UC3. Honours plane strides, odd sizes and the caps'

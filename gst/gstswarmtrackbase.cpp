@@ -387,6 +387,8 @@ gst_swarmtrack_base_set_info (GstVideoFilter * filter, GstCaps *, GstVideoInfo *
         }
         st.size = size;
         st.bgr.release ();      // made at this size for the first track at full resolution
+        for (cv::Mat & picture:st.working)
+          picture.release ();
       });
 }
 
@@ -405,6 +407,8 @@ gst_swarmtrack_base_stop (GstBaseTransform * trans)
   return guarded (self, Entry::StateChange,[&] {
         st.tracks.rearm (true); // back to READY: the next run starts from the first boxes
         st.bgr.release ();
+        for (cv::Mat & picture:st.working)
+          picture.release ();
         st.scratch = ConvertScratch ();
         st.size = cv::Size ();
       });
@@ -500,9 +504,12 @@ refuse_qos (GObject * object, GParamSpec *, gpointer)
   if (!gst_base_transform_is_qos_enabled (trans))
     return;
   gst_base_transform_set_qos_enabled (trans, FALSE);
-  gst_swarmtrack_base_warn (GST_SWARMTRACK_BASE (object), "qos=true refused: the trackers' "
-      "motion models step once a frame, so every frame is tracked and none is dropped for "
-      "QoS. qos stays false.");
+  GstSwarmtrackBase *self = GST_SWARMTRACK_BASE (object);
+  guarded (self, Entry::Property,[&] {
+        gst_swarmtrack_base_warn (self, "qos=true refused: the trackers' motion models step "
+            "once a frame, so every frame is tracked and none is dropped for QoS. qos stays "
+            "false.");
+      });
 }
 
 static void

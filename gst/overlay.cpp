@@ -140,9 +140,10 @@ void Overlay::renderYuv422(GstVideoFrame* frame) const {
   const int x0 = r.x & ~1, x1 = std::min(2 * pairs, (r.x + r.width + 1) & ~1);
   cv::Mat rows = packed.rowRange(r.y, r.y + r.height);
   unpackYuv422(rows, x0, x1, layout, yuv444_);
+  yuv444_.copyTo(unpacked_);
   const int yuv[3] = {0, 1, 2};
   renderPlane(yuv444_, 1.0, yuv, true, &frame->info, cv::Point2f(float(x0), float(r.y)));
-  packYuv422(yuv444_, x0, layout, rows);
+  packYuv422(yuv444_, unpacked_, x0, layout, rows);
 }
 
 void Overlay::render(GstVideoFrame* frame) const {

@@ -54,7 +54,7 @@ class Overlay {
   cv::Rect bounds(cv::Size frame) const;
   std::vector<Shape> shapes_;
   std::vector<cv::Point2f> points_;
-  mutable cv::Mat yuv444_;  // renderYuv422's scratch
+  mutable cv::Mat yuv444_, unpacked_;  // renderYuv422's scratch
 };
 
 }  // namespace swarmtrack

@@ -27,6 +27,7 @@ particle_meta_init (GstMeta * meta, gpointer params, GstBuffer * buffer)
   (void) buffer;
   m->track_id = 0;
   memset (&m->estimate, 0, sizeof m->estimate);
+  m->x = m->y = m->width = m->height = 0.0;
   m->n_particles = 0;
   m->particles = NULL;
   m->n_links = 0;
@@ -59,6 +60,10 @@ particle_meta_transform (GstBuffer * dest, GstMeta * meta, GstBuffer * buffer,
     if (!dst)
       return FALSE;
     dst->estimate = src->estimate;
+    dst->x = src->x;
+    dst->y = src->y;
+    dst->width = src->width;
+    dst->height = src->height;
     memcpy (dst->particles, src->particles,
         src->n_particles * sizeof (GstSwarmtrackParticle));
     memcpy (dst->links, src->links, src->n_links * sizeof (GstSwarmtrackLink));
@@ -82,10 +87,10 @@ particle_meta_transform (GstBuffer * dest, GstMeta * meta, GstBuffer * buffer,
     dst->estimate.velocity_x *= sx;
     dst->estimate.velocity_y *= sy;
     dst->estimate.dispersion *= sqrt (sx * sy);
-    dst->estimate.x *= sx;
-    dst->estimate.y *= sy;
-    dst->estimate.width *= sx;
-    dst->estimate.height *= sy;
+    dst->x = src->x * sx;
+    dst->y = src->y * sy;
+    dst->width = src->width * sx;
+    dst->height = src->height * sy;
     for (i = 0; i < src->n_particles; i++) {
       dst->particles[i] = src->particles[i];
       dst->particles[i].x = (gfloat) (src->particles[i].x * sx);

@@ -31,8 +31,11 @@ void attachTrackMeta(GstBuffer* buf, const char* name, const Track& t, cv::Size 
   GstSwarmtrackParticleMeta* pm = gst_buffer_add_swarmtrack_particle_meta(
       buf, t.id, guint(t.particles.size()), guint(t.links.size()));
   pm->estimate = {e.confidence, gboolean(e.lost), e.centre.x, e.centre.y,
-                  e.velocity.x, e.velocity.y, e.dispersion,
-                  double(x), double(y), double(w), double(h)};
+                  e.velocity.x, e.velocity.y, e.dispersion};
+  pm->x = x;
+  pm->y = y;
+  pm->width = w;
+  pm->height = h;
   for (size_t i = 0; i < t.particles.size(); ++i) {
     const auto& p = t.particles[i];
     pm->particles[i] = {p.x, p.y, p.weight, p.mass};

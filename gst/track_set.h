@@ -59,7 +59,8 @@ struct Track {
   unsigned id = 0;
   std::unique_ptr<Tracker> tracker;
   // A large target works on the frame scaled down (chosen as it starts): its tracker, look,
-  // hold and verdict see `working`, in its pixels; the rest of the track is in frame pixels.
+  // hold and verdict see `working` (the picture of its scale, shared by the tracks of that
+  // scale), in its pixels; the rest of the track is in frame pixels.
   WorkingScale work;
   cv::Mat working;
   FirstLook look;        // checked at the box, and searched for while the track is lost

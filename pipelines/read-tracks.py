@@ -42,13 +42,13 @@ def main():
         buf = info.get_buffer()
         # Every track on the buffer, whatever its id (ids grow: each target set, each
         # detection that starts a track takes the next one). Each is the track's particle
-        # meta: its id (the id of its ROI meta), its estimate (box, confidence, lost...) and
-        # its particles.
+        # meta: its id (the id of its ROI meta), its box, its estimate (confidence, lost...)
+        # and its particles.
         for meta in GstSwarmtrack.buffer_get_swarmtrack_tracks(buf):
             e = meta.estimate
             particles = [meta.get_particle(i) for i in range(meta.n_particles)]
             print(f"pts={buf.pts} track={meta.track_id} "
-                  f"box={e.x:.0f},{e.y:.0f},{e.width:.0f},{e.height:.0f} "
+                  f"box={meta.x:.0f},{meta.y:.0f},{meta.width:.0f},{meta.height:.0f} "
                   f"centre={e.centre_x:.1f},{e.centre_y:.1f} confidence={e.confidence:.3f} "
                   f"lost={bool(e.lost)} particles={len(particles)}", flush=True)
             path.append((e.centre_x, e.centre_y))

@@ -5,8 +5,12 @@
 
 namespace swarmtrack {
 
+WorkingScale::WorkingScale(int step) : step_(step), scale_(std::pow(2.0, -0.5 * step)) {}
+
 WorkingScale WorkingScale::forBox(const cv::Rect2d& box) {
-  return box.area() > kArea ? WorkingScale(std::sqrt(kArea / box.area())) : WorkingScale();
+  if (box.area() <= kArea) return WorkingScale();
+  // The least step that brings the box within kArea.
+  return WorkingScale(std::min(kSteps, int(std::ceil(std::log2(box.area() / kArea) - 1e-9))));
 }
 
 cv::Size WorkingScale::picture(cv::Size full) const {

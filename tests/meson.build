@@ -15,6 +15,7 @@ core_tests = {
   'swarm_tracker' : 'test_swarm_tracker.cpp',
   'ragdoll' : 'test_ragdoll.cpp',
   'correlation' : 'test_correlation.cpp',
+  'assignment' : 'test_assignment.cpp',
 }
 foreach name, src : core_tests
   exe = executable('test_' + name, src, dependencies : [core_dep, scene_dep, gtest_main_dep])

@@ -163,7 +163,14 @@ TEST_P(Rules, TracksPropertyListsIdsAndBoxes) {
 // track that ended), and a removed track leaves tracks at once.
 TEST_P(Rules, RoiAndTracksNotifyWhenTheyChange) {
   int roi_notes = 0, tracks_notes = 0;
-  auto count = +[](GObject*, GParamSpec*, gpointer n) { ++*static_cast<int*>(n); };
+  // The handler reads the property, as applications do: that would hang if notify came with
+  // the object lock held.
+  auto count = +[](GObject* element, GParamSpec* pspec, gpointer n) {
+    gchar* value = nullptr;
+    g_object_get(element, g_param_spec_get_name(pspec), &value, NULL);
+    g_free(value);
+    ++*static_cast<int*>(n);
+  };
   g_signal_connect(h_->element, "notify::roi", G_CALLBACK(count), &roi_notes);
   g_signal_connect(h_->element, "notify::tracks", G_CALLBACK(count), &tracks_notes);
   set("roi", roiOf(0).c_str());

@@ -151,6 +151,20 @@ TEST_P(Layouts, OverlayDrawsInTheRightColour) {
   }
   // In the frame's own matrix and range: a colour coded for another matrix decodes well off.
   const int tolerance = isYuv(c.format) ? 6 : 0;
+  if (c.format == GST_VIDEO_FORMAT_YUY2 || c.format == GST_VIDEO_FORMAT_UYVY) {
+    // A line one pixel wide on an odd column (a trail) keeps its colour too.
+    GstBuffer* lined = makeBuffer(grey, info, 0);
+    Overlay line;
+    line.line(cv::Point2f(121, 10), cv::Point2f(121, 80), cv::Scalar(255, 0, 0), 1);
+    GstVideoFrame f;
+    ASSERT_TRUE(gst_video_frame_map(&f, &info, lined, GST_MAP_READWRITE));
+    line.render(&f);
+    gst_video_frame_unmap(&f);
+    const cv::Vec3b on = toBgr(lined, info).at<cv::Vec3b>(40, 121);
+    EXPECT_GT(on[2], 160) << "red on the odd column";
+    EXPECT_LT(on[1], 90);
+    gst_buffer_unref(lined);
+  }
   EXPECT_NEAR(edge[1], 255, tolerance) << "green on the box edge";
   EXPECT_NEAR(edge[2], 0, tolerance);
   EXPECT_NEAR(edge[0], 0, tolerance);
@@ -182,10 +196,12 @@ TEST_P(Layouts, ScaledRegionsMatchTheResizedFrame) {
   cv::Mat whole(size, CV_8UC3, cv::Scalar::all(0)), halves(size, CV_8UC3, cv::Scalar::all(0));
   swarmtrack::ConvertScratch scratch;
   frameRegionToScaledBgr(&frame, cv::Rect(cv::Point(), size), scale, whole, scratch);
-  const cv::Rect left(0, 0, size.width / 2 + 1, size.height), right(left.width, 0,
-                                                                  size.width - left.width, size.height);
-  frameRegionToScaledBgr(&frame, left, scale, halves, scratch);
-  frameRegionToScaledBgr(&frame, right, scale, halves, scratch);
+  // Four quarters split at an odd column and row (4:2:0 regions start on odd rows too).
+  const int cx = size.width / 2 | 1, cy = size.height / 2 | 1;
+  for (const cv::Rect& q : {cv::Rect(0, 0, cx, cy), cv::Rect(cx, 0, size.width - cx, cy),
+                            cv::Rect(0, cy, cx, size.height - cy),
+                            cv::Rect(cx, cy, size.width - cx, size.height - cy)})
+    frameRegionToScaledBgr(&frame, q, scale, halves, scratch);
   gst_video_frame_unmap(&frame);
 
   const cv::Rect inner(1, 1, size.width - 2, size.height - 2);  // the edges replicate differently

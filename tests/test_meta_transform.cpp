@@ -50,7 +50,11 @@ GstBuffer* trackedBuffer() {
       roi, gst_structure_new("tracking", "confidence", G_TYPE_DOUBLE, 0.8, NULL));
   GstSwarmtrackParticleMeta* m = gst_buffer_add_swarmtrack_particle_meta(in, 3, 1, 0);
   m->particles[0] = {110.f, 60.f, 0.5f, 1.f};
-  m->estimate = {0.8, FALSE, 120.0, 65.0, 2.0, -1.0, 9.0, 100.0, 50.0, 40.0, 30.0};
+  m->estimate = {0.8, FALSE, 120.0, 65.0, 2.0, -1.0, 9.0};
+  m->x = 100.0;
+  m->y = 50.0;
+  m->width = 40.0;
+  m->height = 30.0;
   return in;
 }
 
@@ -108,10 +112,10 @@ TEST(ParticleMeta, RescaledThroughVideoconvertAndVideoscale) {
   EXPECT_FALSE(o->estimate.lost);
   EXPECT_DOUBLE_EQ(o->estimate.centre_x, 240.0);
   EXPECT_DOUBLE_EQ(o->estimate.centre_y, 130.0);
-  EXPECT_DOUBLE_EQ(o->estimate.x, 200.0);
-  EXPECT_DOUBLE_EQ(o->estimate.y, 100.0);
-  EXPECT_DOUBLE_EQ(o->estimate.width, 80.0);
-  EXPECT_DOUBLE_EQ(o->estimate.height, 60.0);
+  EXPECT_DOUBLE_EQ(o->x, 200.0);
+  EXPECT_DOUBLE_EQ(o->y, 100.0);
+  EXPECT_DOUBLE_EQ(o->width, 80.0);
+  EXPECT_DOUBLE_EQ(o->height, 60.0);
   EXPECT_DOUBLE_EQ(o->estimate.velocity_x, 4.0);
   EXPECT_DOUBLE_EQ(o->estimate.velocity_y, -2.0);
   EXPECT_DOUBLE_EQ(o->estimate.dispersion, 18.0);

@@ -4,6 +4,7 @@
 
 #include "dataset.h"
 #include "metrics.h"
+#include "mot_metrics.h"
 
 using namespace swarmtrack::eval;
 
@@ -133,4 +134,90 @@ TEST(Metrics, TrustInLostAndConfidence) {
   pooled.pool(f.trust);
   EXPECT_EQ(pooled.off_flagged, 2);
   EXPECT_EQ(pooled.confidence_on.size(), 6u);
+}
+
+// ---- Multi-object scores (CLEAR MOT, IDF1) on hand-made cases whose answer is known ----
+
+namespace {
+
+std::vector<MotBox> path(int id, int from, int to, double x0, double dx) {
+  std::vector<MotBox> out;
+  for (int f = from; f < to; ++f) out.push_back({f, id, {x0 + dx * f, 50, 20, 40}});
+  return out;
+}
+
+std::vector<MotBox> operator+(std::vector<MotBox> a, const std::vector<MotBox>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+}  // namespace
+
+TEST(MotMetrics, PerfectTracksScoreOne) {
+  const auto truth = path(1, 0, 10, 0, 3) + path(2, 0, 10, 200, -3);
+  auto tracks = truth;
+  for (MotBox& b : tracks) b.id += 40;  // any ids
+  const MotScore s = scoreMot(truth, tracks);
+  EXPECT_EQ(s.truth, 20);
+  EXPECT_EQ(s.matches, 20);
+  EXPECT_EQ(s.switches, 0);
+  EXPECT_DOUBLE_EQ(s.mota(), 1.0);
+  EXPECT_DOUBLE_EQ(s.idf1(), 1.0);
+}
+
+// Two objects whose tracker identities swap half-way: one switch per object; each identity
+// pairs with one truth for half the frames.
+TEST(MotMetrics, ASwapIsOneSwitchPerObject) {
+  const auto truth = path(1, 0, 10, 0, 3) + path(2, 0, 10, 200, 3);
+  std::vector<MotBox> tracks;
+  for (const MotBox& b : truth) tracks.push_back({b.frame, (b.id == 1) == (b.frame < 5) ? 7 : 8, b.box});
+  const MotScore s = scoreMot(truth, tracks);
+  EXPECT_EQ(s.switches, 2);
+  EXPECT_EQ(s.misses, 0);
+  EXPECT_EQ(s.false_positives, 0);
+  EXPECT_DOUBLE_EQ(s.mota(), 1.0 - 2.0 / 20.0);
+  EXPECT_DOUBLE_EQ(s.idf1(), 0.5);
+}
+
+// A truth covered half by one track and half by another: IDF1 0.5, one switch.
+TEST(MotMetrics, HalfCoverageIsHalfIdf1) {
+  const auto truth = path(1, 0, 10, 0, 3);
+  auto tracks = path(5, 0, 5, 0, 3) + path(6, 5, 10, 0, 3);
+  const MotScore s = scoreMot(truth, tracks);
+  EXPECT_EQ(s.switches, 1);
+  EXPECT_DOUBLE_EQ(s.idf1(), 0.5);
+  // One track over half the truth, nothing after: half missed, IDF1 2 * 5 / (10 + 5).
+  const MotScore h = scoreMot(truth, path(5, 0, 5, 0, 3));
+  EXPECT_EQ(h.misses, 5);
+  EXPECT_DOUBLE_EQ(h.idf1(), 10.0 / 15.0);
+}
+
+// A track elsewhere is a false positive on each frame, the truth a miss.
+TEST(MotMetrics, FarTracksAreFalsePositivesAndMisses) {
+  const MotScore s = scoreMot(path(1, 0, 4, 0, 3), path(9, 0, 4, 300, 0));
+  EXPECT_EQ(s.misses, 4);
+  EXPECT_EQ(s.false_positives, 4);
+  EXPECT_DOUBLE_EQ(s.mota(), -1.0);
+  EXPECT_DOUBLE_EQ(s.idf1(), 0.0);
+}
+
+// A tracker box on an ignored truth box counts neither way.
+TEST(MotMetrics, IgnoredTruthIsNotScored) {
+  auto truth = path(1, 0, 4, 0, 3);
+  for (MotBox& b : truth) b.ignore = true;
+  const MotScore s = scoreMot(truth, path(3, 0, 4, 0, 3));
+  EXPECT_EQ(s.truth, 0);
+  EXPECT_EQ(s.tracked, 0);
+  EXPECT_EQ(s.false_positives, 0);
+}
+
+// Last frame's pair is kept while it holds, even when another track overlaps more now.
+TEST(MotMetrics, APairHoldsWhileItOverlaps) {
+  const auto truth = path(1, 0, 6, 0, 0);
+  std::vector<MotBox> tracks = path(4, 0, 6, 0, 0);
+  for (MotBox& b : tracks) b.box.x += b.frame >= 3 ? 4 : 0;  // still IoU >= 0.5
+  tracks = tracks + path(5, 3, 6, 0, 0);                     // a better one from frame 3
+  const MotScore s = scoreMot(truth, tracks);
+  EXPECT_EQ(s.switches, 0);
+  EXPECT_EQ(s.false_positives, 3);
 }

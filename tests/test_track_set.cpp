@@ -199,8 +199,11 @@ TEST(TrackSet, FeaturelessBoxesAndFreshStarts) {
 // brings them to it, and what comes back is in frame pixels.
 TEST(WorkingScale, BoundsTheAreaAndMapsBack) {
   EXPECT_FALSE(WorkingScale::forBox({0, 0, 200, 200}).active());
+  EXPECT_DOUBLE_EQ(WorkingScale::forBox({0, 0, 201, 201}).scale(), std::sqrt(0.5));
+  EXPECT_DOUBLE_EQ(WorkingScale::forBox({0, 0, 283, 283}).scale(), 0.5);  // 2.002 x the area
   const WorkingScale w = WorkingScale::forBox({100, 50, 400, 400});
   EXPECT_DOUBLE_EQ(w.scale(), 0.5);
+  EXPECT_EQ(w.step(), 2);
   EXPECT_EQ(w.picture({4000, 3000}), cv::Size(2000, 1500));
   EXPECT_EQ(w.in({100, 50, 400, 400}), cv::Rect2d(50, 25, 200, 200));
   Estimate e;

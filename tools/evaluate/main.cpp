@@ -10,6 +10,7 @@
 
 #include "dataset.h"
 #include "metrics.h"
+#include "mot_evaluation.h"
 #include "runner.h"
 
 using namespace swarmtrack::eval;
@@ -94,7 +95,17 @@ int main(int argc, char** argv) {
   gint repeat = 1, starts = 1;
   gboolean gray = FALSE;
   gint scale = 1;
+  gchar* mot = nullptr;
+  gint det_every = 1;
+  gdouble min_score = 10.0;
   GOptionEntry entries[] = {
+      {"mot", 0, 0, G_OPTION_ARG_FILENAME, &mot,
+       "Folder of MOTChallenge sequences: score detection-driven tracking (SORT, the IOU "
+       "tracker and each --tracker with roi-from=det) instead", "DIR"},
+      {"det-every", 0, 0, G_OPTION_ARG_INT, &det_every,
+       "With --mot: detections only on frames 1, 1 + K, ... (1)", "K"},
+      {"min-score", 0, 0, G_OPTION_ARG_DOUBLE, &min_score,
+       "With --mot: detections scoring at least this (10)", "S"},
       {"datasets", 'd', 0, G_OPTION_ARG_STRING, &datasets, "Folder of OTB-style sequences", "DIR"},
       {"sequences", 's', 0, G_OPTION_ARG_STRING, &sequences,
        "Comma-separated sequence names, in this order (default: all)", "LIST"},
@@ -119,11 +130,20 @@ int main(int argc, char** argv) {
   g_option_context_add_main_entries(ctx, entries, nullptr);
   g_option_context_add_group(ctx, gst_init_get_option_group());
   GError* err = nullptr;
-  if (!g_option_context_parse(ctx, &argc, &argv, &err) || !datasets) {
-    g_printerr("%s\n", err ? err->message : "--datasets DIR is needed");
+  if (!g_option_context_parse(ctx, &argc, &argv, &err) || (!datasets && !mot)) {
+    g_printerr("%s\n", err ? err->message : "--datasets DIR (or --mot DIR) is needed");
     return 2;
   }
   g_option_context_free(ctx);
+  if (mot) {
+    if (det_every < 1) {
+      g_printerr("--det-every %d: expected 1 or more\n", det_every);
+      return 2;
+    }
+    std::vector<std::string> lines;
+    for (gchar** t = trackers; t && *t; ++t) lines.push_back(*t);
+    return runMotEvaluation(mot, lines, det_every, min_score, sequences ? sequences : "");
+  }
   if (scale < 1 || scale > 8) {
     g_printerr("--scale %d: expected 1 to 8\n", scale);
     return 2;

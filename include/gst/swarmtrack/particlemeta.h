@@ -29,7 +29,6 @@ typedef struct {
   gdouble centre_x, centre_y;      /* frame pixels */
   gdouble velocity_x, velocity_y;  /* pixels per frame */
   gdouble dispersion;              /* the particles' RMS distance to the centre, pixels */
-  gdouble x, y, width, height;     /* the box, frame pixels (as the ROI meta's) */
 } GstSwarmtrackEstimate;
 
 typedef struct {
@@ -40,6 +39,7 @@ typedef struct {
   GstSwarmtrackParticle *particles;  /* n_particles entries, owned by the meta */
   guint n_links;
   GstSwarmtrackLink *links;          /* n_links entries (ragdolltrack), owned by the meta */
+  gdouble x, y, width, height;       /* the track's box, frame pixels (as its ROI meta's) */
 } GstSwarmtrackParticleMeta;
 
 GType gst_swarmtrack_particle_meta_api_get_type (void);
@@ -91,8 +91,8 @@ GstSwarmtrackLink *gst_swarmtrack_particle_meta_get_link (GstSwarmtrackParticleM
  * @buffer: a #GstBuffer
  *
  * Every track on the buffer, in the order the element added them: each particle meta holds
- * the track's id (the id of its ROI meta), its estimate (box, confidence, lost, centre,
- * velocity) and its particles and links. For applications that cannot iterate a buffer's
+ * the track's id (the id of its ROI meta), its box (x, y, width, height), its estimate
+ * (confidence, lost, centre, velocity) and its particles and links. For applications that cannot iterate a buffer's
  * metas (PyGObject on GStreamer 1.22) or do not know the ids, which grow as targets are set
  * and detections start tracks.
  *

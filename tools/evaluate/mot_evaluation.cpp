@@ -1,0 +1,84 @@
+#include "mot_evaluation.h"
+
+#include <glib.h>
+
+#include <cstdio>
+#include <map>
+
+#include "mot_sequence.h"
+
+namespace swarmtrack::eval {
+
+namespace {
+
+void row(const std::string& seq, const std::string& tracker, const MotScore& s, double ms) {
+  printf("%-16s %-44s %7.3f %6.3f %6ld %6ld %5ld %8.3f\n", seq.c_str(), tracker.substr(0, 44).c_str(),
+         s.mota(), s.idf1(), s.false_positives, s.misses, s.switches, ms);
+  fflush(stdout);
+}
+
+}  // namespace
+
+int runMotEvaluation(const std::string& root, const std::vector<std::string>& elements,
+                     int every, double min_score, const std::string& sequences) {
+  std::vector<std::string> dirs = motSequenceDirs(root);
+  if (!sequences.empty()) {
+    std::vector<std::string> picked;
+    gchar** names = g_strsplit(sequences.c_str(), ",", -1);
+    for (gchar** n = names; *n; ++n) picked.push_back(root + "/" + *n);
+    g_strfreev(names);
+    dirs = picked;
+  }
+  if (dirs.empty()) {
+    g_printerr("no MOTChallenge sequences (folders with seqinfo.ini) in %s\n", root.c_str());
+    return 2;
+  }
+  std::vector<std::string> labels = {"SORT", "IOU tracker"};
+  for (const std::string& e : elements) labels.push_back(e + " roi-from=det");
+  std::map<std::string, MotScore> pooled;
+  std::map<std::string, std::vector<double>> idf1s;
+  printf("detections: score >= %g, on every %d%s frame\n", min_score, every,
+         every == 1 ? "" : every == 2 ? "nd" : every == 3 ? "rd" : "th");
+  printf("%-16s %-44s %7s %6s %6s %6s %5s %8s\n", "sequence", "tracker", "MOTA", "IDF1", "FP",
+         "misses", "IDsw", "ms/frame");
+  for (const std::string& dir : dirs) {
+    MotSequence s;
+    std::string why;
+    if (!loadMotSequence(dir, &s, &why)) {
+      g_printerr("%s\n", why.c_str());
+      return 2;
+    }
+    const MotInput in = motInput(s, min_score, every);
+    for (const std::string& label : labels) {
+      double ms = 0.0;
+      std::vector<MotBox> tracks;
+      if (label == "SORT") {
+        tracks = runSort(in);
+      } else if (label == "IOU tracker") {
+        tracks = runIouTracker(in);
+      } else {
+        tracks = runElementOnMot(s, in, label, &ms, &why);
+        if (!why.empty()) {
+          g_printerr("%s on %s: %s\n", label.c_str(), s.name.c_str(), why.c_str());
+          return 1;
+        }
+      }
+      const MotScore score = scoreMot(s.truth, tracks);
+      row(s.name, label, score, ms);
+      pooled[label] += score;
+      idf1s[label].push_back(score.idf1());
+    }
+  }
+  printf("%-16s %-44s %7s %6s %6s %6s %5s\n", "pooled", "tracker", "MOTA", "mIDF1", "FP",
+         "misses", "IDsw");
+  for (const std::string& label : labels) {
+    double mean = 0.0;
+    for (double v : idf1s[label]) mean += v / double(idf1s[label].size());
+    const MotScore& p = pooled[label];
+    printf("%-16s %-44s %7.3f %6.3f %6ld %6ld %5ld\n", "pooled", label.substr(0, 44).c_str(),
+           p.mota(), mean, p.false_positives, p.misses, p.switches);
+  }
+  return 0;
+}
+
+}  // namespace swarmtrack::eval
