@@ -41,3 +41,21 @@ assert frames == [44, 89], frames
 assert all(x["precision20"] > 0.95 for x in r["results"]), [x["precision20"] for x in r["results"]]
 print("starts ok")
 PY
+# --mot: SORT, the IOU tracker and an element on a generated MOTChallenge-style sequence (one
+# object detected on every frame, a false detection on the background every 10th frame).
+"$make_sequence" --mot "$dir/mot/GeneratedMot" 60
+"$evaluate" --mot "$dir/mot" -t swarmtrack > "$dir/mot.txt" 2>&1 || { cat "$dir/mot.txt"; exit 1; }
+cat "$dir/mot.txt"
+python3 - "$dir/mot.txt" <<'PY'
+import sys
+rows = {}
+for line in open(sys.argv[1]):
+    f = line.split()
+    if f and f[0] == "GeneratedMot":
+        label = " ".join(f[1:-6])
+        rows[label] = dict(mota=float(f[-6]), idf1=float(f[-5]), fp=int(f[-4]), misses=int(f[-3]))
+assert set(rows) == {"SORT", "IOU tracker", "swarmtrack roi-from=det"}, rows.keys()
+assert rows["SORT"]["mota"] > 0.9 and rows["SORT"]["fp"] == 0, rows["SORT"]  # never confirms a one-off
+assert rows["swarmtrack roi-from=det"]["idf1"] > 0.6, rows
+print("mot ok")
+PY

@@ -17,6 +17,10 @@ awk -v p="$pct" 'BEGIN { exit !(p >= 95) }' || { echo "centre inside on only $pc
 "$render" --quiet --frames 30 --output "$dir/r2.webm" --track "$dir/t.csv" > "$dir/quiet" 2>&1
 [ "$(wc -l < "$dir/t.csv")" = 31 ] || { echo "CSV rows"; exit 1; }
 [ ! -s "$dir/quiet" ] || { cat "$dir/quiet"; echo "--quiet printed"; exit 1; }
+# MOTChallenge's result format: frame,id,x,y,w,h,conf,-1,-1,-1 from frame 1, one row a frame.
+"$render" --quiet --frames 10 --output "$dir/r4.webm" --track "$dir/t4.txt"
+[ "$(wc -l < "$dir/t4.txt")" = 10 ] && head -1 "$dir/t4.txt" | grep -qE '^1,1,[0-9.]+,[0-9.]+,64,64,[0-9.]+,-1,-1,-1$' ||
+  { head -3 "$dir/t4.txt"; echo "MOTChallenge rows"; exit 1; }
 "$render" --quiet --frames 10 --output "$dir/r3.mkv" --track "$dir/t3.csv" --bitrate 500
 [ -s "$dir/r3.mkv" ] || { echo "no Matroska render"; exit 1; }
 # Wrong arguments: exit 2, saying which.

@@ -155,6 +155,16 @@ bool writeTrack(const Job& job, const char* path) {
   FILE* f = fopen(path, "w");
   if (!f) return false;
   const bool json = g_str_has_suffix(path, ".json");
+  if (g_str_has_suffix(path, ".txt")) {
+    // MOTChallenge's result format (frames and pixels from 1), the tracks not lost: what
+    // its devkit and py-motmetrics read.
+    for (const Row& r : job.rows)
+      if (r.has_track && !r.lost)
+        fprintf(f, "%" G_GUINT64_FORMAT ",%d,%g,%g,%g,%g,%.4f,-1,-1,-1\n", r.frame + 1, r.id,
+                r.x + 1, r.y + 1, r.w, r.h, r.confidence);
+    fclose(f);
+    return true;
+  }
   if (json) fprintf(f, "[\n");
   else fprintf(f, "frame,timestamp_ns,track_id,x,y,width,height,centre_x,centre_y,confidence,lost\n");
   bool first = true;
@@ -345,7 +355,8 @@ int main(int argc, char** argv) {
       {"codec", 'c', 0, G_OPTION_ARG_STRING, &o.codec, "vp8, vp9 or h264 (by the extension)",
        "CODEC"},
       {"track", 't', 0, G_OPTION_ARG_STRING, &o.track,
-       "Track file, .csv or .json (default: out/track.csv)", "FILE"},
+       "Track file: .csv, .json, or .txt for MOTChallenge's result format (default: "
+       "out/track.csv)", "FILE"},
       {"tracker", 'e', 0, G_OPTION_ARG_STRING, &o.tracker,
        "Tracker element with properties (default: \"swarmtrack draw=box+centroid+particles+trails\")",
        "ELEMENT"},
@@ -393,8 +404,10 @@ int main(int argc, char** argv) {
     g_printerr("-o %s: %s\n", output.c_str(), why.c_str());
     return 2;
   }
-  if (!g_str_has_suffix(track.c_str(), ".csv") && !g_str_has_suffix(track.c_str(), ".json")) {
-    g_printerr("--track %s: the track file is .csv or .json\n", track.c_str());
+  if (!g_str_has_suffix(track.c_str(), ".csv") && !g_str_has_suffix(track.c_str(), ".json") &&
+      !g_str_has_suffix(track.c_str(), ".txt")) {
+    g_printerr("--track %s: the track file is .csv, .json or .txt (MOTChallenge)\n",
+               track.c_str());
     return 2;
   }
   if (!checkTracker(tracker, &why)) {
