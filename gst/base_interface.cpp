@@ -56,8 +56,10 @@ install_properties (GObjectClass * gobject_class)
           "whose detections start a track where none is; empty: none", "", rw));
   install (gobject_class, PROP_CORRECTION,
       g_param_spec_enum ("correction", "Correction",
-          "What a roi-from detection does to a track it overlaps",
-          gst_swarmtrack_correction_get_type (), GST_SWARMTRACK_CORRECT_WHEN_LOST, rw));
+          "What a roi-from detection matched to a track does to it (always: the tracker "
+          "starts again from the detection's box, keeping the track's id; measured best on "
+          "MOTChallenge sequences, README \"Detection-driven tracking\")",
+          gst_swarmtrack_correction_get_type (), GST_SWARMTRACK_CORRECT_ALWAYS, rw));
   install (gobject_class, PROP_LOST_TIMEOUT,
       g_param_spec_uint ("lost-timeout", "Lost timeout",
           "A track lost for this many frames in a row ends, with an <element>-ended message "
@@ -66,6 +68,24 @@ install_properties (GObjectClass * gobject_class)
       g_param_spec_boolean ("mouse-select", "Mouse select",
           "Pressing, dragging and releasing the first mouse button in the video window sets "
           "the target (GstNavigation events from the display sink)", TRUE, rw));
+  install (gobject_class, PROP_DETECTION_INTERVAL,
+      g_param_spec_uint ("detection-interval", "Detection interval",
+          "With roi-from: the detector runs every this many frames, from the stream's first "
+          "(a run that found nothing leaves no meta); those frames, and any carrying a "
+          "detection, are detection rounds, which confirm and end tracks. 0: only frames "
+          "carrying a detection are rounds", 0, 10000, 1, rw));
+  install (gobject_class, PROP_CONFIRM_ROUNDS,
+      g_param_spec_uint ("confirm-rounds", "Confirm rounds",
+          "With roi-from: a new detection starts a tentative track, reported (with its id, "
+          "meta and messages) once detections matched it on this many rounds in a row (in "
+          "the stream's first rounds, at once); one a round does not match ends unseen",
+          1, 100, DetectionRules ().confirm_rounds, rw));
+  install (gobject_class, PROP_END_ROUNDS,
+      g_param_spec_uint ("end-rounds", "End rounds",
+          "With roi-from: a track started by detections that no detection matches for this "
+          "many rounds in a row ends, with an <element>-ended message (reason "
+          "no-detections); the visual tracker carries it in between", 1, 1000,
+          DetectionRules ().end_rounds, rw));
   install (gobject_class, PROP_TRAIL_LENGTH,
       g_param_spec_uint ("trail-length", "Trail length",
           "How many of the centroid's last positions draw=trails draws", 0, Trail::kLength,

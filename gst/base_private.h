@@ -39,7 +39,9 @@ struct Settings {
   double found_threshold = 0.0;  // each element's own default (gst_swarmtrack_base_class_install_found_threshold)
   bool params_dirty = false;
   GQuark roi_from = 0;  // roi_type of the upstream detections that seed tracks
-  Correction correction = Correction::WhenLost;
+  Correction correction = Correction::Always;  // measured: tools/experiments/changes.md
+  guint detection_interval = 1;  // frames from one detector run to the next (0: unknown)
+  DetectionRules rules;
   guint lost_timeout = 0;        // frames lost after which a track ends (0: never)
   gboolean mouse_select = TRUE;  // press-drag-release in the video window sets the target
   gboolean reacquire = TRUE;     // a lost track searches the whole frame
@@ -62,6 +64,9 @@ struct State {
   Overlay overlay;
   bool new_stream = false;  // a STREAM_START came: restart before the next frame
   bool failed = false;      // this buffer's preparation failed: its transform returns an error
+  guint64 frame_index = 0;  // frames since the stream (re)started: which are detection rounds
+  size_t refused_births = 0;  // this frame's, by max-targets
+  bool warned_max = false;    // once a stream
   // This frame's snapshot of the settings, and buffers reused from frame to frame.
   guint draw = 0;
   gboolean post_messages = FALSE;
@@ -98,6 +103,9 @@ enum {
   PROP_MOUSE_SELECT,
   PROP_REACQUIRE,
   PROP_TRAIL_LENGTH,
+  PROP_DETECTION_INTERVAL,
+  PROP_CONFIRM_ROUNDS,
+  PROP_END_ROUNDS,
   PROP_LAST
 };
 void install_properties(GObjectClass* klass);

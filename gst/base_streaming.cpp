@@ -27,6 +27,9 @@ bool syncTracks(GstSwarmtrackBase* self, GstBuffer* buf, std::string* error) {
   State& st = priv(self)->state;
   if (st.new_stream) {
     st.tracks.restart();
+    st.tracks.resetRounds();
+    st.frame_index = 0;
+    st.warned_max = false;
     st.new_stream = false;
   }
   if (s.requests.takeChanges(&st.changes)) {
@@ -35,8 +38,13 @@ bool syncTracks(GstSwarmtrackBase* self, GstBuffer* buf, std::string* error) {
     if (st.changes.targets_changed) st.tracks.follow(st.changes.targets);
   }
   readDetections(buf, s.roi_from, st.size, st.detections);
-  st.tracks.associate(st.detections, s.correction, s.max_targets,
-                      [&s] { return s.requests.newId(); });
+  const guint k = s.detection_interval;
+  const bool round = s.roi_from && (!st.detections.empty() || (k > 0 && st.frame_index % k == 0));
+  ++st.frame_index;
+  for (Track& t : st.tracks.tracks()) t.parent_id = -1;  // only a match this frame names one
+  st.refused_births = round ? st.tracks.associate(st.detections, s.correction, s.max_targets,
+                                                  s.rules, [&s] { return s.requests.newId(); })
+                            : 0;
   st.tracks.clipStarting(st.size);
   st.draw = s.draw;
   st.post_messages = s.post_messages;
@@ -74,6 +82,7 @@ void reportEndings(GstSwarmtrackBase* self, GstBuffer* buf) {
   State& st = priv(self)->state;
   for (const EndedTrack& e : st.tracks.ended()) {
     const Track& t = e.track;
+    if (!t.confirmed) continue;  // never reported: nothing to end for the application
     const std::string box = boxToString(t.box);
     if (e.reason == EndReason::OutsideFrame && (t.box.width < 1 || t.box.height < 1))
       GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS,
@@ -101,7 +110,8 @@ void reportEndings(GstSwarmtrackBase* self, GstBuffer* buf) {
 void publishTracks(GstSwarmtrackBase* self) {
   State& st = priv(self)->state;
   st.live.clear();
-  for (const Track& t : st.tracks.tracks()) st.live.push_back({t.id, t.box, t.lost});
+  for (const Track& t : st.tracks.tracks())
+    if (t.confirmed) st.live.push_back({t.id, t.box, t.lost});
   ReportChanges changed;
   {
     ObjectLock lock(self);
@@ -270,6 +280,7 @@ void publishFrame(GstSwarmtrackBase* self, GstBuffer* buf, GstVideoFrame* frame)
     t.tracker->links(t.links);
     t.work.out(t.particles);
     t.work.out(t.links);
+    if (!t.confirmed) continue;  // tentative: followed, not reported
     attachTrackMeta(buf, name, t, st.size);
     if (frame) drawTrack(st.overlay, t, st.draw, st.size, st.trail_length);
   }
@@ -282,7 +293,7 @@ void postMessages(GstSwarmtrackBase* self, GstBuffer* buf) {
   State& st = priv(self)->state;
   const char* name = elementName(self);
   for (Track& t : st.tracks.tracks()) {
-    if (!t.failure.empty()) continue;
+    if (!t.failure.empty() || !t.confirmed) continue;
     if (t.waiting && !t.warned_waiting) {
       t.warned_waiting = true;
       GST_ELEMENT_WARNING(self, STREAM, FAILED,
@@ -306,12 +317,19 @@ void postMessages(GstSwarmtrackBase* self, GstBuffer* buf) {
 // Takes the settings and syncs the tracks; false, with the ERROR posted, if a tracker could
 // not be built (its track ended, with an -ended message, and left the targets).
 bool prepareTracks(GstSwarmtrackBase* self, GstBuffer* buf) {
+  State& st = priv(self)->state;
   std::string error, crossed;
   bool ok;
   {
     ObjectLock lock(self);
     crossed = refuseCrossedThresholds(self);
     ok = syncTracks(self, buf, &error);
+  }
+  if (st.refused_births && !st.warned_max) {
+    st.warned_max = true;
+    GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS,
+        ("max-targets tracks already run: a detection was left untracked. Raise max-targets "
+         "(up to %u) for crowds.", kMaxTargets), (NULL));
   }
   if (!crossed.empty()) {
     gst_swarmtrack_base_warn(self, crossed.c_str());

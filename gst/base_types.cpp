@@ -9,7 +9,7 @@ SWARMTRACK_DEFINE_GTYPE (gst_swarmtrack_correction_get_type, enum, Enum, "GstSwa
     {GST_SWARMTRACK_CORRECT_NEVER, "Detections only start tracks where there is none", "never"},
     {GST_SWARMTRACK_CORRECT_WHEN_LOST, "A lost track restarts from an overlapping detection",
         "when-lost"},
-    {GST_SWARMTRACK_CORRECT_ALWAYS, "Every overlapped track restarts from the detection",
+    {GST_SWARMTRACK_CORRECT_ALWAYS, "Every matched track restarts from the detection",
         "always"})
 
 #define COMMON_DRAW_FLAGS \

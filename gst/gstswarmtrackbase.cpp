@@ -329,6 +329,9 @@ set_base_property (GstSwarmtrackBase * self, guint prop_id, const GValue * value
       break;
     case PROP_LOST_THRESHOLD: s.lost_threshold = g_value_get_double (value); break;
     case PROP_TRAIL_LENGTH: s.trail_length = g_value_get_uint (value); break;
+    case PROP_DETECTION_INTERVAL: s.detection_interval = g_value_get_uint (value); break;
+    case PROP_CONFIRM_ROUNDS: s.rules.confirm_rounds = g_value_get_uint (value); break;
+    case PROP_END_ROUNDS: s.rules.end_rounds = g_value_get_uint (value); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec); break;
   }
 }
@@ -364,6 +367,9 @@ get_base_property (GstSwarmtrackBase * self, guint prop_id, GValue * value,
     case PROP_MOUSE_SELECT: g_value_set_boolean (value, s.mouse_select); break;
     case PROP_LOST_THRESHOLD: g_value_set_double (value, s.lost_threshold); break;
     case PROP_TRAIL_LENGTH: g_value_set_uint (value, s.trail_length); break;
+    case PROP_DETECTION_INTERVAL: g_value_set_uint (value, s.detection_interval); break;
+    case PROP_CONFIRM_ROUNDS: g_value_set_uint (value, s.rules.confirm_rounds); break;
+    case PROP_END_ROUNDS: g_value_set_uint (value, s.rules.end_rounds); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec); break;
   }
 }
@@ -406,6 +412,9 @@ gst_swarmtrack_base_stop (GstBaseTransform * trans)
   State & st = priv (self)->state;
   return guarded (self, Entry::StateChange,[&] {
         st.tracks.rearm (true); // back to READY: the next run starts from the first boxes
+        st.tracks.resetRounds ();
+        st.frame_index = 0;
+        st.warned_max = false;
         st.bgr.release ();
         for (cv::Mat & picture:st.working)
           picture.release ();
@@ -487,6 +496,8 @@ gst_swarmtrack_base_sink_event (GstBaseTransform * trans, GstEvent * event)
           GST_DEBUG_OBJECT (self, "flush: every started track is lost until its look "
               "confirms the target");
           st.tracks.flush ();
+          st.tracks.resetRounds ();
+          st.frame_index = 0;
         } else if (GST_EVENT_TYPE (event) == GST_EVENT_STREAM_START) {
           GST_DEBUG_OBJECT (self, "new stream: the user's targets start again");
           st.new_stream = true;

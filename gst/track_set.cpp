@@ -2,11 +2,9 @@
 
 #include <algorithm>
 
-namespace swarmtrack {
+#include "swarmtrack/assignment.h"
 
-namespace {
-constexpr double kDetectionOverlap = 0.2;  // IoU above which a detection is of a track
-}
+namespace swarmtrack {
 
 const char* endReasonName(EndReason reason) {
   switch (reason) {
@@ -16,6 +14,9 @@ const char* endReasonName(EndReason reason) {
     case EndReason::OutsideFrame: return "outside-frame";
     case EndReason::Failed: return "failed";
     case EndReason::NewStream: return "new-stream";
+    case EndReason::NoDetections: return "no-detections";
+    case EndReason::Merged: return "merged";
+    case EndReason::Unconfirmed: return "unconfirmed";
   }
   return "unknown";
 }
@@ -118,33 +119,72 @@ void TrackSet::rescale(cv::Size from, cv::Size to) {
   }
 }
 
-void TrackSet::associate(const std::vector<Detection>& detections, Correction correction,
-                         size_t max_tracks, const std::function<unsigned()>& new_id) {
-  for (const Detection& d : detections) {
-    Track* best = nullptr;
-    double best_overlap = kDetectionOverlap;
-    for (Track& t : tracks_) {
-      const double o = overlap(t.box, d.box);
-      if (o > best_overlap) {
-        best_overlap = o;
-        best = &t;
-      }
+size_t TrackSet::associate(const std::vector<Detection>& detections, Correction correction,
+                           size_t max_tracks, const DetectionRules& rules,
+                           const std::function<unsigned()>& new_id) {
+  ++rounds_;
+  constexpr double kForbidden = 1e18;
+  // Each track where it should be now: its last box, moved on by its velocity.
+  cv::Mat cost(int(detections.size()), int(tracks_.size()), CV_64F);
+  for (int i = 0; i < cost.rows; ++i)
+    for (int j = 0; j < cost.cols; ++j) {
+      const Track& t = tracks_[size_t(j)];
+      const cv::Rect2d predicted = t.box + cv::Point2d(t.estimate.velocity);
+      const double o = overlap(predicted, detections[size_t(i)].box);
+      cost.at<double>(i, j) = o >= kGate ? 1.0 - o : kForbidden;
     }
-    if (best) {
-      if (correction == Correction::Always || (correction == Correction::WhenLost && best->lost)) {
-        best->rearm(d.box, true);
-        best->parent_id = d.id;
-      }
+  match_ = assignMinCost(cost, kForbidden);
+  matched_.assign(tracks_.size(), 0);
+  size_t refused = 0;
+  std::vector<Track> born;
+  for (size_t i = 0; i < detections.size(); ++i) {
+    const Detection& d = detections[i];
+    if (match_[i] >= 0) {
+      Track& t = tracks_[size_t(match_[i])];
+      matched_[size_t(match_[i])] = 1;
+      ++t.hits;
+      t.missed = 0;
+      if (t.hits >= rules.confirm_rounds) t.confirmed = true;
+      if (correction == Correction::Always || (correction == Correction::WhenLost && t.lost))
+        t.rearm(d.box, true);
+      t.parent_id = d.id;
       continue;
     }
-    if (tracks_.size() >= max_tracks) continue;
+    // A second detection of a tracked object starts nothing.
+    const bool covered = std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) {
+      return overlap(t.box, d.box) > kGate;
+    });
+    if (covered) continue;
+    if (tracks_.size() + born.size() >= max_tracks) {
+      ++refused;
+      continue;
+    }
     Track t;
     t.id = new_id();
     t.target_box = t.box = d.box;
     t.parent_id = d.id;
     t.seeded = true;
-    tracks_.push_back(std::move(t));
+    t.hits = 1;
+    t.confirmed = rounds_ <= rules.confirm_rounds || t.hits >= rules.confirm_rounds;
+    born.push_back(std::move(t));
   }
+  // Seeded tracks no detection matched: a tentative one ends (its detection was a one-off),
+  // a confirmed one after end_rounds rounds.
+  for (size_t j = tracks_.size(); j-- > 0;) {
+    Track& t = tracks_[j];
+    if (matched_[j] || !t.seeded) continue;
+    t.hits = 0;
+    ++t.missed;
+    if (!t.confirmed) end(t.id, EndReason::Unconfirmed);
+    else if (t.missed >= rules.end_rounds) end(t.id, EndReason::NoDetections);
+  }
+  for (Track& t : born) tracks_.push_back(std::move(t));
+  // Two tracks on one object: the younger (seeded) one ends, the older id goes on.
+  for (size_t a = 0; a < tracks_.size(); ++a)
+    for (size_t b = tracks_.size(); b-- > a + 1;)
+      if (tracks_[b].seeded && overlap(tracks_[a].box, tracks_[b].box) > kMerge)
+        end(tracks_[b].id, tracks_[b].confirmed ? EndReason::Merged : EndReason::Unconfirmed);
+  return refused;
 }
 
 void TrackSet::clipStarting(cv::Size frame) {

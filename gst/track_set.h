@@ -26,6 +26,9 @@ enum class EndReason {
   OutsideFrame,  // its box has no pixel in the frame
   Failed,        // the core tracker failed (OpenCV raised an error)
   NewStream,     // a new stream started (STREAM_START): detection-seeded tracks end
+  NoDetections,  // a detection-seeded track no detection matched for end-rounds rounds
+  Merged,        // it followed the same object as an older track, which goes on
+  Unconfirmed,   // a tentative track a round did not match (never reported: no message)
 };
 const char* endReasonName(EndReason reason);
 
@@ -35,6 +38,15 @@ enum class Correction { Never, WhenLost, Always };
 struct Detection {
   int id = -1;  // the upstream meta's id
   cv::Rect2d box;
+};
+
+// The life of a detection-seeded track, in detection rounds (the frames the detector ran on).
+struct DetectionRules {
+  // A new detection starts a tentative track, reported (with its id) once it was matched on
+  // this many rounds in a row; in the stream's first rounds it is reported at once (as SORT).
+  unsigned confirm_rounds = 3;
+  // A confirmed track that no detection matches for this many rounds in a row ends.
+  unsigned end_rounds = 3;
 };
 
 // The centroid's recent path, oldest first, in a fixed ring (no allocation per frame).
@@ -73,7 +85,7 @@ struct Track {
   bool lost = false;
   bool lost_changed = false;  // on the last frame
   unsigned lost_for = 0;      // frames in a row
-  int parent_id = -1;         // the upstream detection it comes from, or -1
+  int parent_id = -1;         // the upstream detection matched to it on this frame, or -1
   bool seeded = false;        // started by a detection rather than by the user
   Estimate estimate;          // the last frame's
   Trail trail;
@@ -88,6 +100,10 @@ struct Track {
   // confirms a place (where it is, or found by the search).
   bool resuming = false;
   bool lost_at_flush = false;  // its lost message gives reason "flush"
+  // Detection-driven life (DetectionRules): user tracks are confirmed from the start.
+  bool confirmed = true;
+  unsigned hits = 0;    // rounds in a row a detection matched it
+  unsigned missed = 0;  // rounds in a row no detection did
 
   // Starts again on the next frame from `from`: as a new track from a box it was given
   // (`fresh`: the user's or a detection's), or going on from where it is (a new picture size,
@@ -125,10 +141,19 @@ class TrackSet {
   void flush();
   // The picture changed size: boxes keep their place in it, and tracks start again there.
   void rescale(cv::Size from, cv::Size to);
-  // Upstream detections start tracks where none is (up to `max_tracks`, ids from `new_id`)
-  // and, as `correction` says, restart the tracks they overlap.
-  void associate(const std::vector<Detection>& detections, Correction correction,
-                 size_t max_tracks, const std::function<unsigned()>& new_id);
+  // A detection round: one optimal assignment of the detections to the tracks (IoU with each
+  // track's predicted box, at least kGate); matched tracks are restarted as `correction`
+  // says and count towards confirmation; seeded tracks no detection matched end as `rules`
+  // say; the other detections start tentative tracks (up to `max_tracks`, ids from `new_id`);
+  // a seeded track on the same object as an older one ends (Merged). Returns how many
+  // births max_tracks refused.
+  size_t associate(const std::vector<Detection>& detections, Correction correction,
+                   size_t max_tracks, const DetectionRules& rules,
+                   const std::function<unsigned()>& new_id);
+  // The stream starts again (flush, new stream, READY): rounds are counted from 0.
+  void resetRounds() { rounds_ = 0; }
+  static constexpr double kGate = 0.3;   // least IoU of a match (SORT's)
+  static constexpr double kMerge = 0.6;  // IoU above which two tracks follow one object
   // Tracks about to start get their box clipped to the frame; those with no pixel in it end.
   void clipStarting(cv::Size frame);
   // Tracks whose core failed on the last frame end (Failed), and tracks lost for `timeout`
@@ -142,6 +167,9 @@ class TrackSet {
  private:
   std::vector<Track> tracks_;
   std::vector<EndedTrack> ended_;
+  unsigned rounds_ = 0;
+  std::vector<int> match_;  // scratch of associate()
+  std::vector<char> matched_;
 };
 
 // Intersection over union of two boxes (0 when they do not meet).

@@ -513,10 +513,13 @@ TEST_P(Element, AddAndRemoveTargets) {
 }
 
 // Detections from upstream (GstVideoRegionOfInterestMeta of roi_type "face", as facedetect
-// makes) start tracks where there is none; ids stay while the object is tracked; a track lost
-// for lost-timeout frames ends with a message.
+// makes), from a detector run every third frame, start tracks where there is none (reported
+// at once in the stream's first rounds, later after confirm-rounds rounds); ids stay while the
+// object is tracked; a track lost for lost-timeout frames ends with a message.
 TEST_P(Element, TracksSeededFromUpstreamDetections) {
   set("roi-from", "face");
+  set("detection-interval", "3");
+  set("end-rounds", "100");  // this test is about lost-timeout
   set("lost-timeout", "5");
   scene_.setSpeed(0.3);
   scene_.hide(30, 200);
@@ -540,15 +543,16 @@ TEST_P(Element, TracksSeededFromUpstreamDetections) {
     std::map<int, GstVideoRegionOfInterestMeta*> ours;
     for (const auto& [id, m] : roiMetas(out))
       if (g_quark_to_string(m->roi_type) == name_) ours[id] = m;
-    ASSERT_EQ(ours.size(), t < 10 ? 1u : 2u) << "frame " << t;
+    // The still patch's track: tentative from frame 10, confirmed by its third round (12).
+    ASSERT_EQ(ours.size(), t < 12 ? 1u : 2u) << "frame " << t;
     EXPECT_EQ(ours.begin()->first, 1) << "the first track keeps its id";
     EXPECT_TRUE(centreInside(ours.at(1), scene_.box(t))) << t;
     if (t == 0) {
       EXPECT_EQ(ours.at(1)->parent_id, 100) << "linked to its detection";
     }
-    if (t >= 10) {
+    if (t >= 12) {
       ASSERT_TRUE(ours.count(2)) << t;
-      EXPECT_EQ(ours.at(2)->parent_id, 510);
+      EXPECT_EQ(ours.at(2)->parent_id, 500 + t) << "the detection matched on this frame";
     }
     gst_buffer_unref(out);
   }

@@ -105,7 +105,7 @@ TEST_P(Rules, NewStreamStartsTheTargetsAgain) {
   scene_.setSpeed(1.0);
   for (int t = 0; t < 10; ++t) {
     GstBuffer* in = frame(t);
-    if (t == 0) gst_buffer_add_video_region_of_interest_meta(in, "face", 250, 180, 40, 40);
+    gst_buffer_add_video_region_of_interest_meta(in, "face", 250, 180, 40, 40);
     GstBuffer* out = gst_harness_push_and_pull(h_, in);
     EXPECT_EQ(ours(out).size(), 2u) << "the user's target and a detection's, frame " << t;
     gst_buffer_unref(out);

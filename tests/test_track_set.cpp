@@ -44,22 +44,26 @@ TEST(TrackSet, DetectionsSeedTracksAndCorrectLostOnes) {
   TrackSet set;
   unsigned next = 10;
   auto new_id = [&] { return next++; };
+  const DetectionRules rules;
   set.follow({{1, {0, 0, 20, 20}}});
   set.tracks()[0].need_init = false;
   // One detection over the user's track, one elsewhere: only the second starts a track.
-  set.associate({{7, {2, 2, 20, 20}}, {8, {100, 100, 30, 30}}}, Correction::WhenLost, 16, new_id);
+  set.associate({{7, {2, 2, 20, 20}}, {8, {100, 100, 30, 30}}}, Correction::WhenLost, 16, rules,
+                new_id);
   ASSERT_EQ(ids(set), (std::vector<unsigned>{1, 10}));
   EXPECT_FALSE(set.tracks()[0].need_init) << "not lost: not corrected";
   EXPECT_TRUE(set.tracks()[1].seeded);
   EXPECT_EQ(set.tracks()[1].parent_id, 8);
   // Lost: the overlapping detection restarts it from its box.
   set.tracks()[0].lost = true;
-  set.associate({{9, {3, 3, 20, 20}}}, Correction::WhenLost, 16, new_id);
+  set.associate({{9, {3, 3, 20, 20}}, {12, {100, 100, 30, 30}}}, Correction::WhenLost, 16, rules,
+                new_id);
   EXPECT_TRUE(set.tracks()[0].need_init);
   EXPECT_EQ(set.tracks()[0].box, cv::Rect2d(3, 3, 20, 20));
   EXPECT_EQ(set.tracks()[0].parent_id, 9);
-  // Never more than the maximum.
-  set.associate({{11, {200, 0, 10, 10}}}, Correction::Never, 2, new_id);
+  // Never more than the maximum (and the refusal is counted).
+  EXPECT_EQ(set.associate({{11, {200, 0, 10, 10}}, {13, {100, 100, 30, 30}}}, Correction::Never,
+                          2, rules, new_id), 1u);
   EXPECT_EQ(set.tracks().size(), 2u);
   // Seeded tracks stay when the user's targets change, and end on a new stream.
   set.follow({});
@@ -67,6 +71,47 @@ TEST(TrackSet, DetectionsSeedTracksAndCorrectLostOnes) {
   set.restart();
   EXPECT_TRUE(set.empty());
   EXPECT_EQ(endings(set), (Ends{{1, EndReason::Removed}, {10, EndReason::NewStream}}));
+}
+
+// A track's life in detection rounds: tentative until matched confirm_rounds times (at once in
+// the stream's first rounds), a one-off detection ends unseen, a confirmed track ends after
+// end_rounds rounds without a match, and a second track on the same object merges.
+TEST(TrackSet, DetectionRoundsConfirmEndAndMerge) {
+  TrackSet set;
+  unsigned next = 1;
+  auto new_id = [&] { return next++; };
+  DetectionRules rules;
+  rules.confirm_rounds = 3;
+  rules.end_rounds = 2;
+  const cv::Rect2d person(50, 50, 20, 40), ghost(200, 10, 20, 20);
+  for (int r = 0; r < 3; ++r) set.associate({{1, person}}, Correction::Never, 16, rules, new_id);
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1}));
+  EXPECT_TRUE(set.tracks()[0].confirmed) << "born in the stream's first rounds";
+  // A detection seen once, after the first rounds: tentative, then ended unseen.
+  set.associate({{1, person}, {2, ghost}}, Correction::Never, 16, rules, new_id);
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1, 2}));
+  EXPECT_FALSE(set.tracks()[1].confirmed);
+  set.associate({{1, person}}, Correction::Never, 16, rules, new_id);
+  EXPECT_EQ(ids(set), (std::vector<unsigned>{1}));
+  EXPECT_EQ(endings(set), (Ends{{2, EndReason::Unconfirmed}}));
+  // Seen on three rounds in a row: confirmed.
+  for (int r = 0; r < 3; ++r) set.associate({{1, person}, {3, ghost}}, Correction::Never, 16, rules, new_id);
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1, 3}));
+  EXPECT_TRUE(set.tracks()[1].confirmed);
+  // Its detections stop: it ends after end_rounds rounds.
+  set.associate({{1, person}}, Correction::Never, 16, rules, new_id);
+  EXPECT_EQ(ids(set), (std::vector<unsigned>{1, 3}));
+  set.associate({{1, person}}, Correction::Never, 16, rules, new_id);
+  EXPECT_EQ(ids(set), (std::vector<unsigned>{1}));
+  EXPECT_EQ(endings(set), (Ends{{3, EndReason::NoDetections}}));
+  // A track that comes onto the object of an older one merges into it.
+  set.associate({{1, person}, {4, ghost}}, Correction::Never, 16, rules, new_id);
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1, 4}));
+  set.tracks()[1].confirmed = true;
+  set.tracks()[1].box = person + cv::Point2d(2, 1);
+  set.associate({{1, person}}, Correction::Never, 16, rules, new_id);
+  EXPECT_EQ(ids(set), (std::vector<unsigned>{1}));
+  EXPECT_EQ(endings(set), (Ends{{4, EndReason::Merged}}));
 }
 
 TEST(TrackSet, RescaleKeepsThePlaceInThePicture) {
