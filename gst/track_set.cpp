@@ -178,12 +178,18 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
     if (!t.confirmed) end(t.id, EndReason::Unconfirmed);
     else if (t.missed >= rules.end_rounds) end(t.id, EndReason::NoDetections);
   }
+  // Two tracks on one object: the younger (seeded) one, which no detection of its own
+  // matched for kMergeRounds rounds, ends; the older id goes on.
+  for (size_t b = tracks_.size(); b-- > 1;) {
+    Track& t = tracks_[b];
+    const bool own = b < matched_.size() && matched_[b];
+    const bool doubled = t.seeded && !own && std::any_of(tracks_.begin(), tracks_.begin() + long(b),
+        [&](const Track& older) { return overlap(older.box, t.box) > kMerge; });
+    t.doubled = doubled ? t.doubled + 1 : 0;
+    if (t.doubled >= kMergeRounds)
+      end(t.id, t.confirmed ? EndReason::Merged : EndReason::Unconfirmed);
+  }
   for (Track& t : born) tracks_.push_back(std::move(t));
-  // Two tracks on one object: the younger (seeded) one ends, the older id goes on.
-  for (size_t a = 0; a < tracks_.size(); ++a)
-    for (size_t b = tracks_.size(); b-- > a + 1;)
-      if (tracks_[b].seeded && overlap(tracks_[a].box, tracks_[b].box) > kMerge)
-        end(tracks_[b].id, tracks_[b].confirmed ? EndReason::Merged : EndReason::Unconfirmed);
   return refused;
 }
 

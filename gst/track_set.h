@@ -104,6 +104,7 @@ struct Track {
   bool confirmed = true;
   unsigned hits = 0;    // rounds in a row a detection matched it
   unsigned missed = 0;  // rounds in a row no detection did
+  unsigned doubled = 0;  // rounds in a row unmatched on an older track's object
 
   // Starts again on the next frame from `from`: as a new track from a box it was given
   // (`fresh`: the user's or a detection's), or going on from where it is (a new picture size,
@@ -154,6 +155,10 @@ class TrackSet {
   void resetRounds() { rounds_ = 0; }
   static constexpr double kGate = 0.3;   // least IoU of a match (SORT's)
   static constexpr double kMerge = 0.6;  // IoU above which two tracks follow one object
+  // Rounds in a row a track must go unmatched on an older one's object before it merges: two
+  // people who cross each keep their own detection, a duplicate track has none (2 measured
+  // alike on TUD-Stadtmitte and KITTI-17, changes.md "Detection-driven tracks").
+  static constexpr unsigned kMergeRounds = 1;
   // Tracks about to start get their box clipped to the frame; those with no pixel in it end.
   void clipStarting(cv::Size frame);
   // Tracks whose core failed on the last frame end (Failed), and tracks lost for `timeout`

@@ -111,7 +111,30 @@ TEST(TrackSet, DetectionRoundsConfirmEndAndMerge) {
   set.tracks()[1].box = person + cv::Point2d(2, 1);
   set.associate({{1, person}}, Correction::Never, 16, rules, new_id);
   EXPECT_EQ(ids(set), (std::vector<unsigned>{1}));
-  EXPECT_EQ(endings(set), (Ends{{4, EndReason::Merged}}));
+  EXPECT_EQ(endings(set), (Ends{{4, EndReason::Merged}})) << "no detection of its own";
+}
+
+// Two people who cross: each track's predicted box (its box moved on by its velocity) takes
+// its own detection as they pass, where boxes alone would swap them.
+TEST(TrackSet, TracksThatCrossKeepTheirIds) {
+  TrackSet set;
+  unsigned next = 1;
+  auto new_id = [&] { return next++; };
+  const DetectionRules rules;
+  auto at = [](double x) { return cv::Rect2d(x, 50, 20, 40); };
+  for (int f = 0; f < 12; ++f) {
+    const double a = 20 + 6 * f, b = 120 - 6 * f;  // they meet at f = 8
+    // The tracker has followed each person to where it is now (its estimate).
+    for (Track& t : set.tracks()) {
+      const bool right = t.id == 1;
+      t.box = at(right ? a - 6 : b + 6);
+      t.estimate.velocity = {right ? 6.0 : -6.0, 0.0};
+    }
+    set.associate({{100 + f, at(a)}, {10 + f, at(b)}}, Correction::Never, 16, rules, new_id);
+    ASSERT_EQ(set.tracks().size(), 2u) << f;
+    for (const Track& t : set.tracks())
+      EXPECT_EQ(t.parent_id, t.id == 1 ? 100 + f : 10 + f) << "frame " << f << ", track " << t.id;
+  }
 }
 
 TEST(TrackSet, RescaleKeepsThePlaceInThePicture) {
