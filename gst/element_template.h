@@ -33,7 +33,8 @@ struct ElementInfo {
   std::string (*check)(Params&);
   // The expected cost of a frame, in ms, for a 64-pixel target on a 2-core machine, by a
   // model measured with swarmtrack-bench (docs/PERFORMANCE.md, "Settings at their extremes");
-  // nullptr: no model. A setting that takes it past kSlowFrameMs warns once.
+  // nullptr: no model. A setting that takes it past kSlowFrameMs warns, and again whenever one
+  // more than doubles it from there (gst-launch-1.0 sets a line's properties one by one).
   double (*frame_ms)(const Params&);
 };
 

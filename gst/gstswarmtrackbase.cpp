@@ -74,7 +74,8 @@ namespace swarmtrack {
 std::string
 slowSettingsWarning (const char *element, double before_ms, double after_ms)
 {
-  if (after_ms <= kSlowFrameMs || before_ms > kSlowFrameMs)
+  // Once when the settings pass a frame's time, and again each time they more than double.
+  if (after_ms <= kSlowFrameMs || (before_ms > kSlowFrameMs && after_ms <= 2.0 * before_ms))
     return "";
   gchar *text = g_strdup_printf ("These %s settings are expected to cost about %.0f ms a "
       "frame for a 64-pixel target on a 2-core machine, more than a frame lasts at 30 fps: "

@@ -337,8 +337,9 @@ TEST_P(Rules, TrailLengthBoundsTheTrail) {
   EXPECT_GT(long_trail, 3 * short_trail);
 }
 
-// Settings in range that are expected to cost more than a frame lasts at 30 fps warn once,
-// with the expected cost; the defaults and ordinary changes do not.
+// Settings in range that are expected to cost more than a frame lasts at 30 fps warn with the
+// expected cost, and again when a later setting more than doubles it; the defaults and
+// ordinary changes do not.
 TEST_P(Rules, SlowSettingsWarnOnceWithTheirCost) {
   std::string text;
   set(isSwarm() ? "particles" : "search-factor", isSwarm() ? "200" : "5");
@@ -347,8 +348,11 @@ TEST_P(Rules, SlowSettingsWarnOnceWithTheirCost) {
   ASSERT_TRUE(popWarning(&text));
   EXPECT_NE(text.find("expected to cost about"), std::string::npos) << text;
   EXPECT_NE(text.find("ms a frame"), std::string::npos) << text;
-  set(isSwarm() ? "window" : "search-factor", isSwarm() ? "101" : "9");  // dearer still
-  EXPECT_FALSE(popWarning(&text)) << "warned once: " << text;
+  set(isSwarm() ? "window" : "search-factor", isSwarm() ? "49" : "6");  // a little dearer
+  EXPECT_FALSE(popWarning(&text)) << "not again for a little more: " << text;
+  set(isSwarm() ? "window" : "search-factor", isSwarm() ? "101" : "9");  // far dearer
+  ASSERT_TRUE(popWarning(&text)) << "again with the new cost";
+  EXPECT_NE(text.find(isSwarm() ? "about 245 ms" : "about 578 ms"), std::string::npos) << text;
 }
 
 // Frames dropped for QoS would be jumps the per-frame motion models do not expect.
