@@ -86,7 +86,7 @@ def extremes(w, repeat):
         w(f"| {t} | {spread(small)} | {spread(whole)} | {whole['ms'] / small['ms']:.2f} | "
           f"{whole['rss']:.0f} | {whole['rss'] - big[('identity', 200)]['rss']:.0f} |")
     w("")
-    w("Settings in range that cost more than a frame lasts at 30 fps warn once with the cost "
+    w("Settings in range that cost more than a frame lasts at 30 fps warn with the cost "
       "expected by each element's model (320×240, 64×64 target):\n")
     lines = ["ragdolltrack", "ragdolltrack search-factor=9", "ragdolltrack template-size=31 search-factor=5",
              "ragdolltrack template-size=63", "ragdolltrack template-size=63 search-factor=9",
