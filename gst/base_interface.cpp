@@ -58,7 +58,7 @@ install_properties (GObjectClass * gobject_class)
       g_param_spec_enum ("correction", "Correction",
           "What a roi-from detection matched to a track does to it (always: the tracker "
           "starts again from the detection's box, keeping the track's id; measured best on "
-          "MOTChallenge sequences, README \"Detection-driven tracking\")",
+          "MOTChallenge sequences: README, \"Targets from an upstream detector\")",
           gst_swarmtrack_correction_get_type (), GST_SWARMTRACK_CORRECT_ALWAYS, rw));
   install (gobject_class, PROP_LOST_TIMEOUT,
       g_param_spec_uint ("lost-timeout", "Lost timeout",
