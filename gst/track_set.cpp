@@ -48,7 +48,7 @@ void Track::rearm(const cv::Rect2d& from, bool fresh) {
 }
 
 void Track::flush() {
-  if (!started || need_init || !tracker) return rearm(box);
+  if (!started || need_init || !tracker) return;  // it starts from its box anyway
   resuming = true;
   lost_at_flush = !lost;
   verdict.markLost();

@@ -111,7 +111,7 @@ struct Track {
   // a flush, new settings).
   void rearm(const cv::Rect2d& from, bool fresh = false);
   // A flush: a started track waits for its look to confirm a place (`resuming`); one not
-  // started yet starts from its box.
+  // started yet (or waiting on a flat box) is left as it is: it starts from its box.
   void flush();
   // Takes the core tracker's estimate of this frame.
   void record(const Estimate& e);

@@ -181,6 +181,26 @@ TEST_P(Element, SeekBackFindsTheTargetWithoutRelearning) {
   EXPECT_GE(countMessages(message("-found").c_str()), 1);
 }
 
+// A track waiting on a flat box through a flush: it stays as it was, with no second lost
+// message.
+TEST_P(Element, AWaitingTrackCrossesAFlushQuietly) {
+  set("roi", "10,10,40,40");
+  const cv::Mat black(240, 320, CV_8UC3, cv::Scalar::all(0));
+  for (int t = 0; t < 3; ++t)
+    gst_buffer_unref(gst_harness_push_and_pull(h_, makeBuffer(black, info_, GstClockTime(t))));
+  countMessages("");
+  ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_start()));
+  ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_stop(TRUE)));
+  GstSegment seg;
+  gst_segment_init(&seg, GST_FORMAT_TIME);
+  gst_harness_push_event(h_, gst_event_new_segment(&seg));
+  GstBuffer* out = gst_harness_push_and_pull(h_, makeBuffer(black, info_, 0));
+  ASSERT_NE(roiMeta(out), nullptr);
+  EXPECT_NE(roiParam(roiMeta(out), "lost"), 0.0) << "still waiting";
+  gst_buffer_unref(out);
+  EXPECT_EQ(countMessages(message("-lost").c_str()), 0) << "no second lost message";
+}
+
 // A flush where the object still is (a seek to where the stream was): tracking goes on, with
 // no lost frame and the same id.
 TEST_P(Element, FlushWhereTheTargetIsGoesOn) {

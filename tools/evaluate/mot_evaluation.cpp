@@ -37,8 +37,11 @@ int runMotEvaluation(const std::string& root, const std::vector<std::string>& el
   for (const std::string& e : elements) labels.push_back(e + " roi-from=det");
   std::map<std::string, MotScore> pooled;
   std::map<std::string, std::vector<double>> idf1s;
-  printf("detections: score >= %g, on every %d%s frame\n", min_score, every,
-         every == 1 ? "" : every == 2 ? "nd" : every == 3 ? "rd" : "th");
+  if (every == 1)
+    printf("detections: score >= %g, on every frame\n", min_score);
+  else
+    printf("detections: score >= %g, on frames 1, %d, %d, ...\n", min_score, 1 + every,
+           1 + 2 * every);
   printf("%-16s %-44s %7s %6s %6s %6s %5s %8s\n", "sequence", "tracker", "MOTA", "IDF1", "FP",
          "misses", "IDsw", "ms/frame");
   for (const std::string& dir : dirs) {
