@@ -36,6 +36,15 @@ class ElementTest : public ::testing::Test {
     scene_.render(t, bgr);
     return gst_harness_push_and_pull(h_, makeBuffer(bgr, info_, t * GST_SECOND / 30));
   }
+  // What a flushing seek sends: flush start and stop, then a new segment from `to`.
+  void flushingSeek(GstClockTime to = 0) {
+    ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_start()));
+    ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_stop(TRUE)));
+    GstSegment seg;
+    gst_segment_init(&seg, GST_FORMAT_TIME);
+    seg.start = seg.time = to;
+    gst_harness_push_event(h_, gst_event_new_segment(&seg));
+  }
   void set(const char* prop, const char* value) {
     gst_util_set_object_arg(G_OBJECT(h_->element), prop, value);
   }

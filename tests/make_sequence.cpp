@@ -16,6 +16,17 @@ void mkdirs(const std::string& dir) {  // mkdir -p
     if (i == dir.size() || dir[i] == '/') mkdir(dir.substr(0, i).c_str(), 0755);
 }
 
+// Frame t of the scene as a JPEG at `dir` + `pattern` (numbered from 1); its object's box.
+cv::Rect2d writeFrame(const swarmtrack::SyntheticScene& scene, int t, const std::string& dir,
+                      const char* pattern) {
+  cv::Mat f;
+  scene.render(t, f);
+  char name[32];
+  snprintf(name, sizeof name, pattern, t + 1);
+  cv::imwrite(dir + name, f, {cv::IMWRITE_JPEG_QUALITY, 95});
+  return scene.box(t);
+}
+
 // A MOTChallenge-style sequence: the object's truth (id 1), a detection of it on every frame
 // (score 50) and, from frame 20 on, a false one on the background every 10th frame (score 20).
 int writeMot(const std::string& dir, int frames) {
@@ -29,13 +40,8 @@ int writeMot(const std::string& dir, int frames) {
   swarmtrack::SyntheticScene scene({320, 240}, {48, 40}, 21);
   FILE* gt = fopen((dir + "/gt/gt.txt").c_str(), "w");
   FILE* det = fopen((dir + "/det/det.txt").c_str(), "w");
-  cv::Mat f;
   for (int t = 0; t < frames; ++t) {
-    scene.render(t, f);
-    char name[32];
-    snprintf(name, sizeof name, "/img1/%06d.jpg", t + 1);
-    cv::imwrite(dir + name, f, {cv::IMWRITE_JPEG_QUALITY, 95});
-    const cv::Rect2d b = scene.box(t);
+    const cv::Rect2d b = writeFrame(scene, t, dir, "/img1/%06d.jpg");
     fprintf(gt, "%d,1,%.2f,%.2f,%.2f,%.2f,1,-1,-1,-1\n", t + 1, b.x + 1, b.y + 1, b.width, b.height);
     fprintf(det, "%d,-1,%.2f,%.2f,%.2f,%.2f,50,-1,-1,-1\n", t + 1, b.x + 2, b.y, b.width, b.height);
     if (t >= 20 && t % 10 == 0) fprintf(det, "%d,-1,250,20,40,40,20,-1,-1,-1\n", t + 1);
@@ -58,13 +64,8 @@ int main(int argc, char** argv) {
   mkdirs(dir + "/img");
   swarmtrack::SyntheticScene scene({320, 240}, {48, 40}, 21);
   FILE* gt = fopen((dir + "/groundtruth_rect.txt").c_str(), "w");
-  cv::Mat f;
   for (int t = 0; t < frames; ++t) {
-    scene.render(t, f);
-    char name[32];
-    snprintf(name, sizeof name, "/img/%04d.jpg", t + 1);
-    cv::imwrite(dir + name, f, {cv::IMWRITE_JPEG_QUALITY, 95});
-    const cv::Rect2d b = scene.box(t);
+    const cv::Rect2d b = writeFrame(scene, t, dir, "/img/%04d.jpg");
     fprintf(gt, "%.2f,%.2f,%.2f,%.2f\n", b.x + 1, b.y + 1, b.width, b.height);
   }
   fclose(gt);

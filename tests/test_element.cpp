@@ -139,11 +139,7 @@ TEST_P(Element, SeekBackFindsTheTargetWithoutRelearning) {
   set("reacquire", "false");  // after a flush it searches anyway
   for (int t = 0; t <= kBefore; ++t) gst_buffer_unref(push(t));
   countMessages("");
-  ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_start()));
-  ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_stop(TRUE)));
-  GstSegment seg;
-  gst_segment_init(&seg, GST_FORMAT_TIME);
-  gst_harness_push_event(h_, gst_event_new_segment(&seg));
+  flushingSeek();
 
   GstBuffer* first = push(0);
   GstVideoRegionOfInterestMeta* m = roiMeta(first);
@@ -189,11 +185,7 @@ TEST_P(Element, AWaitingTrackCrossesAFlushQuietly) {
   for (int t = 0; t < 3; ++t)
     gst_buffer_unref(gst_harness_push_and_pull(h_, makeBuffer(black, info_, GstClockTime(t))));
   countMessages("");
-  ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_start()));
-  ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_stop(TRUE)));
-  GstSegment seg;
-  gst_segment_init(&seg, GST_FORMAT_TIME);
-  gst_harness_push_event(h_, gst_event_new_segment(&seg));
+  flushingSeek();
   GstBuffer* out = gst_harness_push_and_pull(h_, makeBuffer(black, info_, 0));
   ASSERT_NE(roiMeta(out), nullptr);
   EXPECT_NE(roiParam(roiMeta(out), "lost"), 0.0) << "still waiting";
@@ -206,11 +198,7 @@ TEST_P(Element, AWaitingTrackCrossesAFlushQuietly) {
 TEST_P(Element, FlushWhereTheTargetIsGoesOn) {
   set("roi", roiOf(0).c_str());
   for (int t = 0; t < 20; ++t) gst_buffer_unref(push(t));
-  ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_start()));
-  ASSERT_TRUE(gst_harness_push_event(h_, gst_event_new_flush_stop(TRUE)));
-  GstSegment seg;
-  gst_segment_init(&seg, GST_FORMAT_TIME);
-  gst_harness_push_event(h_, gst_event_new_segment(&seg));
+  flushingSeek();
   GstBuffer* after = push(20);
   GstVideoRegionOfInterestMeta* m = roiMeta(after);
   ASSERT_NE(m, nullptr);

@@ -1,5 +1,7 @@
 #include "mot_sequence.h"
 
+#include "runner.h"
+
 #include <gst/gst.h>
 #include <gst/video/video.h>
 
@@ -156,29 +158,8 @@ std::vector<MotBox> runElementOnMot(const MotSequence& s, const MotInput& in,
   }
   ElementRun run;
   run.in = &in;
-  GstElement* el = gst_bin_get_by_name(GST_BIN(pipeline), "tracker");
-  run.roi_type = GST_OBJECT_NAME(gst_element_get_factory(el));
-  GstPad* sink = gst_element_get_static_pad(el, "sink");
-  GstPad* src = gst_element_get_static_pad(el, "src");
-  gst_pad_add_probe(sink, GST_PAD_PROBE_TYPE_BUFFER, addDetections, &run, nullptr);
-  gst_pad_add_probe(src, GST_PAD_PROBE_TYPE_BUFFER, collectTracks, &run, nullptr);
-  gst_object_unref(sink);
-  gst_object_unref(src);
-  gst_object_unref(el);
-  gst_element_set_state(pipeline, GST_STATE_PLAYING);
-  GstBus* bus = gst_element_get_bus(pipeline);
-  GstMessage* msg = gst_bus_timed_pop_filtered(bus, GST_CLOCK_TIME_NONE,
-                                               GstMessageType(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
-  if (GST_MESSAGE_TYPE(msg) == GST_MESSAGE_ERROR) {
-    GError* e = nullptr;
-    gst_message_parse_error(msg, &e, nullptr);
-    *why = e->message;
-    g_error_free(e);
-    run.tracks.clear();
-  }
-  gst_message_unref(msg);
-  gst_object_unref(bus);
-  gst_element_set_state(pipeline, GST_STATE_NULL);
+  run.roi_type = probeTracker(pipeline, addDetections, collectTracks, &run);
+  if (!playToEnd(pipeline, why)) run.tracks.clear();
   gst_object_unref(pipeline);
   *ms_per_frame = run.frame_out > 0 ? run.spent_us / 1000.0 / run.frame_out : 0.0;
   return run.tracks;

@@ -113,7 +113,23 @@ GstPadProbeReturn leave(GstPad*, GstPadProbeInfo* info, gpointer data) {
   return GST_PAD_PROBE_OK;
 }
 
-bool play(GstElement* pipeline, Run* run) {
+}  // namespace
+
+std::string probeTracker(GstElement* pipeline, GstPadProbeCallback on_sink,
+                         GstPadProbeCallback on_src, gpointer data) {
+  GstElement* el = gst_bin_get_by_name(GST_BIN(pipeline), "tracker");
+  const std::string factory = GST_OBJECT_NAME(gst_element_get_factory(el));
+  GstPad* sink = gst_element_get_static_pad(el, "sink");
+  GstPad* src = gst_element_get_static_pad(el, "src");
+  gst_pad_add_probe(sink, GST_PAD_PROBE_TYPE_BUFFER, on_sink, data, nullptr);
+  gst_pad_add_probe(src, GST_PAD_PROBE_TYPE_BUFFER, on_src, data, nullptr);
+  gst_object_unref(sink);
+  gst_object_unref(src);
+  gst_object_unref(el);
+  return factory;
+}
+
+bool playToEnd(GstElement* pipeline, std::string* error) {
   gst_element_set_state(pipeline, GST_STATE_PLAYING);
   GstBus* bus = gst_element_get_bus(pipeline);
   GstMessage* msg = gst_bus_timed_pop_filtered(
@@ -122,7 +138,7 @@ bool play(GstElement* pipeline, Run* run) {
   if (!ok) {
     GError* e;
     gst_message_parse_error(msg, &e, nullptr);
-    run->error = e->message;
+    *error = e->message;
     g_error_free(e);
   }
   gst_message_unref(msg);
@@ -130,6 +146,8 @@ bool play(GstElement* pipeline, Run* run) {
   gst_element_set_state(pipeline, GST_STATE_NULL);
   return ok;
 }
+
+namespace {
 
 Run runElement(const Sequence& seq, const std::string& tracker, bool gray) {
   Run run;
@@ -144,15 +162,8 @@ Run runElement(const Sequence& seq, const std::string& tracker, bool gray) {
     return run;
   }
   Probe probe{0, 0.0, &run.reports};
-  GstElement* el = gst_bin_get_by_name(GST_BIN(pipeline), "tracker");
-  GstPad* sink = gst_element_get_static_pad(el, "sink");
-  GstPad* src = gst_element_get_static_pad(el, "src");
-  gst_pad_add_probe(sink, GST_PAD_PROBE_TYPE_BUFFER, enter, &probe, nullptr);
-  gst_pad_add_probe(src, GST_PAD_PROBE_TYPE_BUFFER, leave, &probe, nullptr);
-  gst_object_unref(sink);
-  gst_object_unref(src);
-  gst_object_unref(el);
-  run.ok = play(pipeline, &run);
+  probeTracker(pipeline, enter, leave, &probe);
+  run.ok = playToEnd(pipeline, &run.error);
   gst_object_unref(pipeline);
   run.ms_per_frame = run.reports.empty() ? 0.0 : probe.busy_us / run.reports.size() / 1000.0;
   return run;

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <gst/gst.h>
+
 #include "dataset.h"
 #include "metrics.h"
 
@@ -22,6 +24,15 @@ struct Run {
 // decoded frames). With `gray`, every frame is converted to GRAY8 and back before the tracker
 // sees it (a camera without colour). A sequence scaled by scaledBy() is upscaled as it plays.
 Run runTracker(const Sequence& seq, const std::string& tracker, bool gray = false);
+
+// Buffer probes on the sink and src pads of the element named "tracker" in `pipeline`, both
+// given `data`; the element's factory name.
+std::string probeTracker(GstElement* pipeline, GstPadProbeCallback on_sink,
+                         GstPadProbeCallback on_src, gpointer data);
+
+// Plays `pipeline` to its end and back to NULL; false, with the error's text in `error`, if
+// it stopped on an error.
+bool playToEnd(GstElement* pipeline, std::string* error);
 
 // The element line with its initial box set: `roi` for the swarmtrack elements,
 // `object-initial-*` for cvtracker (drawing off), unchanged for elements that track nothing.
