@@ -80,12 +80,18 @@ install_properties (GObjectClass * gobject_class)
           "meta and messages) once detections matched it on this many rounds in a row (in "
           "the stream's first rounds, at once); one a round does not match ends unseen",
           1, 100, DetectionRules ().confirm_rounds, rw));
+  install (gobject_class, PROP_LOST_ROUNDS,
+      g_param_spec_uint ("lost-rounds", "Lost rounds",
+          "With roi-from: a track started by detections that no detection matches for this "
+          "many rounds in a row is reported lost (an <element>-lost message, reason "
+          "no-detections); the visual tracker carries it in between and after, and a "
+          "detection that matches it again finds it, with its id", 1, 1000,
+          DetectionRules ().lost_rounds, rw));
   install (gobject_class, PROP_END_ROUNDS,
       g_param_spec_uint ("end-rounds", "End rounds",
           "With roi-from: a track started by detections that no detection matches for this "
           "many rounds in a row ends, with an <element>-ended message (reason "
-          "no-detections); the visual tracker carries it in between", 1, 1000,
-          DetectionRules ().end_rounds, rw));
+          "no-detections)", 1, 1000, DetectionRules ().end_rounds, rw));
   install (gobject_class, PROP_TRAIL_LENGTH,
       g_param_spec_uint ("trail-length", "Trail length",
           "How many of the centroid's last positions draw=trails draws", 0, Trail::kLength,

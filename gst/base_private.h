@@ -74,6 +74,10 @@ struct State {
   gboolean reacquire = TRUE;
   guint trail_length = kDefaultTrailLength;
   std::vector<Detection> detections;
+  bool round = false;  // this frame is a detection round (roi-from)
+  Correction correction = Correction::Always;
+  size_t max_targets = kDefaultMaxTargets;
+  DetectionRules rules;
   TargetChanges changes;
   std::vector<LiveTrack> live;
   std::vector<unsigned> ended_ids;
@@ -105,6 +109,7 @@ enum {
   PROP_TRAIL_LENGTH,
   PROP_DETECTION_INTERVAL,
   PROP_CONFIRM_ROUNDS,
+  PROP_LOST_ROUNDS,
   PROP_END_ROUNDS,
   PROP_LAST
 };

@@ -1,6 +1,8 @@
 /* The per-frame step of both elements: snapshot the settings and sync the tracks (before the
  * transform, so a buffer with nothing to track passes through untouched), then map, convert,
  * step every core tracker, publish (meta and messages) and draw. */
+#include <optional>
+
 #include <opencv2/core/utility.hpp>
 
 #include "base_private.h"
@@ -18,11 +20,29 @@ const char* elementName(GstSwarmtrackBase* self) {
   return factory ? GST_OBJECT_NAME(factory) : G_OBJECT_TYPE_NAME(self);
 }
 
-// Object lock held. Takes the user's requests and this buffer's detections, then builds or
-// reconfigures each track's core tracker. A track whose tracker cannot be built ends
-// (Failed); false, with `error` set, if one did.
-bool syncTracks(GstSwarmtrackBase* self, GstBuffer* buf, std::string* error) {
-  auto* klass = GST_SWARMTRACK_BASE_GET_CLASS(self);
+// The frame mapped for as long as it is in scope (an exception unmaps it too).
+class MappedFrame {
+ public:
+  MappedFrame(GstVideoInfo* info, GstBuffer* buf, bool writable)
+      : mapped_(gst_video_frame_map(&frame_, info, buf,
+                                    GstMapFlags((writable ? GST_MAP_READWRITE : GST_MAP_READ) |
+                                                GST_VIDEO_FRAME_MAP_FLAG_NO_REF))) {}
+  ~MappedFrame() {
+    if (mapped_) gst_video_frame_unmap(&frame_);
+  }
+  MappedFrame(const MappedFrame&) = delete;
+  MappedFrame& operator=(const MappedFrame&) = delete;
+  bool mapped() const { return mapped_; }
+  GstVideoFrame* get() { return &frame_; }
+
+ private:
+  GstVideoFrame frame_;
+  bool mapped_;
+};
+
+// Object lock held. Takes the user's requests, this buffer's detections and this frame's
+// snapshot of the settings.
+void syncTracks(GstSwarmtrackBase* self, GstBuffer* buf) {
   Settings& s = priv(self)->settings;
   State& st = priv(self)->state;
   if (st.new_stream) {
@@ -39,18 +59,25 @@ bool syncTracks(GstSwarmtrackBase* self, GstBuffer* buf, std::string* error) {
   }
   readDetections(buf, s.roi_from, st.size, st.detections);
   const guint k = s.detection_interval;
-  const bool round = s.roi_from && (!st.detections.empty() || (k > 0 && st.frame_index % k == 0));
+  st.round = s.roi_from && (!st.detections.empty() || (k > 0 && st.frame_index % k == 0));
   ++st.frame_index;
-  for (Track& t : st.tracks.tracks()) t.parent_id = -1;  // only a match this frame names one
-  st.refused_births = round ? st.tracks.associate(st.detections, s.correction, s.max_targets,
-                                                  s.rules, [&s] { return s.requests.newId(); })
-                            : 0;
-  st.tracks.clipStarting(st.size);
+  st.correction = s.correction;
+  st.max_targets = s.max_targets;
+  st.rules = s.rules;
   st.draw = s.draw;
   st.post_messages = s.post_messages;
   st.lost_timeout = s.lost_timeout;
   st.reacquire = s.reacquire;
   st.trail_length = s.trail_length;
+}
+
+// Object lock held. Builds or reconfigures each track's core tracker. A track whose tracker
+// cannot be built ends (Failed); false, with `error` set, if one did.
+bool buildTrackers(GstSwarmtrackBase* self, std::string* error) {
+  auto* klass = GST_SWARMTRACK_BASE_GET_CLASS(self);
+  Settings& s = priv(self)->settings;
+  State& st = priv(self)->state;
+  st.tracks.clipStarting(st.size);
   st.unbuilt.clear();
   for (Track& t : st.tracks.tracks()) {
     try {
@@ -74,6 +101,46 @@ bool syncTracks(GstSwarmtrackBase* self, GstBuffer* buf, std::string* error) {
   for (unsigned id : st.unbuilt) st.tracks.end(id, EndReason::Failed);
   s.params_dirty = false;
   return st.unbuilt.empty();
+}
+
+// How well track `t`'s own look answers at detection box `d` (FirstLook::evidence, 0..1), read
+// from `frame` converted around `d` into the track's picture; -1 before it has a look.
+double likenessAt(State& st, Track& t, const GstVideoFrame* frame, const cv::Rect2d& d) {
+  if (!t.started || t.need_init || !t.look.ready()) return -1.0;
+  const cv::Rect2d box = t.work.in(d);
+  // The look reads the box and a few coarse pixels of play around it.
+  const double pad = std::max(box.width, box.height) / 2 + 2;
+  const cv::Rect around(cv::Rect2d(box.x - pad, box.y - pad, box.width + 2 * pad,
+                                   box.height + 2 * pad));
+  if (t.work.active()) {
+    cv::Mat& picture = st.working[size_t(t.work.step())];
+    picture.create(t.work.picture(st.size), CV_8UC3);
+    frameRegionToScaledBgr(frame, around, t.work.scale(), picture, st.scratch);
+    return t.look.evidence(picture, box);
+  }
+  st.bgr.create(st.size, CV_8UC3);
+  frameRegionToBgr(frame, around, st.bgr, st.scratch);
+  return t.look.evidence(st.bgr, box);
+}
+
+// A detection round: the detections assigned to the tracks, on overlap and on how each
+// detection looks like each track (read from the frame, mapped for reading); how many
+// births max-targets refused.
+size_t associateDetections(GstSwarmtrackBase* self, GstBuffer* buf) {
+  State& st = priv(self)->state;
+  auto new_id = [self] {
+    ObjectLock lock(self);
+    return priv(self)->settings.requests.newId();
+  };
+  GstVideoFilter* filter = GST_VIDEO_FILTER(self);
+  std::optional<MappedFrame> frame;
+  if (filter->negotiated && !st.tracks.empty() && !st.detections.empty())
+    frame.emplace(&filter->in_info, buf, false);
+  TrackSet::Likeness likeness;
+  if (frame && frame->mapped())
+    likeness = [&](Track& t, const cv::Rect2d& d) { return likenessAt(st, t, frame->get(), d); };
+  return st.tracks.associate(st.detections, st.correction, st.max_targets, st.rules, new_id,
+                             likeness);
 }
 
 // Reports every track that ended since the last call: a warning where the user has to act,
@@ -175,6 +242,7 @@ void stepTrack(Track& t, const cv::Mat& shared, bool reacquire, std::string* fat
       e = t.tracker->update(bgr);
       t.hold.step(t.look, bgr, *t.tracker, e);
       t.verdict.judge(t.look, bgr, t.tracker->lookWeight(), e);
+      if (t.starved) e.lost = true;  // the detector no longer supports it
       if (!reacquire) {
         t.look.stop();
       } else if (const auto found = t.look.step(bgr, e.lost)) {
@@ -308,7 +376,8 @@ void postMessages(GstSwarmtrackBase* self, GstBuffer* buf) {
     if (t.lost_changed) {
       GST_INFO_OBJECT(self, "track %u %s", t.id, t.lost ? "lost" : "found again");
       postTrack(GST_BASE_TRANSFORM(self), buf, name, t, t.lost ? "lost" : "found",
-                t.lost && t.lost_at_flush ? "flush" : nullptr);
+                !t.lost ? nullptr : t.lost_at_flush ? "flush"
+                                  : t.starved  ? "no-detections" : nullptr);
       t.lost_at_flush = false;
     }
   }
@@ -323,7 +392,13 @@ bool prepareTracks(GstSwarmtrackBase* self, GstBuffer* buf) {
   {
     ObjectLock lock(self);
     crossed = refuseCrossedThresholds(self);
-    ok = syncTracks(self, buf, &error);
+    syncTracks(self, buf);
+  }
+  for (Track& t : st.tracks.tracks()) t.parent_id = -1;  // only a match this frame names one
+  st.refused_births = st.round ? associateDetections(self, buf) : 0;
+  {
+    ObjectLock lock(self);
+    ok = buildTrackers(self, &error);
   }
   if (st.refused_births && !st.warned_max) {
     st.warned_max = true;
@@ -344,26 +419,6 @@ bool prepareTracks(GstSwarmtrackBase* self, GstBuffer* buf) {
   }
   return ok;
 }
-
-// The frame mapped for as long as it is in scope (an exception unmaps it too).
-class MappedFrame {
- public:
-  MappedFrame(GstVideoInfo* info, GstBuffer* buf, bool writable)
-      : mapped_(gst_video_frame_map(&frame_, info, buf,
-                                    GstMapFlags((writable ? GST_MAP_READWRITE : GST_MAP_READ) |
-                                                GST_VIDEO_FRAME_MAP_FLAG_NO_REF))) {}
-  ~MappedFrame() {
-    if (mapped_) gst_video_frame_unmap(&frame_);
-  }
-  MappedFrame(const MappedFrame&) = delete;
-  MappedFrame& operator=(const MappedFrame&) = delete;
-  bool mapped() const { return mapped_; }
-  GstVideoFrame* get() { return &frame_; }
-
- private:
-  GstVideoFrame frame_;
-  bool mapped_;
-};
 
 GstFlowReturn trackFrame(GstSwarmtrackBase* self, GstBuffer* buf) {
   GstVideoFilter* filter = GST_VIDEO_FILTER(self);

@@ -332,6 +332,7 @@ set_base_property (GstSwarmtrackBase * self, guint prop_id, const GValue * value
     case PROP_TRAIL_LENGTH: s.trail_length = g_value_get_uint (value); break;
     case PROP_DETECTION_INTERVAL: s.detection_interval = g_value_get_uint (value); break;
     case PROP_CONFIRM_ROUNDS: s.rules.confirm_rounds = g_value_get_uint (value); break;
+    case PROP_LOST_ROUNDS: s.rules.lost_rounds = g_value_get_uint (value); break;
     case PROP_END_ROUNDS: s.rules.end_rounds = g_value_get_uint (value); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec); break;
   }
@@ -370,6 +371,7 @@ get_base_property (GstSwarmtrackBase * self, guint prop_id, GValue * value,
     case PROP_TRAIL_LENGTH: g_value_set_uint (value, s.trail_length); break;
     case PROP_DETECTION_INTERVAL: g_value_set_uint (value, s.detection_interval); break;
     case PROP_CONFIRM_ROUNDS: g_value_set_uint (value, s.rules.confirm_rounds); break;
+    case PROP_LOST_ROUNDS: g_value_set_uint (value, s.rules.lost_rounds); break;
     case PROP_END_ROUNDS: g_value_set_uint (value, s.rules.end_rounds); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec); break;
   }

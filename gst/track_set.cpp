@@ -121,18 +121,28 @@ void TrackSet::rescale(cv::Size from, cv::Size to) {
 
 size_t TrackSet::associate(const std::vector<Detection>& detections, Correction correction,
                            size_t max_tracks, const DetectionRules& rules,
-                           const std::function<unsigned()>& new_id) {
+                           const std::function<unsigned()>& new_id,
+                           const Likeness& likeness) {
   ++rounds_;
   constexpr double kForbidden = 1e18;
   // Each track where it should be now: its last box, moved on by its velocity.
-  cv::Mat cost(int(detections.size()), int(tracks_.size()), CV_64F);
-  for (int i = 0; i < cost.rows; ++i)
-    for (int j = 0; j < cost.cols; ++j) {
-      const Track& t = tracks_[size_t(j)];
+  cost_.create(int(detections.size()), int(tracks_.size()), CV_64F);
+  for (int i = 0; i < cost_.rows; ++i)
+    for (int j = 0; j < cost_.cols; ++j) {
+      Track& t = tracks_[size_t(j)];
       const cv::Rect2d predicted = t.box + cv::Point2d(t.estimate.velocity);
-      const double o = overlap(predicted, detections[size_t(i)].box);
-      cost.at<double>(i, j) = o >= kGate ? 1.0 - o : kForbidden;
+      const cv::Rect2d& d = detections[size_t(i)].box;
+      const double o = overlap(predicted, d);
+      double& c = cost_.at<double>(i, j);
+      c = o >= kGate ? 1.0 - o : kForbidden;
+      if (c < kForbidden && likeness) {
+        const double like = likeness(t, d);
+        c += kLikenessWeight * (1.0 - (like < 0 ? 0.5 : like));
+        // A track lost for want of detections has drifted: only its own look vouches.
+        if (t.starved && like < kStarvedLikeness) c = kForbidden;
+      }
     }
+  const cv::Mat& cost = cost_;
   match_ = assignMinCost(cost, kForbidden);
   matched_.assign(tracks_.size(), 0);
   size_t refused = 0;
@@ -144,15 +154,16 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
       matched_[size_t(match_[i])] = 1;
       ++t.hits;
       t.missed = 0;
+      t.starved = false;
       if (t.hits >= rules.confirm_rounds) t.confirmed = true;
       if (correction == Correction::Always || (correction == Correction::WhenLost && t.lost))
         t.rearm(d.box, true);
       t.parent_id = d.id;
       continue;
     }
-    // A second detection of a tracked object starts nothing.
+    // A second detection of a tracked object starts nothing (a lost track is not sure).
     const bool covered = std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) {
-      return overlap(t.box, d.box) > kGate;
+      return !t.starved && overlap(t.box, d.box) > kGate;
     });
     if (covered) continue;
     if (tracks_.size() + born.size() >= max_tracks) {
@@ -177,6 +188,7 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
     ++t.missed;
     if (!t.confirmed) end(t.id, EndReason::Unconfirmed);
     else if (t.missed >= rules.end_rounds) end(t.id, EndReason::NoDetections);
+    else if (t.missed >= rules.lost_rounds) t.starved = true;
   }
   // Two tracks on one object: the younger (seeded) one, which no detection of its own
   // matched for kMergeRounds rounds, ends; the older id goes on.

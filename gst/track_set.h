@@ -45,7 +45,11 @@ struct DetectionRules {
   // A new detection starts a tentative track, reported (with its id) once it was matched on
   // this many rounds in a row; in the stream's first rounds it is reported at once (as SORT).
   unsigned confirm_rounds = 3;
-  // A confirmed track that no detection matches for this many rounds in a row ends.
+  // A confirmed track that no detection matches for this many rounds in a row is reported
+  // lost (the visual tracker still carries it, and a detection that matches finds it again,
+  // same id) ...
+  unsigned lost_rounds = 3;
+  // ... and for this many it ends.
   unsigned end_rounds = 3;
 };
 
@@ -105,6 +109,7 @@ struct Track {
   unsigned hits = 0;    // rounds in a row a detection matched it
   unsigned missed = 0;  // rounds in a row no detection did
   unsigned doubled = 0;  // rounds in a row unmatched on an older track's object
+  bool starved = false;  // no detection matched it for lost_rounds rounds: reported lost
 
   // Starts again on the next frame from `from`: as a new track from a box it was given
   // (`fresh`: the user's or a detection's), or going on from where it is (a new picture size,
@@ -148,12 +153,23 @@ class TrackSet {
   // say; the other detections start tentative tracks (up to `max_tracks`, ids from `new_id`);
   // a seeded track on the same object as an older one ends (Merged). Returns how many
   // births max_tracks refused.
+  // `likeness`, if given, says how well a detection looks like a track (the track's own first
+  // look answering at the detection's box: 0..1, negative when the track has no look yet);
+  // it is asked only for pairs inside the gate, and adds to their cost.
+  using Likeness = std::function<double(Track&, const cv::Rect2d&)>;
   size_t associate(const std::vector<Detection>& detections, Correction correction,
                    size_t max_tracks, const DetectionRules& rules,
-                   const std::function<unsigned()>& new_id);
+                   const std::function<unsigned()>& new_id, const Likeness& likeness = {});
   // The stream starts again (flush, new stream, READY): rounds are counted from 0.
   void resetRounds() { rounds_ = 0; }
   static constexpr double kGate = 0.3;   // least IoU of a match (SORT's)
+  // What a match's unlikeness weighs against its overlap: cost = (1 - IoU) + weight x (1 -
+  // likeness); a track with no look yet counts as half like (0.5 measured as 0 on
+  // TUD-Stadtmitte and KITTI-17, 1 and 2 lower: docs/design/detection-rounds.md).
+  static constexpr double kLikenessWeight = 0.5;
+  // A track lost for want of detections (lost_rounds) matches a detection only where its
+  // look answers at least this well: it may have drifted onto someone else.
+  static constexpr double kStarvedLikeness = 0.5;
   static constexpr double kMerge = 0.6;  // IoU above which two tracks follow one object
   // Rounds in a row a track must go unmatched on an older one's object before it merges: two
   // people who cross each keep their own detection, a duplicate track has none (2 measured
@@ -173,7 +189,8 @@ class TrackSet {
   std::vector<Track> tracks_;
   std::vector<EndedTrack> ended_;
   unsigned rounds_ = 0;
-  std::vector<int> match_;  // scratch of associate()
+  cv::Mat cost_;            // scratch of associate()
+  std::vector<int> match_;
   std::vector<char> matched_;
 };
 

@@ -526,8 +526,8 @@ TEST_P(Element, AddAndRemoveTargets) {
 // object is tracked; a track lost for lost-timeout frames ends with a message.
 TEST_P(Element, TracksSeededFromUpstreamDetections) {
   set("roi-from", "face");
-  set("detection-interval", "3");
-  set("end-rounds", "100");  // this test is about lost-timeout
+  set("lost-rounds", "100");  // this test is about lost-timeout
+  set("end-rounds", "100");
   set("lost-timeout", "5");
   scene_.setSpeed(0.3);
   scene_.hide(30, 200);

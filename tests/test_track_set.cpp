@@ -137,6 +137,72 @@ TEST(TrackSet, TracksThatCrossKeepTheirIds) {
   }
 }
 
+// Two tracks where both detections overlap them alike (a crossing, a crowd): how each
+// detection looks like each track decides, against a slightly better overlap.
+TEST(TrackSet, LikenessDecidesWhereOverlapCannot) {
+  TrackSet set;
+  unsigned next = 1;
+  auto new_id = [&] { return next++; };
+  const DetectionRules rules;
+  const cv::Rect2d a(50, 50, 20, 40), b(54, 50, 20, 40);
+  set.associate({{1, a}, {2, b + cv::Point2d(100, 0)}}, Correction::Never, 16, rules, new_id);
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1, 2}));
+  set.tracks()[0].box = b;  // track 1 drifted onto the place of detection 4 ...
+  set.tracks()[1].box = a;  // ... and track 2 onto that of detection 3
+  // Detection 3 shows what track 1 looks like, detection 4 what track 2 does.
+  auto likeness = [&](Track& t, const cv::Rect2d& d) {
+    const bool like = (t.id == 1) == (d.x < 52);
+    return like ? 0.9 : 0.1;
+  };
+  set.associate({{3, a}, {4, b}}, Correction::Never, 16, rules, new_id, likeness);
+  EXPECT_EQ(set.tracks()[0].parent_id, 3);
+  EXPECT_EQ(set.tracks()[1].parent_id, 4);
+  // Without the look, overlap alone pairs them the other way.
+  set.tracks()[0].box = b;
+  set.tracks()[1].box = a;
+  set.associate({{5, a}, {6, b}}, Correction::Never, 16, rules, new_id);
+  EXPECT_EQ(set.tracks()[0].parent_id, 6);
+  EXPECT_EQ(set.tracks()[1].parent_id, 5);
+}
+
+// A confirmed track with no detection for lost_rounds rounds is lost (starved), and found
+// again, same id, by a detection its look vouches for; one that does not look like it starts
+// a tentative track instead. It ends after end_rounds.
+TEST(TrackSet, TracksWithoutDetectionsAreLostThenFoundOrEnded) {
+  TrackSet set;
+  unsigned next = 1;
+  auto new_id = [&] { return next++; };
+  DetectionRules rules;
+  rules.lost_rounds = 2;
+  rules.end_rounds = 4;
+  const cv::Rect2d person(50, 50, 20, 40);
+  double look = 0.9;
+  auto likeness = [&](Track&, const cv::Rect2d&) { return look; };
+  for (int r = 0; r < 3; ++r) set.associate({{r, person}}, Correction::Never, 16, rules, new_id);
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1}));
+  set.associate({}, Correction::Never, 16, rules, new_id, likeness);
+  EXPECT_FALSE(set.tracks()[0].starved) << "one round missed";
+  set.associate({}, Correction::Never, 16, rules, new_id, likeness);
+  EXPECT_TRUE(set.tracks()[0].starved) << "lost_rounds missed";
+  set.associate({{7, person}}, Correction::Never, 16, rules, new_id, likeness);
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1}));
+  EXPECT_FALSE(set.tracks()[0].starved) << "found again";
+  EXPECT_EQ(set.tracks()[0].parent_id, 7);
+  // Starved again; a detection at its place that does not look like it is someone else.
+  set.associate({}, Correction::Never, 16, rules, new_id, likeness);
+  set.associate({}, Correction::Never, 16, rules, new_id, likeness);
+  ASSERT_TRUE(set.tracks()[0].starved);
+  look = 0.2;
+  set.associate({{8, person}}, Correction::Never, 16, rules, new_id, likeness);
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1, 2})) << "a new tentative track";
+  EXPECT_TRUE(set.tracks()[0].starved) << "still lost";
+  EXPECT_EQ(set.tracks()[1].parent_id, 8);
+  EXPECT_FALSE(set.tracks()[1].confirmed);
+  set.associate({{9, person}}, Correction::Never, 16, rules, new_id, likeness);
+  EXPECT_EQ(ids(set), (std::vector<unsigned>{2})) << "ended after end_rounds";
+  EXPECT_EQ(endings(set), (Ends{{1, EndReason::NoDetections}}));
+}
+
 TEST(TrackSet, RescaleKeepsThePlaceInThePicture) {
   TrackSet set;
   set.follow({{1, {32, 24, 64, 48}}});
