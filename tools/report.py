@@ -2,7 +2,7 @@
 """Writes docs/RESULTS.md and its plots from the JSON of swarmtrack-evaluate.
 
 Usage: tools/report.py RESULTS.json [OUT_DIR=docs [ROBUSTNESS.json [GRAY.json [STARTS10.json
-[TRUST.json]]]]]. Every number in the report
+[TRUST.json [MOT.json [MOT5.json]]]]]]]. Every number in the report
 comes from the JSON files (the second one from `--starts 3`), so `scripts/report` (evaluation +
 this) reproduces all of it.
 """
@@ -397,6 +397,74 @@ def trust(w, path, plots):
     w("A confidence that means overlap follows the dotted line.\n")
 
 
+def detection_driven(w, paths, plots):
+    """Issue 37: the elements after a detector against SORT and the IOU tracker (--mot runs)."""
+    runs = [(label, json.load(open(p))) for label, p in paths if p and os.path.exists(p)]
+    if not runs:
+        return
+    w("## Detection-driven tracking: after a detector, against SORT (issue 37)\n")
+    w("`swarmtrack-evaluate --mot` on the MOTChallenge sequences: the public detections (score "
+      f"≥ {runs[0][1]['min_score']:g}) go into each element as upstream ROI meta (`roi-from=det`), "
+      "the tracks not lost are scored at IoU ≥ 0.5. The defaults were chosen on TUD-Stadtmitte "
+      "and KITTI-17; PETS09-S2L1 is the validation sequence, on its own line. MOTA is pooled "
+      "over the sequences, IDF1 is their mean.\n")
+    pooled = {}
+    for label, r in runs:
+        every = r["det_every"]
+        w(f"### {label}\n")
+        w("| tracker | MOTA | mean IDF1 | false positives | misses | ID switches | "
+          "PETS09-S2L1 MOTA / IDF1 |")
+        w("|---|---|---|---|---|---|---|")
+        pets = {x["tracker"]: x for x in r["rows"] if x["sequence"] == "PETS09-S2L1"}
+        for x in (x for x in r["rows"] if x["sequence"] == "pooled"):
+            p = pets.get(x["tracker"])
+            alone = f"{p['mota']:.3f} / {p['idf1']:.3f}" if p else "-"
+            w(f"| {x['tracker']} | {x['mota']:.3f} | {x['idf1']:.3f} | {x['fp']} | "
+              f"{x['misses']} | {x['switches']} | {alone} |")
+            pooled[(every, x["tracker"])] = x
+        w("")
+    sort1 = pooled.get((1, "SORT"))
+    if sort1:
+        w("Against the issue's targets (SORT with detections on every frame: MOTA "
+          f"{sort1['mota']:.3f}, mean IDF1 {sort1['idf1']:.3f}):\n")
+        w("| element | every frame: MOTA ≥ SORT's | IDF1 ≥ SORT's + 0.10 | every 5th: IDF1 ≥ "
+          "SORT's on every frame | MOTA within 0.05 of it |")
+        w("|---|---|---|---|---|")
+        for element in ("ragdolltrack", "swarmtrack"):
+            one = next((x for (e, t), x in pooled.items() if e == 1 and t.startswith(element)),
+                       None)
+            five = next((x for (e, t), x in pooled.items() if e == 5 and t.startswith(element)),
+                        None)
+            def mark(ok):
+                return "met" if ok else "**not met**"
+            cells = [f"{one['mota']:.3f}: {mark(one['mota'] >= sort1['mota'])}" if one else "-",
+                     f"{one['idf1']:.3f}: {mark(one['idf1'] >= sort1['idf1'] + 0.10)}"
+                     if one else "-",
+                     f"{five['idf1']:.3f}: {mark(five['idf1'] >= sort1['idf1'])}" if five else "-",
+                     f"{five['mota']:.3f}: {mark(five['mota'] >= sort1['mota'] - 0.05)}"
+                     if five else "-"]
+            w(f"| {element} | " + " | ".join(cells) + " |")
+        w("")
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
+    trackers = [x["tracker"] for x in runs[0][1]["rows"] if x["sequence"] == "pooled"]
+    width = 0.8 / len(runs)
+    for k, (label, r) in enumerate(runs):
+        rows = {x["tracker"]: x for x in r["rows"] if x["sequence"] == "pooled"}
+        for ax, field in zip(axes, ("mota", "idf1")):
+            ax.bar([i + k * width for i in range(len(trackers))],
+                   [rows[t][field] if t in rows else 0 for t in trackers], width, label=label)
+    for ax, title in zip(axes, ("pooled MOTA", "mean IDF1")):
+        ax.set_xticks([i + width * (len(runs) - 1) / 2 for i in range(len(trackers))])
+        ax.set_xticklabels([t.split(" ")[0] for t in trackers], rotation=20, fontsize=8)
+        ax.set_title(title)
+        ax.axhline(0, color="black", linewidth=0.5)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(plots, "mot.png"), dpi=80)
+    plt.close(fig)
+    w("![MOTA and IDF1, every frame and every 5th](results/mot.png)\n")
+
+
 def main():
     path = sys.argv[1]
     out = sys.argv[2] if len(sys.argv) > 2 else "docs"
@@ -491,6 +559,9 @@ def main():
                 ("10 starts", sys.argv[5] if len(sys.argv) > 5 else None)])
     if len(sys.argv) > 6 and os.path.exists(sys.argv[6]):
         trust(w, sys.argv[6], plots)
+    detection_driven(w, [("Detections on every frame", sys.argv[7] if len(sys.argv) > 7 else None),
+                         ("Detections every 5th frame (detection-interval=5)",
+                          sys.argv[8] if len(sys.argv) > 8 else None)], plots)
     # The ledger of kept changes: measured when each was made, with more starts than a report
     # run has time for, so it is kept by hand beside the experiment lists.
     changes = os.path.join(os.path.dirname(os.path.abspath(__file__)), "experiments", "changes.md")

@@ -142,7 +142,8 @@ int main(int argc, char** argv) {
     }
     std::vector<std::string> lines;
     for (gchar** t = trackers; t && *t; ++t) lines.push_back(*t);
-    return runMotEvaluation(mot, lines, det_every, min_score, sequences ? sequences : "");
+    return runMotEvaluation(mot, lines, det_every, min_score, sequences ? sequences : "",
+                            json ? json : "");
   }
   if (scale < 1 || scale > 8) {
     g_printerr("--scale %d: expected 1 to 8\n", scale);

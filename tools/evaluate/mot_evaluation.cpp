@@ -11,16 +11,44 @@ namespace swarmtrack::eval {
 
 namespace {
 
+struct Row {
+  std::string sequence, tracker;
+  MotScore score;
+  double idf1 = 0.0;  // the score's, or pooled: the mean over the sequences
+  double ms = 0.0;
+};
+
 void row(const std::string& seq, const std::string& tracker, const MotScore& s, double ms) {
   printf("%-16s %-44s %7.3f %6.3f %6ld %6ld %5ld %8.3f\n", seq.c_str(), tracker.substr(0, 44).c_str(),
          s.mota(), s.idf1(), s.false_positives, s.misses, s.switches, ms);
   fflush(stdout);
 }
 
+// For tools/report.py: every row, per sequence and pooled, with the detections' settings.
+bool writeJson(const std::string& path, int every, double min_score, const std::vector<Row>& rows) {
+  FILE* f = fopen(path.c_str(), "w");
+  if (!f) return false;
+  fprintf(f, "{\"det_every\": %d, \"min_score\": %g, \"rows\": [", every, min_score);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    gchar* tracker = g_strescape(r.tracker.c_str(), nullptr);
+    fprintf(f, "%s\n {\"sequence\": \"%s\", \"tracker\": \"%s\", \"mota\": %.6f, "
+            "\"idf1\": %.6f, \"fp\": %ld, \"misses\": %ld, \"switches\": %ld, "
+            "\"truth\": %ld, \"ms_per_frame\": %.4f}", i ? "," : "", r.sequence.c_str(), tracker,
+            r.score.mota(), r.idf1, r.score.false_positives, r.score.misses, r.score.switches,
+            r.score.truth, r.ms);
+    g_free(tracker);
+  }
+  fprintf(f, "\n]}\n");
+  return fclose(f) == 0;
+}
+
 }  // namespace
 
 int runMotEvaluation(const std::string& root, const std::vector<std::string>& elements,
-                     int every, double min_score, const std::string& sequences) {
+                     int every, double min_score, const std::string& sequences,
+                     const std::string& json) {
+  std::vector<Row> rows;
   std::vector<std::string> dirs = motSequenceDirs(root);
   if (!sequences.empty()) {
     std::vector<std::string> picked;
@@ -68,6 +96,7 @@ int runMotEvaluation(const std::string& root, const std::vector<std::string>& el
       }
       const MotScore score = scoreMot(s.truth, tracks);
       row(s.name, label, score, ms);
+      rows.push_back({s.name, label, score, score.idf1(), ms});
       pooled[label] += score;
       idf1s[label].push_back(score.idf1());
     }
@@ -80,6 +109,11 @@ int runMotEvaluation(const std::string& root, const std::vector<std::string>& el
     const MotScore& p = pooled[label];
     printf("%-16s %-44s %7.3f %6.3f %6ld %6ld %5ld\n", "pooled", label.substr(0, 44).c_str(),
            p.mota(), mean, p.false_positives, p.misses, p.switches);
+    rows.push_back({"pooled", label, p, mean, 0.0});
+  }
+  if (!json.empty() && !writeJson(json, every, min_score, rows)) {
+    g_printerr("cannot write %s\n", json.c_str());
+    return 1;
   }
   return 0;
 }

@@ -7,8 +7,10 @@
 
 namespace swarmtrack::eval {
 
-// `elements`: element lines, each run with roi-from=det added. Returns the exit code.
+// `elements`: element lines, each run with roi-from=det added; `json`, if not empty, gets
+// every row. Returns the exit code.
 int runMotEvaluation(const std::string& root, const std::vector<std::string>& elements,
-                     int every, double min_score, const std::string& sequences);
+                     int every, double min_score, const std::string& sequences,
+                     const std::string& json = {});
 
 }  // namespace swarmtrack::eval
