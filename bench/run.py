@@ -100,6 +100,42 @@ def extremes(w, repeat):
     w("")
 
 
+def crowd(w, repeat):
+    """Many tracks on full-HD frames (issue 37): 20 targets (the moving object and background
+    patches on a grid) against one, on 1920x1080 I420 frames, beside MOSSE on one."""
+    w("## 20 tracks on 1920×1080 frames\n")
+    w("96×96 boxes: the moving object and 19 background patches on a grid, tracked on every "
+      "frame (no detection rounds), I420. The elements step their tracks in parallel on both "
+      "cores:\n")
+    jobs = {(t, k): (lambda t=t, k=k: bench(t, 1920, 1080, target=96, frames=110, targets=k))
+            for t in OURS for k in (1, 20)}
+    jobs[("cvtracker algorithm=MOSSE", 1)] = lambda: bench("cvtracker algorithm=MOSSE", 1920, 1080,
+                                                          target=96, frames=110)
+    runs = interleaved(jobs, repeat)
+    mosse = runs[("cvtracker algorithm=MOSSE", 1)]
+    w("| element | 1 track ms/frame | 20 tracks ms/frame | per track (20) | frames/s (20) | "
+      "20 tracks / MOSSE on 1 |")
+    w("|---|---|---|---|---|---|")
+    for t in OURS:
+        one, many = runs[(t, 1)], runs[(t, 20)]
+        w(f"| {t} | {spread(one)} | {spread(many)} | {many['ms'] / 20:.3f} | "
+          f"{1000 / many['ms']:.0f} | {many['ms'] / mosse['ms']:.1f} |")
+    w(f"\nMOSSE (cvtracker, one track): {spread(mosse)} ms/frame.\n")
+
+
+def replace_section(path, head, part, before="## Parallel matching"):
+    """Puts `part` (lines) in place of the section headed `head` of the markdown at `path`."""
+    text = open(path).read()
+    if head in text:
+        start = text.index(head)
+        end = text.find("\n## ", start + len(head))
+        text = text[:start] + text[end + 1:] if end >= 0 else text[:start]
+    at = text.find(before)
+    new = "\n".join(part) + "\n"
+    text = text[:at] + new + text[at:] if at >= 0 else text + new
+    open(path, "w").write(text)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--datasets", default=os.path.join(ROOT, "..", "shared", "datasets"))
@@ -108,22 +144,19 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "docs"))
     ap.add_argument("--extremes-only", action="store_true",
                     help="only the extremes' section, replaced in the PERFORMANCE.md there is")
+    ap.add_argument("--crowd-only", action="store_true",
+                    help="only the section of 20 tracks on 1920x1080, replaced likewise")
     a = ap.parse_args()
-    if a.extremes_only:
+    if a.extremes_only or a.crowd_only:
         part = []
-        extremes(part.append, a.repeat)
-        path = os.path.join(a.out, "PERFORMANCE.md")
-        text = open(path).read()
-        head = "## Settings at their extremes"
-        if head in text:
-            start = text.index(head)
-            end = text.find("\n## ", start + len(head))
-            text = text[:start] + text[end + 1:] if end >= 0 else text[:start]
-        at = text.find("## Parallel matching")
-        new = "\n".join(part) + "\n"
-        text = text[:at] + new + text[at:] if at >= 0 else text + new
-        open(path, "w").write(text)
-        print(f"wrote the extremes into {path}")
+        if a.extremes_only:
+            extremes(part.append, a.repeat)
+            replace_section(os.path.join(a.out, "PERFORMANCE.md"), "## Settings at their extremes", part)
+        if a.crowd_only:
+            part = []
+            crowd(part.append, a.repeat)
+            replace_section(os.path.join(a.out, "PERFORMANCE.md"), "## 20 tracks on 1920", part)
+        print(f"wrote the section(s) into {os.path.join(a.out, 'PERFORMANCE.md')}")
         return
     plots = os.path.join(a.out, "performance")
     os.makedirs(plots, exist_ok=True)
@@ -281,8 +314,9 @@ def main():
               f"{lo['ms'] / tr['ms']:.2f} |")
     w("")
 
-    # 3e. Settings at their extremes.
+    # 3e. Settings at their extremes; many tracks on full-HD frames.
     extremes(w, a.repeat)
+    crowd(w, a.repeat)
 
     # 4. Threads.
     line = "ragdolltrack layout=delaunay-grid particle-size=0.05 max-particles=200"

@@ -26,7 +26,9 @@ void attachTrackMeta(GstBuffer* buf, const char* name, const Track& t, cv::Size 
                              G_TYPE_BOOLEAN, gboolean(e.lost), "centre-x", G_TYPE_DOUBLE,
                              e.centre.x, "centre-y", G_TYPE_DOUBLE, e.centre.y, "velocity-x",
                              G_TYPE_DOUBLE, e.velocity.x, "velocity-y", G_TYPE_DOUBLE,
-                             e.velocity.y, "dispersion", G_TYPE_DOUBLE, e.dispersion, NULL));
+                             e.velocity.y, "dispersion", G_TYPE_DOUBLE, e.dispersion, "age",
+                             G_TYPE_UINT, guint(t.age), "hits", G_TYPE_UINT, guint(t.hits),
+                             NULL));
 
   GstSwarmtrackParticleMeta* pm = gst_buffer_add_swarmtrack_particle_meta(
       buf, t.id, guint(t.particles.size()), guint(t.links.size()));

@@ -61,6 +61,7 @@ void Track::record(const Estimate& e) {
   lost_changed = e.lost != lost;
   lost = e.lost;
   lost_for = e.lost ? lost_for + 1 : 0;
+  ++age;
   trail.push(cv::Point2f(float(e.centre.x), float(e.centre.y)));
 }
 

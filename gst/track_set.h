@@ -106,6 +106,7 @@ struct Track {
   bool lost_at_flush = false;  // its lost message gives reason "flush"
   // Detection-driven life (DetectionRules): user tracks are confirmed from the start.
   bool confirmed = true;
+  unsigned age = 0;     // frames it has been followed, since it started (a restart keeps it)
   unsigned hits = 0;    // rounds in a row a detection matched it
   unsigned missed = 0;  // rounds in a row no detection did
   unsigned doubled = 0;  // rounds in a row unmatched on an older track's object

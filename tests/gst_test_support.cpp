@@ -116,6 +116,8 @@ double roiParam(GstVideoRegionOfInterestMeta* meta, const char* field) {
   if (gst_structure_get_double(s, field, &v)) return v;
   gboolean b;
   if (gst_structure_get_boolean(s, field, &b)) return b;
+  guint u;
+  if (gst_structure_get_uint(s, field, &u)) return u;
   return NAN;
 }
 

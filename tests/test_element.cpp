@@ -558,9 +558,11 @@ TEST_P(Element, TracksSeededFromUpstreamDetections) {
     if (t == 0) {
       EXPECT_EQ(ours.at(1)->parent_id, 100) << "linked to its detection";
     }
+    EXPECT_EQ(roiParam(ours.at(1), "age"), t + 1) << "frames followed";
     if (t >= 12) {
       ASSERT_TRUE(ours.count(2)) << t;
       EXPECT_EQ(ours.at(2)->parent_id, 500 + t) << "the detection matched on this frame";
+      EXPECT_EQ(roiParam(ours.at(2), "hits"), t - 9) << "rounds in a row that matched it";
     }
     gst_buffer_unref(out);
   }
