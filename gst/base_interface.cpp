@@ -85,7 +85,9 @@ install_properties (GObjectClass * gobject_class)
           "With roi-from: a track started by detections that no detection matches for this "
           "many rounds in a row is reported lost (an <element>-lost message, reason "
           "no-detections); the visual tracker carries it in between and after, and a "
-          "detection that matches it again finds it, with its id", 1, 1000,
+          "detection that matches it again, and that its look answers at a likeness of 0.5 "
+          "or more, finds it, with its id. Not below end-rounds: it ends without going lost",
+          1, 1000,
           DetectionRules ().lost_rounds, rw));
   install (gobject_class, PROP_END_ROUNDS,
       g_param_spec_uint ("end-rounds", "End rounds",

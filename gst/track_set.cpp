@@ -139,8 +139,13 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
       if (c < kForbidden && likeness) {
         const double like = likeness(t, d);
         c += kLikenessWeight * (1.0 - (like < 0 ? 0.5 : like));
-        // A track lost for want of detections has drifted: only its own look vouches.
-        if (t.starved && like < kStarvedLikeness) c = kForbidden;
+        // A detection that looks nothing like the track is not its, however it overlaps
+        // (a crowd, a group's box; it starts no track either, being covered); a track lost
+        // for want of detections has drifted, so only a clear likeness vouches for it.
+        if (like >= 0 && like < (t.starved ? kStarvedLikeness : kLeastLikeness)) c = kForbidden;
+        // Nor does it take a detection another track overlaps too: in a crowd a lost track
+        // would come back on a look-alike neighbour.
+        if (t.starved && c < kForbidden && contested(size_t(j), d)) c = kForbidden;
       }
     }
   const cv::Mat& cost = cost_;
@@ -167,12 +172,7 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
       return !t.starved && overlap(t.box, d.box) > kGate;
     });
     if (covered) continue;
-    if (tracks_.size() + born.size() >= max_tracks) {
-      ++refused;
-      continue;
-    }
     Track t;
-    t.id = new_id();
     t.target_box = t.box = d.box;
     t.parent_id = d.id;
     t.seeded = true;
@@ -202,8 +202,32 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
     if (t.doubled >= kMergeRounds)
       end(t.id, t.confirmed ? EndReason::Merged : EndReason::Unconfirmed);
   }
-  for (Track& t : born) tracks_.push_back(std::move(t));
+  // Room for the births: a track lost longest for want of detections makes way, or the
+  // birth is refused.
+  for (Track& t : born) {
+    if (tracks_.size() >= max_tracks && !evictLongestLost()) {
+      ++refused;
+      continue;
+    }
+    t.id = new_id();
+    tracks_.push_back(std::move(t));
+  }
   return refused;
+}
+
+bool TrackSet::contested(size_t track, const cv::Rect2d& detection) const {
+  for (size_t k = 0; k < tracks_.size(); ++k)
+    if (k != track && overlap(tracks_[k].box, detection) >= kGate) return true;
+  return false;
+}
+
+bool TrackSet::evictLongestLost() {
+  const auto lost = std::max_element(tracks_.begin(), tracks_.end(),
+      [](const Track& a, const Track& b) { return a.starved < b.starved ||
+          (a.starved == b.starved && a.missed < b.missed); });
+  if (lost == tracks_.end() || !lost->starved) return false;
+  end(lost->id, EndReason::NoDetections);
+  return true;
 }
 
 void TrackSet::clipStarting(cv::Size frame) {

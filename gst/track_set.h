@@ -49,7 +49,9 @@ struct DetectionRules {
   // lost (the visual tracker still carries it, and a detection that matches finds it again,
   // same id) ...
   unsigned lost_rounds = 3;
-  // ... and for this many it ends.
+  // ... and for this many it ends. By default no lost stage: a longer life measured mixed on
+  // pedestrians; a face cascade that misses a turning face for seconds wants one
+  // (end_rounds 300: docs/design/detection-rounds.md#lost-rounds).
   unsigned end_rounds = 3;
 };
 
@@ -151,7 +153,8 @@ class TrackSet {
   // A detection round: one optimal assignment of the detections to the tracks (IoU with each
   // track's predicted box, at least kGate); matched tracks are restarted as `correction`
   // says and count towards confirmation; seeded tracks no detection matched end as `rules`
-  // say; the other detections start tentative tracks (up to `max_tracks`, ids from `new_id`);
+  // say; the other detections start tentative tracks (up to `max_tracks`, for which the
+  // track lost longest for want of detections makes way; ids from `new_id`);
   // a seeded track on the same object as an older one ends (Merged). Returns how many
   // births max_tracks refused.
   // `likeness`, if given, says how well a detection looks like a track (the track's own first
@@ -168,8 +171,12 @@ class TrackSet {
   // likeness); a track with no look yet counts as half like (0.5 measured as 0 on
   // TUD-Stadtmitte and KITTI-17, 1 and 2 lower: docs/design/detection-rounds.md).
   static constexpr double kLikenessWeight = 0.5;
+  // The least likeness of a match: below it the detection is someone else (0.2 gained
+  // +0.02 MOTA and IDF1 on TUD-Stadtmitte and KITTI-17; docs/design/detection-rounds.md).
+  static constexpr double kLeastLikeness = 0.2;
   // A track lost for want of detections (lost_rounds) matches a detection only where its
-  // look answers at least this well: it may have drifted onto someone else.
+  // look answers at least this well, and no other track overlaps it: it may have drifted
+  // onto someone else.
   static constexpr double kStarvedLikeness = 0.5;
   static constexpr double kMerge = 0.6;  // IoU above which two tracks follow one object
   // Rounds in a row a track must go unmatched on an older one's object before it merges: two
@@ -187,6 +194,12 @@ class TrackSet {
   void clearEnded() { ended_.clear(); }
 
  private:
+  // Whether a track other than `track` overlaps `detection` within the gate.
+  bool contested(size_t track, const cv::Rect2d& detection) const;
+  // Ends the track lost longest for want of detections, to make room for a birth; false if
+  // no track is lost so.
+  bool evictLongestLost();
+
   std::vector<Track> tracks_;
   std::vector<EndedTrack> ended_;
   unsigned rounds_ = 0;

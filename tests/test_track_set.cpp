@@ -163,6 +163,12 @@ TEST(TrackSet, LikenessDecidesWhereOverlapCannot) {
   set.associate({{5, a}, {6, b}}, Correction::Never, 16, rules, new_id);
   EXPECT_EQ(set.tracks()[0].parent_id, 6);
   EXPECT_EQ(set.tracks()[1].parent_id, 5);
+  // A detection that looks nothing like a track is not its, however well it overlaps.
+  set.tracks()[0].parent_id = set.tracks()[1].parent_id = -1;
+  auto unlike = [](Track&, const cv::Rect2d&) { return TrackSet::kLeastLikeness / 2; };
+  set.associate({{7, set.tracks()[0].box}}, Correction::Never, 16, rules, new_id, unlike);
+  EXPECT_EQ(set.tracks()[0].parent_id, -1);
+  EXPECT_EQ(set.tracks()[0].missed, 1u);
 }
 
 // A confirmed track with no detection for lost_rounds rounds is lost (starved), and found
@@ -201,6 +207,42 @@ TEST(TrackSet, TracksWithoutDetectionsAreLostThenFoundOrEnded) {
   set.associate({{9, person}}, Correction::Never, 16, rules, new_id, likeness);
   EXPECT_EQ(ids(set), (std::vector<unsigned>{2})) << "ended after end_rounds";
   EXPECT_EQ(endings(set), (Ends{{1, EndReason::NoDetections}}));
+}
+
+// A lost track does not come back on a detection another track overlaps too (a look-alike
+// neighbour in a crowd), and it makes way for a birth when max_tracks are running.
+TEST(TrackSet, ALostTrackLeavesContestedDetectionsAndMakesWay) {
+  TrackSet set;
+  unsigned next = 1;
+  auto new_id = [&] { return next++; };
+  DetectionRules rules;
+  rules.lost_rounds = 1;
+  rules.end_rounds = 100;
+  const cv::Rect2d a(50, 50, 20, 40), b(58, 50, 20, 40), far(300, 50, 20, 40);
+  auto likeness = [](Track&, const cv::Rect2d&) { return 0.9; };
+  for (int r = 0; r < 3; ++r)
+    set.associate({{1, a}, {2, far}}, Correction::Never, 16, rules, new_id, likeness);
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1, 2}));
+  set.associate({{3, far}}, Correction::Never, 16, rules, new_id, likeness);
+  ASSERT_TRUE(set.tracks()[0].starved);
+  set.tracks()[1].box = b;  // track 2 comes next to where track 1 was lost
+  set.associate({{4, a}}, Correction::Never, 16, rules, new_id, likeness);
+  EXPECT_TRUE(set.tracks()[0].starved) << "contested by track 2";
+  EXPECT_EQ(set.tracks()[1].parent_id, 4);
+  set.tracks()[1].box = far;
+  set.associate({{5, a}, {6, far}}, Correction::Never, 16, rules, new_id, likeness);
+  EXPECT_FALSE(set.tracks()[0].starved) << "found again where nothing else is";
+  // Full: the lost track makes way for a new one.
+  set.associate({{7, far}}, Correction::Never, 2, rules, new_id, likeness);
+  ASSERT_TRUE(set.tracks()[0].starved);
+  endings(set);
+  EXPECT_EQ(set.associate({{8, far}, {9, cv::Rect2d(150, 150, 20, 20)}}, Correction::Never, 2,
+                          rules, new_id, likeness), 0u);
+  EXPECT_EQ(ids(set), (std::vector<unsigned>{2, 3}));
+  EXPECT_EQ(endings(set), (Ends{{1, EndReason::NoDetections}}));
+  EXPECT_EQ(set.associate({{10, far}, {11, cv::Rect2d(150, 150, 20, 20)},
+                           {12, cv::Rect2d(200, 200, 20, 20)}}, Correction::Never, 2, rules,
+                          new_id, likeness), 1u) << "nothing lost to make way";
 }
 
 TEST(TrackSet, RescaleKeepsThePlaceInThePicture) {
