@@ -25,7 +25,15 @@ struct Bench {
   cv::Mat bgr, yuv;
   gint64 entered = 0;
   std::vector<double> costs_us;
+  // With --detect-every: the detector's boxes on its frames (the object's, then the patches').
+  int detect_every = 0;
+  std::vector<cv::Rect2d> patches;
 };
+
+void addDetection(GstBuffer* buf, const cv::Rect2d& r) {
+  gst_buffer_add_video_region_of_interest_meta(buf, "det", guint(r.x), guint(r.y),
+                                               guint(r.width), guint(r.height));
+}
 
 void needData(GstAppSrc* src, guint, gpointer data) {
   Bench* b = static_cast<Bench*>(data);
@@ -38,6 +46,10 @@ void needData(GstAppSrc* src, guint, gpointer data) {
   GstBuffer* buf = gst_buffer_new_memdup(b->yuv.data, b->yuv.total());
   GST_BUFFER_PTS(buf) = gst_util_uint64_scale(b->pushed, GST_SECOND, 30);
   GST_BUFFER_DURATION(buf) = GST_SECOND / 30;
+  if (b->detect_every > 0 && b->pushed % b->detect_every == 0) {
+    addDetection(buf, b->scene->box(b->pushed));
+    for (const cv::Rect2d& r : b->patches) addDetection(buf, r);
+  }
   b->pushed++;
   gst_app_src_push_buffer(src, buf);
 }
@@ -58,6 +70,7 @@ GstPadProbeReturn leave(GstPad*, GstPadProbeInfo*, gpointer data) {
 int main(int argc, char** argv) {
   gchar* tracker = nullptr;
   gint width = 640, height = 480, target = 64, frames = 150, threads = 0, targets = 1, away = -1;
+  gint detect_every = 0;
   GOptionEntry entries[] = {
       {"tracker", 't', 0, G_OPTION_ARG_STRING, &tracker, "Element line (default swarmtrack)", "E"},
       {"width", 'w', 0, G_OPTION_ARG_INT, &width, "Frame width (640)", "W"},
@@ -70,6 +83,9 @@ int main(int argc, char** argv) {
       {"away", 'a', 0, G_OPTION_ARG_INT, &away,
        "The object leaves at this frame for good, and only frames from 20 after are timed: "
        "the cost of a lost track (-1: it stays)", "A"},
+      {"detect-every", 'd', 0, G_OPTION_ARG_INT, &detect_every,
+       "The targets come from a detector run every K frames (their boxes as upstream ROI meta, "
+       "roi-from=det detection-interval=K) instead of roi (0: roi)", "K"},
       {nullptr, 0, 0, G_OPTION_ARG_NONE, nullptr, nullptr, nullptr}};
   GOptionContext* ctx = g_option_context_new("- cost per frame of a tracker element");
   g_option_context_add_main_entries(ctx, entries, nullptr);
@@ -93,14 +109,20 @@ int main(int argc, char** argv) {
   bench.frames = frames;
   const cv::Rect2d b = scene.box(0);
   std::string element = swarmtrack::eval::withInitialBox(line, b);
-  if (targets > 1) {  // the object, then target-sized boxes spread over the frame
-    std::string roi = cv::format("%.1f,%.1f,%.1f,%.1f", b.x, b.y, b.width, b.height);
-    const int cols = int(std::ceil(std::sqrt(double(targets - 1))));
-    for (int k = 0; k < targets - 1; ++k) {
-      const double x = (k % cols + 0.5) * width / cols - target / 2.0;
-      const double y = (k / cols + 0.5) * height / cols - target / 2.0;
-      roi += cv::format(";%.1f,%.1f,%d,%d", std::max(0.0, x), std::max(0.0, y), target, target);
-    }
+  // The object, then target-sized boxes spread over the frame.
+  std::string roi = cv::format("%.1f,%.1f,%.1f,%.1f", b.x, b.y, b.width, b.height);
+  const int cols = int(std::ceil(std::sqrt(double(std::max(1, targets - 1)))));
+  for (int k = 0; k < targets - 1; ++k) {
+    const double x = std::max(0.0, (k % cols + 0.5) * width / cols - target / 2.0);
+    const double y = std::max(0.0, (k / cols + 0.5) * height / cols - target / 2.0);
+    roi += cv::format(";%.1f,%.1f,%d,%d", x, y, target, target);
+    bench.patches.emplace_back(x, y, target, target);
+  }
+  if (detect_every > 0) {
+    bench.detect_every = detect_every;
+    element = line + cv::format(" roi-from=det detection-interval=%d max-targets=%d", detect_every,
+                                std::max(16, targets));
+  } else if (targets > 1) {
     element = line + " roi=\"" + roi + "\"";
   }
   gchar* launch = g_strdup_printf(
@@ -137,9 +159,9 @@ int main(int argc, char** argv) {
   double mean = 0;
   for (double v : timed) mean += v / timed.size();
   printf("{\"tracker\": \"%s\", \"width\": %d, \"height\": %d, \"target\": %d, \"threads\": %d, "
-         "\"targets\": %d, \"away\": %d, \"frames\": %zu, \"median_ms\": %.4f, \"mean_ms\": %.4f, \"p90_ms\": %.4f}\n",
+         "\"targets\": %d, \"away\": %d, \"detect_every\": %d, \"frames\": %zu, \"median_ms\": %.4f, \"mean_ms\": %.4f, \"p90_ms\": %.4f}\n",
          line.c_str(), width, height, target, threads ? threads : cv::getNumberOfCPUs(), targets,
-         away, timed.size(), timed[timed.size() / 2] / 1000.0, mean / 1000.0,
+         away, detect_every, timed.size(), timed[timed.size() / 2] / 1000.0, mean / 1000.0,
          timed[timed.size() * 9 / 10] / 1000.0);
   return 0;
 }

@@ -39,6 +39,7 @@ void Track::rearm(const cv::Rect2d& from, bool fresh) {
   tracker.reset();
   box = from;
   need_init = true;
+  corrected = false;
   lost = false;
   lost_for = 0;
   waiting = false;
@@ -162,8 +163,10 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
       t.missed = 0;
       t.starved = false;
       if (t.hits >= rules.confirm_rounds) t.confirmed = true;
-      if (correction == Correction::Always || (correction == Correction::WhenLost && t.lost))
+      if (correction == Correction::Always || (correction == Correction::WhenLost && t.lost)) {
         t.rearm(d.box, true);
+        t.corrected = true;
+      }
       t.parent_id = d.id;
       continue;
     }

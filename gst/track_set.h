@@ -112,7 +112,8 @@ struct Track {
   unsigned hits = 0;    // rounds in a row a detection matched it
   unsigned missed = 0;  // rounds in a row no detection did
   unsigned doubled = 0;  // rounds in a row unmatched on an older track's object
-  bool starved = false;  // no detection matched it for lost_rounds rounds: reported lost
+  bool starved = false;
+  bool corrected = false;  // restarted from a matched detection: its look keeps its level  // no detection matched it for lost_rounds rounds: reported lost
 
   // Starts again on the next frame from `from`: as a new track from a box it was given
   // (`fresh`: the user's or a detection's), or going on from where it is (a new picture size,

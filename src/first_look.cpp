@@ -57,8 +57,9 @@ cv::Mat FirstLook::shrink(const cv::Mat& frame, const cv::Rect2d& area, cv::Size
   return out;
 }
 
-void FirstLook::learn(const cv::Mat& frame, const cv::Rect2d& box) {
+void FirstLook::learn(const cv::Mat& frame, const cv::Rect2d& box, bool keep_level) {
   CV_Assert(frame.type() == CV_8UC3);
+  const bool keep = keep_level && ready();
   coarse_.release();
   fine_.release();
   looks_zoom_ = 0.0;
@@ -74,6 +75,7 @@ void FirstLook::learn(const cv::Mat& frame, const cv::Rect2d& box) {
   shrink(frame, r, scaled(first_size_, coarse_scale_), small_).copyTo(coarse_);
   shrink(frame, r, scaled(first_size_, fine_scale_), small_).copyTo(fine_);
   fine_ncc_.setTemplate(fine_);
+  if (keep) return;
   // The best look-alike elsewhere in the first frame: what the background can do.
   const cv::Rect2d away(r.x - r.width, r.y - r.height, 3.0 * r.width, 3.0 * r.height);
   const cv::Rect whole(0, 0, frame.cols, frame.rows);

@@ -19,7 +19,9 @@ class FirstLook {
  public:
   // Learns the target's first look in `box` of `frame` (8-bit BGR, read whole), and how well
   // the best look-alike elsewhere in that frame answers it: the level a find has to beat.
-  void learn(const cv::Mat& frame, const cv::Rect2d& box);
+  // `keep_level`: a new look of the same target (a detection that restarts its track): the
+  // level learnt before stays, and the frame is not searched again.
+  void learn(const cv::Mat& frame, const cv::Rect2d& box, bool keep_level = false);
   bool ready() const { return !coarse_.empty(); }
   // Forgets the sweep in progress (the track is followed again).
   void stop() { searching_ = false; }
