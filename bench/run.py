@@ -36,10 +36,11 @@ def run(cmd):
     return out, usage.ru_maxrss / 1024.0
 
 
-def bench(tracker, width=640, height=480, target=64, frames=120, threads=0, targets=1, away=-1):
+def bench(tracker, width=640, height=480, target=64, frames=120, threads=0, targets=1, away=-1,
+          detect_every=0):
     out, rss = run([os.path.join(BUILD, "bench", "swarmtrack-bench"), "-t", tracker, "-w", str(width),
                     "-h", str(height), "-s", str(target), "-n", str(frames), "-j", str(threads),
-                    "-k", str(targets), "-a", str(away)])
+                    "-k", str(targets), "-a", str(away), "-d", str(detect_every)])
     r = json.loads(out.strip().splitlines()[-1])
     r["rss_mib"] = rss
     return r
@@ -104,23 +105,29 @@ def crowd(w, repeat):
     """Many tracks on full-HD frames (issue 37): 20 targets (the moving object and background
     patches on a grid) against one, on 1920x1080 I420 frames, beside MOSSE on one."""
     w("## 20 tracks on 1920×1080 frames\n")
-    w("96×96 boxes: the moving object and 19 background patches on a grid, tracked on every "
-      "frame (no detection rounds), I420. The elements step their tracks in parallel on both "
-      "cores:\n")
-    jobs = {(t, k): (lambda t=t, k=k: bench(t, 1920, 1080, target=96, frames=110, targets=k))
-            for t in OURS for k in (1, 20)}
-    jobs[("cvtracker algorithm=MOSSE", 1)] = lambda: bench("cvtracker algorithm=MOSSE", 1920, 1080,
-                                                          target=96, frames=110)
+    w("96×96 boxes: the moving object and 19 background patches on a grid, I420, given as `roi` or "
+      "by a detector (their boxes). The elements step their tracks in parallel on both cores:\n")
+    jobs = {(t, k, d): (lambda t=t, k=k, d=d: bench(t, 1920, 1080, target=96, frames=110,
+                                                    targets=k, detect_every=d))
+            for t in OURS for k, d in ((1, 0), (20, 0), (20, 1), (20, 5))}
+    jobs[("cvtracker algorithm=MOSSE", 1, 0)] = lambda: bench("cvtracker algorithm=MOSSE", 1920,
+                                                             1080, target=96, frames=110)
     runs = interleaved(jobs, repeat)
-    mosse = runs[("cvtracker algorithm=MOSSE", 1)]
-    w("| element | 1 track ms/frame | 20 tracks ms/frame | per track (20) | frames/s (20) | "
-      "20 tracks / MOSSE on 1 |")
-    w("|---|---|---|---|---|---|")
+    mosse = runs[("cvtracker algorithm=MOSSE", 1, 0)]
+    w("| element | targets from | 1 track ms/frame | 20 tracks ms/frame | per track (20) | "
+      "frames/s (20) | 20 tracks / MOSSE on 1 |")
+    w("|---|---|---|---|---|---|---|")
     for t in OURS:
-        one, many = runs[(t, 1)], runs[(t, 20)]
-        w(f"| {t} | {spread(one)} | {spread(many)} | {many['ms'] / 20:.3f} | "
-          f"{1000 / many['ms']:.0f} | {many['ms'] / mosse['ms']:.1f} |")
-    w(f"\nMOSSE (cvtracker, one track): {spread(mosse)} ms/frame.\n")
+        one = runs[(t, 1, 0)]
+        for d, how in ((0, "roi"), (1, "a detector on every frame"), (5, "a detector every 5th frame")):
+            many = runs[(t, 20, d)]
+            w(f"| {t} | {how} | {spread(one) if d == 0 else ''} | {spread(many)} | "
+              f"{many['ms'] / 20:.3f} | {1000 / many['ms']:.0f} | {many['ms'] / mosse['ms']:.1f} |")
+    w(f"\nMOSSE (cvtracker, one track): {spread(mosse)} ms/frame. With a detector (`roi-from=det`, "
+      "`detection-interval`, the 20 boxes as upstream ROI meta on its frames: "
+      "`swarmtrack-bench --detect-every K`) every matched detection restarts its track "
+      "(`correction=always`), which costs more than following it; the frames between "
+      "detector runs cost what tracking does.\n")
 
 
 def replace_section(path, head, part, before="## Parallel matching"):
