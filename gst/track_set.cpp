@@ -128,14 +128,20 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
   ++rounds_;
   constexpr double kForbidden = 1e18;
   // Each track where it should be now: its last box, moved on by its velocity.
-  cost_.create(int(detections.size()), int(tracks_.size()), CV_64F);
-  for (int i = 0; i < cost_.rows; ++i)
-    for (int j = 0; j < cost_.cols; ++j) {
+  const int rows = int(detections.size()), cols = int(tracks_.size());
+  // The buffer grows only (no allocation a round); an empty matrix needs none.
+  if (rows > 0 && cols > 0 && (cost_buffer_.rows < rows || cost_buffer_.cols < cols))
+    cost_buffer_.create(std::max(rows, cost_buffer_.rows), std::max(cols, cost_buffer_.cols),
+                        CV_64F);
+  cv::Mat cost = rows > 0 && cols > 0 ? cost_buffer_(cv::Rect(0, 0, cols, rows))
+                                      : cv::Mat(rows, cols, CV_64F);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < cols; ++j) {
       Track& t = tracks_[size_t(j)];
       const cv::Rect2d predicted = t.box + cv::Point2d(t.estimate.velocity);
       const cv::Rect2d& d = detections[size_t(i)].box;
       const double o = overlap(predicted, d);
-      double& c = cost_.at<double>(i, j);
+      double& c = cost.at<double>(i, j);
       c = o >= kGate ? 1.0 - o : kForbidden;
       if (c < kForbidden && likeness) {
         const double like = likeness(t, d);
@@ -149,11 +155,11 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
         if (t.starved && c < kForbidden && contested(size_t(j), d)) c = kForbidden;
       }
     }
-  const cv::Mat& cost = cost_;
-  match_ = assignMinCost(cost, kForbidden);
+  match_ = assignment_.solve(cost, kForbidden);
   matched_.assign(tracks_.size(), 0);
   size_t refused = 0;
-  std::vector<Track> born;
+  std::vector<Track>& born = born_;
+  born.clear();
   for (size_t i = 0; i < detections.size(); ++i) {
     const Detection& d = detections[i];
     if (match_[i] >= 0) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "swarmtrack/assignment.h"
 #include "swarmtrack/first_look.h"
 #include "swarmtrack/look_hold.h"
 #include "swarmtrack/track_verdict.h"
@@ -204,7 +205,10 @@ class TrackSet {
   std::vector<Track> tracks_;
   std::vector<EndedTrack> ended_;
   unsigned rounds_ = 0;
-  cv::Mat cost_;            // scratch of associate()
+  // Scratch of associate(), kept from round to round.
+  cv::Mat cost_buffer_;
+  MinCostAssignment assignment_;
+  std::vector<Track> born_;
   std::vector<int> match_;
   std::vector<char> matched_;
 };

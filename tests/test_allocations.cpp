@@ -14,6 +14,7 @@
 #include "swarmtrack/swarm_tracker.h"
 #include "synthetic_scene.h"
 #include "track_drawing.h"
+#include "track_set.h"
 
 // AddressSanitizer owns malloc: under it this test has nothing to count and is skipped.
 #if defined(__SANITIZE_ADDRESS__)
@@ -284,6 +285,36 @@ TEST(Allocations, LookHoldAllocatesNothingPerFrame) {
   counting = false;
   EXPECT_EQ(allocations.load(), 0);
   EXPECT_LT(hold.size().width, 36.0) << "it followed the object down";
+}
+
+// A detection round once the tracks are up (no births, no endings): the association's cost
+// matrix, its assignment and the likeness asked of each pair reuse their memory, even as the
+// number of detections changes from round to round.
+TEST(Allocations, DetectionRoundsAllocateNothingOnceTheTracksAreUp) {
+  SKIP_UNDER_ASAN();
+  TrackSet set;
+  unsigned next = 1;
+  const std::function<unsigned()> new_id = [&] { return next++; };
+  const TrackSet::Likeness likeness = [](Track&, const cv::Rect2d&) { return 0.8; };
+  std::vector<Detection> all;
+  for (int k = 0; k < 12; ++k) all.push_back({k, cv::Rect2d(40.0 * k, 50, 30, 60)});
+  std::vector<Detection> round;
+  round.reserve(all.size());
+  auto detect = [&](size_t missing) {  // every detection but one, in turn
+    round.clear();
+    for (size_t k = 0; k < all.size(); ++k)
+      if (k != missing) round.push_back(all[k]);
+    set.associate(round, Correction::Never, 64, DetectionRules(), new_id, likeness);
+  };
+  for (int r = 0; r < 4; ++r) set.associate(all, Correction::Never, 64, DetectionRules(), new_id);
+  ASSERT_EQ(set.tracks().size(), all.size());
+  detect(all.size());
+  allocations = 0;
+  counting = true;
+  for (size_t r = 0; r < 40; ++r) detect(r % 2 ? all.size() : r % all.size());
+  counting = false;
+  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_EQ(set.tracks().size(), all.size()) << "no track ended on one missed round";
 }
 
 // The elements' drawing: shapes in flat arrays, trails in a ring, segments drawn one by one.

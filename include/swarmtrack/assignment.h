@@ -15,4 +15,22 @@ namespace swarmtrack {
 // (their rows and columns stay free), as gates require.
 std::vector<int> assignMinCost(const cv::Mat& cost, double forbidden = 1e18);
 
+// The same, with its working memory kept from call to call: once it has seen the largest
+// matrix, a call allocates nothing (a tracker's association, every detection round).
+class MinCostAssignment {
+ public:
+  const std::vector<int>& solve(const cv::Mat& cost, double forbidden = 1e18);
+
+ private:
+  // Rows <= columns of `c`: every row assigned, into row_to_col_.
+  void assignRows(const cv::Mat& c);
+  // A rows x cols view of `buffer`, which grows only.
+  static cv::Mat view(cv::Mat& buffer, int rows, int cols);
+
+  cv::Mat bounded_, transposed_;
+  std::vector<double> u_, v_, least_;
+  std::vector<int> p_, way_, row_to_col_, out_;
+  std::vector<char> used_;
+};
+
 }  // namespace swarmtrack
