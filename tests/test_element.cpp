@@ -589,6 +589,42 @@ TEST_P(Element, TracksSeededFromUpstreamDetections) {
   EXPECT_EQ(ended_at, last_frame_with_track_1) << "the message comes with the track's last frame";
 }
 
+// The association asks each track's own look, read from the frame, how a detection looks like
+// it: a detection on the track's object is matched; the same box on a different-looking
+// object that took its place is not (the track is not restarted there, and nothing starts).
+TEST_P(Element, ADetectionThatLooksNothingLikeItsTrackIsNotMatched) {
+  set("roi-from", "det");
+  const cv::Rect box(140, 100, 40, 40);
+  cv::Mat checks(240, 320, CV_8UC3, cv::Scalar(90, 100, 110)), stripes = checks.clone();
+  for (int y = 0; y < box.height; ++y)
+    for (int x = 0; x < box.width; ++x) {
+      const bool light = (x / 8 + y / 8) % 2, band = (y / 5) % 2;
+      checks(box).at<cv::Vec3b>(y, x) = light ? cv::Vec3b(230, 220, 210) : cv::Vec3b(30, 40, 50);
+      stripes(box).at<cv::Vec3b>(y, x) = band ? cv::Vec3b(40, 200, 60) : cv::Vec3b(200, 40, 160);
+    }
+  auto push = [&](int t, const cv::Mat& picture, int detection) {
+    GstBuffer* in = makeBuffer(picture, info_, GstClockTime(t) * GST_SECOND / 30);
+    GstVideoRegionOfInterestMeta* m = gst_buffer_add_video_region_of_interest_meta(
+        in, "det", guint(box.x), guint(box.y), guint(box.width), guint(box.height));
+    m->id = detection;
+    GstBuffer* out = gst_harness_push_and_pull(h_, in);
+    std::map<int, GstVideoRegionOfInterestMeta*> ours;
+    for (const auto& [id, meta] : roiMetas(out))
+      if (g_quark_to_string(meta->roi_type) == name_) ours[id] = meta;
+    std::vector<int> parents;
+    for (const auto& [id, meta] : ours) parents.push_back(meta->parent_id);
+    gst_buffer_unref(out);
+    return std::make_pair(ours.size(), parents);
+  };
+  for (int t = 0; t < 4; ++t) push(t, checks, 100 + t);
+  auto [n, parents] = push(4, stripes, 200);
+  EXPECT_EQ(n, 1u) << "the stripes start no track of their own";
+  EXPECT_NE(parents.at(0), 200) << "the stripes are not the checks' detection";
+  std::tie(n, parents) = push(5, checks, 300);
+  ASSERT_EQ(n, 1u);
+  EXPECT_EQ(parents.at(0), 300) << "the checks back: matched again";
+}
+
 // Press, drag and release in the video window (navigation events from the display sink)
 // sets the target; a click does not; mouse-select=false ignores the mouse.
 TEST_P(Element, MouseSelectsTheTarget) {
