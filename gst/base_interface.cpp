@@ -78,22 +78,26 @@ install_properties (GObjectClass * gobject_class)
       g_param_spec_uint ("confirm-rounds", "Confirm rounds",
           "With roi-from: a new detection starts a tentative track, reported (with its id, "
           "meta and messages) once detections matched it on this many rounds in a row (in "
-          "the stream's first rounds, at once); one a round does not match ends unseen",
-          1, 100, DetectionRules ().confirm_rounds, rw));
+          "the stream's first rounds, at once); one a round does not match ends unseen. 0: "
+          "for the detection-interval, 3 rounds with a detector on every frame, 2 with one "
+          "every 2 frames or more", 0, 100, DetectionRules ().confirm_rounds, rw));
   install (gobject_class, PROP_LOST_ROUNDS,
       g_param_spec_uint ("lost-rounds", "Lost rounds",
           "With roi-from: a track started by detections that no detection matches for this "
           "many rounds in a row is reported lost (an <element>-lost message, reason "
           "no-detections); the visual tracker carries it in between and after, and a "
-          "detection that matches it again, and that its look answers at a likeness of 0.5 "
-          "or more, finds it, with its id. Not below end-rounds: it ends without going lost",
-          1, 1000,
+          "detection that matches it again, that its look answers at a likeness of 0.5 or "
+          "more and that no other track overlaps, finds it, with its id. Not below "
+          "end-rounds: it ends without going lost. 0: for the detection-interval, as "
+          "end-rounds' own default (so a track goes lost only where end-rounds is raised)",
+          0, 1000,
           DetectionRules ().lost_rounds, rw));
   install (gobject_class, PROP_END_ROUNDS,
       g_param_spec_uint ("end-rounds", "End rounds",
           "With roi-from: a track started by detections that no detection matches for this "
           "many rounds in a row ends, with an <element>-ended message (reason "
-          "no-detections)", 1, 1000, DetectionRules ().end_rounds, rw));
+          "no-detections). 0: for the detection-interval, as confirm-rounds", 0, 1000,
+          DetectionRules ().end_rounds, rw));
   install (gobject_class, PROP_TRAIL_LENGTH,
       g_param_spec_uint ("trail-length", "Trail length",
           "How many of the centroid's last positions draw=trails draws", 0, Trail::kLength,

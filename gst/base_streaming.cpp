@@ -63,7 +63,7 @@ void syncTracks(GstSwarmtrackBase* self, GstBuffer* buf) {
   ++st.frame_index;
   st.correction = s.correction;
   st.max_targets = s.max_targets;
-  st.rules = s.rules;
+  st.rules = s.rules.resolved(s.detection_interval);
   st.draw = s.draw;
   st.post_messages = s.post_messages;
   st.lost_timeout = s.lost_timeout;
@@ -233,9 +233,11 @@ void stepTrack(Track& t, const cv::Mat& shared, bool reacquire, std::string* fat
       const cv::Rect2d box = t.work.in(t.box);
       t.tracker->init(bgr, box);
       // A restart by a detection learns the new look of the same target; the level the
-      // background set is kept rather than searched for again over the whole frame (tracks
-      // identical on the MOT sequences, 2.5x less cost with 20 tracks at 1080p).
-      t.look.learn(bgr, box, t.corrected);
+      // background set is kept rather than searched for again over the whole frame, but for
+      // one restart in kLevelRefresh (the scene changes: never refreshed, a lost face was
+      // found again in 33% of its frames against 79%; docs/design/detection-rounds.md).
+      constexpr unsigned kLevelRefresh = 30;
+      t.look.learn(bgr, box, t.corrected && ++t.restarts % kLevelRefresh != 0);
       t.corrected = false;
       t.hold.start(box);
       t.verdict.reset();

@@ -35,6 +35,20 @@ bool isFeatureless(const cv::Mat& bgr, const cv::Rect2d& box) {
   return sd[0] <= kFlat && sd[1] <= kFlat && sd[2] <= kFlat;
 }
 
+unsigned DetectionRules::roundsFor(unsigned interval) {
+  constexpr unsigned kFrames = 3, kLeastRounds = 2;
+  if (interval == 0) return kFrames;  // as if on every frame
+  return std::max(kLeastRounds, (kFrames + interval - 1) / interval);
+}
+
+DetectionRules DetectionRules::resolved(unsigned interval) const {
+  DetectionRules r = *this;
+  if (!r.confirm_rounds) r.confirm_rounds = roundsFor(interval);
+  if (!r.end_rounds) r.end_rounds = roundsFor(interval);
+  if (!r.lost_rounds) r.lost_rounds = roundsFor(interval);
+  return r;
+}
+
 void Track::rearm(const cv::Rect2d& from, bool fresh) {
   tracker.reset();
   box = from;
@@ -122,10 +136,11 @@ void TrackSet::rescale(cv::Size from, cv::Size to) {
 }
 
 size_t TrackSet::associate(const std::vector<Detection>& detections, Correction correction,
-                           size_t max_tracks, const DetectionRules& rules,
+                           size_t max_tracks, const DetectionRules& given,
                            const std::function<unsigned()>& new_id,
                            const Likeness& likeness) {
   ++rounds_;
+  const DetectionRules rules = given.resolved(0);  // fields left to choose: as every frame
   constexpr double kForbidden = 1e18;
   // Each track where it should be now: its last box, moved on by its velocity.
   const int rows = int(detections.size()), cols = int(tracks_.size());

@@ -42,18 +42,26 @@ struct Detection {
 };
 
 // The life of a detection-seeded track, in detection rounds (the frames the detector ran on).
+// 0 in any field: chosen for the detector's interval (resolved()).
 struct DetectionRules {
   // A new detection starts a tentative track, reported (with its id) once it was matched on
   // this many rounds in a row; in the stream's first rounds it is reported at once (as SORT).
-  unsigned confirm_rounds = 3;
+  unsigned confirm_rounds = 0;
   // A confirmed track that no detection matches for this many rounds in a row is reported
   // lost (the visual tracker still carries it, and a detection that matches finds it again,
   // same id) ...
-  unsigned lost_rounds = 3;
-  // ... and for this many it ends. By default no lost stage: a longer life measured mixed on
-  // pedestrians; a face cascade that misses a turning face for seconds wants one
-  // (end_rounds 300: docs/design/detection-rounds.md#lost-rounds).
-  unsigned end_rounds = 3;
+  unsigned lost_rounds = 0;
+  // ... and for this many it ends.
+  unsigned end_rounds = 0;
+
+  // For a detector run every `interval` frames (0: not known): confirming and ending take at
+  // least three frames and at least two rounds (3 rounds with detections on every frame, as
+  // SORT's min_hits; 2 from every other frame on: +0.03 MOTA and IDF1 every 5th frame on
+  // TUD-Stadtmitte and KITTI-17, docs/design/detection-rounds.md#interval). lost_rounds
+  // likewise, so there is a lost stage only where end_rounds is raised (a longer life
+  // measured mixed on pedestrians, #lost-rounds).
+  DetectionRules resolved(unsigned interval) const;
+  static unsigned roundsFor(unsigned interval);
 };
 
 // The centroid's recent path, oldest first, in a fixed ring (no allocation per frame).
@@ -113,8 +121,9 @@ struct Track {
   unsigned hits = 0;    // rounds in a row a detection matched it
   unsigned missed = 0;  // rounds in a row no detection did
   unsigned doubled = 0;  // rounds in a row unmatched on an older track's object
-  bool starved = false;
-  bool corrected = false;  // restarted from a matched detection: its look keeps its level  // no detection matched it for lost_rounds rounds: reported lost
+  bool starved = false;    // no detection matched it for lost_rounds rounds: reported lost
+  bool corrected = false;  // restarted from a matched detection: its look keeps its level
+  unsigned restarts = 0;   // by detections, since it started
 
   // Starts again on the next frame from `from`: as a new track from a box it was given
   // (`fresh`: the user's or a detection's), or going on from where it is (a new picture size,

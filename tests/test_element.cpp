@@ -526,6 +526,7 @@ TEST_P(Element, AddAndRemoveTargets) {
 // object is tracked; a track lost for lost-timeout frames ends with a message.
 TEST_P(Element, TracksSeededFromUpstreamDetections) {
   set("roi-from", "face");
+  set("detection-interval", "3");
   set("lost-rounds", "100");  // this test is about lost-timeout
   set("end-rounds", "100");
   set("lost-timeout", "5");
@@ -551,15 +552,16 @@ TEST_P(Element, TracksSeededFromUpstreamDetections) {
     std::map<int, GstVideoRegionOfInterestMeta*> ours;
     for (const auto& [id, m] : roiMetas(out))
       if (g_quark_to_string(m->roi_type) == name_) ours[id] = m;
-    // The still patch's track: tentative from frame 10, confirmed by its third round (12).
-    ASSERT_EQ(ours.size(), t < 12 ? 1u : 2u) << "frame " << t;
+    // The still patch's track: tentative from frame 10, confirmed by its second round (11):
+    // with a detector every 3 frames, confirm-rounds 0 means 2.
+    ASSERT_EQ(ours.size(), t < 11 ? 1u : 2u) << "frame " << t;
     EXPECT_EQ(ours.begin()->first, 1) << "the first track keeps its id";
     EXPECT_TRUE(centreInside(ours.at(1), scene_.box(t))) << t;
     if (t == 0) {
       EXPECT_EQ(ours.at(1)->parent_id, 100) << "linked to its detection";
     }
     EXPECT_EQ(roiParam(ours.at(1), "age"), t + 1) << "frames followed";
-    if (t >= 12) {
+    if (t >= 11) {
       ASSERT_TRUE(ours.count(2)) << t;
       EXPECT_EQ(ours.at(2)->parent_id, 500 + t) << "the detection matched on this frame";
       EXPECT_EQ(roiParam(ours.at(2), "hits"), t - 9) << "rounds in a row that matched it";

@@ -401,3 +401,24 @@ TEST(WorkingScale, BoundsTheAreaAndMapsBack) {
   EXPECT_EQ(l[0].rest, 10.f);
   EXPECT_EQ(l[0].strain, 0.1f);
 }
+
+// Rounds left to choose (0) follow the detector's interval: at least three frames and two
+// rounds; a lost stage only where end_rounds is raised; what the user set stays.
+TEST(TrackSet, DetectionRulesFollowTheInterval) {
+  const DetectionRules chosen;
+  EXPECT_EQ(chosen.resolved(1).confirm_rounds, 3u);
+  EXPECT_EQ(chosen.resolved(1).end_rounds, 3u);
+  EXPECT_EQ(chosen.resolved(0).confirm_rounds, 3u) << "interval not known: as every frame";
+  for (unsigned k : {2u, 3u, 5u, 30u}) {
+    EXPECT_EQ(chosen.resolved(k).confirm_rounds, 2u) << k;
+    EXPECT_EQ(chosen.resolved(k).end_rounds, 2u) << k;
+    EXPECT_EQ(chosen.resolved(k).lost_rounds, 2u) << "no lost stage, " << k;
+  }
+  DetectionRules set;
+  set.confirm_rounds = 5;
+  set.end_rounds = 300;
+  const DetectionRules r = set.resolved(5);
+  EXPECT_EQ(r.confirm_rounds, 5u);
+  EXPECT_EQ(r.end_rounds, 300u);
+  EXPECT_EQ(r.lost_rounds, 2u) << "lost after the usual rounds, ended after 300";
+}
