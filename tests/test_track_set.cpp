@@ -27,6 +27,14 @@ std::vector<std::pair<unsigned, EndReason>> endings(TrackSet& set) {
 
 using Ends = std::vector<std::pair<unsigned, EndReason>>;
 
+// A track set fed detection rounds, its new tracks numbered from 1.
+class DetectionRounds : public ::testing::Test {
+ protected:
+  TrackSet set;
+  unsigned next = 1;
+  const std::function<unsigned()> new_id = [this] { return next++; };
+};
+
 }  // namespace
 
 TEST(TrackSet, FollowsTheTargetsAndEndsTheOnesRemoved) {
@@ -76,10 +84,7 @@ TEST(TrackSet, DetectionsSeedTracksAndCorrectLostOnes) {
 // A track's life in detection rounds: tentative until matched confirm_rounds times (at once in
 // the stream's first rounds), a one-off detection ends unseen, a confirmed track ends after
 // end_rounds rounds without a match, and a second track on the same object merges.
-TEST(TrackSet, DetectionRoundsConfirmEndAndMerge) {
-  TrackSet set;
-  unsigned next = 1;
-  auto new_id = [&] { return next++; };
+TEST_F(DetectionRounds, DetectionRoundsConfirmEndAndMerge) {
   DetectionRules rules;
   rules.confirm_rounds = 3;
   rules.end_rounds = 2;
@@ -116,10 +121,7 @@ TEST(TrackSet, DetectionRoundsConfirmEndAndMerge) {
 
 // Two people who cross: each track's predicted box (its box moved on by its velocity) takes
 // its own detection as they pass, where boxes alone would swap them.
-TEST(TrackSet, TracksThatCrossKeepTheirIds) {
-  TrackSet set;
-  unsigned next = 1;
-  auto new_id = [&] { return next++; };
+TEST_F(DetectionRounds, TracksThatCrossKeepTheirIds) {
   const DetectionRules rules;
   auto at = [](double x) { return cv::Rect2d(x, 50, 20, 40); };
   for (int f = 0; f < 12; ++f) {
@@ -139,10 +141,7 @@ TEST(TrackSet, TracksThatCrossKeepTheirIds) {
 
 // Two tracks where both detections overlap them alike (a crossing, a crowd): how each
 // detection looks like each track decides, against a slightly better overlap.
-TEST(TrackSet, LikenessDecidesWhereOverlapCannot) {
-  TrackSet set;
-  unsigned next = 1;
-  auto new_id = [&] { return next++; };
+TEST_F(DetectionRounds, LikenessDecidesWhereOverlapCannot) {
   const DetectionRules rules;
   const cv::Rect2d a(50, 50, 20, 40), b(54, 50, 20, 40);
   set.associate({{1, a}, {2, b + cv::Point2d(100, 0)}}, Correction::Never, 16, rules, new_id);
@@ -174,10 +173,7 @@ TEST(TrackSet, LikenessDecidesWhereOverlapCannot) {
 // A confirmed track with no detection for lost_rounds rounds is lost (starved), and found
 // again, same id, by a detection its look vouches for; one that does not look like it starts
 // a tentative track instead. It ends after end_rounds.
-TEST(TrackSet, TracksWithoutDetectionsAreLostThenFoundOrEnded) {
-  TrackSet set;
-  unsigned next = 1;
-  auto new_id = [&] { return next++; };
+TEST_F(DetectionRounds, TracksWithoutDetectionsAreLostThenFoundOrEnded) {
   DetectionRules rules;
   rules.lost_rounds = 2;
   rules.end_rounds = 4;
@@ -211,10 +207,7 @@ TEST(TrackSet, TracksWithoutDetectionsAreLostThenFoundOrEnded) {
 
 // A lost track does not come back on a detection another track overlaps too (a look-alike
 // neighbour in a crowd), and it makes way for a birth when max_tracks are running.
-TEST(TrackSet, ALostTrackLeavesContestedDetectionsAndMakesWay) {
-  TrackSet set;
-  unsigned next = 1;
-  auto new_id = [&] { return next++; };
+TEST_F(DetectionRounds, ALostTrackLeavesContestedDetectionsAndMakesWay) {
   DetectionRules rules;
   rules.lost_rounds = 1;
   rules.end_rounds = 100;
