@@ -135,13 +135,7 @@ void TrackSet::rescale(cv::Size from, cv::Size to) {
   }
 }
 
-size_t TrackSet::associate(const std::vector<Detection>& detections, Correction correction,
-                           size_t max_tracks, const DetectionRules& given,
-                           const std::function<unsigned()>& new_id,
-                           const Likeness& likeness) {
-  ++rounds_;
-  const DetectionRules rules = given.resolved(0);  // fields left to choose: as every frame
-  constexpr double kForbidden = 1e18;
+cv::Mat TrackSet::costs(const std::vector<Detection>& detections, const Likeness& likeness) {
   // Each track where it should be now: its last box, moved on by its velocity.
   const int rows = int(detections.size()), cols = int(tracks_.size());
   // The buffer grows only (no allocation a round); an empty matrix needs none.
@@ -170,11 +164,18 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
         if (t.starved && c < kForbidden && contested(size_t(j), d)) c = kForbidden;
       }
     }
-  match_ = assignment_.solve(cost, kForbidden);
+  return cost;
+}
+
+size_t TrackSet::associate(const std::vector<Detection>& detections, Correction correction,
+                           size_t max_tracks, const DetectionRules& given,
+                           const std::function<unsigned()>& new_id,
+                           const Likeness& likeness) {
+  ++rounds_;
+  const DetectionRules rules = given.resolved(0);  // fields left to choose: as every frame
+  match_ = assignment_.solve(costs(detections, likeness), kForbidden);
   matched_.assign(tracks_.size(), 0);
-  size_t refused = 0;
-  std::vector<Track>& born = born_;
-  born.clear();
+  born_.clear();
   for (size_t i = 0; i < detections.size(); ++i) {
     const Detection& d = detections[i];
     if (match_[i] >= 0) {
@@ -202,10 +203,16 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
     t.seeded = true;
     t.hits = 1;
     t.confirmed = rounds_ <= rules.confirm_rounds || t.hits >= rules.confirm_rounds;
-    born.push_back(std::move(t));
+    born_.push_back(std::move(t));
   }
+  endUnmatched(rules);
+  mergeDoubles();
+  return admitBirths(max_tracks, new_id);
+}
+
+void TrackSet::endUnmatched(const DetectionRules& rules) {
   // Seeded tracks no detection matched: a tentative one ends (its detection was a one-off),
-  // a confirmed one after end_rounds rounds.
+  // a confirmed one is lost after lost_rounds rounds and ends after end_rounds.
   for (size_t j = tracks_.size(); j-- > 0;) {
     Track& t = tracks_[j];
     if (matched_[j] || !t.seeded) continue;
@@ -215,6 +222,9 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
     else if (t.missed >= rules.end_rounds) end(t.id, EndReason::NoDetections);
     else if (t.missed >= rules.lost_rounds) t.starved = true;
   }
+}
+
+void TrackSet::mergeDoubles() {
   // Two tracks on one object: the younger (seeded) one, which no detection of its own
   // matched for kMergeRounds rounds, ends; the older id goes on.
   for (size_t b = tracks_.size(); b-- > 1;) {
@@ -226,9 +236,13 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
     if (t.doubled >= kMergeRounds)
       end(t.id, t.confirmed ? EndReason::Merged : EndReason::Unconfirmed);
   }
+}
+
+size_t TrackSet::admitBirths(size_t max_tracks, const std::function<unsigned()>& new_id) {
   // Room for the births: a track lost longest for want of detections makes way, or the
   // birth is refused.
-  for (Track& t : born) {
+  size_t refused = 0;
+  for (Track& t : born_) {
     if (tracks_.size() >= max_tracks && !evictLongestLost()) {
       ++refused;
       continue;

@@ -205,6 +205,14 @@ class TrackSet {
   void clearEnded() { ended_.clear(); }
 
  private:
+  static constexpr double kForbidden = 1e18;  // the cost of a pair that may not be made
+  // associate()'s steps: the cost of each detection (rows) with each track (columns), in a
+  // view of cost_buffer_; the unmatched seeded tracks lost or ended; duplicates merged; the
+  // births admitted (how many max_tracks refused).
+  cv::Mat costs(const std::vector<Detection>& detections, const Likeness& likeness);
+  void endUnmatched(const DetectionRules& rules);
+  void mergeDoubles();
+  size_t admitBirths(size_t max_tracks, const std::function<unsigned()>& new_id);
   // Whether a track other than `track` overlaps `detection` within the gate.
   bool contested(size_t track, const cv::Rect2d& detection) const;
   // Ends the track lost longest for want of detections, to make room for a birth; false if

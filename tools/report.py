@@ -446,19 +446,23 @@ def detection_driven(w, paths, plots):
             w(f"| {element} | " + " | ".join(cells) + " |")
         w("")
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
-    trackers = [x["tracker"] for x in runs[0][1]["rows"] if x["sequence"] == "pooled"]
+    def name(tracker):  # the element (or baseline) without its settings
+        return tracker.split(" ")[0] if tracker.split(" ")[0].endswith("track") else tracker
+
+    trackers = [name(x["tracker"]) for x in runs[0][1]["rows"] if x["sequence"] == "pooled"]
     width = 0.8 / len(runs)
     for k, (label, r) in enumerate(runs):
-        rows = {x["tracker"]: x for x in r["rows"] if x["sequence"] == "pooled"}
+        rows = {name(x["tracker"]): x for x in r["rows"] if x["sequence"] == "pooled"}
         for ax, field in zip(axes, ("mota", "idf1")):
             ax.bar([i + k * width for i in range(len(trackers))],
                    [rows[t][field] if t in rows else 0 for t in trackers], width, label=label)
     for ax, title in zip(axes, ("pooled MOTA", "mean IDF1")):
         ax.set_xticks([i + width * (len(runs) - 1) / 2 for i in range(len(trackers))])
-        ax.set_xticklabels([t.split(" ")[0] for t in trackers], rotation=20, fontsize=8)
+        ax.set_xticklabels(trackers, rotation=20, fontsize=8)
         ax.set_title(title)
         ax.axhline(0, color="black", linewidth=0.5)
-        ax.legend(fontsize=8)
+        ax.set_ylim(0, 1)
+        ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
     fig.savefig(os.path.join(plots, "mot.png"), dpi=80)
     plt.close(fig)
