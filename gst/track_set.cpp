@@ -201,6 +201,7 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
     t.target_box = t.box = d.box;
     t.parent_id = d.id;
     t.seeded = true;
+    t.born_round = rounds_;
     t.hits = 1;
     t.confirmed = rounds_ <= rules.confirm_rounds || t.hits >= rules.confirm_rounds;
     born_.push_back(std::move(t));
@@ -220,7 +221,10 @@ void TrackSet::endUnmatched(const DetectionRules& rules) {
     ++t.missed;
     if (!t.confirmed) end(t.id, EndReason::Unconfirmed);
     else if (t.missed >= rules.end_rounds) end(t.id, EndReason::NoDetections);
-    else if (t.missed >= rules.lost_rounds) t.starved = true;
+    else if (t.missed >= rules.lost_rounds && !t.starved) {
+      t.starved = true;
+      t.starved_round = rounds_;
+    }
   }
 }
 
@@ -254,8 +258,15 @@ size_t TrackSet::admitBirths(size_t max_tracks, const std::function<unsigned()>&
 }
 
 bool TrackSet::contested(size_t track, const cv::Rect2d& detection) const {
-  for (size_t k = 0; k < tracks_.size(); ++k)
-    if (k != track && overlap(tracks_[k].box, detection) >= kGate) return true;
+  const Track& lost = tracks_[track];
+  for (size_t k = 0; k < tracks_.size(); ++k) {
+    const Track& other = tracks_[k];
+    if (k == track || overlap(other.box, detection) < kGate) continue;
+    // A track started since this one was lost, on its own object, is its double.
+    if (other.seeded && other.born_round > lost.starved_round &&
+        overlap(other.box, lost.box) > kMerge) continue;
+    return true;
+  }
   return false;
 }
 

@@ -122,6 +122,8 @@ struct Track {
   unsigned missed = 0;  // rounds in a row no detection did
   unsigned doubled = 0;  // rounds in a row unmatched on an older track's object
   bool starved = false;    // no detection matched it for lost_rounds rounds: reported lost
+  unsigned born_round = 0;   // the detection round it started on (seeded tracks)
+  unsigned starved_round = 0;  // the round it was last reported lost for want of detections
   bool corrected = false;  // restarted from a matched detection: its look keeps its level
   unsigned restarts = 0;   // by detections, since it started
 

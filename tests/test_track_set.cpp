@@ -415,3 +415,26 @@ TEST(TrackSet, DetectionRulesFollowTheInterval) {
   EXPECT_EQ(r.end_rounds, 300u);
   EXPECT_EQ(r.lost_rounds, 2u) << "lost after the usual rounds, ended after 300";
 }
+
+// A track started on a lost track's own object while it was lost is its double, not a
+// neighbour: it does not keep the lost one from its detection, and then merges into it.
+TEST_F(DetectionRounds, ADoubleBornWhileATrackWasLostDoesNotContestIt) {
+  DetectionRules rules;
+  rules.lost_rounds = 1;
+  rules.end_rounds = 100;
+  const cv::Rect2d a(50, 50, 20, 40);
+  double look = 0.9;
+  auto likeness = [&](Track& t, const cv::Rect2d&) { return t.id == 1 ? look : 0.9; };
+  for (int r = 0; r < 3; ++r) set.associate({{r, a}}, Correction::Never, 16, rules, new_id, likeness);
+  set.associate({}, Correction::Never, 16, rules, new_id, likeness);
+  ASSERT_TRUE(set.tracks()[0].starved);
+  look = 0.3;  // the object turned: its detection does not vouch for the lost track
+  set.associate({{5, a}}, Correction::Never, 16, rules, new_id, likeness);
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1, 2})) << "a new track on it";
+  set.tracks()[1].box = a + cv::Point2d(2, 1);
+  look = 0.9;
+  set.associate({{6, a}}, Correction::Never, 16, rules, new_id, likeness);
+  EXPECT_FALSE(set.tracks()[0].starved) << "found again";
+  EXPECT_EQ(set.tracks()[0].parent_id, 6);
+  EXPECT_EQ(ids(set), (std::vector<unsigned>{1})) << "the double merged into it";
+}
