@@ -164,7 +164,22 @@ cv::Mat TrackSet::costs(const std::vector<Detection>& detections, const Likeness
         if (t.starved && c < kForbidden && contested(size_t(j), d)) c = kForbidden;
       }
     }
+  // A double of a lost track yields it the detections they could both take.
+  for (int j = 0; j < cols; ++j) {
+    if (!tracks_[size_t(j)].starved) continue;
+    for (int k = 0; k < cols; ++k) {
+      if (!isDouble(tracks_[size_t(k)], tracks_[size_t(j)])) continue;
+      for (int i = 0; i < rows; ++i)
+        if (cost.at<double>(i, j) < kForbidden && cost.at<double>(i, k) < kForbidden)
+          cost.at<double>(i, k) += kDoubleYields;
+    }
+  }
   return cost;
+}
+
+bool TrackSet::isDouble(const Track& other, const Track& lost) {
+  return &other != &lost && other.seeded && other.born_round > lost.starved_round &&
+         overlap(other.box, lost.box) > kMerge;
 }
 
 size_t TrackSet::associate(const std::vector<Detection>& detections, Correction correction,
@@ -262,9 +277,7 @@ bool TrackSet::contested(size_t track, const cv::Rect2d& detection) const {
   for (size_t k = 0; k < tracks_.size(); ++k) {
     const Track& other = tracks_[k];
     if (k == track || overlap(other.box, detection) < kGate) continue;
-    // A track started since this one was lost, on its own object, is its double.
-    if (other.seeded && other.born_round > lost.starved_round &&
-        overlap(other.box, lost.box) > kMerge) continue;
+    if (isDouble(other, lost)) continue;
     return true;
   }
   return false;

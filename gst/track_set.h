@@ -191,6 +191,10 @@ class TrackSet {
   // look answers at least this well, and no other track overlaps it: it may have drifted
   // onto someone else.
   static constexpr double kStarvedLikeness = 0.5;
+  // What a lost track's double pays for a detection the lost track could take: more than
+  // any difference of overlap and likeness, so the lost track has it (David with
+  // end-rounds=300: one id on the face 79% -> 93%; docs/design/detection-rounds.md).
+  static constexpr double kDoubleYields = 1.0;
   static constexpr double kMerge = 0.6;  // IoU above which two tracks follow one object
   // Rounds in a row a track must go unmatched on an older one's object before it merges: two
   // people who cross each keep their own detection, a duplicate track has none (2 measured
@@ -215,7 +219,11 @@ class TrackSet {
   void endUnmatched(const DetectionRules& rules);
   void mergeDoubles();
   size_t admitBirths(size_t max_tracks, const std::function<unsigned()>& new_id);
-  // Whether a track other than `track` overlaps `detection` within the gate.
+  // Whether `other` started on `lost`'s own object since it was lost: its double, not a
+  // neighbour.
+  static bool isDouble(const Track& other, const Track& lost);
+  // Whether a track other than `track` (its doubles aside) overlaps `detection` within the
+  // gate.
   bool contested(size_t track, const cv::Rect2d& detection) const;
   // Ends the track lost longest for want of detections, to make room for a birth; false if
   // no track is lost so.

@@ -417,7 +417,8 @@ TEST(TrackSet, DetectionRulesFollowTheInterval) {
 }
 
 // A track started on a lost track's own object while it was lost is its double, not a
-// neighbour: it does not keep the lost one from its detection, and then merges into it.
+// neighbour: it does not keep the lost one from its detection, yields it to it, and then
+// merges into it.
 TEST_F(DetectionRounds, ADoubleBornWhileATrackWasLostDoesNotContestIt) {
   DetectionRules rules;
   rules.lost_rounds = 1;
@@ -431,7 +432,9 @@ TEST_F(DetectionRounds, ADoubleBornWhileATrackWasLostDoesNotContestIt) {
   look = 0.3;  // the object turned: its detection does not vouch for the lost track
   set.associate({{5, a}}, Correction::Never, 16, rules, new_id, likeness);
   ASSERT_EQ(ids(set), (std::vector<unsigned>{1, 2})) << "a new track on it";
-  set.tracks()[1].box = a + cv::Point2d(2, 1);
+  // The double overlaps the detection better than the lost track does: still the lost one
+  // has it.
+  set.tracks()[0].box = a + cv::Point2d(2, 1);
   look = 0.9;
   set.associate({{6, a}}, Correction::Never, 16, rules, new_id, likeness);
   EXPECT_FALSE(set.tracks()[0].starved) << "found again";
