@@ -33,6 +33,13 @@ class DetectionRounds : public ::testing::Test {
   TrackSet set;
   unsigned next = 1;
   const std::function<unsigned()> new_id = [this] { return next++; };
+  // Rules with a lost stage: lost after `lost` rounds without a detection, ended after `end`.
+  static DetectionRules lostThenEnded(unsigned lost, unsigned end) {
+    DetectionRules rules;
+    rules.lost_rounds = lost;
+    rules.end_rounds = end;
+    return rules;
+  }
 };
 
 }  // namespace
@@ -174,9 +181,7 @@ TEST_F(DetectionRounds, LikenessDecidesWhereOverlapCannot) {
 // again, same id, by a detection its look vouches for; one that does not look like it starts
 // a tentative track instead. It ends after end_rounds.
 TEST_F(DetectionRounds, TracksWithoutDetectionsAreLostThenFoundOrEnded) {
-  DetectionRules rules;
-  rules.lost_rounds = 2;
-  rules.end_rounds = 4;
+  const DetectionRules rules = lostThenEnded(2, 4);
   const cv::Rect2d person(50, 50, 20, 40);
   double look = 0.9;
   auto likeness = [&](Track&, const cv::Rect2d&) { return look; };
@@ -208,9 +213,7 @@ TEST_F(DetectionRounds, TracksWithoutDetectionsAreLostThenFoundOrEnded) {
 // A lost track does not come back on a detection another track overlaps too (a look-alike
 // neighbour in a crowd), and it makes way for a birth when max_tracks are running.
 TEST_F(DetectionRounds, ALostTrackLeavesContestedDetectionsAndMakesWay) {
-  DetectionRules rules;
-  rules.lost_rounds = 1;
-  rules.end_rounds = 100;
+  const DetectionRules rules = lostThenEnded(1, 100);
   const cv::Rect2d a(50, 50, 20, 40), b(58, 50, 20, 40), far(300, 50, 20, 40);
   auto likeness = [](Track&, const cv::Rect2d&) { return 0.9; };
   for (int r = 0; r < 3; ++r)
@@ -420,9 +423,7 @@ TEST(TrackSet, DetectionRulesFollowTheInterval) {
 // neighbour: it does not keep the lost one from its detection, yields it to it, and then
 // merges into it.
 TEST_F(DetectionRounds, ADoubleBornWhileATrackWasLostDoesNotContestIt) {
-  DetectionRules rules;
-  rules.lost_rounds = 1;
-  rules.end_rounds = 100;
+  const DetectionRules rules = lostThenEnded(1, 100);
   const cv::Rect2d a(50, 50, 20, 40);
   double look = 0.9;
   auto likeness = [&](Track& t, const cv::Rect2d&) { return t.id == 1 ? look : 0.9; };
