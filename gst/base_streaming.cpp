@@ -103,24 +103,24 @@ bool buildTrackers(GstSwarmtrackBase* self, std::string* error) {
   return st.unbuilt.empty();
 }
 
-// How well track `t`'s own look answers at detection box `d` (FirstLook::evidence, 0..1), read
-// from `frame` converted around `d` into the track's picture; -1 before it has a look.
+// What a look reads to answer at `box`: the box and a few coarse pixels of play around it.
+cv::Rect lookArea(const cv::Rect2d& box) {
+  const double pad = std::max(box.width, box.height) / 2 + 2;
+  return cv::Rect(cv::Rect2d(box.x - pad, box.y - pad, box.width + 2 * pad, box.height + 2 * pad));
+}
+
+// How well track `t`'s own look answers at detection box `d` (FirstLook::evidence, 0..1); -1
+// before it has a look. A track at full resolution reads the shared picture, where
+// associateDetections converted around every detection once; a track on a working scale
+// converts around `d` into its own picture.
 double likenessAt(State& st, Track& t, const GstVideoFrame* frame, const cv::Rect2d& d) {
   if (!t.started || t.need_init || !t.look.ready()) return -1.0;
+  if (!t.work.active()) return t.look.evidence(st.bgr, d);
   const cv::Rect2d box = t.work.in(d);
-  // The look reads the box and a few coarse pixels of play around it.
-  const double pad = std::max(box.width, box.height) / 2 + 2;
-  const cv::Rect around(cv::Rect2d(box.x - pad, box.y - pad, box.width + 2 * pad,
-                                   box.height + 2 * pad));
-  if (t.work.active()) {
-    cv::Mat& picture = st.working[size_t(t.work.step())];
-    picture.create(t.work.picture(st.size), CV_8UC3);
-    frameRegionToScaledBgr(frame, around, t.work.scale(), picture, st.scratch);
-    return t.look.evidence(picture, box);
-  }
-  st.bgr.create(st.size, CV_8UC3);
-  frameRegionToBgr(frame, around, st.bgr, st.scratch);
-  return t.look.evidence(st.bgr, box);
+  cv::Mat& picture = st.working[size_t(t.work.step())];
+  picture.create(t.work.picture(st.size), CV_8UC3);
+  frameRegionToScaledBgr(frame, lookArea(box), t.work.scale(), picture, st.scratch);
+  return t.look.evidence(picture, box);
 }
 
 // A detection round: the detections assigned to the tracks, on overlap and on how each
@@ -137,8 +137,12 @@ size_t associateDetections(GstSwarmtrackBase* self, GstBuffer* buf) {
   if (filter->negotiated && !st.tracks.empty() && !st.detections.empty())
     frame.emplace(&filter->in_info, buf, false);
   TrackSet::Likeness likeness;
-  if (frame && frame->mapped())
+  if (frame && frame->mapped()) {
+    st.bgr.create(st.size, CV_8UC3);
+    for (const Detection& d : st.detections)
+      frameRegionToBgr(frame->get(), lookArea(d.box), st.bgr, st.scratch);
     likeness = [&](Track& t, const cv::Rect2d& d) { return likenessAt(st, t, frame->get(), d); };
+  }
   return st.tracks.associate(st.detections, st.correction, st.max_targets, st.rules, new_id,
                              likeness);
 }
