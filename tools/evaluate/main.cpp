@@ -66,13 +66,6 @@ void printTrust(const std::string& seq, const std::string& label, const TrustFra
          t.confidence_auc);
 }
 
-std::string jsonString(const std::string& s) {
-  gchar* e = g_strescape(s.c_str(), nullptr);
-  std::string out = std::string("\"") + e + "\"";
-  g_free(e);
-  return out;
-}
-
 struct Result {
   size_t sequence, config;
   SequenceScore score;

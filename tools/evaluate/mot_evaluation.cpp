@@ -6,6 +6,7 @@
 #include <map>
 
 #include "mot_sequence.h"
+#include "runner.h"
 
 namespace swarmtrack::eval {
 
@@ -31,13 +32,12 @@ bool writeJson(const std::string& path, int every, double min_score, const std::
   fprintf(f, "{\"det_every\": %d, \"min_score\": %g, \"rows\": [", every, min_score);
   for (size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
-    gchar* tracker = g_strescape(r.tracker.c_str(), nullptr);
-    fprintf(f, "%s\n {\"sequence\": \"%s\", \"tracker\": \"%s\", \"mota\": %.6f, "
+    fprintf(f, "%s\n {\"sequence\": %s, \"tracker\": %s, \"mota\": %.6f, "
             "\"idf1\": %.6f, \"fp\": %ld, \"misses\": %ld, \"switches\": %ld, "
-            "\"truth\": %ld, \"ms_per_frame\": %.4f}", i ? "," : "", r.sequence.c_str(), tracker,
+            "\"truth\": %ld, \"ms_per_frame\": %.4f}", i ? "," : "", jsonString(r.sequence).c_str(),
+            jsonString(r.tracker).c_str(),
             r.score.mota(), r.idf1, r.score.false_positives, r.score.misses, r.score.switches,
             r.score.truth, r.ms);
-    g_free(tracker);
   }
   fprintf(f, "\n]}\n");
   return fclose(f) == 0;

@@ -220,4 +220,11 @@ Run runTracker(const Sequence& seq, const std::string& tracker, bool gray) {
   return tracker == "camshift" ? runCamShift(seq, gray) : runElement(seq, tracker, gray);
 }
 
+std::string jsonString(const std::string& s) {
+  gchar* e = g_strescape(s.c_str(), nullptr);
+  std::string out = std::string("\"") + e + "\"";
+  g_free(e);
+  return out;
+}
+
 }  // namespace swarmtrack::eval

@@ -38,4 +38,7 @@ bool playToEnd(GstElement* pipeline, std::string* error);
 // `object-initial-*` for cvtracker (drawing off), unchanged for elements that track nothing.
 std::string withInitialBox(const std::string& tracker, const cv::Rect2d& box);
 
+// `s` as a JSON string, quoted and escaped.
+std::string jsonString(const std::string& s);
+
 }  // namespace swarmtrack::eval
