@@ -1,6 +1,7 @@
 // swarmtrack-evaluate: runs trackers over OTB-style sequences (one-pass protocol) and scores
 // them. Prints a table as it goes; --json writes everything, per frame, for the report.
 #include <gst/gst.h>
+#include <gst/video/video.h>
 
 #include <algorithm>
 #include <cmath>
@@ -87,6 +88,7 @@ int main(int argc, char** argv) {
   gchar** trackers = nullptr;
   gint repeat = 1, starts = 1;
   gboolean gray = FALSE;
+  gchar* format = nullptr;
   gint scale = 1;
   gchar* mot = nullptr;
   gint det_every = 1;
@@ -114,6 +116,10 @@ int main(int argc, char** argv) {
       {"gray", 0, 0, G_OPTION_ARG_NONE, &gray,
        "Convert every frame to GRAY8 and back before the tracker (every tracker alike)",
        nullptr},
+      {"format", 0, 0, G_OPTION_ARG_STRING, &format,
+       "The raw format every tracker is fed: I420 (cameras, decoders; the default) or RGB "
+       "(many applications); a tracker that cannot take it gets it through videoconvert",
+       "FORMAT"},
       {"scale", 0, 0, G_OPTION_ARG_INT, &scale,
        "Upscale every frame and its truth N times before the tracker (1-8; every tracker "
        "alike): does a tracker hold on high-resolution video?", "N"},
@@ -137,6 +143,14 @@ int main(int argc, char** argv) {
     for (gchar** t = trackers; t && *t; ++t) lines.push_back(*t);
     return runMotEvaluation(mot, lines, det_every, min_score, sequences ? sequences : "",
                             json ? json : "");
+  }
+  Input input;
+  input.gray = gray;
+  if (format) input.format = format;
+  if (gst_video_format_from_string(input.format.c_str()) == GST_VIDEO_FORMAT_UNKNOWN) {
+    g_printerr("--format %s: expected a raw video format such as I420 or RGB\n",
+               input.format.c_str());
+    return 2;
   }
   if (scale < 1 || scale > 8) {
     g_printerr("--scale %d: expected 1 to 8\n", scale);
@@ -194,7 +208,7 @@ int main(int argc, char** argv) {
                  configs[c].label.c_str());
       Result r{s, c, {}, {}, {}};
       for (int k = 0; k < std::max(1, repeat); ++k) {
-        const Run run = runTracker(seqs[s], configs[c].tracker, gray);
+        const Run run = runTracker(seqs[s], configs[c].tracker, input);
         if (!run.ok) {
           g_printerr("  failed: %s\n", run.error.c_str());
           failed = true;
@@ -256,8 +270,9 @@ int main(int argc, char** argv) {
       g_printerr("cannot write %s\n", json);
       return 1;
     }
-    fprintf(f, "{\n\"datasets\": %s,\n\"repeat\": %d,\n\"gray\": %s,\n\"scale\": %d,\n\"sequences\": [",
-            jsonString(datasets).c_str(), repeat, gray ? "true" : "false", scale);
+    fprintf(f, "{\n\"datasets\": %s,\n\"repeat\": %d,\n\"gray\": %s,\n\"format\": %s,\n\"scale\": %d,\n\"sequences\": [",
+            jsonString(datasets).c_str(), repeat, gray ? "true" : "false",
+            jsonString(input.format).c_str(), scale);
     for (size_t s = 0; s < seqs.size(); ++s)
       fprintf(f, "%s{\"name\": %s, \"frames\": %zu}", s ? ", " : "", jsonString(seqs[s].name).c_str(),
               seqs[s].truth.size());

@@ -29,11 +29,31 @@ std::string upscale(const Sequence& seq) {
          ",height=" + std::to_string(first.rows * seq.scale);
 }
 
-std::string source(const Sequence& seq, bool gray) {
+std::string source(const Sequence& seq, const Input& input) {
   return "multifilesrc location=\"" + seq.dir + "/img/%04d.jpg\" index=" +
          std::to_string(seq.first) + " start-index=" + std::to_string(seq.first) +
          " caps=image/jpeg,framerate=30/1 ! jpegdec ! videoconvert" +
-         (gray ? " ! video/x-raw,format=GRAY8 ! videoconvert" : "") + upscale(seq) + " ! queue";
+         (input.gray ? " ! video/x-raw,format=GRAY8 ! videoconvert" : "") + upscale(seq) +
+         (input.format.empty() ? "" : " ! video/x-raw,format=" + input.format) + " ! queue";
+}
+
+// Whether the element named first in `line` takes raw video in `format` on its sink pad.
+bool takesFormat(const std::string& line, const std::string& format) {
+  const std::string factory = line.substr(0, line.find(' '));
+  GstElementFactory* f = gst_element_factory_find(factory.c_str());
+  if (!f) return false;
+  GstCaps* want = gst_caps_from_string(("video/x-raw,format=" + format).c_str());
+  bool takes = false;
+  for (const GList* t = gst_element_factory_get_static_pad_templates(f); t; t = t->next) {
+    auto* tmpl = static_cast<GstStaticPadTemplate*>(t->data);
+    if (tmpl->direction != GST_PAD_SINK) continue;
+    GstCaps* caps = gst_static_pad_template_get_caps(tmpl);
+    takes = takes || gst_caps_can_intersect(caps, want);
+    gst_caps_unref(caps);
+  }
+  gst_caps_unref(want);
+  gst_object_unref(f);
+  return takes;
 }
 
 // Whether the element named first in `line` has property `name`.
@@ -149,10 +169,13 @@ bool playToEnd(GstElement* pipeline, std::string* error) {
 
 namespace {
 
-Run runElement(const Sequence& seq, const std::string& tracker, bool gray) {
+Run runElement(const Sequence& seq, const std::string& tracker, const Input& input) {
   Run run;
-  const std::string launch =
-      source(seq, gray) + " ! " + withInitialBox(tracker, seq.truth[0]) + " name=tracker ! fakesink sync=false";
+  // A tracker that cannot take the format (cvtracker: RGB only) gets the same frames converted.
+  const bool convert = !input.format.empty() && !takesFormat(tracker, input.format);
+  const std::string launch = source(seq, input) + (convert ? " ! videoconvert" : "") + " ! " +
+                             withInitialBox(tracker, seq.truth[0]) +
+                             " name=tracker ! fakesink sync=false";
   GError* err = nullptr;
   GstElement* pipeline = gst_parse_launch(launch.c_str(), &err);
   if (!pipeline || err) {
@@ -169,10 +192,10 @@ Run runElement(const Sequence& seq, const std::string& tracker, bool gray) {
   return run;
 }
 
-Run runCamShift(const Sequence& seq, bool gray) {
+Run runCamShift(const Sequence& seq, const Input& input) {
   Run run;
   const std::string launch =
-      source(seq, gray) + " ! video/x-raw,format=BGR ! appsink name=sink sync=false";
+      source(seq, input) + " ! videoconvert ! video/x-raw,format=BGR ! appsink name=sink sync=false";
   GstElement* pipeline = gst_parse_launch(launch.c_str(), nullptr);
   GstElement* sink = gst_bin_get_by_name(GST_BIN(pipeline), "sink");
   CamShiftTracker tracker;
@@ -216,8 +239,8 @@ Run runCamShift(const Sequence& seq, bool gray) {
 
 }  // namespace
 
-Run runTracker(const Sequence& seq, const std::string& tracker, bool gray) {
-  return tracker == "camshift" ? runCamShift(seq, gray) : runElement(seq, tracker, gray);
+Run runTracker(const Sequence& seq, const std::string& tracker, const Input& input) {
+  return tracker == "camshift" ? runCamShift(seq, input) : runElement(seq, tracker, input);
 }
 
 std::string jsonString(const std::string& s) {

@@ -19,11 +19,19 @@ struct Run {
   std::string error;
 };
 
+// What the tracker is fed: gray frames (every frame converted to GRAY8 and back first, a camera
+// without colour) and the raw format it gets (I420 as from cameras and decoders, RGB as many
+// applications give; empty: whatever the tracker negotiates). A tracker that cannot take the
+// format gets the same frames converted by videoconvert.
+struct Input {
+  bool gray = false;
+  std::string format = "I420";
+};
+
 // `tracker` is a GStreamer element line (its initial box is filled in: `roi` for the swarmtrack
 // elements, `object-initial-*` for cvtracker) or `camshift` (the OpenCV baseline, run on the
-// decoded frames). With `gray`, every frame is converted to GRAY8 and back before the tracker
-// sees it (a camera without colour). A sequence scaled by scaledBy() is upscaled as it plays.
-Run runTracker(const Sequence& seq, const std::string& tracker, bool gray = false);
+// decoded frames). A sequence scaled by scaledBy() is upscaled as it plays.
+Run runTracker(const Sequence& seq, const std::string& tracker, const Input& input = {});
 
 // Buffer probes on the sink and src pads of the element named "tracker" in `pipeline`, both
 // given `data`; the element's factory name.
