@@ -1,5 +1,6 @@
 #include "swarmtrack/colour_contrast.h"
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 
 namespace swarmtrack {
@@ -14,6 +15,55 @@ cv::Mat histogram(const cv::Mat& frame, const cv::Mat& mask, int bins) {
   const double total = cv::sum(h)[0];
   if (total > 0) h /= total;
   return h;
+}
+
+// The 8 bin centres (16, 48, ..., 240 per channel) around a colour, as flat indices into a
+// bins^3 table, with their trilinear weights; a channel beyond the end centres holds there.
+struct Corners {
+  int index[8];
+  double weight[8];
+};
+Corners cornersOf(const cv::Vec3b& c, int bins) {
+  int lo[3];
+  double t[3];
+  for (int k = 0; k < 3; ++k) {
+    const double u = std::clamp((c[k] - 16.0) / 32.0, 0.0, double(bins - 1));
+    lo[k] = std::min(int(u), bins - 2);
+    t[k] = u - lo[k];
+  }
+  Corners out;
+  for (int corner = 0; corner < 8; ++corner) {
+    int i[3];
+    double w = 1.0;
+    for (int k = 0; k < 3; ++k) {
+      const int up = (corner >> k) & 1;
+      i[k] = lo[k] + up;
+      w *= up ? t[k] : 1.0 - t[k];
+    }
+    out.index[corner] = (i[0] * bins + i[1]) * bins + i[2];
+    out.weight[corner] = w;
+  }
+  return out;
+}
+
+// Every pixel of `image` with `inside(x, y)` equal to `want` votes into the bins around its
+// colour; the votes as a density (summing to 1).
+template <class Inside>
+std::vector<double> softDensity(const cv::Mat& image, int bins, Inside inside, bool want) {
+  std::vector<double> d(size_t(bins) * bins * bins, 0.0);
+  double total = 0.0;
+  for (int y = 0; y < image.rows; ++y) {
+    const cv::Vec3b* row = image.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < image.cols; ++x) {
+      if (inside(x, y) != want) continue;
+      const Corners c = cornersOf(row[x], bins);
+      for (int k = 0; k < 8; ++k) d[size_t(c.index[k])] += c.weight[k];
+      total += 1.0;
+    }
+  }
+  if (total > 0)
+    for (double& v : d) v /= total;
+  return d;
 }
 }  // namespace
 
@@ -33,6 +83,11 @@ void ColourContrast::build(const cv::Mat& frame, const cv::Rect& box, double rin
   const cv::Mat both = object + context;
   cv::divide(object, both, ratio_);
   ratio_.setTo(0.5, both == 0);
+
+  const cv::Rect in = inner - outer.tl();
+  const auto inBox = [&](int x, int y) { return in.contains({x, y}); };
+  soft_object_ = softDensity(frame(outer), kBins, inBox, true);
+  soft_context_ = softDensity(frame(outer), kBins, inBox, false);
 }
 
 void ColourContrast::patchObjectness(const cv::Mat& image, cv::Size patch, cv::Mat& out,
@@ -64,6 +119,18 @@ double ColourContrast::objectness(const cv::Vec3b& c) const {
   static_assert(256 >> shift == kBins);
   const int i[] = {c[0] >> shift, c[1] >> shift, c[2] >> shift};
   return ratio_.at<float>(i);
+}
+
+double ColourContrast::smoothObjectness(const cv::Vec3b& colour) const {
+  if (soft_object_.empty()) return 0.5;
+  const Corners c = cornersOf(colour, kBins);
+  double object = 0.0, context = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    object += c.weight[k] * soft_object_[size_t(c.index[k])];
+    context += c.weight[k] * soft_context_[size_t(c.index[k])];
+  }
+  // A pseudo-count at even odds: a colour neither side has is 0.5, approached continuously.
+  return (object + 0.5 * kPrior) / (object + context + kPrior);
 }
 
 }  // namespace swarmtrack

@@ -224,14 +224,14 @@ void SwarmTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   for (Particle& p : swarm_) {
     int px = std::clamp(int(p.x.x()), inside.x, inside.x + inside.width - 1);
     int py = std::clamp(int(p.x.y()), inside.y, inside.y + inside.height - 1);
-    const double own = least > 0 ? contrast.objectness(maps_.colour(px, py)) : 1.0;
+    const double own = least > 0 ? contrast.smoothObjectness(maps_.colour(px, py)) : 1.0;
     if (own < least) {
       // A colour its surroundings have as well: the most telling prey of its window instead.
       const cv::Rect w = cv::Rect(px - half, py - half, 2 * half + 1, 2 * half + 1) & inside;
       double best = own;
       for (int y = w.y; y < w.y + w.height; ++y)
         for (int x = w.x; x < w.x + w.width; ++x) {
-          const double o = contrast.objectness(maps_.colour(x, y));
+          const double o = contrast.smoothObjectness(maps_.colour(x, y));
           if (o > best) best = o, px = x, py = y;
         }
       p.x = Vec2(px, py);

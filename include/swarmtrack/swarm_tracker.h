@@ -61,8 +61,9 @@ struct SwarmParams {
   int pyramid_levels = 0;                        // 4.7.3, wider strides for low comfort
   double evaporation = 0.1;                      // 4.7.4, fraction lost per frame
   // 7.3, features chosen against the context: a particle whose prey colour is not at least
-  // this object-like (P(object | colour) against the ring around the first box) hunts the most
-  // object-like colour of its window instead. 0 keeps the prey under every particle.
+  // this object-like (P(object | colour) against the ring around the first box, interpolated
+  // between colour bins: ColourContrast::smoothObjectness) hunts the most object-like colour
+  // of its window instead. 0 keeps the prey under every particle.
   double min_objectness = 0.8;
   // The box held on the place and size near it where the target's first look answers best
   // (issue 20; swarmtrack/look_hold.h): the centroid wanders over the object otherwise, and
