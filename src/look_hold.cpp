@@ -23,7 +23,7 @@ bool LookHold::step(FirstLook& look, const cv::Mat& frame, Tracker& tracker, Est
   double zoom = 1.0;
   // Other sizes only where this one answers: off the object a smaller look finds a
   // look-alike more easily, and the size would run away.
-  if (sizing && best.score >= kLeast) {
+  if (sizing && best.score >= kLeastToSize) {
     const double now = best.score;
     for (double z : {1.0 / kZoomStep, kZoomStep}) {
       const FirstLook::Candidate c = look.answer(frame, around(e.centre, size_ * z), true);

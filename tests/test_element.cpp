@@ -396,6 +396,43 @@ TEST_P(Element, TracksInEveryFormat) {
   }
 }
 
+// The same scene as I420 (cameras, decoders: the element converts) and as RGB (converted
+// upstream, as many applications give it) differs by a level here and there after the two
+// conversions; the tracks must not part (issue 38: the swarm's outcome flipped on such
+// rounding). The swarm's centroid is chaotic within its object (a one-level difference, like
+// another seed, moves it by a few pixels: 1.7 mean, 6.7 at most here), so it is held to a
+// tenth of the object's side on average and a quarter at most; the ragdoll's template
+// matches land on the same pixels (0.2 and 1).
+TEST_P(Element, I420AndRgbGiveTheSameTrack) {
+  const int frames = 150;
+  const double side = 40.0;  // the scene's object
+  std::vector<cv::Point2d> centres[2];
+  const GstVideoFormat formats[] = {GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_RGB};
+  for (int k = 0; k < 2; ++k) {
+    gst_harness_teardown(h_);
+    h_ = gst_harness_new(name_.c_str());
+    setFormat(formats[k], 320, 240);
+    scene_.setDeformation(0.2);  // a target that changes, so the trackers keep deciding
+    set("roi", roiOf(0).c_str());
+    for (int t = 0; t < frames; ++t) {
+      GstBuffer* out = push(t);
+      GstVideoRegionOfInterestMeta* m = roiMeta(out);
+      ASSERT_NE(m, nullptr);
+      centres[k].push_back({m->x + m->w / 2.0, m->y + m->h / 2.0});
+      gst_buffer_unref(out);
+    }
+  }
+  double sum = 0.0, largest = 0.0;
+  for (int t = 0; t < frames; ++t) {
+    const double d = cv::norm(centres[0][size_t(t)] - centres[1][size_t(t)]);
+    sum += d;
+    largest = std::max(largest, d);
+  }
+  const double mean_bound = isSwarm() ? 0.1 : 0.025, largest_bound = isSwarm() ? 0.25 : 0.075;
+  EXPECT_LT(sum / frames, mean_bound * side) << "mean distance between the two tracks, pixels";
+  EXPECT_LT(largest, largest_bound * side) << "largest distance, pixels";
+}
+
 TEST_F(SwarmElement, PropertiesChangeWhilePlaying) {
   set("roi", roiOf(0).c_str());
   for (int t = 0; t < 5; ++t) gst_buffer_unref(push(t));

@@ -16,8 +16,13 @@ namespace swarmtrack {
 class LookHold {
  public:
   // The least answer of the fine look (normalised cross-correlation) that moves a tracker:
-  // below it the look may be seeing something else. 0.4 to 0.6 measured alike.
-  static constexpr double kLeast = 0.6;
+  // below it the look may be seeing something else. Held from 0.4, the swarm's chaotic
+  // centroid is held more often: 10 starts, tuning part +0.013 on I420 and RGB, and the two
+  // formats' sequences agree more closely (docs/design/swarm-format.md#hold).
+  static constexpr double kLeast = 0.4;
+  // The least answer at which other sizes are tried: sizes compared where the look is surer
+  // (off the object a smaller look finds a look-alike more easily).
+  static constexpr double kLeastToSize = 0.6;
   // Every kZoomEvery frames the box kZoomStep larger and smaller is tried too: the pace of
   // a zoom it can follow (5% in 4 frames) and the sizes' spacing.
   static constexpr int kZoomEvery = 4;
@@ -30,7 +35,7 @@ class LookHold {
   void start(const cv::Rect2d& box);
   // For a tracker that holdsToLook(), after its update on `frame`: moves it, and `e` (its
   // estimate there), to the look's best place and size near its centre when the look
-  // answers there at least kLeast. Whether it moved.
+  // answers there at least kLeast (other sizes tried from kLeastToSize). Whether it moved.
   bool step(FirstLook& look, const cv::Mat& frame, Tracker& tracker, Estimate& e);
   // The box's size now (the frame may cut the box reported).
   cv::Size2d size() const { return size_; }
