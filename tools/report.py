@@ -2,7 +2,8 @@
 """Writes docs/RESULTS.md and its plots from the JSON of swarmtrack-evaluate.
 
 Usage: tools/report.py RESULTS.json [OUT_DIR=docs [ROBUSTNESS.json [GRAY.json [STARTS10.json
-[TRUST.json [MOT.json [MOT5.json]]]]]]]. Every number in the report
+[TRUST.json [MOT.json [MOT5.json [RGB.json [RGB_GRAY.json [RGB_STARTS10.json]]]]]]]]]]: all
+but the last three fed I420, those three RGB. Every number in the report
 comes from the JSON files (the second one from `--starts 3`), so `scripts/report` (evaluation +
 this) reproduces all of it.
 """
@@ -397,6 +398,109 @@ def trust(w, path, plots):
     w("A confidence that means overlap follows the dotted line.\n")
 
 
+def by_config(path):
+    """{label: {run name (sequence, with @start): result}} of a swarmtrack-evaluate JSON, or {}
+    when the file is missing."""
+    if not path or not os.path.exists(path):
+        return {}
+    r = json.load(open(path))
+    out = {}
+    for x in r["results"]:
+        label = r["configs"][x["config"]]["label"]
+        out.setdefault(label, {})[r["sequences"][x["sequence"]]["name"]] = x
+    return out
+
+
+FORMAT_ROWS = ["swarmtrack (default)", "ragdolltrack (default)", "CSRT", "KCF", "MOSSE"]
+FORMAT_ELEMENTS = ["swarmtrack (default)", "ragdolltrack (default)"]
+
+
+def input_paths(w, runs, trust_paths):
+    """Issue 38: every tracker fed I420 (the element converts) and RGB (videoconvert does):
+    mean AUC per run, the elements' per-sequence differences, and trust on the validation
+    sequences alone. `runs` is [(name, I420 JSON, RGB JSON)]; `trust_paths` (I420, RGB)."""
+    loaded = [(name, by_config(a), by_config(b)) for name, a, b in runs]
+    if not any(b for _, _, b in loaded):
+        return
+    w("## Both input paths: I420 and RGB (issue 38)\n")
+    w("Every tracker fed I420, as cameras and decoders give it (the elements convert), and "
+      "RGB, as many applications give it (`videoconvert` converts: `swarmtrack-evaluate "
+      "--format RGB`). `cvtracker` takes RGB only: it gets the same frames through "
+      "`videoconvert` in both runs, so its scores agree and only costs differ. Mean success "
+      "AUC over the runs (12 one-pass, or 120 over 10 starts); the cost ratio is to MOSSE in "
+      "the same run. CSRT is not run over 10 starts fed RGB (deterministic, same frames).\n")
+    w("| tracker | " + " | ".join(f"{n}, I420 | {n}, RGB" for n, _, _ in loaded) +
+      " | cost / MOSSE, I420 | cost / MOSSE, RGB |")
+    w("|---|" + "---|---|" * len(loaded) + "---|---|")
+
+    def auc(runs_of, label):
+        xs = runs_of.get(label, {})
+        return mean(x["auc"] for x in xs.values()) if xs else float("nan")
+
+    def cost(runs_of, label):
+        mine, mosse = runs_of.get(label, {}), runs_of.get("MOSSE", {})
+        if not mine or not mosse:
+            return float("nan")
+        return mean(x["ms_per_frame"] for x in mine.values()) / \
+            mean(x["ms_per_frame"] for x in mosse.values())
+
+    for label in FORMAT_ROWS:
+        cells = []
+        for _, a, b in loaded:
+            cells += [num(auc(a, label), "{:.3f}"), num(auc(b, label), "{:.3f}")]
+        _, a, b = loaded[0]
+        w(f"| {label} | " + " | ".join(cells) +
+          f" | {num(cost(a, label))} | {num(cost(b, label))} |")
+    w("")
+
+    w("Per sequence, one-pass (the issue's target for the swarm: means within 0.03, no "
+      "sequence apart by more than 0.15), and over all runs of each table above:\n")
+    name, a, b = loaded[0]
+    w("| sequence | " + " | ".join(f"{e.split()[0]} I420 | RGB | difference" for e in FORMAT_ELEMENTS) + " |")
+    w("|---|" + "---|---|---|" * len(FORMAT_ELEMENTS))
+    for seq in a.get(FORMAT_ELEMENTS[0], {}):
+        cells = []
+        for e in FORMAT_ELEMENTS:
+            x, y = a.get(e, {}).get(seq), b.get(e, {}).get(seq)
+            if x and y:
+                cells += [f"{x['auc']:.3f}", f"{y['auc']:.3f}", f"{x['auc'] - y['auc']:+.3f}"]
+            else:
+                cells += ["–", "–", "–"]
+        w(f"| {seq} | " + " | ".join(cells) + " |")
+    w("")
+    w("| run | element | I420 − RGB, mean | mean of each run's absolute difference | largest | runs apart by more than 0.15 |")
+    w("|---|---|---|---|---|---|")
+    for name, a, b in loaded:
+        for e in FORMAT_ELEMENTS:
+            xs, ys = a.get(e, {}), b.get(e, {})
+            both = [(xs[k]["auc"], ys[k]["auc"]) for k in xs if k in ys]
+            if not both:
+                continue
+            d = [x - y for x, y in both]
+            w(f"| {name} | {e} | {mean(d):+.3f} | {mean(abs(v) for v in d):.3f} | "
+              f"{max(abs(v) for v in d):.3f} | {sum(abs(v) > 0.15 for v in d)} of {len(d)} |")
+    w("")
+
+    w("Trust on the validation sequences alone "
+      f"({', '.join(sorted(VALIDATION))}; frames pooled; issue 38's targets: lost F1 ≥ 0.8, "
+      "on, lost ≤ 5%, confidence AUC ≥ 0.95):\n")
+    w("| element | input | on | off | lost F1 | on, lost | confidence AUC |")
+    w("|---|---|---|---|---|---|---|")
+    for fmt, path in zip(("I420", "RGB"), trust_paths):
+        runs_of = by_config(path)
+        for e in FORMAT_ELEMENTS:
+            xs = [x for k, x in runs_of.get(e, {}).items() if k.split("@")[0] in VALIDATION]
+            if not xs:
+                continue
+            pooled = {k: sum(x["trust"][k] for x in xs) for k in ("on", "off", "on_flagged", "off_flagged")}
+            on = [v for x in xs for v in x["confidence_on"]]
+            off = [v for x in xs for v in x["confidence_off"]]
+            _, _, f1, on_lost, c_auc = trust_scores(pooled, on, off)
+            w(f"| {e} | {fmt} | {pooled['on']} | {pooled['off']} | {num(f1)} | "
+              f"{num(on_lost, '{:.1%}')} | {num(c_auc, '{:.3f}')} |")
+    w("")
+
+
 def detection_driven(w, paths, plots):
     """Issue 37: the elements after a detector against SORT and the IOU tracker (--mot runs)."""
     runs = [(label, json.load(open(p))) for label, p in paths if p and os.path.exists(p)]
@@ -563,6 +667,9 @@ def main():
                 ("10 starts", sys.argv[5] if len(sys.argv) > 5 else None)])
     if len(sys.argv) > 6 and os.path.exists(sys.argv[6]):
         trust(w, sys.argv[6], plots)
+    arg = lambda i: sys.argv[i] if len(sys.argv) > i else None  # noqa: E731
+    input_paths(w, [("one-pass", path, arg(9)), ("gray", arg(4), arg(10)),
+                    ("10 starts", arg(5), arg(11))], (arg(6), arg(9)))
     detection_driven(w, [("Detections on every frame", sys.argv[7] if len(sys.argv) > 7 else None),
                          ("Detections every 5th frame (detection-interval=5)",
                           sys.argv[8] if len(sys.argv) > 8 else None)], plots)
