@@ -137,6 +137,7 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
     wide.pyramid_levels = 2;
     wide.particles = 150;  // the thesis' swarm, as measured for the partner
     wide.window = 11;
+    wide.interpolated_objectness = false;  // docs/design/swarm-format.md#objectness
     swarm_ = std::make_unique<SwarmTracker>(wide);
     swarm_->init(frame, box);
   }

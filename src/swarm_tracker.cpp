@@ -33,6 +33,7 @@ bool needsReinit(const SwarmParams& a, const SwarmParams& b) {
   return a.particles != b.particles || a.scent != b.scent ||
          a.scent_list_size != b.scent_list_size || a.weighting != b.weighting ||
          a.seed != b.seed || a.min_objectness != b.min_objectness || a.window != b.window ||
+         a.interpolated_objectness != b.interpolated_objectness ||
          a.wave_min_step != b.wave_min_step ||
          a.wave_max_step != b.wave_max_step || (a.intensity != b.intensity);
 }
@@ -221,17 +222,20 @@ void SwarmTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   const double least = params_.min_objectness;
   ColourContrast contrast;
   if (least > 0) contrast.build(frame, cv::Rect(box));
+  const auto objectness = [&](const cv::Vec3b& c) {
+    return params_.interpolated_objectness ? contrast.smoothObjectness(c) : contrast.objectness(c);
+  };
   for (Particle& p : swarm_) {
     int px = std::clamp(int(p.x.x()), inside.x, inside.x + inside.width - 1);
     int py = std::clamp(int(p.x.y()), inside.y, inside.y + inside.height - 1);
-    const double own = least > 0 ? contrast.smoothObjectness(maps_.colour(px, py)) : 1.0;
+    const double own = least > 0 ? objectness(maps_.colour(px, py)) : 1.0;
     if (own < least) {
       // A colour its surroundings have as well: the most telling prey of its window instead.
       const cv::Rect w = cv::Rect(px - half, py - half, 2 * half + 1, 2 * half + 1) & inside;
       double best = own;
       for (int y = w.y; y < w.y + w.height; ++y)
         for (int x = w.x; x < w.x + w.width; ++x) {
-          const double o = contrast.smoothObjectness(maps_.colour(x, y));
+          const double o = objectness(maps_.colour(x, y));
           if (o > best) best = o, px = x, py = y;
         }
       p.x = Vec2(px, py);

@@ -65,6 +65,10 @@ struct SwarmParams {
   // between colour bins: ColourContrast::smoothObjectness) hunts the most object-like colour
   // of its window instead. 0 keeps the prey under every particle.
   double min_objectness = 0.8;
+  // Whether that objectness is interpolated between the bins (continuous in the colour) or
+  // read from its bin. The ragdoll's partner swarm keeps the bins: there the interpolation
+  // gained nothing (docs/design/swarm-format.md#objectness).
+  bool interpolated_objectness = true;
   // The box held on the place and size near it where the target's first look answers best
   // (issue 20; swarmtrack/look_hold.h): the centroid wanders over the object otherwise, and
   // the swarm has no sense of the object's size.
