@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "swarmtrack/assignment.h"
+#include "swarmtrack/geometry.h"
 
 namespace swarmtrack {
 
@@ -27,12 +28,11 @@ double overlap(const cv::Rect2d& a, const cv::Rect2d& b) {
 }
 
 bool isFeatureless(const cv::Mat& bgr, const cv::Rect2d& box) {
-  constexpr double kFlat = 3.0;  // standard deviation in levels; sensor noise on a flat wall
   const cv::Rect r = cv::Rect(box) & cv::Rect(0, 0, bgr.cols, bgr.rows);
   if (r.empty()) return true;
   cv::Scalar mean, sd;
   cv::meanStdDev(bgr(r), mean, sd);
-  return sd[0] <= kFlat && sd[1] <= kFlat && sd[2] <= kFlat;
+  return sd[0] <= kFlatLevels && sd[1] <= kFlatLevels && sd[2] <= kFlatLevels;
 }
 
 unsigned DetectionRules::roundsFor(unsigned interval) {

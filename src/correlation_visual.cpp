@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "swarmtrack/geometry.h"
 #include "swarmtrack/patch_matcher.h"
 
 namespace swarmtrack {
@@ -11,10 +12,6 @@ namespace {
 
 constexpr int kMaxTaps = 3;  // source pixels averaged per window pixel and axis, at most
 constexpr double kRecentre = 1.0;  // cells off the window's centre that call for a second look
-
-cv::Rect2d rectAround(cv::Point2d centre, cv::Size2d size) {
-  return {centre.x - size.width / 2, centre.y - size.height / 2, size.width, size.height};
-}
 
 // Mean and standard deviation of `response` outside the square of half side `e` around `at`.
 void sidelobe(const cv::Mat& response, cv::Point at, int e, double* mean, double* sd) {

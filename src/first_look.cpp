@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "swarmtrack/geometry.h"
+
 namespace swarmtrack {
 
 namespace {
@@ -24,8 +26,7 @@ constexpr double kZooms[] = {1.0, 0.8, 1.25};  // one per sweep, in turn
 // the tuning part (tools/experiments/changes.md, "Issue 17: a confidence the background
 // cannot fake").
 constexpr double kAnswerNone = 0.3, kAnswerFull = 0.9;
-constexpr double kFlat = 3.0;
-constexpr int kTaps = 8;  // per axis, in shrinking an area (the cost stays flat at 4K)   // a first look flatter than this (levels) cannot be searched
+constexpr int kTaps = 8;  // per axis, in shrinking an area (the cost stays flat at 4K)
 
 cv::Rect inside(const cv::Rect& r, const cv::Size& size) { return r & cv::Rect({0, 0}, size); }
 
@@ -68,7 +69,7 @@ void FirstLook::learn(const cv::Mat& frame, const cv::Rect2d& box, bool keep_lev
   cv::Scalar mean, sd;
   if (r.width < 3 || r.height < 3) return;
   cv::meanStdDev(frame(r), mean, sd);
-  if (std::max({sd[0], sd[1], sd[2]}) <= kFlat) return;  // nothing to know it by
+  if (std::max({sd[0], sd[1], sd[2]}) <= kFlatLevels) return;  // nothing to know it by
   first_size_ = r.size();
   coarse_scale_ = std::min(1.0, std::sqrt(kCoarseArea / r.area()));
   fine_scale_ = std::min(1.0, std::sqrt(kFineArea / r.area()));
@@ -90,7 +91,7 @@ cv::Rect FirstLook::plan(const cv::Size& frame_size, const cv::Rect& tracked,
                          const cv::Size2d& size) {
   tile_ = {};
   if (!searching_ || !ready()) return tile_;
-  zoom_ = std::clamp(std::sqrt(size.area() / first_size_.area()), 0.25, 4.0) *
+  zoom_ = std::clamp(std::sqrt(size.area() / first_size_.area()), kLeastScale, kMostScale) *
           kZooms[sweep_ % std::size(kZooms)];
   // Tiles overlap by one target, so that each holds it whole somewhere; row by row over the
   // frame. Four targets each way, unless that reads more than the tracker does or kTilePixels
@@ -190,7 +191,8 @@ FirstLook::Candidate FirstLook::nextPeak(const cv::Rect& area) {
 FirstLook::Candidate FirstLook::answer(const cv::Mat& frame, const cv::Rect2d& box,
                                       bool aligned) {
   if (!ready()) return {};
-  const double zoom = std::clamp(std::sqrt(box.area() / first_size_.area()), 0.25, 4.0);
+  const double zoom =
+      std::clamp(std::sqrt(box.area() / first_size_.area()), kLeastScale, kMostScale);
   return fineCheck(frame, (box.tl() + box.br()) * 0.5, zoom, {{0, 0}, frame.size()}, aligned);
 }
 

@@ -1,14 +1,10 @@
 #include "swarmtrack/look_hold.h"
 
+#include "swarmtrack/geometry.h"
+
 #include <algorithm>
 
 namespace swarmtrack {
-
-namespace {
-cv::Rect2d around(const cv::Point2d& c, const cv::Size2d& s) {
-  return {c.x - s.width / 2, c.y - s.height / 2, s.width, s.height};
-}
-}  // namespace
 
 void LookHold::start(const cv::Rect2d& box) {
   size_ = box.size();
@@ -19,20 +15,20 @@ bool LookHold::step(FirstLook& look, const cv::Mat& frame, Tracker& tracker, Est
   if (!tracker.holdsToLook() || !look.ready()) return false;
   // Sizes are compared by the looks' answers placed exactly (FirstLook::answer).
   const bool sizing = ++frames_ % kZoomEvery == 0;
-  FirstLook::Candidate best = look.answer(frame, around(e.centre, size_), sizing);
+  FirstLook::Candidate best = look.answer(frame, rectAround(e.centre, size_), sizing);
   double zoom = 1.0;
   // Other sizes only where this one answers: off the object a smaller look finds a
   // look-alike more easily, and the size would run away.
   if (sizing && best.score >= kLeastToSize) {
     const double now = best.score;
     for (double z : {1.0 / kZoomStep, kZoomStep}) {
-      const FirstLook::Candidate c = look.answer(frame, around(e.centre, size_ * z), true);
+      const FirstLook::Candidate c = look.answer(frame, rectAround(e.centre, size_ * z), true);
       if (c.score > std::max(best.score, now + kZoomGain)) best = c, zoom = z;
     }
   }
   if (best.score < kLeast) return false;
   size_ *= zoom;
-  const cv::Rect2d held = around(best.centre, size_);
+  const cv::Rect2d held = rectAround(best.centre, size_);
   tracker.holdAt(held);
   e.box = held & cv::Rect2d(0, 0, frame.cols, frame.rows);
   e.centre = best.centre;

@@ -4,9 +4,17 @@
 #include <cmath>
 #include <opencv2/core/utility.hpp>
 
+#include "swarmtrack/geometry.h"
+
 namespace swarmtrack {
 
 namespace {
+// The partner swarm (7.3): the thesis' swarm, 150 particles hunting 11-pixel windows, as
+// measured for the partner, searching up to 4 times wider when uncomfortable
+// (tools/experiments/changes.md, "Measurements behind defaults": "Partner swarm's pyramid";
+// the new swarm's settings measured for the partner and not kept: "Issue 20", just above
+// "memory follows the work").
+constexpr int kPartnerParticles = 150, kPartnerWindow = 11, kPartnerPyramidLevels = 2;
 constexpr double kScaleAgreement = 0.8;  // share of links that must strain the same way
 constexpr double kScaleDeadZone = 0.02;  // strain below this is noise
 constexpr double kScaleRate = 0.5;       // fraction of the common strain adopted per frame
@@ -131,12 +139,12 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   swarm_.reset();
   if (params_.partner_swarm) {
     // The partner is there for what templates lose (fast motion, deformation): when
-    // uncomfortable it searches wider (4.7.3); measured in tools/experiments/changes.md
-    // ("partner swarm's pyramid"). The swarm element itself keeps 0 levels.
+    // uncomfortable it searches wider (4.7.3; the kPartner constants). The swarm element
+    // itself keeps 0 levels.
     SwarmParams wide;
-    wide.pyramid_levels = 2;
-    wide.particles = 150;  // the thesis' swarm, as measured for the partner
-    wide.window = 11;
+    wide.pyramid_levels = kPartnerPyramidLevels;
+    wide.particles = kPartnerParticles;
+    wide.window = kPartnerWindow;
     wide.interpolated_objectness = false;  // docs/design/swarm-format.md#objectness
     swarm_ = std::make_unique<SwarmTracker>(wide);
     swarm_->init(frame, box);
@@ -275,7 +283,7 @@ bool RagdollTracker::rootByCorrelation(const cv::Mat& frame, bool learn) {
 
 // The whole ragdoll takes the root's scale: its links' rest lengths and its patches' sides.
 void RagdollTracker::rescale(double factor) {
-  factor = std::clamp(factor, 0.25 / scale_, 4.0 / scale_);
+  factor = std::clamp(factor, kLeastScale / scale_, kMostScale / scale_);
   scale_ *= factor;
   for (auto& l : body_.links) l.rest *= factor;
 }
@@ -320,7 +328,7 @@ void RagdollTracker::adaptScale() {
                                     (s < -kScaleDeadZone && median < 0);
   if (agree < kScaleAgreement * strains.size()) return;
   const double factor = std::clamp(1.0 + kScaleRate * median, 0.9, 1.1);
-  if (scale_ * factor < 0.25 || scale_ * factor > 4.0) return;
+  if (scale_ * factor < kLeastScale || scale_ * factor > kMostScale) return;
   rescale(factor);
 }
 

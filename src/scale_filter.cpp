@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "swarmtrack/geometry.h"
 #include "swarmtrack/patch_matcher.h"
 
 namespace swarmtrack {
@@ -9,9 +10,6 @@ namespace swarmtrack {
 namespace {
 constexpr int kMaxTaps = 3;  // source pixels averaged per sample pixel and axis, at most
 
-cv::Rect2d rectAround(cv::Point2d centre, cv::Size2d size) {
-  return {centre.x - size.width / 2, centre.y - size.height / 2, size.width, size.height};
-}
 }  // namespace
 
 void ScaleFilter::init(const cv::Mat& frame, const cv::Rect2d& box, bool colour,

@@ -72,7 +72,7 @@ FeatureSet SwarmTracker::requiredFeatures() const {
 }
 
 int SwarmTracker::margin() const {
-  return (window_ / 2) * (1 << std::clamp(params_.pyramid_levels, 0, 4)) + 2;
+  return (window_ / 2) * (1 << levels()) + 2;
 }
 
 cv::Rect SwarmTracker::swarmBounds() const {
@@ -278,7 +278,7 @@ Estimate SwarmTracker::update(const cv::Mat& frame) {
 // Rule 1 first for every particle: it also gives this frame's comfort, which weighs the
 // flocking rules of everyone else. Lower comfort searches a coarser, wider window (4.7.3).
 void SwarmTracker::huntAll() {
-  const int levels = std::clamp(params_.pyramid_levels, 0, 4);
+  const int levels = this->levels();
   hunt_vectors_.resize(swarm_.size());
   for (size_t i = 0; i < swarm_.size(); ++i) {
     Particle& p = swarm_[i];
@@ -327,8 +327,7 @@ Vec2 SwarmTracker::steer(Particle& p, size_t i, const SwarmSums& sums) {
 // The step: no further than the particle can see (its widest window), kept on the frame.
 // Returns the speed asked for.
 double SwarmTracker::move(Particle& p, Vec2 v) {
-  const int levels = std::clamp(params_.pyramid_levels, 0, 4);
-  const double max_speed = double(window_) * (1 << levels);
+  const double max_speed = double(window_) * (1 << levels());
   const double speed = v.norm();
   if (speed > max_speed) v *= max_speed / speed;
   p.v = v;

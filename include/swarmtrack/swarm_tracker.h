@@ -1,6 +1,7 @@
 // The tracking swarm of thesis chapter 4: predator particles hunting prey pixels by scent.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <random>
 #include <vector>
@@ -59,6 +60,8 @@ struct SwarmParams {
   bool tiredness = false;                        // 4.7.2
   double exploration = 0.0;                      // 4.7.3, random steps in units of n/2
   int pyramid_levels = 0;                        // 4.7.3, wider strides for low comfort
+  // Strides up to 2^4 = 16: a 61-pixel window then spans 976 pixels, the width of a frame.
+  static constexpr int kMostPyramidLevels = 4;
   double evaporation = 0.1;                      // 4.7.4, fraction lost per frame
   // 7.3, features chosen against the context: a particle whose prey colour is not at least
   // this object-like (P(object | colour) against the ring around the first box, interpolated
@@ -152,6 +155,9 @@ class SwarmTracker : public Tracker {
  private:
   FeatureSet requiredFeatures() const;
   int margin() const;
+  int levels() const {  // the pyramid levels in use
+    return std::clamp(params_.pyramid_levels, 0, SwarmParams::kMostPyramidLevels);
+  }
   void setWindow(int n);  // the window in use, and its weights
   cv::Rect swarmBounds() const;
   Scent scentAt(int x, int y) const;
