@@ -18,6 +18,13 @@ constexpr int kPartnerParticles = 150, kPartnerWindow = 11, kPartnerPyramidLevel
 constexpr double kScaleAgreement = 0.8;  // share of links that must strain the same way
 constexpr double kScaleDeadZone = 0.02;  // strain below this is noise
 constexpr double kScaleRate = 0.5;       // fraction of the common strain adopted per frame
+constexpr double kScaleStep = 0.1;       // at most 10% larger or smaller per frame
+// The root's peak-to-sidelobe ratio at which its mass is half: a sharp peak (PSR 20 and more)
+// weighs nearly whole, a flat one (below 5) little.
+constexpr double kHalfMassSharpness = 10.0;
+// With masses by link stress: 1 / (1 + kStressWeight x stress), halved at a stress (strain
+// beyond the rest length) of 0.1.
+constexpr double kStressWeight = 10.0;
 constexpr double kRootWeight = 4.0;      // the root's mass over the sum of the others'
 constexpr double kPartnerMargin = 0.3;   // confidence one tracker needs over the other to lead
 // Mean link strain the parts of a ragdoll on its object stay within, and the strain beyond it
@@ -268,8 +275,9 @@ bool RagdollTracker::rootByCorrelation(const cv::Mat& frame, bool learn) {
   BodyParticle& root = body_.particles[0];
   const CorrelationMatch m = root_view_.locate(frame, toCv(root.x), scale_);
   v.first = std::max(0.0, m.canonic);
-  // Its mass from the peak's sharpness: 0.5 at a peak-to-sidelobe ratio of 10.
-  v.quality = v.worst = std::max(0.0, m.sharpness) / (std::max(0.0, m.sharpness) + 10.0);
+  // Its mass from the peak's sharpness: 0.5 at kHalfMassSharpness.
+  v.quality = v.worst =
+      std::max(0.0, m.sharpness) / (std::max(0.0, m.sharpness) + kHalfMassSharpness);
   root_sharpness_ = std::max(0.0, m.sharpness);
   if (root_confidence_(v.first) < params_.root_trust) return false;
   root.x = Vec2(m.at.x, m.at.y);
@@ -304,7 +312,7 @@ void RagdollTracker::weigh() {
       case MassPolicy::Utility: mass = u; break;
       case MassPolicy::MatchingUtility: mass = v.quality * u; break;
       case MassPolicy::WorstView: mass = v.worst; break;
-      case MassPolicy::LinkStress: mass = 1.0 / (1.0 + 10.0 * stress_[i]); break;
+      case MassPolicy::LinkStress: mass = 1.0 / (1.0 + kStressWeight * stress_[i]); break;
       case MassPolicy::Uniform: mass = 1.0; break;
     }
     body_.particles[i].inv_mass = 1.0 / std::max(1e-3, mass);
@@ -327,7 +335,7 @@ void RagdollTracker::adaptScale() {
   for (double s : strains) agree += (s > kScaleDeadZone && median > 0) ||
                                     (s < -kScaleDeadZone && median < 0);
   if (agree < kScaleAgreement * strains.size()) return;
-  const double factor = std::clamp(1.0 + kScaleRate * median, 0.9, 1.1);
+  const double factor = std::clamp(1.0 + kScaleRate * median, 1.0 - kScaleStep, 1.0 + kScaleStep);
   if (scale_ * factor < kLeastScale || scale_ * factor > kMostScale) return;
   rescale(factor);
 }
