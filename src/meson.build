@@ -1,6 +1,5 @@
 core_sources = files(
   'assignment.cpp',
-  'camshift_tracker.cpp',
   'cell_features.cpp',
   'colour_contrast.cpp',
   'colour_distances.cpp',

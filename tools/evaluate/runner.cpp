@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "gst/swarmtrack/particlemeta.h"
-#include "swarmtrack/camshift_tracker.h"
+#include "camshift_tracker.h"
 
 namespace swarmtrack::eval {
 

@@ -1,4 +1,4 @@
-#include "swarmtrack/camshift_tracker.h"
+#include "camshift_tracker.h"
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
