@@ -13,14 +13,26 @@ thread_dep = dependency('threads')
 
 inc = include_directories('include')
 
+# The package's name, version and origin, for the plugin's description (config.h).
+conf = configuration_data()
+conf.set_quoted('PACKAGE', meson.project_name())
+conf.set_quoted('PACKAGE_VERSION', meson.project_version())
+conf.set_quoted('PACKAGE_ORIGIN', 'https://github.com/swarmtrack/swarmtrack')
+configure_file(output : 'config.h', configuration : conf)
+config_inc = include_directories('.')
+
 subdir('src')
 subdir('tools/scene')
 subdir('gst')
 subdir('tools')
-subdir('bench')
+if get_option('benchmarks').allowed()
+  subdir('bench')
+endif
 if get_option('fuzzing')
   subdir('fuzz')
 endif
-if get_option('tests')
+gtest_dep = dependency('gtest', main : false, required : get_option('tests'))
+gstcheck_dep = dependency('gstreamer-check-1.0', required : get_option('tests'))
+if gtest_dep.found() and gstcheck_dep.found()
   subdir('tests')
 endif

@@ -41,7 +41,7 @@ shell_dep = declare_dependency(link_whole : shell_lib,
 # staging DESTDIR, any prefix), without ldconfig or LD_LIBRARY_PATH.
 gstswarmtrack = library('gstswarmtrack', 'plugin.cpp',
   dependencies : [shell_dep],
-  cpp_args : ['-DPACKAGE_VERSION="' + meson.project_version() + '"'],
+  include_directories : config_inc,
   install : true,
   install_dir : plugins_install_dir,
   install_rpath : '$ORIGIN/..')

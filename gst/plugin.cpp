@@ -1,3 +1,5 @@
+#include "config.h"
+
 #include <gst/gst.h>
 
 #include "gstragdolltrack.h"
@@ -11,7 +13,6 @@ plugin_init (GstPlugin * plugin)
   return ok;
 }
 
-#define PACKAGE "swarmtrack"
 GST_PLUGIN_DEFINE (GST_VERSION_MAJOR, GST_VERSION_MINOR, swarmtrack,
     "Object trackers built on swarm intelligence", plugin_init, PACKAGE_VERSION, "LGPL",
-    "swarmtrack", "https://github.com/swarmtrack/swarmtrack")
+    PACKAGE, PACKAGE_ORIGIN)

@@ -1,11 +1,9 @@
-gtest_dep = dependency('gtest', main : false, required : true)
 # Test programs get our main (tests/gtest_main.cpp): all skipped exits 77 (meson's SKIP), and
 # SWARMTRACK_NO_SKIPS=1 makes any skip a failure. protocol 'gtest' puts every test case, with
 # its skips, in meson-logs/testlog.junit.xml.
 gtest_main_dep = declare_dependency(dependencies : gtest_dep,
   link_with : static_library('swarmtrack-gtest-main', 'gtest_main.cpp', 'thread_pool_backend.cpp',
     dependencies : [gtest_dep, opencv_dep]))
-gstcheck_dep = dependency('gstreamer-check-1.0')
 
 core_tests = {
   'noise_wave' : 'test_noise_wave.cpp',
@@ -75,14 +73,15 @@ plugin_path = 'GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'
 registry_dir = meson.project_build_root() / 'tests'
 
 render_test = find_program('test_render.sh')
-# scripts/main-job runs build/'s render: it is tested where that is this build.
+# scripts/main-job too, told to run this build (SWARMTRACK_BUILD) rather than build/.
 main_job_args = [swarmtrack_render.full_path()]
-if scripts_tests and meson.current_build_dir() == meson.project_source_root() / 'build' / 'tests'
+if scripts_tests
   main_job_args += [meson.project_source_root() / 'scripts' / 'main-job']
 endif
 test('main_job', render_test, suite : 'user', timeout : 300,
   args : main_job_args, depends : [gstswarmtrack, swarmtrack_render],
-  env : [plugin_path, 'GST_REGISTRY=' + registry_dir / 'main_job-registry.bin'])
+  env : [plugin_path, 'GST_REGISTRY=' + registry_dir / 'main_job-registry.bin',
+         'SWARMTRACK_BUILD=' + meson.project_build_root()])
 
 # meson install into a scratch folder, and the plugin loaded from there (the plain build: an
 # uninstrumented gst-inspect-1.0 cannot load a sanitizer build's plugin).
@@ -102,6 +101,7 @@ test('evaluate', find_program('test_evaluate.sh'), suite : 'evaluation', timeout
 endif
 
 # The Python example, where the typelib was built and PyGObject is there.
+# Debian's PyGObject is the system Python's: a python3 found on PATH may be another one.
 pygobject = run_command('/usr/bin/python3', '-c', 'import gi', check : false).returncode() == 0
 if scripts_tests and pygobject and is_variable('gir')
 test('python_example', find_program('test_read_tracks.sh'), suite : 'user', timeout : 120,

@@ -14,4 +14,4 @@ eval_dep = declare_dependency(link_with : eval_lib,
   dependencies : [core_dep, meta_dep, gstvideo_dep, gstapp_dep])
 swarmtrack_evaluate = executable('swarmtrack-evaluate', 'evaluate/main.cpp',
   dependencies : [eval_dep],
-  install : true)
+  install : get_option('install-tools'))
