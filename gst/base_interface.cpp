@@ -2,17 +2,90 @@
  * documentation. */
 #include "base_private.h"
 #include "base_types.h"
+#include "property_table.h"
 
 namespace swarmtrack::base {
 
 namespace {
-GParamSpec *base_pspecs[PROP_LAST];
+// Every plain setting of the base: one row each (its GParamSpec, set and get). A row without
+// a setter is read-only, and notifies when a frame changes it.
+const Property < Settings > kTable[] = {
+  {PropertyKind::Boolean, "post-messages", "Post messages",
+      "Post an element message (named after the element) with the track on every frame. "
+      "Lost, found and ended messages are always posted.", 0, 0, nullptr,
+      SWARMTRACK_FIELD (Settings, stream.post_messages)},
+  {PropertyKind::Double, "lost-threshold", "Lost threshold",
+      "The target counts as lost after 3 frames with confidence below this", 0.0, 1.0,
+      nullptr, SWARMTRACK_FIELD (Settings, stream.lost_threshold)},
+  {PropertyKind::UInt, "max-targets", "Maximum targets",
+      "How many targets are tracked at most (roi boxes beyond are ignored, add-target "
+      "refuses more)", 1, kMaxTargets, nullptr, SWARMTRACK_FIELD (Settings, stream.max_targets)},
+  {PropertyKind::Enum, "correction", "Correction",
+      "What a roi-from detection matched to a track does to it (always: the tracker "
+      "starts again from the detection's box, keeping the track's id; measured best on "
+      "MOTChallenge sequences: README, \"Targets from an upstream detector\")", 0, 0,
+      gst_swarmtrack_correction_get_type, SWARMTRACK_FIELD (Settings, stream.correction)},
+  {PropertyKind::UInt, "lost-timeout", "Lost timeout",
+      "A track lost for this many frames in a row ends, with an <element>-ended message "
+      "(0: tracks never end by themselves)", 0, G_MAXUINT, nullptr,
+      SWARMTRACK_FIELD (Settings, stream.lost_timeout)},
+  {PropertyKind::UInt, "detection-interval", "Detection interval",
+      "With roi-from: the detector runs every this many frames, from the stream's first "
+      "(a run that found nothing leaves no meta); those frames, and any carrying a "
+      "detection, are detection rounds, which confirm and end tracks. 0: only frames "
+      "carrying a detection are rounds", 0, 10000, nullptr,
+      SWARMTRACK_FIELD (Settings, stream.detection_interval)},
+  {PropertyKind::UInt, "confirm-rounds", "Confirm rounds",
+      "With roi-from: a new detection starts a tentative track, reported (with its id, "
+      "meta and messages) once detections matched it on this many rounds in a row (in "
+      "the stream's first rounds, at once); one a round does not match ends unseen. 0: "
+      "for the detection-interval, 3 rounds with a detector on every frame, 2 with one "
+      "every 2 frames or more", 0, 100, nullptr,
+      SWARMTRACK_FIELD (Settings, stream.rules.confirm_rounds)},
+  {PropertyKind::UInt, "lost-rounds", "Lost rounds",
+      "With roi-from: a track started by detections that no detection matches for this "
+      "many rounds in a row is reported lost (an <element>-lost message, reason "
+      "no-detections); the visual tracker carries it in between and after, and a "
+      "detection that matches it again, that its look answers at a likeness of 0.5 or "
+      "more and that no other track overlaps, finds it, with its id. Not below "
+      "end-rounds: it ends without going lost. 0: for the detection-interval, as "
+      "end-rounds' own default (so a track goes lost only where end-rounds is raised)",
+      0, 1000, nullptr, SWARMTRACK_FIELD (Settings, stream.rules.lost_rounds)},
+  {PropertyKind::UInt, "end-rounds", "End rounds",
+      "With roi-from: a track started by detections that no detection matches for this "
+      "many rounds in a row ends, with an <element>-ended message (reason "
+      "no-detections). 0: for the detection-interval, as confirm-rounds", 0, 1000, nullptr,
+      SWARMTRACK_FIELD (Settings, stream.rules.end_rounds)},
+  {PropertyKind::UInt, "trail-length", "Trail length",
+      "How many of the centroid's last positions draw=trails draws", 0, Trail::kLength,
+      nullptr, SWARMTRACK_FIELD (Settings, stream.trail_length)},
+  {PropertyKind::Boolean, "reacquire", "Re-acquire",
+      "While a track is lost, search the whole frame for the target's first look (a tile "
+      "per frame, up to 256x256 pixels or what tracking reads), and put the tracker there "
+      "when it answers clearly better than any look-alike of the first frame did; the "
+      "track then goes on with the same id, and an <element>-found message once its "
+      "confidence is back", 0, 0, nullptr, SWARMTRACK_FIELD (Settings, stream.reacquire)},
+  {PropertyKind::UInt, "live-tracks", "Live tracks",
+      "How many tracks live after the last frame, lost ones included (each reported, with "
+      "its id: the first part of tracks)", 0, G_MAXUINT, nullptr,
+      [](const Settings & s) { return double (s.requests.liveCount ()); }, nullptr},
+};
+constexpr guint kTableSize = G_N_ELEMENTS (kTable);
+
+GParamSpec *base_pspecs[PROP_TABLE + kTableSize];
 
 void
 install (GObjectClass * klass, guint prop_id, GParamSpec * pspec)
 {
   base_pspecs[prop_id] = pspec;
   g_object_class_install_property (klass, prop_id, pspec);
+}
+
+const Property < Settings > *
+row (guint prop_id)
+{
+  return prop_id >= PROP_TABLE && prop_id < PROP_TABLE + kTableSize ?
+      &kTable[prop_id - PROP_TABLE] : nullptr;
 }
 }
 
@@ -22,11 +95,56 @@ notify (GstSwarmtrackBase * self, guint prop_id)
   g_object_notify_by_pspec (G_OBJECT (self), base_pspecs[prop_id]);
 }
 
+bool
+set_table_property (Settings & s, guint prop_id, const GValue * value)
+{
+  const Property < Settings > *p = row (prop_id);
+  if (!p || !p->set)
+    return false;
+  std::string unused;           // no odd-sized base settings
+  property_set (*p, s, value, &unused);
+  return true;
+}
+
+bool
+get_table_property (const Settings & s, guint prop_id, GValue * value)
+{
+  const Property < Settings > *p = row (prop_id);
+  if (!p)
+    return false;
+  property_get (*p, s, value);
+  return true;
+}
+
+void
+read_only_values (const Settings & s, std::vector < double >&out)
+{
+  out.clear ();
+  for (const Property < Settings > &p:kTable)
+    if (!p.set)
+      out.push_back (p.get (s));
+}
+
+void
+notify_read_only (GstSwarmtrackBase * self, const std::vector < double >&before,
+    const std::vector < double >&after)
+{
+  size_t k = 0;                 // the read-only rows, in table order
+  for (guint i = 0; i < kTableSize; ++i) {
+    if (kTable[i].set)
+      continue;
+    if (k < before.size () && k < after.size () && before[k] != after[k])
+      notify (self, PROP_TABLE + i);
+    ++k;
+  }
+}
+
 void
 install_properties (GObjectClass * gobject_class)
 {
   const GParamFlags rw = GParamFlags (G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
       GST_PARAM_MUTABLE_PLAYING);
+  const GParamFlags ro = GParamFlags (G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
   install (gobject_class, PROP_ROI,
       g_param_spec_string ("roi", "Region of interest",
           "The targets as \"x,y,w,h\" in pixels of the incoming frames, several separated by "
@@ -36,79 +154,19 @@ install_properties (GObjectClass * gobject_class)
   install (gobject_class, PROP_TRACKS,
       g_param_spec_string ("tracks", "Tracks",
           "The live tracks as \"id:x,y,w,h\" separated by \";\" (after the last frame), then "
-          "the targets set and not started yet. The id is the ROI meta's id.", "",
-          GParamFlags (G_PARAM_READABLE | G_PARAM_STATIC_STRINGS)));
-  install (gobject_class, PROP_POST_MESSAGES,
-      g_param_spec_boolean ("post-messages", "Post messages",
-          "Post an element message (named after the element) with the track on every frame. "
-          "Lost, found and ended messages are always posted.", FALSE, rw));
-  install (gobject_class, PROP_LOST_THRESHOLD,
-      g_param_spec_double ("lost-threshold", "Lost threshold",
-          "The target counts as lost after 3 frames with confidence below this", 0.0, 1.0,
-          kDefaultLostThreshold, rw));
-  install (gobject_class, PROP_MAX_TARGETS,
-      g_param_spec_uint ("max-targets", "Maximum targets",
-          "How many targets are tracked at most (roi boxes beyond are ignored, add-target "
-          "refuses more)", 1, kMaxTargets, kDefaultMaxTargets, rw));
+          "the targets set and not started yet. The id is the ROI meta's id.", "", ro));
   install (gobject_class, PROP_ROI_FROM,
       g_param_spec_string ("roi-from", "ROI from",
           "roi_type of upstream GstVideoRegionOfInterestMeta (e.g. \"face\" from facedetect) "
           "whose detections start a track where none is; empty: none", "", rw));
-  install (gobject_class, PROP_CORRECTION,
-      g_param_spec_enum ("correction", "Correction",
-          "What a roi-from detection matched to a track does to it (always: the tracker "
-          "starts again from the detection's box, keeping the track's id; measured best on "
-          "MOTChallenge sequences: README, \"Targets from an upstream detector\")",
-          gst_swarmtrack_correction_get_type (), GST_SWARMTRACK_CORRECT_ALWAYS, rw));
-  install (gobject_class, PROP_LOST_TIMEOUT,
-      g_param_spec_uint ("lost-timeout", "Lost timeout",
-          "A track lost for this many frames in a row ends, with an <element>-ended message "
-          "(0: tracks never end by themselves)", 0, G_MAXUINT, 0, rw));
   install (gobject_class, PROP_MOUSE_SELECT,
       g_param_spec_boolean ("mouse-select", "Mouse select",
           "Pressing, dragging and releasing the first mouse button in the video window sets "
           "the target (GstNavigation events from the display sink)", TRUE, rw));
-  install (gobject_class, PROP_DETECTION_INTERVAL,
-      g_param_spec_uint ("detection-interval", "Detection interval",
-          "With roi-from: the detector runs every this many frames, from the stream's first "
-          "(a run that found nothing leaves no meta); those frames, and any carrying a "
-          "detection, are detection rounds, which confirm and end tracks. 0: only frames "
-          "carrying a detection are rounds", 0, 10000, 1, rw));
-  install (gobject_class, PROP_CONFIRM_ROUNDS,
-      g_param_spec_uint ("confirm-rounds", "Confirm rounds",
-          "With roi-from: a new detection starts a tentative track, reported (with its id, "
-          "meta and messages) once detections matched it on this many rounds in a row (in "
-          "the stream's first rounds, at once); one a round does not match ends unseen. 0: "
-          "for the detection-interval, 3 rounds with a detector on every frame, 2 with one "
-          "every 2 frames or more", 0, 100, DetectionRules ().confirm_rounds, rw));
-  install (gobject_class, PROP_LOST_ROUNDS,
-      g_param_spec_uint ("lost-rounds", "Lost rounds",
-          "With roi-from: a track started by detections that no detection matches for this "
-          "many rounds in a row is reported lost (an <element>-lost message, reason "
-          "no-detections); the visual tracker carries it in between and after, and a "
-          "detection that matches it again, that its look answers at a likeness of 0.5 or "
-          "more and that no other track overlaps, finds it, with its id. Not below "
-          "end-rounds: it ends without going lost. 0: for the detection-interval, as "
-          "end-rounds' own default (so a track goes lost only where end-rounds is raised)",
-          0, 1000,
-          DetectionRules ().lost_rounds, rw));
-  install (gobject_class, PROP_END_ROUNDS,
-      g_param_spec_uint ("end-rounds", "End rounds",
-          "With roi-from: a track started by detections that no detection matches for this "
-          "many rounds in a row ends, with an <element>-ended message (reason "
-          "no-detections). 0: for the detection-interval, as confirm-rounds", 0, 1000,
-          DetectionRules ().end_rounds, rw));
-  install (gobject_class, PROP_TRAIL_LENGTH,
-      g_param_spec_uint ("trail-length", "Trail length",
-          "How many of the centroid's last positions draw=trails draws", 0, Trail::kLength,
-          kDefaultTrailLength, rw));
-  install (gobject_class, PROP_REACQUIRE,
-      g_param_spec_boolean ("reacquire", "Re-acquire",
-          "While a track is lost, search the whole frame for the target's first look (a tile "
-          "per frame, up to 256x256 pixels or what tracking reads), and put the tracker there "
-          "when it answers clearly better than any look-alike of the first frame did; the "
-          "track then goes on with the same id, and an <element>-found message once its "
-          "confidence is back", TRUE, rw));
+  const Settings defaults;
+  for (guint i = 0; i < kTableSize; ++i)
+    install (gobject_class, PROP_TABLE + i,
+        property_spec (kTable[i], defaults, kTable[i].set ? rw : ro));
 }
 
 void

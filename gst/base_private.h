@@ -28,24 +28,30 @@ struct PendingWarning {
   bool refused;  // refused or adjusted (else: used, but expected to be slow)
 };
 
+// The base's settings that are plain values: each is one row of the property table
+// (base_interface.cpp), and each frame takes a copy of them all (State::now).
+struct StreamSettings {
+  gboolean post_messages = FALSE;
+  double lost_threshold = kDefaultLostThreshold;
+  guint max_targets = kDefaultMaxTargets;
+  Correction correction = Correction::Always;  // measured: docs/design/detection-rounds.md
+  guint detection_interval = 1;  // frames from one detector run to the next (0: unknown)
+  DetectionRules rules;
+  guint lost_timeout = 0;        // frames lost after which a track ends (0: never)
+  gboolean reacquire = TRUE;     // a lost track searches the whole frame
+  guint trail_length = kDefaultTrailLength;
+};
+
 // What the user asked for; read and written under the object lock.
 struct Settings {
   TargetRequests requests;
   MouseSelection mouse;
-  guint max_targets = kDefaultMaxTargets;
+  StreamSettings stream;
   guint draw = kDefaultDraw;
-  gboolean post_messages = FALSE;
-  double lost_threshold = kDefaultLostThreshold;
   double found_threshold = 0.0;  // each element's own default (gst_swarmtrack_base_class_install_found_threshold)
   bool params_dirty = false;
   GQuark roi_from = 0;  // roi_type of the upstream detections that seed tracks
-  Correction correction = Correction::Always;  // measured: tools/experiments/changes.md
-  guint detection_interval = 1;  // frames from one detector run to the next (0: unknown)
-  DetectionRules rules;
-  guint lost_timeout = 0;        // frames lost after which a track ends (0: never)
   gboolean mouse_select = TRUE;  // press-drag-release in the video window sets the target
-  gboolean reacquire = TRUE;     // a lost track searches the whole frame
-  guint trail_length = kDefaultTrailLength;
   // The last lost and found thresholds that made sense together (found not below lost), to
   // go back to when a setting crosses them (refuseCrossedThresholds).
   bool valid_thresholds_known = false;
@@ -68,22 +74,18 @@ struct State {
   size_t refused_births = 0;  // this frame's, by max-targets
   bool warned_max = false;    // once a stream
   // This frame's snapshot of the settings, and buffers reused from frame to frame.
+  StreamSettings now;
   guint draw = 0;
-  gboolean post_messages = FALSE;
-  guint lost_timeout = 0;
-  gboolean reacquire = TRUE;
-  guint trail_length = kDefaultTrailLength;
+  DetectionRules rules;  // now.rules resolved for the detection interval
   std::vector<Detection> detections;
   bool round = false;  // this frame is a detection round (roi-from)
-  Correction correction = Correction::Always;
-  size_t max_targets = kDefaultMaxTargets;
-  DetectionRules rules;
   TargetChanges changes;
   std::vector<LiveTrack> live;
   std::vector<unsigned> ended_ids;
   std::vector<unsigned> unbuilt;  // tracks whose core could not be built on this frame
   std::vector<std::string> fatals;  // per track, when several are stepped in parallel
   std::vector<cv::Rect> search_tiles;  // this frame's, of the lost tracks
+  std::vector<double> read_only_before, read_only_after;  // publishTracks's
 };
 
 struct Private {
@@ -93,28 +95,29 @@ struct Private {
 
 Private* priv(GstSwarmtrackBase* self);
 
-// base_interface.cpp: the base's properties (ids below) and action signals.
+// base_interface.cpp: the base's properties and action signals. The ones below by id (their
+// values are not plain: strings, or a setting with side effects); every other one is a row of
+// the property table, from id PROP_TABLE on.
 enum {
   PROP_0,
   PROP_ROI,
   PROP_TRACKS,
-  PROP_POST_MESSAGES,
-  PROP_LOST_THRESHOLD,
-  PROP_MAX_TARGETS,
   PROP_ROI_FROM,
-  PROP_CORRECTION,
-  PROP_LOST_TIMEOUT,
   PROP_MOUSE_SELECT,
-  PROP_REACQUIRE,
-  PROP_TRAIL_LENGTH,
-  PROP_DETECTION_INTERVAL,
-  PROP_CONFIRM_ROUNDS,
-  PROP_LOST_ROUNDS,
-  PROP_END_ROUNDS,
-  PROP_LAST
+  PROP_TABLE
 };
 void install_properties(GObjectClass* klass);
 void install_signals(GstSwarmtrackBaseClass* klass);
+// A row of the property table set from, or read into, `value` (object lock held); false when
+// `prop_id` is not one of them.
+bool set_table_property(Settings& s, guint prop_id, const GValue* value);
+bool get_table_property(const Settings& s, guint prop_id, GValue* value);
+// The read-only rows' values into `out`, to tell which changed under the application (object
+// lock held; `out` keeps its storage from frame to frame).
+void read_only_values(const Settings& s, std::vector<double>& out);
+// g_object_notify for each read-only row whose value differs from `before`. Without the lock.
+void notify_read_only(GstSwarmtrackBase* self, const std::vector<double>& before,
+                      const std::vector<double>& after);
 // g_object_notify for a base property whose value changed other than by g_object_set (the
 // targets by a signal or the mouse, the tracks after a frame). Without the object lock.
 void notify(GstSwarmtrackBase* self, guint prop_id);

@@ -58,17 +58,12 @@ void syncTracks(GstSwarmtrackBase* self, GstBuffer* buf) {
     if (st.changes.targets_changed) st.tracks.follow(st.changes.targets);
   }
   readDetections(buf, s.roi_from, st.size, st.detections);
-  const guint k = s.detection_interval;
+  st.now = s.stream;
+  const guint k = st.now.detection_interval;
   st.round = s.roi_from && (!st.detections.empty() || (k > 0 && st.frame_index % k == 0));
   ++st.frame_index;
-  st.correction = s.correction;
-  st.max_targets = s.max_targets;
-  st.rules = s.rules.resolved(s.detection_interval);
+  st.rules = st.now.rules.resolved(st.now.detection_interval);
   st.draw = s.draw;
-  st.post_messages = s.post_messages;
-  st.lost_timeout = s.lost_timeout;
-  st.reacquire = s.reacquire;
-  st.trail_length = s.trail_length;
 }
 
 // Object lock held. Builds or reconfigures each track's core tracker. A track whose tracker
@@ -92,7 +87,7 @@ bool buildTrackers(GstSwarmtrackBase* self, std::string* error) {
         injectFault(Entry::BuildTracker);
         t.tracker.reset(klass->create_tracker(self));
       }
-      t.verdict.setThresholds(s.lost_threshold, s.found_threshold);
+      t.verdict.setThresholds(s.stream.lost_threshold, s.found_threshold);
     } catch (const std::exception& ex) {
       *error = ex.what();
       st.unbuilt.push_back(t.id);
@@ -143,7 +138,7 @@ size_t associateDetections(GstSwarmtrackBase* self, GstBuffer* buf) {
       frameRegionToBgr(frame->get(), lookArea(d.box), st.bgr, st.scratch);
     likeness = [&](Track& t, const cv::Rect2d& d) { return likenessAt(st, t, frame->get(), d); };
   }
-  return st.tracks.associate(st.detections, st.correction, st.max_targets, st.rules, new_id,
+  return st.tracks.associate(st.detections, st.now.correction, st.now.max_targets, st.rules, new_id,
                              likeness);
 }
 
@@ -186,11 +181,15 @@ void publishTracks(GstSwarmtrackBase* self) {
   ReportChanges changed;
   {
     ObjectLock lock(self);
-    changed = priv(self)->settings.requests.report(st.live, st.ended_ids);
+    Settings& s = priv(self)->settings;
+    read_only_values(s, st.read_only_before);
+    changed = s.requests.report(st.live, st.ended_ids);
+    read_only_values(s, st.read_only_after);
   }
   st.ended_ids.clear();
   if (changed.roi) notify(self, PROP_ROI);
   if (changed.tracks) notify(self, PROP_TRACKS);
+  notify_read_only(self, st.read_only_before, st.read_only_after);
 }
 
 // After a flush: whether the track goes on this frame. Its first look confirms the target
@@ -290,7 +289,7 @@ void prepareWorking(State& st, Track& t, const GstVideoFrame* frame) {
   }
   const cv::Rect own = t.tracker->readRegion(size);
   frameRegionToScaledBgr(frame, own, s, t.working, st.scratch);
-  if (st.reacquire || t.resuming) {
+  if (st.now.reacquire || t.resuming) {
     const cv::Rect tile = t.look.plan(size, own, t.work.in(t.box).size());
     if ((tile & own) != tile) frameRegionToScaledBgr(frame, tile, s, t.working, st.scratch);
   }
@@ -314,7 +313,7 @@ void prepareFrame(State& st, const GstVideoFrame* frame) {
     if (t.waiting) continue;
     const cv::Rect own = t.tracker->readRegion(st.size);
     region |= own;
-    if ((st.reacquire || t.resuming) && !t.need_init) {  // after a flush it searches anyway
+    if ((st.now.reacquire || t.resuming) && !t.need_init) {  // after a flush it searches anyway
       const cv::Rect tile = t.look.plan(st.size, own, t.box.size());
       if (!tile.empty()) st.search_tiles.push_back(tile);
     }
@@ -332,13 +331,13 @@ std::string stepTracks(State& st) {
   std::vector<Track>& tracks = st.tracks.tracks();
   std::string fatal;
   if (tracks.size() == 1) {
-    stepTrack(tracks[0], st.bgr, st.reacquire, &fatal);
+    stepTrack(tracks[0], st.bgr, st.now.reacquire, &fatal);
     return fatal;
   }
   st.fatals.resize(tracks.size());
   cv::parallel_for_(cv::Range(0, int(tracks.size())), [&](const cv::Range& range) {
     for (int i = range.start; i < range.end; ++i)
-      stepTrack(tracks[size_t(i)], st.bgr, st.reacquire, &st.fatals[size_t(i)]);
+      stepTrack(tracks[size_t(i)], st.bgr, st.now.reacquire, &st.fatals[size_t(i)]);
   });
   for (std::string& f : st.fatals)
     if (!f.empty()) fatal.swap(f);
@@ -360,7 +359,7 @@ void publishFrame(GstSwarmtrackBase* self, GstBuffer* buf, GstVideoFrame* frame)
     t.work.out(t.links);
     if (!t.confirmed) continue;  // tentative: followed, not reported
     attachTrackMeta(buf, name, t, st.size);
-    if (frame) drawTrack(st.overlay, t, st.draw, st.size, st.trail_length);
+    if (frame) drawTrack(st.overlay, t, st.draw, st.size, st.now.trail_length);
   }
   if (frame) st.overlay.render(frame);
 }
@@ -382,7 +381,7 @@ void postMessages(GstSwarmtrackBase* self, GstBuffer* buf) {
     if (t.relocated)
       GST_INFO_OBJECT(self, "track %u: its search found the target elsewhere; the tracker "
                       "goes on from there", t.id);
-    if (st.post_messages) postTrack(GST_BASE_TRANSFORM(self), buf, name, t, nullptr);
+    if (st.now.post_messages) postTrack(GST_BASE_TRANSFORM(self), buf, name, t, nullptr);
     if (t.lost_changed) {
       GST_INFO_OBJECT(self, "track %u %s", t.id, t.lost ? "lost" : "found again");
       postTrack(GST_BASE_TRANSFORM(self), buf, name, t, t.lost ? "lost" : "found",
@@ -418,7 +417,7 @@ bool prepareTracks(GstSwarmtrackBase* self, GstBuffer* buf) {
   }
   if (!crossed.empty()) {
     gst_swarmtrack_base_warn(self, crossed.c_str());
-    notify(self, PROP_LOST_THRESHOLD);
+    g_object_notify(G_OBJECT(self), "lost-threshold");
     g_object_notify(G_OBJECT(self), "found-threshold");
   }
   reportEndings(self, buf);
@@ -451,7 +450,7 @@ GstFlowReturn trackFrame(GstSwarmtrackBase* self, GstBuffer* buf) {
     publishFrame(self, buf, drawing ? frame.get() : nullptr);
   }
   postMessages(self, buf);
-  st.tracks.endFailedAndTimedOut(st.lost_timeout);
+  st.tracks.endFailedAndTimedOut(st.now.lost_timeout);
   reportEndings(self, buf);
   publishTracks(self);
   return GST_FLOW_OK;

@@ -99,18 +99,18 @@ refuseCrossedThresholds (GstSwarmtrackBase * self)
     s.valid_found = found ? G_PARAM_SPEC_DOUBLE (found)->default_value : 1.0;
     s.valid_thresholds_known = true;
   }
-  if (s.found_threshold >= s.lost_threshold) {
-    s.valid_lost = s.lost_threshold;
+  if (s.found_threshold >= s.stream.lost_threshold) {
+    s.valid_lost = s.stream.lost_threshold;
     s.valid_found = s.found_threshold;
     return "";
   }
   gchar *text = g_strdup_printf ("found-threshold %g is below lost-threshold %g: a lost "
       "track would count as found while its confidence is still below the lost level. "
-      "Refused: they stay %g and %g.", s.found_threshold, s.lost_threshold, s.valid_found,
+      "Refused: they stay %g and %g.", s.found_threshold, s.stream.lost_threshold, s.valid_found,
       s.valid_lost);
   const std::string out = text;
   g_free (text);
-  s.lost_threshold = s.valid_lost;
+  s.stream.lost_threshold = s.valid_lost;
   s.found_threshold = s.valid_found;
   return out;
 }
@@ -197,7 +197,7 @@ gst_swarmtrack_base_set_target (GstSwarmtrackBase * self, gdouble x, gdouble y, 
         {
           ObjectLock lock (self);
           Settings & s = priv (self)->settings;
-          s.requests.set ({cv::Rect2d (x, y, w, h)}, s.max_targets);
+          s.requests.set ({cv::Rect2d (x, y, w, h)}, s.stream.max_targets);
         }
         notify_targets (self);
       });
@@ -216,7 +216,7 @@ gst_swarmtrack_base_add_target (GstSwarmtrackBase * self, gdouble x, gdouble y, 
         {
           ObjectLock lock (self);
           Settings & s = priv (self)->settings;
-          max = s.max_targets;
+          max = s.stream.max_targets;
           id = s.requests.add (cv::Rect2d (x, y, w, h), max);
         }
         if (!id)
@@ -272,7 +272,7 @@ set_roi (GstSwarmtrackBase * self, const gchar * text)
   {
     ObjectLock lock (self);
     Settings & s = priv (self)->settings;
-    max = s.max_targets;
+    max = s.stream.max_targets;
     if (boxes.empty ())
       s.requests.clear ();
     else
@@ -313,27 +313,18 @@ set_base_property (GstSwarmtrackBase * self, guint prop_id, const GValue * value
     return set_roi (self, g_value_get_string (value));
 
   ObjectLock lock (self);
+  if (set_table_property (s, prop_id, value))
+    return;
   switch (prop_id) {
-    case PROP_POST_MESSAGES: s.post_messages = g_value_get_boolean (value); break;
-    case PROP_MAX_TARGETS: s.max_targets = g_value_get_uint (value); break;
     case PROP_ROI_FROM: {
       const gchar *type = g_value_get_string (value);
       s.roi_from = type && *type ? g_quark_from_string (type) : 0;
       break;
     }
-    case PROP_CORRECTION: s.correction = Correction (g_value_get_enum (value)); break;
-    case PROP_LOST_TIMEOUT: s.lost_timeout = g_value_get_uint (value); break;
-    case PROP_REACQUIRE: s.reacquire = g_value_get_boolean (value); break;
     case PROP_MOUSE_SELECT:
       s.mouse_select = g_value_get_boolean (value);
       s.mouse.cancel ();
       break;
-    case PROP_LOST_THRESHOLD: s.lost_threshold = g_value_get_double (value); break;
-    case PROP_TRAIL_LENGTH: s.trail_length = g_value_get_uint (value); break;
-    case PROP_DETECTION_INTERVAL: s.detection_interval = g_value_get_uint (value); break;
-    case PROP_CONFIRM_ROUNDS: s.rules.confirm_rounds = g_value_get_uint (value); break;
-    case PROP_LOST_ROUNDS: s.rules.lost_rounds = g_value_get_uint (value); break;
-    case PROP_END_ROUNDS: s.rules.end_rounds = g_value_get_uint (value); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec); break;
   }
 }
@@ -355,24 +346,15 @@ get_base_property (GstSwarmtrackBase * self, guint prop_id, GValue * value,
   GObject *object = G_OBJECT (self);
   const Settings & s = priv (self)->settings;
   ObjectLock lock (self);
+  if (get_table_property (s, prop_id, value))
+    return;
   switch (prop_id) {
     case PROP_ROI: g_value_set_string (value, s.requests.roi ().c_str ()); break;
     case PROP_TRACKS: g_value_set_string (value, s.requests.tracks ().c_str ()); break;
-    case PROP_POST_MESSAGES: g_value_set_boolean (value, s.post_messages); break;
-    case PROP_MAX_TARGETS: g_value_set_uint (value, s.max_targets); break;
     case PROP_ROI_FROM:
       g_value_set_string (value, s.roi_from ? g_quark_to_string (s.roi_from) : "");
       break;
-    case PROP_CORRECTION: g_value_set_enum (value, int (s.correction)); break;
-    case PROP_LOST_TIMEOUT: g_value_set_uint (value, s.lost_timeout); break;
-    case PROP_REACQUIRE: g_value_set_boolean (value, s.reacquire); break;
     case PROP_MOUSE_SELECT: g_value_set_boolean (value, s.mouse_select); break;
-    case PROP_LOST_THRESHOLD: g_value_set_double (value, s.lost_threshold); break;
-    case PROP_TRAIL_LENGTH: g_value_set_uint (value, s.trail_length); break;
-    case PROP_DETECTION_INTERVAL: g_value_set_uint (value, s.detection_interval); break;
-    case PROP_CONFIRM_ROUNDS: g_value_set_uint (value, s.rules.confirm_rounds); break;
-    case PROP_LOST_ROUNDS: g_value_set_uint (value, s.rules.lost_rounds); break;
-    case PROP_END_ROUNDS: g_value_set_uint (value, s.rules.end_rounds); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec); break;
   }
 }
@@ -478,7 +460,7 @@ gst_swarmtrack_base_src_event (GstBaseTransform * trans, GstEvent * event)
             if (auto box = s.mouse.release (cv::Point2d (x, y))) {
               GST_INFO_OBJECT (self, "target selected with the mouse: %s",
                   boxToString (*box).c_str ());
-              s.requests.set ({*box}, s.max_targets);
+              s.requests.set ({*box}, s.stream.max_targets);
               selected = true;
             }
           }

@@ -62,6 +62,8 @@ class TargetRequests {
   // The `tracks` property: "id:x,y,w,h;..." for every live track, then every target asked
   // for and not started yet.
   std::string tracks() const;
+  // How many tracks live after the last frame (lost ones included).
+  size_t liveCount() const { return live_.size(); }
 
  private:
   std::vector<TargetRequest> targets_;

@@ -195,6 +195,38 @@ TEST_P(Rules, RoiAndTracksNotifyWhenTheyChange) {
   EXPECT_EQ(roi_notes, before_remove + 2);
 }
 
+// live-tracks, the base's read-only row of its property table: the count of live tracks after
+// each frame, notified when a frame changes it (not when it stays), and refused for writing.
+TEST_P(Rules, LiveTracksCountsTheTracksAndNotifies) {
+  int notes = 0;
+  auto count = +[](GObject* element, GParamSpec*, gpointer n) {
+    guint value = 0;
+    g_object_get(element, "live-tracks", &value, NULL);  // no object lock held
+    ++*static_cast<int*>(n);
+  };
+  g_signal_connect(h_->element, "notify::live-tracks", G_CALLBACK(count), &notes);
+  auto live = [&] {
+    guint n = 0;
+    g_object_get(h_->element, "live-tracks", &n, NULL);
+    return n;
+  };
+  GParamSpec* spec = g_object_class_find_property(G_OBJECT_GET_CLASS(h_->element), "live-tracks");
+  ASSERT_NE(spec, nullptr);
+  EXPECT_FALSE(spec->flags & G_PARAM_WRITABLE);
+  EXPECT_EQ(live(), 0u);
+  set("roi", (roiOf(0) + ";200,150,40,40").c_str());
+  EXPECT_EQ(live(), 0u) << "targets set are not live before a frame";
+  gst_buffer_unref(push(0));
+  EXPECT_EQ(live(), 2u);
+  EXPECT_EQ(notes, 1);
+  gst_buffer_unref(push(1));
+  EXPECT_EQ(notes, 1) << "the count did not change";
+  g_signal_emit_by_name(h_->element, "reset");
+  gst_buffer_unref(push(2));
+  EXPECT_EQ(live(), 0u);
+  EXPECT_EQ(notes, 2);
+}
+
 // draw=ids alone: what changes is each track's id, on a dark plate just above its box, in the
 // box's colour (green: not lost), with different digits for different ids.
 TEST_P(Rules, IdsAreWrittenBesideTheBoxes) {
