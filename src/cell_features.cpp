@@ -47,13 +47,22 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
                            std::vector<cv::Mat>& out) {
   CV_Assert(patch.type() == CV_8UC3 && cell > 0 && patch.cols % cell == 0 &&
             patch.rows % cell == 0);
-  const int cols = patch.cols, rows = patch.rows;
-  const int cw = cols / cell, ch = rows / cell, nb = kOrientations;
+  const int cw = patch.cols / cell, ch = patch.rows / cell;
   out.resize(size_t(channels(colour)));
   for (auto& m : out) m.create(ch, cw, CV_32F);
   gray_.create(patch.size(), CV_32F);
-  for (int y = 0; y < rows; ++y) grayLevels(patch.ptr<uint8_t>(y), gray_.ptr<float>(y), cols);
-  // Which two cells each column and row votes into, and with what weights (bilinear).
+  for (int y = 0; y < patch.rows; ++y)
+    grayLevels(patch.ptr<uint8_t>(y), gray_.ptr<float>(y), patch.cols);
+  spreadOverCells(patch.size(), cell);
+  gradients();
+  orientationBins();
+  vote(cw, ch);
+  normalise(cw, ch, out);
+  meansAndColours(patch, cell, colour, out);
+}
+
+// Which two cells each column and row votes into, and with what weights (bilinear).
+void CellFeatures::spreadOverCells(cv::Size size, int cell) {
   const float inv_cell = 1.0f / float(cell);
   auto spread = [&](int n, int cells, std::vector<Spread>& table) {
     table.resize(size_t(n));
@@ -66,13 +75,17 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
                           c0 >= 0 ? 1.0f - w1 : 0.0f, c0 + 1 < cells ? w1 : 0.0f};
     }
   };
-  spread(cols, cw, xs_);
-  spread(rows, ch, ys_);
-  // Each pixel's gradient (central differences, edges replicated), its magnitude and its
-  // orientation, a whole patch at a time so that OpenCV's vectorised kernels do the sums.
-  // (The differences by hand: cv::Sobel builds its filter, and allocates, at every call.)
-  dx_.create(patch.size(), CV_32F);
-  dy_.create(patch.size(), CV_32F);
+  spread(size.width, size.width / cell, xs_);
+  spread(size.height, size.height / cell, ys_);
+}
+
+// Each pixel's gradient (central differences, edges replicated), its magnitude and its
+// orientation, a whole patch at a time so that OpenCV's vectorised kernels do the sums.
+// (The differences by hand: cv::Sobel builds its filter, and allocates, at every call.)
+void CellFeatures::gradients() {
+  const int cols = gray_.cols, rows = gray_.rows;
+  dx_.create(gray_.size(), CV_32F);
+  dy_.create(gray_.size(), CV_32F);
   for (int y = 0; y < rows; ++y) {
     const float* up = gray_.ptr<float>(std::max(0, y - 1));
     const float* row = gray_.ptr<float>(y);
@@ -84,48 +97,55 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
     if (cols > 1) gx[cols - 1] = row[cols - 1] - row[cols - 2];
     for (int x = 0; x < cols; ++x) gy[x] = down[x] - up[x];
   }
-  magnitude_.create(patch.size(), CV_32F);
-  angle_.create(patch.size(), CV_32F);
+  magnitude_.create(gray_.size(), CV_32F);
+  angle_.create(gray_.size(), CV_32F);
   const int n = rows * cols;
   cv::hal::magnitude32f(dx_.ptr<float>(), dy_.ptr<float>(), magnitude_.ptr<float>(), n);
   cv::hal::fastAtan32f(dy_.ptr<float>(), dx_.ptr<float>(), angle_.ptr<float>(), n, true);
-  // Each pixel's first orientation bin and the next one's weight, a patch at a time (in
-  // vectors where the platform has them: the same operations as the scalar loop).
-  bin_.create(patch.size(), CV_32S);
-  bin_weight_.create(patch.size(), CV_32F);
-  {
-    const float* angles = angle_.ptr<float>();
-    int* bins = bin_.ptr<int>();
-    float* next = bin_weight_.ptr<float>();
-    int i = 0;
-#if CV_SIMD128
-    const cv::v_float32x4 half_turn = cv::v_setall_f32(180.0f), zero = cv::v_setzero_f32(),
-                          per_degree = cv::v_setall_f32(nb / 180.0f),
-                          half = cv::v_setall_f32(0.5f);
-    const cv::v_int32x4 minus_one = cv::v_setall_s32(-1);
-    for (; i + 4 <= n; i += 4) {
-      cv::v_float32x4 angle = cv::v_load(angles + i);
-      angle = cv::v_select(angle >= half_turn, angle - half_turn, angle);
-      const cv::v_float32x4 b = angle * per_degree - half;
-      const cv::v_int32x4 b0 = cv::v_select(cv::v_reinterpret_as_s32(b < zero), minus_one,
-                                            cv::v_trunc(b));
-      cv::v_store(next + i, b - cv::v_cvt_f32(b0));
-      cv::v_store(bins + i, b0);
-    }
-#endif
-    for (; i < n; ++i) {
-      const float angle = angles[i] >= 180.0f ? angles[i] - 180.0f : angles[i];  // unsigned
-      const float b = angle * (nb / 180.0f) - 0.5f;  // -0.5 .. nb - 0.5
-      const int b0 = b < 0.0f ? -1 : int(b);         // floor, without its slow emulation
-      next[i] = b - float(b0);
-      bins[i] = b0;
-    }
-  }
+}
 
+// Each pixel's first orientation bin and the next one's weight, a patch at a time (in
+// vectors where the platform has them: the same operations as the scalar loop).
+void CellFeatures::orientationBins() {
+  constexpr int nb = kOrientations;
+  const int n = int(angle_.total());
+  bin_.create(angle_.size(), CV_32S);
+  bin_weight_.create(angle_.size(), CV_32F);
+  const float* angles = angle_.ptr<float>();
+  int* bins = bin_.ptr<int>();
+  float* next = bin_weight_.ptr<float>();
+  int i = 0;
+#if CV_SIMD128
+  const cv::v_float32x4 half_turn = cv::v_setall_f32(180.0f), zero = cv::v_setzero_f32(),
+                        per_degree = cv::v_setall_f32(nb / 180.0f),
+                        half = cv::v_setall_f32(0.5f);
+  const cv::v_int32x4 minus_one = cv::v_setall_s32(-1);
+  for (; i + 4 <= n; i += 4) {
+    cv::v_float32x4 angle = cv::v_load(angles + i);
+    angle = cv::v_select(angle >= half_turn, angle - half_turn, angle);
+    const cv::v_float32x4 b = angle * per_degree - half;
+    const cv::v_int32x4 b0 = cv::v_select(cv::v_reinterpret_as_s32(b < zero), minus_one,
+                                          cv::v_trunc(b));
+    cv::v_store(next + i, b - cv::v_cvt_f32(b0));
+    cv::v_store(bins + i, b0);
+  }
+#endif
+  for (; i < n; ++i) {
+    const float angle = angles[i] >= 180.0f ? angles[i] - 180.0f : angles[i];  // unsigned
+    const float b = angle * (nb / 180.0f) - 0.5f;  // -0.5 .. nb - 0.5
+    const int b0 = b < 0.0f ? -1 : int(b);         // floor, without its slow emulation
+    next[i] = b - float(b0);
+    bins[i] = b0;
+  }
+}
+
+// Every pixel votes its gradient magnitude into the two nearest orientations and, spread
+// bilinearly, into the four nearest cells: a shift of a pixel changes the cells smoothly.
+void CellFeatures::vote(int cw, int ch) {
+  constexpr int nb = kOrientations;
+  const int cols = magnitude_.cols, rows = magnitude_.rows;
   hist_.create(ch, cw * nb, CV_32F);
   std::fill(hist_.ptr<float>(), hist_.ptr<float>() + hist_.total(), 0.0f);  // setTo allocates
-  // Every pixel votes its gradient magnitude into the two nearest orientations and, spread
-  // bilinearly, into the four nearest cells: a shift of a pixel changes the cells smoothly.
   for (int y = 0; y < rows; ++y) {
     const float* mags = magnitude_.ptr<float>(y);
     const int* bins = bin_.ptr<int>(y);
@@ -153,6 +173,12 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
       e[b0] += v11 * wb0, e[b1] += v11 * wb1;
     }
   }
+}
+
+// Each cell normalised by the gradient energy of its 3x3 block, so a change of contrast or
+// light leaves the bins as they were; then clipped, so one strong edge cannot dominate.
+void CellFeatures::normalise(int cw, int ch, std::vector<cv::Mat>& out) {
+  constexpr int nb = kOrientations;
   energy_.create(ch, cw, CV_32F);
   for (int y = 0; y < ch; ++y) {
     const float* h = hist_.ptr<float>(y);
@@ -163,8 +189,6 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
       e[x] = s;
     }
   }
-  // Each cell normalised by the gradient energy of its 3x3 block, so a change of contrast or
-  // light leaves the bins as they were; then clipped, so one strong edge cannot dominate.
   float* bin_rows[kOrientations];
   for (int y = 0; y < ch; ++y) {
     const float* h = hist_.ptr<float>(y);
@@ -182,9 +206,15 @@ void CellFeatures::compute(const cv::Mat& patch, int cell, bool colour,
       for (int k = 0; k < nb; ++k) bin_rows[k][x] = std::min(float(kClip), h[k] * norm);
     }
   }
-  // The mean intensity and colours of each cell, centred on zero.
-  // A row of cells at a time, a pixel row after another: each cell's gray sum keeps its
-  // order (rows, then columns), and the colour sums are integers, the same in any order.
+}
+
+// The mean intensity and colours of each cell, centred on zero.
+// A row of cells at a time, a pixel row after another: each cell's gray sum keeps its
+// order (rows, then columns), and the colour sums are integers, the same in any order.
+void CellFeatures::meansAndColours(const cv::Mat& patch, int cell, bool colour,
+                                   std::vector<cv::Mat>& out) {
+  constexpr int nb = kOrientations;
+  const int cw = patch.cols / cell, ch = patch.rows / cell;
   const float area = 1.0f / float(cell * cell);
   gray_sums_.resize(size_t(cw));
   colour_sums_.resize(size_t(2 * cw));

@@ -17,8 +17,9 @@ cv::Mat histogram(const cv::Mat& frame, const cv::Mat& mask, int bins) {
   return h;
 }
 
-// The 8 bin centres (16, 48, ..., 240 per channel) around a colour, as flat indices into a
-// bins^3 table, with their trilinear weights; a channel beyond the end centres holds there.
+// The 8 bin centres around a colour (16, 48, ..., 240 per channel for 8 bins), as flat indices
+// into a bins^3 table, with their trilinear weights; a channel beyond the end centres holds
+// there.
 struct Corners {
   int index[8];
   double weight[8];
@@ -27,7 +28,8 @@ Corners cornersOf(const cv::Vec3b& c, int bins) {
   int lo[3];
   double t[3];
   for (int k = 0; k < 3; ++k) {
-    const double u = std::clamp((c[k] - 16.0) / 32.0, 0.0, double(bins - 1));
+    const double width = 256.0 / bins;  // levels per bin
+    const double u = std::clamp((c[k] - width / 2) / width, 0.0, double(bins - 1));
     lo[k] = std::min(int(u), bins - 2);
     t[k] = u - lo[k];
   }

@@ -94,7 +94,6 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   confidence_.reset();
   last_confidence_ = 1.0;
   root_confidence_.reset();
-  root_sharpness_ = -1.0;
 
   LayoutResult layout = makeLayout(frame, box, params_.layout, params_.layout_params);
   colours_.build(frame, cv::Rect(box));
@@ -247,9 +246,9 @@ void RagdollTracker::learn(size_t i, const cv::Mat& frame, const Match& best) {
 }
 
 // The root sees first; the others then start from where its motion carries them.
-void RagdollTracker::lead(const cv::Mat& frame, bool learn) {
+void RagdollTracker::lead(const cv::Mat& frame, FrameContext& f) {
   const Vec2 predicted = body_.particles[0].x;
-  const bool sure = correlated_ ? rootByCorrelation(frame, learn) : rootByTemplates(frame, learn);
+  const bool sure = correlated_ ? rootByCorrelation(frame, f) : rootByTemplates(frame, f.learning);
   // A root that sees nothing like the object (it has left, or is hidden): it stays where it
   // was and leaves the others to their own eyes.
   if (!sure) {
@@ -270,7 +269,7 @@ bool RagdollTracker::rootByTemplates(const cv::Mat& frame, bool learn) {
 
 // The root's correlation filter: its place, the object's scale, and whether the first frame's
 // filter (the canonic view) still answers there.
-bool RagdollTracker::rootByCorrelation(const cv::Mat& frame, bool learn) {
+bool RagdollTracker::rootByCorrelation(const cv::Mat& frame, FrameContext& f) {
   Visual& v = visuals_[0];
   BodyParticle& root = body_.particles[0];
   const CorrelationMatch m = root_view_.locate(frame, toCv(root.x), scale_);
@@ -278,13 +277,13 @@ bool RagdollTracker::rootByCorrelation(const cv::Mat& frame, bool learn) {
   // Its mass from the peak's sharpness: 0.5 at kHalfMassSharpness.
   v.quality = v.worst =
       std::max(0.0, m.sharpness) / (std::max(0.0, m.sharpness) + kHalfMassSharpness);
-  root_sharpness_ = std::max(0.0, m.sharpness);
+  f.root_sharpness = std::max(0.0, m.sharpness);
   if (root_confidence_(v.first) < params_.root_trust) return false;
   root.x = Vec2(m.at.x, m.at.y);
-  if (learn) {
+  if (f.learning) {
     if (params_.adapt_scale) rescale(m.scale);
-    root_learns_ = true;  // in seeAll(), beside the others' search
-    root_learns_at_ = m.at;
+    f.root_learns = true;  // in seeAll(), beside the others' search
+    f.root_learns_at = m.at;
   }
   return true;
 }
@@ -345,17 +344,14 @@ void RagdollTracker::adaptScale() {
 Estimate RagdollTracker::update(const cv::Mat& frame) {
   CV_Assert(initialised_ && frame.size() == frame_size_ && frame.type() == CV_8UC3);
   ++now_;
-  // Doubtful, it waits where it is and learns nothing of whatever is there instead. (A
-  // member, not a local: the parallel body then captures two words, std::function does not
-  // allocate.)
-  learning_ = last_confidence_ >= params_.wait_below;
-  root_sharpness_ = -1.0;
-  root_learns_ = false;
-  if (!learning_) stop();
+  FrameContext f;
+  // Doubtful, it waits where it is and learns nothing of whatever is there instead.
+  f.learning = last_confidence_ >= params_.wait_below;
+  if (!f.learning) stop();
   body_.integrate(1.0, params_.drag);  // 5.3: Verlet carries velocity on, less the drag
-  if (rooted_ && body_.particles.size() > 1) lead(frame, learning_);  // 7.3: the root first
-  seeAll(frame);       // 5.4.2: every other particle's visual process, in parallel
-  if (learning_) {
+  if (rooted_ && body_.particles.size() > 1) lead(frame, f);  // 7.3: the root first
+  seeAll(frame, f);    // 5.4.2: every other particle's visual process, in parallel
+  if (f.learning) {
     weigh();           // 5.4.5: masses from the match qualities
     adaptScale();      // 5.5: rest lengths follow a common strain
   } else {
@@ -364,14 +360,15 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
   body_.relax(params_.iterations);  // 5.3: the distance constraints
   keepInside();
   Estimate e = estimate();          // 6.2
-  if (swarm_) couple(frame, e);     // 7.3: the compound tracker
+  last_confidence_ = e.confidence;  // the next frame's: wait or not
+  if (swarm_) couple(frame, f.partner, e);  // 7.3: the compound tracker
   // What the element reports: both the root's peak and the views' likeness (their geometric
   // mean). The peak ranks frames on and off the target better, the views see the object leave
   // (tools/experiments/changes.md, "the ragdoll's reported confidence"). No more than its
   // parts agree: each can match a piece of background, but not all of them in the object's
   // shape. The motion decisions keep the views' likeness alone.
-  if (root_sharpness_ >= 0.0)
-    e.confidence = std::sqrt(peakConfidence(root_sharpness_) * e.confidence);
+  if (f.root_sharpness >= 0.0)
+    e.confidence = std::sqrt(peakConfidence(f.root_sharpness) * e.confidence);
   e.confidence = std::min(e.confidence, partsAgreement(meanStrain()));
   return e;
 }
@@ -401,24 +398,32 @@ void RagdollTracker::holdStill() {
 // anything it learns, so it runs beside them (as item 0 when the root has looked). The
 // partner swarm hunts by its own senses from where it was, so it runs beside them too (the
 // last item); couple() then reads what it found.
-void RagdollTracker::seeAll(const cv::Mat& frame) {
+void RagdollTracker::seeAll(const cv::Mat& frame, FrameContext& f) {
+  // A loop body rather than a lambda: std::function would allocate for its three references.
+  struct Items : cv::ParallelLoopBody {
+    RagdollTracker& self;
+    const cv::Mat& frame;
+    FrameContext& f;
+    Items(RagdollTracker& s, const cv::Mat& m, FrameContext& c) : self(s), frame(m), f(c) {}
+    void operator()(const cv::Range& r) const override {
+      for (int i = r.start; i < r.end; ++i) {
+        if (size_t(i) == self.body_.particles.size())
+          f.partner = self.swarm_->update(frame);
+        else if (i == 0 && f.root_learns)
+          self.root_view_.learn(frame, f.root_learns_at, self.scale_);
+        else
+          self.see(size_t(i), frame, f.learning);
+      }
+    }
+  };
   const int first = rooted_ && body_.particles.size() > 1 ? 1 : 0;  // the root has looked
   const int items = int(body_.particles.size()) + (swarm_ ? 1 : 0);
-  cv::parallel_for_(cv::Range(root_learns_ ? 0 : first, items), [&](const cv::Range& r) {
-    for (int i = r.start; i < r.end; ++i) {
-      if (size_t(i) == body_.particles.size())
-        partner_ = swarm_->update(frame);
-      else if (i == 0 && root_learns_)
-        root_view_.learn(frame, root_learns_at_, scale_);
-      else
-        see(size_t(i), frame, learning_);
-    }
-  });
+  cv::parallel_for_(cv::Range(f.root_learns ? 0 : first, items), Items(*this, frame, f));
 }
 
 // Whichever of the ragdoll and the swarm is clearly surer puts the other back on its target.
-void RagdollTracker::couple(const cv::Mat& frame, Estimate& e) {
-  const Estimate& s = partner_;  // seeAll() updated the swarm
+void RagdollTracker::couple(const cv::Mat& frame, const Estimate& partner, Estimate& e) {
+  const Estimate& s = partner;  // seeAll() updated the swarm
   const Vec2 d(s.centre.x - e.centre.x, s.centre.y - e.centre.y);
   switch (partnerMove(e, s, params_.partner_reach)) {
     case PartnerMove::SwarmMovesRagdoll:
@@ -474,7 +479,6 @@ Estimate RagdollTracker::estimate() {
   // (canonic ones by default): an updated view can match a piece of background perfectly,
   // the first frame's view only matches the object. A correlation root reports its own.
   e.confidence = confidence_(quality / n);
-  last_confidence_ = e.confidence;
   return e;
 }
 

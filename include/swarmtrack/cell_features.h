@@ -22,6 +22,14 @@ class CellFeatures {
   void compute(const cv::Mat& patch, int cell, bool colour, std::vector<cv::Mat>& out);
 
  private:
+  // compute()'s stages, in order; each reads what the one before left in the members.
+  void spreadOverCells(cv::Size size, int cell);
+  void gradients();
+  void orientationBins();
+  void vote(int cw, int ch);
+  void normalise(int cw, int ch, std::vector<cv::Mat>& out);
+  void meansAndColours(const cv::Mat& patch, int cell, bool colour, std::vector<cv::Mat>& out);
+
   struct Spread {  // the two cells a pixel column (or row) votes into, and their weights
     int c0, c1;
     float w0, w1;

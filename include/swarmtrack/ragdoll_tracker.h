@@ -127,18 +127,26 @@ class RagdollTracker : public Tracker {
   const std::vector<Visual>& visuals() const { return visuals_; }
 
  private:
+  // What one update()'s steps hand each other, made afresh every frame.
+  struct FrameContext {
+    bool learning = true;          // views may be added this frame
+    bool root_learns = false;      // the root learns at root_learns_at, while the others
+    cv::Point2d root_learns_at;    // search (seeAll)
+    double root_sharpness = -1.0;  // the root's peak-to-sidelobe ratio (-1: none)
+    Estimate partner;              // the partner swarm's estimate (seeAll)
+  };
   Match see(size_t i, const cv::Mat& frame, bool learn);
   void learn(size_t i, const cv::Mat& frame, const Match& best);
   Match matchViews(Visual& v, bool root, size_t* best_index, double* worst_m1);
-  void lead(const cv::Mat& frame, bool learn);
-  void seeAll(const cv::Mat& frame);
-  void couple(const cv::Mat& frame, Estimate& e);
+  void lead(const cv::Mat& frame, FrameContext& f);
+  void seeAll(const cv::Mat& frame, FrameContext& f);
+  void couple(const cv::Mat& frame, const Estimate& partner, Estimate& e);
   bool rootAgrees(const cv::Mat& frame, cv::Point2d there);
   void stop();       // no particle keeps its velocity
   void jump(const Vec2& d);  // every particle moved by d, without velocity, inside the frame
   void holdStill();  // every particle back where it was before this frame
   bool rootByTemplates(const cv::Mat& frame, bool learn);
-  bool rootByCorrelation(const cv::Mat& frame, bool learn);
+  bool rootByCorrelation(const cv::Mat& frame, FrameContext& f);
   void rescale(double factor);
   void weigh();
   void adaptScale();
@@ -162,15 +170,10 @@ class RagdollTracker : public Tracker {
   bool rooted_ = false;  // particle 0 is a root (set at init)
   bool correlated_ = false;  // ... that sees by correlation filter (set at init)
   CorrelationVisual root_view_;
-  double last_confidence_ = 1.0;     // below wait_below the ragdoll waits
-  bool learning_ = true;             // views may be added this frame
-  bool root_learns_ = false;         // the root learns this frame at root_learns_at_, while
-  cv::Point2d root_learns_at_;       // the others search (seeAll)
+  double last_confidence_ = 1.0;     // the last estimate's: below wait_below the ragdoll waits
   ConfidenceScale root_confidence_;  // the root's first view against its first frames
   ConfidenceScale confidence_;
-  double root_sharpness_ = -1.0;     // the root's peak-to-sidelobe ratio this frame (-1: none)
   std::unique_ptr<SwarmTracker> swarm_;
-  Estimate partner_;  // the swarm's estimate this frame (seeAll)
   ColourContrast colours_;  // the first box's colours against the ring around it
 };
 
