@@ -426,7 +426,8 @@ def input_paths(w, runs, trust_paths):
     w("Every tracker fed I420, as cameras and decoders give it (the elements convert), and "
       "RGB, as many applications give it (`videoconvert` converts: `swarmtrack-evaluate "
       "--format RGB`). `cvtracker` takes RGB only: it gets the same frames through "
-      "`videoconvert` in both runs, so its scores agree and only costs differ. Mean success "
+      "`videoconvert` in both runs, so its scores agree and only costs differ (but on gray, "
+      "which the I420 run feeds as gray converted to I420 first). Mean success "
       "AUC over the runs (12 one-pass, or 120 over 10 starts); the cost ratio is to MOSSE in "
       "the same run. CSRT is not run over 10 starts fed RGB (deterministic, same frames).\n")
     w("| tracker | " + " | ".join(f"{n}, I420 | {n}, RGB" for n, _, _ in loaded) +
