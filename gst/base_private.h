@@ -127,6 +127,28 @@ void notify(GstSwarmtrackBase* self, guint prop_id);
 // last pair that made sense; the warning to give then, or "".
 std::string refuseCrossedThresholds(GstSwarmtrackBase* self);
 
+// base_settings.cpp: GObject's set/get of the base's properties, and the action signals.
+void set_property(GObject* object, guint prop_id, const GValue* value, GParamSpec* pspec);
+void get_property(GObject* object, guint prop_id, GValue* value, GParamSpec* pspec);
+void set_target(GstSwarmtrackBase* self, gdouble x, gdouble y, gdouble w, gdouble h);
+guint add_target(GstSwarmtrackBase* self, gdouble x, gdouble y, gdouble w, gdouble h);
+gboolean remove_target(GstSwarmtrackBase* self, guint id);
+void reset(GstSwarmtrackBase* self);
+// roi and tracks changed other than by g_object_set (without the object lock).
+void notify_targets(GstSwarmtrackBase* self);
+
+// base_events.cpp: caps, start, stop; before READY, the warnings held back (false: failed);
+// a navigation event (the mouse selects a target); flushes and new streams on the sink pad.
+gboolean set_info(GstVideoFilter* filter, GstCaps*, GstVideoInfo*, GstCaps*, GstVideoInfo* out);
+gboolean start(GstBaseTransform* trans);
+gboolean stop(GstBaseTransform* trans);
+bool post_pending_warnings(GstSwarmtrackBase* self);
+void select_with_mouse(GstSwarmtrackBase* self, GstEvent* event);
+void follow_stream(GstSwarmtrackBase* self, GstEvent* event);
+
+// gstswarmtrackbase.cpp: a warning about a setting, on the bus.
+void post_setting_warning(GstSwarmtrackBase* self, const PendingWarning& w);
+
 // base_streaming.cpp: the GstBaseTransform steps.
 void beforeTransform(GstBaseTransform* trans, GstBuffer* buf);
 GstFlowReturn transformIp(GstBaseTransform* trans, GstBuffer* buf);

@@ -24,6 +24,8 @@ gst_shell_sources = files(
   'base_interface.cpp',     # the base's properties and signals
   'base_streaming.cpp',     # the per-frame step
   'entry_guard.cpp',        # the exception boundary of every entry from GStreamer
+  'base_settings.cpp',      # the base's property values and target signals
+  'base_events.cpp',        # events and state changes
   'gstswarmtrackbase.cpp',  # the base GObject
   'gstswarmtrack.cpp',
   'gstragdolltrack.cpp',
