@@ -117,25 +117,21 @@ get_table_property (const Settings & s, guint prop_id, GValue * value)
 }
 
 void
-read_only_values (const Settings & s, std::vector < double >&out)
+read_only_changes (Settings & s, std::vector < guint > &changed)
 {
-  out.clear ();
-  for (const Property < Settings > &p:kTable)
-    if (!p.set)
-      out.push_back (p.get (s));
-}
-
-void
-notify_read_only (GstSwarmtrackBase * self, const std::vector < double >&before,
-    const std::vector < double >&after)
-{
+  changed.clear ();
+  if (s.read_only_told.empty ())        // first call: what the defaults were
+    for (const Property < Settings > &p:kTable)
+      if (!p.set)
+        s.read_only_told.push_back (p.get (Settings ()));
   size_t k = 0;                 // the read-only rows, in table order
   for (guint i = 0; i < kTableSize; ++i) {
     if (kTable[i].set)
       continue;
-    if (k < before.size () && k < after.size () && before[k] != after[k])
-      notify (self, PROP_TABLE + i);
-    ++k;
+    const double now = kTable[i].get (s);
+    if (now != s.read_only_told[k])
+      changed.push_back (PROP_TABLE + i);
+    s.read_only_told[k++] = now;
   }
 }
 

@@ -57,6 +57,7 @@ struct Settings {
   bool valid_thresholds_known = false;
   double valid_lost = 0.0, valid_found = 0.0;
   std::vector<PendingWarning> pending_warnings;  // for when the element joins a pipeline
+  std::vector<double> read_only_told;  // the read-only rows' values last notified
 };
 
 // What the stream built; touched only by the streaming thread (and by state changes, when
@@ -85,7 +86,7 @@ struct State {
   std::vector<unsigned> unbuilt;  // tracks whose core could not be built on this frame
   std::vector<std::string> fatals;  // per track, when several are stepped in parallel
   std::vector<cv::Rect> search_tiles;  // this frame's, of the lost tracks
-  std::vector<double> read_only_before, read_only_after;  // publishTracks's
+  std::vector<guint> read_only_changed;  // publishTracks's
 };
 
 struct Private {
@@ -112,12 +113,10 @@ void install_signals(GstSwarmtrackBaseClass* klass);
 // `prop_id` is not one of them.
 bool set_table_property(Settings& s, guint prop_id, const GValue* value);
 bool get_table_property(const Settings& s, guint prop_id, GValue* value);
-// The read-only rows' values into `out`, to tell which changed under the application (object
-// lock held; `out` keeps its storage from frame to frame).
-void read_only_values(const Settings& s, std::vector<double>& out);
-// g_object_notify for each read-only row whose value differs from `before`. Without the lock.
-void notify_read_only(GstSwarmtrackBase* self, const std::vector<double>& before,
-                      const std::vector<double>& after);
+// The ids of the read-only rows whose value changed since they were last notified (a frame,
+// or a signal, changed them under the application), into `changed`; they count as notified
+// now. Object lock held; `changed` keeps its storage from call to call.
+void read_only_changes(Settings& s, std::vector<guint>& changed);
 // g_object_notify for a base property whose value changed other than by g_object_set (the
 // targets by a signal or the mouse, the tracks after a frame). Without the object lock.
 void notify(GstSwarmtrackBase* self, guint prop_id);
@@ -134,7 +133,8 @@ void set_target(GstSwarmtrackBase* self, gdouble x, gdouble y, gdouble w, gdoubl
 guint add_target(GstSwarmtrackBase* self, gdouble x, gdouble y, gdouble w, gdouble h);
 gboolean remove_target(GstSwarmtrackBase* self, guint id);
 void reset(GstSwarmtrackBase* self);
-// roi and tracks changed other than by g_object_set (without the object lock).
+// roi and tracks, and read-only rows that changed, other than by g_object_set (without the
+// object lock).
 void notify_targets(GstSwarmtrackBase* self);
 
 // base_events.cpp: caps, start, stop; before READY, the warnings held back (false: failed);

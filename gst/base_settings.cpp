@@ -34,12 +34,20 @@ refuseCrossedThresholds (GstSwarmtrackBase * self)
 }
 
 
-/* roi and tracks changed other than by g_object_set. */
+/* roi and tracks (and the read-only rows, which a removed track changes) changed other than by
+ * g_object_set. */
 void
 notify_targets (GstSwarmtrackBase * self)
 {
+  std::vector < guint > changed;        // a removed track leaves live-tracks at once
+  {
+    ObjectLock lock (self);
+    read_only_changes (priv (self)->settings, changed);
+  }
   notify (self, PROP_ROI);
   notify (self, PROP_TRACKS);
+  for (guint id:changed)
+    notify (self, id);
 }
 
 static void

@@ -182,14 +182,13 @@ void publishTracks(GstSwarmtrackBase* self) {
   {
     ObjectLock lock(self);
     Settings& s = priv(self)->settings;
-    read_only_values(s, st.read_only_before);
     changed = s.requests.report(st.live, st.ended_ids);
-    read_only_values(s, st.read_only_after);
+    read_only_changes(s, st.read_only_changed);
   }
   st.ended_ids.clear();
   if (changed.roi) notify(self, PROP_ROI);
   if (changed.tracks) notify(self, PROP_TRACKS);
-  notify_read_only(self, st.read_only_before, st.read_only_after);
+  for (guint id : st.read_only_changed) notify(self, id);
 }
 
 // After a flush: whether the track goes on this frame. Its first look confirms the target

@@ -196,7 +196,8 @@ TEST_P(Rules, RoiAndTracksNotifyWhenTheyChange) {
 }
 
 // live-tracks, the base's read-only row of its property table: the count of live tracks after
-// each frame, notified when a frame changes it (not when it stays), and refused for writing.
+// each frame, notified when a frame or a removed track changes it (not when it stays), and
+// refused for writing.
 TEST_P(Rules, LiveTracksCountsTheTracksAndNotifies) {
   int notes = 0;
   auto count = +[](GObject* element, GParamSpec*, gpointer n) {
@@ -221,10 +222,17 @@ TEST_P(Rules, LiveTracksCountsTheTracksAndNotifies) {
   EXPECT_EQ(notes, 1);
   gst_buffer_unref(push(1));
   EXPECT_EQ(notes, 1) << "the count did not change";
-  g_signal_emit_by_name(h_->element, "reset");
-  gst_buffer_unref(push(2));
-  EXPECT_EQ(live(), 0u);
+  gboolean removed = FALSE;
+  g_signal_emit_by_name(h_->element, "remove-target", 1u, &removed);  // leaves at once
+  ASSERT_TRUE(removed);
+  EXPECT_EQ(live(), 1u);
   EXPECT_EQ(notes, 2);
+  gst_buffer_unref(push(2));
+  EXPECT_EQ(notes, 2);
+  g_signal_emit_by_name(h_->element, "reset");
+  gst_buffer_unref(push(3));
+  EXPECT_EQ(live(), 0u);
+  EXPECT_EQ(notes, 3);
 }
 
 // draw=ids alone: what changes is each track's id, on a dark plate just above its box, in the

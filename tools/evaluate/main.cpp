@@ -135,6 +135,10 @@ int main(int argc, char** argv) {
   }
   g_option_context_free(ctx);
   if (mot) {
+    if (format || gray) {  // the MOT sequences are always fed I420
+      g_printerr("--format and --gray are for --datasets runs, not --mot\n");
+      return 2;
+    }
     if (det_every < 1) {
       g_printerr("--det-every %d: expected 1 or more\n", det_every);
       return 2;

@@ -20,9 +20,9 @@ struct Run {
 };
 
 // What the tracker is fed: gray frames (every frame converted to GRAY8 and back first, a camera
-// without colour) and the raw format it gets (I420 as from cameras and decoders, RGB as many
-// applications give; empty: whatever the tracker negotiates). A tracker that cannot take the
-// format gets the same frames converted by videoconvert.
+// without colour) and the raw format it gets (I420 as from cameras and decoders, the default;
+// RGB as many applications give; empty, from code only: whatever the tracker negotiates). A
+// tracker that cannot take the format gets the same frames converted by videoconvert.
 struct Input {
   bool gray = false;
   std::string format = "I420";
