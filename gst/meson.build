@@ -5,6 +5,8 @@ libm = meson.get_compiler('c').find_library('m', required : false)
 meta_lib = library('gstswarmtrackmeta-1.0', 'particlemeta.c',
   include_directories : inc,
   dependencies : [gst_dep, gstvideo_dep, libm],
+  c_args : ['-DBUILDING_GST_SWARMTRACK_META'],
+  gnu_symbol_visibility : 'hidden',
   version : meson.project_version(),
   install : true)
 meta_dep = declare_dependency(link_with : meta_lib, include_directories : inc,
@@ -59,6 +61,7 @@ if get_option('introspection').allowed() and get_option('b_sanitize') == 'none' 
     # The scanner's dumper calls the meta's get_type, which needs GStreamer initialised (as
     # GStreamer's own libraries do it).
     extra_args : ['--quiet', '-I' + meson.project_source_root() / 'include',
+      '-DBUILDING_GST_SWARMTRACK_META',
       '--add-init-section=extern void gst_init(gint*,gchar**);' +
       'g_setenv("GST_REGISTRY_1.0", "/no/such/registry.reg", TRUE);' +
       'g_setenv("GST_PLUGIN_PATH_1_0", "", TRUE);' +

@@ -7,6 +7,16 @@
 
 G_BEGIN_DECLS
 
+/* What the metadata library exports (its other symbols are hidden), as GStreamer's own
+ * libraries do it: the library's build defines BUILDING_GST_SWARMTRACK_META. */
+#ifndef GST_SWARMTRACK_META_API
+# ifdef BUILDING_GST_SWARMTRACK_META
+#  define GST_SWARMTRACK_META_API GST_API_EXPORT
+# else
+#  define GST_SWARMTRACK_META_API GST_API_IMPORT
+# endif
+#endif
+
 typedef struct {
   gfloat x;       /* position in frame pixels */
   gfloat y;
@@ -42,9 +52,11 @@ typedef struct {
   gdouble x, y, width, height;       /* the track's box, frame pixels (as its ROI meta's) */
 } GstSwarmtrackParticleMeta;
 
+GST_SWARMTRACK_META_API
 GType gst_swarmtrack_particle_meta_api_get_type (void);
 #define GST_SWARMTRACK_PARTICLE_META_API_TYPE (gst_swarmtrack_particle_meta_api_get_type ())
 
+GST_SWARMTRACK_META_API
 const GstMetaInfo *gst_swarmtrack_particle_meta_get_info (void);
 #define GST_SWARMTRACK_PARTICLE_META_INFO (gst_swarmtrack_particle_meta_get_info ())
 
@@ -53,6 +65,7 @@ const GstMetaInfo *gst_swarmtrack_particle_meta_get_info (void);
  *
  * Adds a meta with room for n_particles and n_links (contents zeroed).
  */
+GST_SWARMTRACK_META_API
 GstSwarmtrackParticleMeta *gst_buffer_add_swarmtrack_particle_meta (GstBuffer *buffer,
     guint track_id, guint n_particles, guint n_links);
 
@@ -63,6 +76,7 @@ GstSwarmtrackParticleMeta *gst_buffer_add_swarmtrack_particle_meta (GstBuffer *b
  *
  * Returns: (transfer none) (nullable): the particle meta of that track, or %NULL.
  */
+GST_SWARMTRACK_META_API
 GstSwarmtrackParticleMeta *gst_buffer_get_swarmtrack_particle_meta_id (GstBuffer *buffer,
     guint track_id);
 
@@ -73,6 +87,7 @@ GstSwarmtrackParticleMeta *gst_buffer_get_swarmtrack_particle_meta_id (GstBuffer
  *
  * Returns: (transfer none) (nullable): particle @index, or %NULL past the end.
  */
+GST_SWARMTRACK_META_API
 GstSwarmtrackParticle *gst_swarmtrack_particle_meta_get_particle (GstSwarmtrackParticleMeta *meta,
     guint index);
 
@@ -83,6 +98,7 @@ GstSwarmtrackParticle *gst_swarmtrack_particle_meta_get_particle (GstSwarmtrackP
  *
  * Returns: (transfer none) (nullable): link @index, or %NULL past the end.
  */
+GST_SWARMTRACK_META_API
 GstSwarmtrackLink *gst_swarmtrack_particle_meta_get_link (GstSwarmtrackParticleMeta *meta,
     guint index);
 
@@ -99,6 +115,7 @@ GstSwarmtrackLink *gst_swarmtrack_particle_meta_get_link (GstSwarmtrackParticleM
  * Returns: (transfer container) (element-type GstSwarmtrackParticleMeta): the tracks; free
  *   the list with g_list_free(), the metas belong to the buffer.
  */
+GST_SWARMTRACK_META_API
 GList *gst_buffer_get_swarmtrack_tracks (GstBuffer *buffer);
 
 /* The first particle meta of the buffer, or NULL. Iterate with
