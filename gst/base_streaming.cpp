@@ -1,6 +1,7 @@
 /* The per-frame step of both elements: snapshot the settings and sync the tracks (before the
  * transform, so a buffer with nothing to track passes through untouched), then map, convert,
  * step every core tracker, publish (meta and messages) and draw. */
+#include <algorithm>
 #include <optional>
 
 #include <opencv2/core/utility.hpp>
@@ -133,9 +134,15 @@ size_t associateDetections(GstSwarmtrackBase* self, GstBuffer* buf) {
     frame.emplace(&filter->in_info, buf, false);
   TrackSet::Likeness likeness;
   if (frame && frame->mapped()) {
-    st.bgr.create(st.size, CV_8UC3);
-    for (const Detection& d : st.detections)
-      frameRegionToBgr(frame->get(), lookArea(d.box), st.bgr, st.scratch);
+    // Around every detection once, for the tracks at full resolution (likenessAt's shared
+    // picture); the scaled ones convert into their own.
+    const bool full = std::any_of(st.tracks.tracks().begin(), st.tracks.tracks().end(),
+                                  [](const Track& t) { return !t.work.active(); });
+    if (full) {
+      st.bgr.create(st.size, CV_8UC3);
+      for (const Detection& d : st.detections)
+        frameRegionToBgr(frame->get(), lookArea(d.box), st.bgr, st.scratch);
+    }
     likeness = [&](Track& t, const cv::Rect2d& d) { return likenessAt(st, t, frame->get(), d); };
   }
   return st.tracks.associate(st.detections, st.now.correction, st.now.max_targets, st.rules, new_id,

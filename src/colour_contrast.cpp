@@ -49,10 +49,10 @@ Corners cornersOf(const cv::Vec3b& c, int bins) {
 }
 
 // Every pixel of `image` with `inside(x, y)` equal to `want` votes into the bins around its
-// colour; the votes as a density (summing to 1).
+// colour; the votes as a density (summing to 1), into `d` (its storage kept).
 template <class Inside>
-std::vector<double> softDensity(const cv::Mat& image, int bins, Inside inside, bool want) {
-  std::vector<double> d(size_t(bins) * bins * bins, 0.0);
+void softDensity(const cv::Mat& image, int bins, Inside inside, bool want, std::vector<double>& d) {
+  d.assign(size_t(bins) * bins * bins, 0.0);
   double total = 0.0;
   for (int y = 0; y < image.rows; ++y) {
     const cv::Vec3b* row = image.ptr<cv::Vec3b>(y);
@@ -65,7 +65,6 @@ std::vector<double> softDensity(const cv::Mat& image, int bins, Inside inside, b
   }
   if (total > 0)
     for (double& v : d) v /= total;
-  return d;
 }
 }  // namespace
 
@@ -88,8 +87,8 @@ void ColourContrast::build(const cv::Mat& frame, const cv::Rect& box, double rin
 
   const cv::Rect in = inner - outer.tl();
   const auto inBox = [&](int x, int y) { return in.contains({x, y}); };
-  soft_object_ = softDensity(frame(outer), kBins, inBox, true);
-  soft_context_ = softDensity(frame(outer), kBins, inBox, false);
+  softDensity(frame(outer), kBins, inBox, true, soft_object_);
+  softDensity(frame(outer), kBins, inBox, false, soft_context_);
 }
 
 void ColourContrast::patchObjectness(const cv::Mat& image, cv::Size patch, cv::Mat& out,

@@ -37,10 +37,14 @@ std::string source(const Sequence& seq, const Input& input) {
          (input.format.empty() ? "" : " ! video/x-raw,format=" + input.format) + " ! queue";
 }
 
+// The factory of the element named first in `line` (unref it), or null.
+GstElementFactory* factoryOf(const std::string& line) {
+  return gst_element_factory_find(line.substr(0, line.find(' ')).c_str());
+}
+
 // Whether the element named first in `line` takes raw video in `format` on its sink pad.
 bool takesFormat(const std::string& line, const std::string& format) {
-  const std::string factory = line.substr(0, line.find(' '));
-  GstElementFactory* f = gst_element_factory_find(factory.c_str());
+  GstElementFactory* f = factoryOf(line);
   if (!f) return false;
   GstCaps* want = gst_caps_from_string(("video/x-raw,format=" + format).c_str());
   bool takes = false;
@@ -58,8 +62,7 @@ bool takesFormat(const std::string& line, const std::string& format) {
 
 // Whether the element named first in `line` has property `name`.
 bool hasProperty(const std::string& line, const char* name) {
-  const std::string factory = line.substr(0, line.find(' '));
-  GstElementFactory* f = gst_element_factory_find(factory.c_str());
+  GstElementFactory* f = factoryOf(line);
   if (!f) return false;
   GstElement* e = gst_element_factory_create(f, nullptr);
   const bool has = e && g_object_class_find_property(G_OBJECT_GET_CLASS(e), name);
