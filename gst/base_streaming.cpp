@@ -79,16 +79,16 @@ bool buildTrackers(GstSwarmtrackBase* self, std::string* error) {
     try {
       // New settings: a running core takes them in place if it can; otherwise, and for a
       // core not started yet, it is rebuilt (from where the target is now).
-      if (t.tracker && s.params_dirty &&
-          (t.need_init || !klass->configure_tracker(self, t.tracker.get()))) {
-        t.tracker.reset();
+      if (t.target.built() && s.params_dirty &&
+          (t.need_init || !klass->configure_tracker(self, &t.target))) {
+        t.target.discard();
         t.need_init = true;
       }
-      if (!t.tracker) {
+      if (!t.target.built()) {
         injectFault(Entry::BuildTracker);
-        t.tracker.reset(klass->create_tracker(self));
+        klass->create_tracker(self, &t.target);
       }
-      t.verdict.setThresholds(s.stream.lost_threshold, s.found_threshold);
+      t.target.setThresholds(s.stream.lost_threshold, s.found_threshold);
     } catch (const std::exception& ex) {
       *error = ex.what();
       st.unbuilt.push_back(t.id);
@@ -105,18 +105,18 @@ cv::Rect lookArea(const cv::Rect2d& box) {
   return cv::Rect(cv::Rect2d(box.x - pad, box.y - pad, box.width + 2 * pad, box.height + 2 * pad));
 }
 
-// How well track `t`'s own look answers at detection box `d` (FirstLook::evidence, 0..1); -1
-// before it has a look. A track at full resolution reads the shared picture, where
+// How well track `t`'s own look answers at detection box `d` (TargetTracker::likeness, 0..1);
+// -1 before it has a look. A track at full resolution reads the shared picture, where
 // associateDetections converted around every detection once; a track on a working scale
 // converts around `d` into its own picture.
 double likenessAt(State& st, Track& t, const GstVideoFrame* frame, const cv::Rect2d& d) {
-  if (!t.started || t.need_init || !t.look.ready()) return -1.0;
-  if (!t.work.active()) return t.look.evidence(st.bgr, d);
+  if (!t.started || t.need_init) return -1.0;
+  if (!t.work.active()) return t.target.likeness(st.bgr, d);
   const cv::Rect2d box = t.work.in(d);
   cv::Mat& picture = st.working[size_t(t.work.step())];
   picture.create(t.work.picture(st.size), CV_8UC3);
   frameRegionToScaledBgr(frame, lookArea(box), t.work.scale(), picture, st.scratch);
-  return t.look.evidence(picture, box);
+  return t.target.likeness(picture, box);
 }
 
 // A detection round: the detections assigned to the tracks, on overlap and on how each
@@ -198,74 +198,43 @@ void publishTracks(GstSwarmtrackBase* self) {
   for (guint id : st.read_only_changed) notify(self, id);
 }
 
-// After a flush: whether the track goes on this frame. Its first look confirms the target
-// where the track was (it goes on at once), or the search finds it (the tracker is moved
-// there, and found again once its own confidence says so). Until then the core is not
-// stepped, so it learns nothing of what the box holds now, and the track reports its box
-// lost, with no confidence.
-bool resume(Track& t, const cv::Mat& bgr) {
-  if (!t.look.ready() || t.look.confirms(bgr, t.work.in(t.box))) {
-    // Without a look (a flat first box) only the tracker's confidence can tell: the
-    // verdict stays lost until it reaches found-threshold.
-    if (t.look.ready()) t.verdict.reset();
-    t.resuming = t.lost_at_flush = false;
-    return true;
-  }
+// Where a track that is not stepped on this frame reports its box: lost, with no confidence
+// (`lost`), or as it was given.
+void holdBox(Track& t, bool lost) {
   t.estimate = Estimate();
   t.estimate.box = t.box;
   t.estimate.centre = (t.box.tl() + t.box.br()) * 0.5;
-  t.estimate.lost = true;
-  if (const auto found = t.look.step(bgr, true)) {
-    t.tracker->relocate(*found & cv::Rect2d(0, 0, bgr.cols, bgr.rows));
-    t.relocated = true;
-    t.resuming = false;
-  }
-  return false;
+  t.estimate.confidence = lost ? 0.0 : 1.0;
+  t.estimate.lost = lost;
 }
 
 // One track's step on this frame (on `shared`, or on its own working picture); an OpenCV
 // error is this track's failure, anything else is the element's (`fatal`).
 void stepTrack(Track& t, const cv::Mat& shared, bool reacquire, std::string* fatal) {
   t.failure.clear();
-  t.relocated = false;
   const cv::Mat& bgr = t.work.active() ? t.working : shared;
   try {
     if (t.need_init) {
       // A waiting track (see prepareFrame) reports its box as lost, with no confidence, and
       // tries again on the next frame rather than drift.
-      t.estimate = Estimate();
-      t.estimate.box = t.box;
-      t.estimate.centre = (t.box.tl() + t.box.br()) * 0.5;
-      t.estimate.confidence = t.waiting ? 0.0 : 1.0;
-      t.estimate.lost = t.waiting;
+      holdBox(t, t.waiting);
       if (t.waiting) return;
-      const cv::Rect2d box = t.work.in(t.box);
-      t.tracker->init(bgr, box);
-      // A restart by a detection learns the new look of the same target; the level the
-      // background set is kept rather than searched for again over the whole frame, but for
-      // one restart in kLevelRefresh (the scene changes: never refreshed, a lost face was
-      // found again in 33% of its frames against 79%; docs/design/detection-rounds.md).
-      constexpr unsigned kLevelRefresh = 30;
-      t.look.learn(bgr, box, t.corrected && ++t.restarts % kLevelRefresh != 0);
+      t.target.start(bgr, t.work.in(t.box), t.corrected);
       t.corrected = false;
-      t.hold.start(box);
-      t.verdict.reset();
       t.need_init = false;
       t.started = true;
-    } else if (!t.resuming || resume(t, bgr)) {
-      Estimate& e = t.estimate;
-      e = t.tracker->update(bgr);
-      t.hold.step(t.look, bgr, *t.tracker, e);
-      t.verdict.judge(t.look, bgr, t.tracker->lookWeight(), e);
-      if (t.starved) e.lost = true;  // the detector no longer supports it
-      if (!reacquire) {
-        t.look.stop();
-      } else if (const auto found = t.look.step(bgr, e.lost)) {
-        t.tracker->relocate(*found & cv::Rect2d(0, 0, bgr.cols, bgr.rows));
-        t.relocated = true;
-      }
-      t.work.out(e);
+      return;
     }
+    const bool resuming = t.target.resuming();
+    const std::optional<Estimate> e =
+        t.target.step(bgr, t.work.in(t.box), reacquire, t.starved);
+    if (!e) {  // after a flush, the target not confirmed yet
+      holdBox(t, true);
+      return;
+    }
+    if (resuming) t.lost_at_flush = false;  // confirmed where it was
+    t.estimate = *e;
+    t.work.out(t.estimate);
   } catch (const cv::Exception& ex) {
     t.failure = ex.what();
   } catch (const std::exception& ex) {
@@ -293,12 +262,10 @@ void prepareWorking(State& st, Track& t, const GstVideoFrame* frame) {
     if (!t.started) t.waiting = isFeatureless(t.working, t.work.in(t.box));
     return;
   }
-  const cv::Rect own = t.tracker->readRegion(size);
+  const cv::Rect own = t.target.readRegion(size);
   frameRegionToScaledBgr(frame, own, s, t.working, st.scratch);
-  if (st.now.reacquire || t.resuming) {
-    const cv::Rect tile = t.look.plan(size, own, t.work.in(t.box).size());
-    if ((tile & own) != tile) frameRegionToScaledBgr(frame, tile, s, t.working, st.scratch);
-  }
+  const cv::Rect tile = t.target.searchTile(size, own, t.work.in(t.box).size(), st.now.reacquire);
+  if ((tile & own) != tile) frameRegionToScaledBgr(frame, tile, s, t.working, st.scratch);
 }
 
 void prepareFrame(State& st, const GstVideoFrame* frame) {
@@ -317,10 +284,10 @@ void prepareFrame(State& st, const GstVideoFrame* frame) {
       t.waiting = isFeatureless(st.bgr, t.box);
     }
     if (t.waiting) continue;
-    const cv::Rect own = t.tracker->readRegion(st.size);
+    const cv::Rect own = t.target.readRegion(st.size);
     region |= own;
-    if ((st.now.reacquire || t.resuming) && !t.need_init) {  // after a flush it searches anyway
-      const cv::Rect tile = t.look.plan(st.size, own, t.box.size());
+    if (!t.need_init) {
+      const cv::Rect tile = t.target.searchTile(st.size, own, t.box.size(), st.now.reacquire);
       if (!tile.empty()) st.search_tiles.push_back(tile);
     }
   }
@@ -359,8 +326,8 @@ void publishFrame(GstSwarmtrackBase* self, GstBuffer* buf, GstVideoFrame* frame)
   for (Track& t : st.tracks.tracks()) {
     if (!t.failure.empty()) continue;
     t.record(t.estimate);
-    t.tracker->particles(t.particles);
-    t.tracker->links(t.links);
+    t.target.tracker().particles(t.particles);
+    t.target.tracker().links(t.links);
     t.work.out(t.particles);
     t.work.out(t.links);
     if (!t.confirmed) continue;  // tentative: followed, not reported
@@ -384,7 +351,7 @@ void postMessages(GstSwarmtrackBase* self, GstBuffer* buf) {
            "Track %u waits, reported lost, until the picture there has some texture.",
            boxToString(t.box).c_str(), t.id), (NULL));
     }
-    if (t.relocated)
+    if (t.target.relocated())
       GST_INFO_OBJECT(self, "track %u: its search found the target elsewhere; the tracker "
                       "goes on from there", t.id);
     if (st.now.post_messages) postTrack(GST_BASE_TRANSFORM(self), buf, name, t, nullptr);

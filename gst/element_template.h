@@ -7,6 +7,7 @@
 #pragma once
 
 #include <iterator>
+#include <memory>
 #include <new>
 #include <string>
 
@@ -14,6 +15,7 @@
 #include "gstswarmtrackbase.h"
 #include "object_lock.h"
 #include "property_table.h"
+#include "swarmtrack/target_tracker.h"
 
 namespace swarmtrack {
 
@@ -26,7 +28,7 @@ struct ElementInfo {
   const char* description;
   GType (*draw_flags)(void);
   // Confidence at which a lost track counts as found: measured on this tracker's own
-  // confidence (tools/experiments/changes.md, "found-threshold").
+  // confidence (docs/design/look.md#found-threshold).
   double found_threshold;
   GType (*api_types[6])(void);  // its own enum and flags types, for the documentation
   // Fixes a parameter set that cannot work, and says how; "" when it can (nullptr: always).
@@ -80,12 +82,15 @@ class TrackerElement {
     parent_class_->finalize(object);
   }
 
-  static Tracker* create(GstSwarmtrackBase* base) { return new Core(params(base)); }
+  static void create(GstSwarmtrackBase* base, TargetTracker* target) {
+    target->build(std::make_unique<Core>(params(base)), targetPolicy(params(base)));
+  }
 
-  static gboolean configure(GstSwarmtrackBase* base, Tracker* tracker) {
-    auto* core = static_cast<Core*>(tracker);
-    if (needsReinit(core->params(), params(base))) return FALSE;
-    core->setParams(params(base));
+  static gboolean configure(GstSwarmtrackBase* base, TargetTracker* target) {
+    auto& core = static_cast<Core&>(target->tracker());
+    if (needsReinit(core.params(), params(base))) return FALSE;
+    core.setParams(params(base));
+    target->setPolicy(targetPolicy(params(base)));
     return TRUE;
   }
 

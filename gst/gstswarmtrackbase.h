@@ -7,7 +7,7 @@
 #include <gst/video/video.h>
 
 namespace swarmtrack {
-class Tracker;
+class TargetTracker;
 }
 
 G_BEGIN_DECLS
@@ -19,11 +19,12 @@ G_DECLARE_DERIVABLE_TYPE (GstSwarmtrackBase, gst_swarmtrack_base, GST, SWARMTRAC
 struct _GstSwarmtrackBaseClass {
   GstVideoFilterClass parent_class;
 
-  /* Builds a core tracker from the subclass' settings. Called with the object lock held. */
-  swarmtrack::Tracker *(*create_tracker) (GstSwarmtrackBase * base);
-  /* Passes changed settings to a running tracker. Called with the object lock held, from the
-   * streaming thread. Returns FALSE when the change needs the tracker rebuilt. */
-  gboolean (*configure_tracker) (GstSwarmtrackBase * base, swarmtrack::Tracker * tracker);
+  /* Builds a target's core tracker from the subclass' settings, with the policy the core
+   * judges it by (swarmtrack::targetPolicy). Called with the object lock held. */
+  void (*create_tracker) (GstSwarmtrackBase * base, swarmtrack::TargetTracker * target);
+  /* Passes changed settings to a target's running tracker. Called with the object lock held,
+   * from the streaming thread. Returns FALSE when the change needs the tracker rebuilt. */
+  gboolean (*configure_tracker) (GstSwarmtrackBase * base, swarmtrack::TargetTracker * target);
 
   /* Action signals. */
   void (*set_target) (GstSwarmtrackBase * base, gdouble x, gdouble y, gdouble w, gdouble h);

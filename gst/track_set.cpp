@@ -50,23 +50,22 @@ DetectionRules DetectionRules::resolved(unsigned interval) const {
 }
 
 void Track::rearm(const cv::Rect2d& from, bool fresh) {
-  tracker.reset();
+  target.discard();
   box = from;
   need_init = true;
   corrected = false;
   lost = false;
   lost_for = 0;
   waiting = false;
-  resuming = lost_at_flush = false;
+  lost_at_flush = false;
   if (fresh) started = warned_waiting = false;
   trail.clear();
 }
 
 void Track::flush() {
-  if (!started || need_init || !tracker) return;  // it starts from its box anyway
-  resuming = true;
+  if (!started || need_init || !target.built()) return;  // it starts from its box anyway
+  target.flush();
   lost_at_flush = !lost;
-  verdict.markLost();
   trail.clear();
 }
 

@@ -11,10 +11,7 @@
 #include <vector>
 
 #include "swarmtrack/assignment.h"
-#include "swarmtrack/first_look.h"
-#include "swarmtrack/look_hold.h"
-#include "swarmtrack/track_verdict.h"
-#include "swarmtrack/tracker.h"
+#include "swarmtrack/target_tracker.h"
 #include "swarmtrack/working_scale.h"
 #include "target_requests.h"
 
@@ -84,16 +81,13 @@ class Trail {
 
 struct Track {
   unsigned id = 0;
-  std::unique_ptr<Tracker> tracker;
-  // A large target works on the frame scaled down (chosen as it starts): its tracker, look,
-  // hold and verdict see `working` (the picture of its scale, shared by the tracks of that
-  // scale), in its pixels; the rest of the track is in frame pixels.
+  // How the target is followed and judged: the core's, built by the element.
+  TargetTracker target;
+  // A large target works on the frame scaled down (chosen as it starts): its target tracker
+  // sees `working` (the picture of its scale, shared by the tracks of that scale), in its
+  // pixels; the rest of the track is in frame pixels.
   WorkingScale work;
   cv::Mat working;
-  FirstLook look;        // checked at the box, and searched for while the track is lost
-  TrackVerdict verdict;  // the confidence and lost reported
-  LookHold hold;         // the box held on the look, for trackers that ask for it
-  bool relocated = false;       // re-acquisition put the tracker somewhere else this frame
   bool need_init = true;
   cv::Rect2d target_box;  // where it started (the user's box, or the detection's)
   cv::Rect2d box;         // where the target is now
@@ -110,10 +104,6 @@ struct Track {
   bool started = false;       // its core has been initialised from the box it was given
   bool waiting = false;       // that box is featureless: it waits for something to track
   bool warned_waiting = false;
-  // After a flush (a seek) the target may be anywhere: the core keeps what it learnt but is
-  // not stepped, so it learns nothing, and the track is reported lost, until its first look
-  // confirms a place (where it is, or found by the search).
-  bool resuming = false;
   bool lost_at_flush = false;  // its lost message gives reason "flush"
   // Detection-driven life (DetectionRules): user tracks are confirmed from the start.
   bool confirmed = true;
@@ -124,15 +114,15 @@ struct Track {
   bool starved = false;    // no detection matched it for lost_rounds rounds: reported lost
   unsigned born_round = 0;   // the detection round it started on (seeded tracks)
   unsigned starved_round = 0;  // the round it was last reported lost for want of detections
-  bool corrected = false;  // restarted from a matched detection: its look keeps its level
-  unsigned restarts = 0;   // by detections, since it started
+  bool corrected = false;  // restarted from a matched detection (TargetTracker::start)
 
   // Starts again on the next frame from `from`: as a new track from a box it was given
   // (`fresh`: the user's or a detection's), or going on from where it is (a new picture size,
   // a flush, new settings).
   void rearm(const cv::Rect2d& from, bool fresh = false);
-  // A flush: a started track waits for its look to confirm a place (`resuming`); one not
-  // started yet (or waiting on a flat box) is left as it is: it starts from its box.
+  // A flush: a started track waits for its look to confirm a place
+  // (TargetTracker::flush()); one not started yet (or waiting on a flat box) is left as it
+  // is: it starts from its box.
   void flush();
   // Takes the core tracker's estimate of this frame.
   void record(const Estimate& e);
@@ -198,7 +188,7 @@ class TrackSet {
   static constexpr double kMerge = 0.6;  // IoU above which two tracks follow one object
   // Rounds in a row a track must go unmatched on an older one's object before it merges: two
   // people who cross each keep their own detection, a duplicate track has none (2 measured
-  // alike on TUD-Stadtmitte and KITTI-17, changes.md "Detection-driven tracks").
+  // alike on TUD-Stadtmitte and KITTI-17, docs/design/detection-rounds.md#merge-rounds).
   static constexpr unsigned kMergeRounds = 1;
   // Tracks about to start get their box clipped to the frame; those with no pixel in it end.
   void clipStarting(cv::Size frame);

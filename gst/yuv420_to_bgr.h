@@ -1,7 +1,7 @@
 // YUV 4:2:0 to 8-bit BGR in one pass over the region, for any matrix and range: each pixel's
 // Y with its 2 x 2 block's U and V (nearest, as cvtColor upsamples) through an affine map.
 // cvtColor covers only BT.601 limited range; OpenCV's generic route (merge, resize,
-// mixChannels, transform) makes five passes over the region (tools/experiments/changes.md).
+// mixChannels, transform) makes five passes over the region (docs/design/conversion.md#one-pass).
 #pragma once
 
 #include <cstddef>
@@ -27,8 +27,8 @@ void yuv420ToBgr(const Yuv420Planes& planes, const cv::Rect& region, const cv::M
 // Asks for every row of `region` in the planes (to read) and in `bgr` (to write) before a
 // conversion uses them. Otherwise the rows arrive one after another: at 4K each lies on pages
 // of its own and comes from memory, the frame having just been written by its producer.
-// Asked for at once, their misses overlap (tools/experiments/changes.md: 57 -> 37 us a frame
-// for the swarm's region of a 3840x2160 frame).
+// Asked for at once, their misses overlap (docs/design/conversion.md#prefetch: 57 -> 37 us a
+// frame for the swarm's region of a 3840x2160 frame).
 void prefetchRegion(const Yuv420Planes& planes, const cv::Rect& region, const cv::Mat& bgr);
 
 }  // namespace swarmtrack

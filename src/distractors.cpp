@@ -6,7 +6,7 @@ namespace swarmtrack {
 
 namespace {
 // How much a distractor's likeness counts against a place (measured in
-// tools/experiments/changes.md, "distractor weight").
+// docs/design/ragdoll.md#distractor-weight).
 constexpr float kDistractorWeight = 4.0f;
 // An SSD of this much (10 levels RMS) in the denominator keeps flat places comparable.
 constexpr float kFloor = 100.0f;

@@ -36,93 +36,107 @@ size_t FeatureMaps::bytes() const {
   return n;
 }
 
+cv::Mat FeatureMaps::store(int which, cv::Size size, int type, cv::Size frame) {
+  return storage_[size_t(which)].view(size, type, frame);
+}
+
 void FeatureMaps::compute(const cv::Mat& frame, const cv::Rect& requested, const FeatureSet& set,
                           Preprocess preprocess, int gaussian_aperture, double salient_radius) {
   const cv::Rect frame_rect(0, 0, frame.cols, frame.rows);
   region_ = requested & frame_rect;
   if (region_.empty()) return;
-  auto store = [&](Store which, cv::Size size, int type) {
-    return storage_[which].view(size, type, frame.size());
-  };
-
   // Filters read beyond the region: work on a padded area and read only its inner part.
   const int aperture = gaussian_aperture | 1;
   const int pad = std::max(2, aperture / 2 + 1);
   padded_ = cv::Rect(region_.x - pad, region_.y - pad, region_.width + 2 * pad,
                      region_.height + 2 * pad) & frame_rect;
   o_ = padded_.tl();
-  const cv::Size size = padded_.size();
+  computeColours(frame, preprocess, aperture);
+
+  const bool need_grey = set.gradient || set.laplacian || set.lbp || set.motion || set.salient;
+  if (!need_grey) return;
+  grey_ = store(kGrey, padded_.size(), CV_8UC1, frame.size());
+  cv::cvtColor(colour_, grey_, cv::COLOR_BGR2GRAY);
+  if (set.gradient || set.laplacian) computeGradient(frame.size());
+  if (set.laplacian) computeZeroCrossings(frame.size());
+  if (set.lbp) computeLbp(frame.size());
+  if (set.motion) computeMotion(frame.size());
+  if (set.salient) computeSalient(frame.size(), salient_radius);
+}
+
+void FeatureMaps::computeColours(const cv::Mat& frame, Preprocess preprocess, int aperture) {
   const cv::Mat src = frame(padded_);
   // Unfiltered colours are read from the frame itself: no copy.
   if (preprocess == Preprocess::None) {
     colour_ = src;
-  } else {
-    filtered_ = store(kFiltered, size, CV_8UC3);
-    switch (preprocess) {
-      case Preprocess::None: break;
-      case Preprocess::Gaussian: cv::GaussianBlur(src, filtered_, {aperture, aperture}, 0); break;
-      case Preprocess::Median: cv::medianBlur(src, filtered_, 5); break;
-      case Preprocess::Bilateral: cv::bilateralFilter(src, filtered_, 5, 64, 3); break;
-    }
-    colour_ = filtered_;
+    return;
   }
+  filtered_ = store(kFiltered, padded_.size(), CV_8UC3, frame.size());
+  switch (preprocess) {
+    case Preprocess::None: break;
+    case Preprocess::Gaussian: cv::GaussianBlur(src, filtered_, {aperture, aperture}, 0); break;
+    case Preprocess::Median: cv::medianBlur(src, filtered_, 5); break;
+    case Preprocess::Bilateral: cv::bilateralFilter(src, filtered_, 5, 64, 3); break;
+  }
+  colour_ = filtered_;
+}
 
-  const bool need_grey = set.gradient || set.laplacian || set.lbp || set.motion || set.salient;
-  if (!need_grey) return;
-  grey_ = store(kGrey, size, CV_8UC1);
-  cv::cvtColor(colour_, grey_, cv::COLOR_BGR2GRAY);
-  const cv::Rect inner = region_ - o_;  // region in padded coordinates
+void FeatureMaps::computeGradient(cv::Size frame) {
+  const cv::Size size = padded_.size();
+  dx_ = store(kDx, size, CV_32FC1, frame);
+  dy_ = store(kDy, size, CV_32FC1, frame);
+  raw_gradient_ = store(kRawGradient, size, CV_32FC1, frame);
+  gradient_ = store(kGradient, size, CV_32FC1, frame);
+  cv::Sobel(grey_, dx_, CV_32F, 1, 0);
+  cv::Sobel(grey_, dy_, CV_32F, 0, 1);
+  cv::magnitude(dx_, dy_, raw_gradient_);
+  raw_gradient_.convertTo(gradient_, CV_32F, 1.0 / 255.0);
+  cv::min(gradient_, 1.0, gradient_);
+}
 
-  if (set.gradient || set.laplacian) {
-    dx_ = store(kDx, size, CV_32FC1);
-    dy_ = store(kDy, size, CV_32FC1);
-    raw_gradient_ = store(kRawGradient, size, CV_32FC1);
-    gradient_ = store(kGradient, size, CV_32FC1);
-    cv::Sobel(grey_, dx_, CV_32F, 1, 0);
-    cv::Sobel(grey_, dy_, CV_32F, 0, 1);
-    cv::magnitude(dx_, dy_, raw_gradient_);
-    raw_gradient_.convertTo(gradient_, CV_32F, 1.0 / 255.0);
-    cv::min(gradient_, 1.0, gradient_);
+void FeatureMaps::computeZeroCrossings(cv::Size frame) {
+  laplacian_ = store(kLaplacian, padded_.size(), CV_16SC1, frame);
+  zero_crossing_ = store(kZeroCrossing, padded_.size(), CV_8UC1, frame);
+  cv::Laplacian(grey_, laplacian_, CV_16S);
+  const cv::Rect inner = region_ - o_;
+  for (int y = inner.y; y < inner.y + inner.height; ++y)
+    for (int x = inner.x; x < inner.x + inner.width; ++x)
+      zero_crossing_.at<uint8_t>(y, x) =
+          isZeroCrossing(laplacian_, raw_gradient_, x, y, kMinZeroCrossingGradient);
+}
+
+void FeatureMaps::computeLbp(cv::Size frame) {
+  lbp_ = store(kLbp, padded_.size(), CV_8UC1, frame);
+  const cv::Rect inner = region_ - o_;
+  for (int y = inner.y; y < inner.y + inner.height; ++y)
+    for (int x = inner.x; x < inner.x + inner.width; ++x)
+      lbp_.at<uint8_t>(y, x) = lbpCode(grey_, x, y);
+}
+
+void FeatureMaps::computeMotion(cv::Size frame) {
+  motion_ = store(kMotion, padded_.size(), CV_32FC1, frame);
+  motion_.setTo(0.0f);
+  // Motion only where the previous frame was read too.
+  const cv::Rect both = previous_rect_ & padded_;
+  if (!both.empty()) {
+    difference_ = store(kDifference, both.size(), CV_8UC1, frame);
+    cv::absdiff(grey_(both - o_), previous_grey_(both - previous_rect_.tl()), difference_);
+    difference_.convertTo(motion_(both - o_), CV_32F, 1.0 / 255.0);
   }
-  if (set.laplacian) {
-    laplacian_ = store(kLaplacian, size, CV_16SC1);
-    zero_crossing_ = store(kZeroCrossing, size, CV_8UC1);
-    cv::Laplacian(grey_, laplacian_, CV_16S);
-    for (int y = inner.y; y < inner.y + inner.height; ++y)
-      for (int x = inner.x; x < inner.x + inner.width; ++x)
-        zero_crossing_.at<uint8_t>(y, x) =
-            isZeroCrossing(laplacian_, raw_gradient_, x, y, kMinZeroCrossingGradient);
-  }
-  if (set.lbp) {
-    lbp_ = store(kLbp, size, CV_8UC1);
-    for (int y = inner.y; y < inner.y + inner.height; ++y)
-      for (int x = inner.x; x < inner.x + inner.width; ++x)
-        lbp_.at<uint8_t>(y, x) = lbpCode(grey_, x, y);
-  }
-  if (set.motion) {
-    motion_ = store(kMotion, size, CV_32FC1);
-    motion_.setTo(0.0f);
-    // Motion only where the previous frame was read too.
-    const cv::Rect both = previous_rect_ & padded_;
-    if (!both.empty()) {
-      difference_ = store(kDifference, both.size(), CV_8UC1);
-      cv::absdiff(grey_(both - o_), previous_grey_(both - previous_rect_.tl()), difference_);
-      difference_.convertTo(motion_(both - o_), CV_32F, 1.0 / 255.0);
-    }
-    previous_grey_ = previous_storage_.view(size, CV_8UC1, frame.size());
-    grey_.copyTo(previous_grey_);
-    previous_rect_ = padded_;
-  }
-  if (set.salient) {
-    salient_ = store(kSalient, size, CV_8UC1);
-    salient_.setTo(0);
-    const int max_corners = std::max(16, region_.area() / 64);
-    cv::goodFeaturesToTrack(grey_(inner), corners_, max_corners, 0.01, 3.0);
-    const int radius = std::max(1, int(std::lround(salient_radius)));
-    cv::Mat mask = salient_(inner);
-    for (const auto& c : corners_)
-      cv::circle(mask, cv::Point(cvRound(c.x), cvRound(c.y)), radius, cv::Scalar(1), cv::FILLED);
-  }
+  previous_grey_ = previous_storage_.view(padded_.size(), CV_8UC1, frame);
+  grey_.copyTo(previous_grey_);
+  previous_rect_ = padded_;
+}
+
+void FeatureMaps::computeSalient(cv::Size frame, double salient_radius) {
+  salient_ = store(kSalient, padded_.size(), CV_8UC1, frame);
+  salient_.setTo(0);
+  const int max_corners = std::max(16, region_.area() / 64);
+  cv::goodFeaturesToTrack(grey_(region_ - o_), corners_, max_corners, 0.01, 3.0);
+  const int radius = std::max(1, int(std::lround(salient_radius)));
+  cv::Mat mask = salient_(region_ - o_);
+  for (const auto& c : corners_)
+    cv::circle(mask, cv::Point(cvRound(c.x), cvRound(c.y)), radius, cv::Scalar(1), cv::FILLED);
 }
 
 }  // namespace swarmtrack

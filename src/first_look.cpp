@@ -14,8 +14,8 @@ namespace {
 // costs the search no more than a square one. matchTemplate's cost is places x look pixels.
 constexpr double kCoarseArea = 8 * 8, kFineArea = 20 * 20;
 constexpr double kLeastCoarse = 0.4, kLeastFine = 0.6;  // whatever the background did
-// A find must close this share of the gap between the best look-alike of the first frame
-// and a perfect match (0.5 let a look-alike on Woman through: tools/experiments/changes.md).
+// A find must close this share of the gap between the best look-alike of the first frame and
+// a perfect match (0.5 let a look-alike on Woman through: docs/design/look.md#reacquire-margin).
 constexpr double kMargin = 0.6;
 constexpr int kCandidates = 2;  // coarse peaks checked per tile
 // Up to this many pixels a tile's search costs about the same (the answers at the coarse
@@ -23,8 +23,7 @@ constexpr int kCandidates = 2;  // coarse peaks checked per tile
 constexpr double kTilePixels = 256 * 256;
 constexpr double kZooms[] = {1.0, 0.8, 1.25};  // one per sweep, in turn
 // Evidence runs from no likeness (an answer of 0.3 or less) to full (0.9 or more); chosen on
-// the tuning part (tools/experiments/changes.md, "Issue 17: a confidence the background
-// cannot fake").
+// the tuning part (docs/design/look.md#evidence).
 constexpr double kAnswerNone = 0.3, kAnswerFull = 0.9;
 constexpr int kTaps = 8;  // per axis, in shrinking an area (the cost stays flat at 4K)
 

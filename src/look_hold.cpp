@@ -12,7 +12,7 @@ void LookHold::start(const cv::Rect2d& box) {
 }
 
 bool LookHold::step(FirstLook& look, const cv::Mat& frame, Tracker& tracker, Estimate& e) {
-  if (!tracker.holdsToLook() || !look.ready()) return false;
+  if (!look.ready()) return false;
   // Sizes are compared by the looks' answers placed exactly (FirstLook::answer).
   const bool sizing = ++frames_ % kZoomEvery == 0;
   FirstLook::Candidate best = look.answer(frame, rectAround(e.centre, size_), sizing);
@@ -29,7 +29,8 @@ bool LookHold::step(FirstLook& look, const cv::Mat& frame, Tracker& tracker, Est
   if (best.score < kLeast) return false;
   size_ *= zoom;
   const cv::Rect2d held = rectAround(best.centre, size_);
-  tracker.holdAt(held);
+  tracker.relocate(held);
+  tracker.resize(size_);
   e.box = held & cv::Rect2d(0, 0, frame.cols, frame.rows);
   e.centre = best.centre;
   return true;

@@ -22,6 +22,8 @@ core_sources = files(
   'ragdoll_tracker.cpp',
   'steering.cpp',
   'swarm_tracker.cpp',
+  'target_policy.cpp',
+  'target_tracker.cpp',
   'tracker.cpp',
   'track_verdict.cpp',
   'view_bank.cpp',

@@ -9,27 +9,16 @@ void satisfy(BodyParticle& p, BodyParticle& q, double rest) {
   const double length = delta.norm();
   if (length < 1e-12) return;  // coincident: no direction to push along
   const Vec2 correction = delta * ((length - rest) / length);
-  const bool pf = std::isinf(p.inv_mass), qf = std::isinf(q.inv_mass);
-  double share_p, share_q;
-  if (pf || qf) {  // followers take it all (half each when both follow)
-    share_p = pf ? (qf ? 0.5 : 1.0) : 0.0;
-    share_q = qf ? (pf ? 0.5 : 1.0) : 0.0;
-  } else {
-    const double total = p.inv_mass + q.inv_mass;
-    if (total <= 0.0) return;  // both immovable
-    share_p = p.inv_mass / total;
-    share_q = q.inv_mass / total;
-  }
-  p.x += share_p * correction;
-  q.x -= share_q * correction;
+  const double total = p.inv_mass + q.inv_mass;
+  p.x += (p.inv_mass / total) * correction;
+  q.x -= (q.inv_mass / total) * correction;
 }
 
-void Body::integrate(double dt, double drag) {
+void Body::integrate(double drag) {
   for (BodyParticle& p : particles) {
-    const Vec2 next = p.x + (1.0 - drag) * (p.x - p.x_prev) + p.a * dt * dt;
+    const Vec2 next = p.x + (1.0 - drag) * (p.x - p.x_prev);
     p.x_prev = p.x;
     p.x = next;
-    p.a.setZero();
   }
 }
 

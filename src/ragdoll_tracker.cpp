@@ -10,10 +10,8 @@ namespace swarmtrack {
 
 namespace {
 // The partner swarm (7.3): the thesis' swarm, 150 particles hunting 11-pixel windows, as
-// measured for the partner, searching up to 4 times wider when uncomfortable
-// (tools/experiments/changes.md, "Measurements behind defaults": "Partner swarm's pyramid";
-// the new swarm's settings measured for the partner and not kept: "Issue 20", just above
-// "memory follows the work").
+// measured for the partner, searching up to 4 times wider when uncomfortable (the new swarm's
+// settings measured for the partner and not kept: docs/design/ragdoll.md#partner-swarm).
 constexpr int kPartnerParticles = 150, kPartnerWindow = 11, kPartnerPyramidLevels = 2;
 constexpr double kScaleAgreement = 0.8;  // share of links that must strain the same way
 constexpr double kScaleDeadZone = 0.02;  // strain below this is noise
@@ -28,8 +26,7 @@ constexpr double kStressWeight = 10.0;
 constexpr double kRootWeight = 4.0;      // the root's mass over the sum of the others'
 constexpr double kPartnerMargin = 0.3;   // confidence one tracker needs over the other to lead
 // Mean link strain the parts of a ragdoll on its object stay within, and the strain beyond it
-// that costs a factor e of agreement (tools/experiments/changes.md, "the ragdoll's parts
-// agree").
+// that costs a factor e of agreement (docs/design/ragdoll.md#parts-agree).
 constexpr double kAgreedStrain = 0.12;
 constexpr double kStrainFall = 0.05;
 
@@ -38,7 +35,7 @@ cv::Point2d toCv(const Vec2& v) { return {v.x(), v.y()}; }
 
 // A correlation peak's sharpness as a confidence: none at a peak-to-sidelobe ratio of 8, full
 // at 20 (Bolme et al. 2010 see 20 to 60 on a tracked object and about 7 once it is occluded or
-// lost; 8 chosen on the tuning part, tools/experiments/changes.md).
+// lost; 8 chosen on the tuning part, docs/design/ragdoll.md#peak-confidence).
 double peakConfidence(double sharpness) {
   return std::clamp((sharpness - 8.0) / (20.0 - 8.0), 0.0, 1.0);
 }
@@ -348,7 +345,7 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
   // Doubtful, it waits where it is and learns nothing of whatever is there instead.
   f.learning = last_confidence_ >= params_.wait_below;
   if (!f.learning) stop();
-  body_.integrate(1.0, params_.drag);  // 5.3: Verlet carries velocity on, less the drag
+  body_.integrate(params_.drag);  // 5.3: Verlet carries velocity on, less the drag
   if (rooted_ && body_.particles.size() > 1) lead(frame, f);  // 7.3: the root first
   seeAll(frame, f);    // 5.4.2: every other particle's visual process, in parallel
   if (f.learning) {
@@ -364,9 +361,9 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
   if (swarm_) couple(frame, f.partner, e);  // 7.3: the compound tracker
   // What the element reports: both the root's peak and the views' likeness (their geometric
   // mean). The peak ranks frames on and off the target better, the views see the object leave
-  // (tools/experiments/changes.md, "the ragdoll's reported confidence"). No more than its
-  // parts agree: each can match a piece of background, but not all of them in the object's
-  // shape. The motion decisions keep the views' likeness alone.
+  // (docs/design/ragdoll.md#reported-confidence). No more than its parts agree: each can match
+  // a piece of background, but not all of them in the object's shape. The motion decisions
+  // keep the views' likeness alone.
   if (f.root_sharpness >= 0.0)
     e.confidence = std::sqrt(peakConfidence(f.root_sharpness) * e.confidence);
   e.confidence = std::min(e.confidence, partsAgreement(meanStrain()));
@@ -440,8 +437,8 @@ void RagdollTracker::couple(const cv::Mat& frame, const Estimate& partner, Estim
 // Whether the root's canonic view (the first frame's filter) answers better around `there`
 // than where the root found the object this frame: a swarm sure of itself on the background
 // (whose colours the object shares) must not carry the ragdoll off the object
-// (tools/experiments/changes.md, "the root's consent"). Without a correlation root that has
-// looked (lead()), the swarm's confidence alone decides.
+// (docs/design/ragdoll.md#root-consent). Without a correlation root that has looked (lead()),
+// the swarm's confidence alone decides.
 bool RagdollTracker::rootAgrees(const cv::Mat& frame, cv::Point2d there) {
   if (!correlated_ || body_.particles.size() < 2) return true;
   return root_view_.locate(frame, there, scale_).canonic > visuals_[0].first;
@@ -470,7 +467,7 @@ Estimate RagdollTracker::estimate() {
   double spread = 0.0;
   for (const auto& p : body_.particles) spread += (p.x - centre).squaredNorm();
   // The box keeps the first box's proportions, scaled as the links (5.5), rather than 6.2's
-  // furthest particle, which one stray inflates (tools/experiments/changes.md, "box").
+  // furthest particle, which one stray inflates (docs/design/ragdoll.md#box).
   e.centre = toCv(centre);
   e.velocity = toCv(velocity);
   e.dispersion = std::sqrt(spread / n);
@@ -505,7 +502,7 @@ void RagdollTracker::particles(std::vector<ParticleSample>& out) const {
   for (size_t i = 0; i < out.size(); ++i) {
     const BodyParticle& p = body_.particles[i];
     out[i] = {float(p.x.x()), float(p.x.y()), float(visuals_[i].quality),
-              float(p.inv_mass > 0 && std::isfinite(p.inv_mass) ? 1.0 / p.inv_mass : 0.0)};
+              float(1.0 / p.inv_mass)};
   }
 }
 

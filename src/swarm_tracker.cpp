@@ -368,7 +368,7 @@ Estimate SwarmTracker::estimate() {
   e.dispersion = c.dispersion;
   e.confidence = confidence_(comfort / swarm_.size());
   // The swarm wanders over the object instead of outlining it, so the box keeps its size and
-  // follows the centroid; the first look sizes it (holdAt, LookHold).
+  // follows the centroid; the first look sizes it (resize, LookHold).
   const cv::Rect2d frame(0, 0, frame_size_.width, frame_size_.height);
   e.box = cv::Rect2d(centre.x() - box_size_.width / 2, centre.y() - box_size_.height / 2,
                      box_size_.width, box_size_.height) & frame;
@@ -387,11 +387,6 @@ void SwarmTracker::relocate(const cv::Rect2d& box) {
   shift(Vec2(to.x - centre_.x(), to.y - centre_.y()));
   centre_ = Vec2(to.x, to.y);
   for (Particle& p : swarm_) p.v = Vec2::Zero();  // a jump, not a speed
-}
-
-void SwarmTracker::holdAt(const cv::Rect2d& box) {
-  relocate(box);
-  box_size_ = box.size();
 }
 
 void SwarmTracker::particles(std::vector<ParticleSample>& out) const {

@@ -14,6 +14,7 @@ core_tests = {
   'ragdoll' : 'test_ragdoll.cpp',
   'correlation' : 'test_correlation.cpp',
   'assignment' : 'test_assignment.cpp',
+  'target_tracker' : 'test_target_tracker.cpp',
 }
 foreach name, src : core_tests
   exe = executable('test_' + name, src, dependencies : [core_dep, scene_dep, gtest_main_dep])
@@ -90,22 +91,25 @@ test('install', find_program('test_install.sh'), suite : 'user', timeout : 120,
   args : [meson.project_build_root()], depends : [gstswarmtrack, swarmtrack_render])
 endif
 
+if is_variable('eval_dep')
 metrics_test = executable('test_metrics', 'test_metrics.cpp', dependencies : [eval_dep, gtest_main_dep])
 test('metrics', metrics_test, suite : 'evaluation', protocol : 'gtest')
+endif
 make_sequence = executable('make_sequence', 'make_sequence.cpp', dependencies : [scene_dep])
-if scripts_tests
+if scripts_tests and is_variable('swarmtrack_evaluate')
 test('evaluate', find_program('test_evaluate.sh'), suite : 'evaluation', timeout : 300,
   args : [swarmtrack_evaluate.full_path(), make_sequence.full_path()],
   depends : [gstswarmtrack, swarmtrack_evaluate, make_sequence],
   env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])
 endif
 
-# The Python example, where the typelib was built and PyGObject is there.
-# Debian's PyGObject is the system Python's: a python3 found on PATH may be another one.
-pygobject = run_command('/usr/bin/python3', '-c', 'import gi', check : false).returncode() == 0
-if scripts_tests and pygobject and is_variable('gir')
+# The Python example, where the typelib was built and PyGObject is there. The Python that
+# runs meson (Debian's, whose PyGObject the distribution packages), not whichever python3 is
+# first on PATH (a pyenv one has no PyGObject).
+python_gi = import('python').find_installation(modules : ['gi'], required : false)
+if scripts_tests and python_gi.found() and is_variable('gir')
 test('python_example', find_program('test_read_tracks.sh'), suite : 'user', timeout : 120,
-  args : [meson.project_source_root() / 'pipelines' / 'read-tracks.py'],
+  args : [python_gi.full_path(), meson.project_source_root() / 'pipelines' / 'read-tracks.py'],
   depends : [gstswarmtrack, gir[1]],
   env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst',
          'GI_TYPELIB_PATH=' + meson.project_build_root() / 'gst',

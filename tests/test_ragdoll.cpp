@@ -34,18 +34,16 @@ cv::Mat texture(cv::Size size, unsigned seed) {
 
 TEST(Verlet, Equation51) {
   Body body;
-  BodyParticle p = at(1, 0);
-  p.x_prev = Vec2(0, 0);  // moving right at 1 px per step
-  p.a = Vec2(0, 2);
+  BodyParticle p = at(1, 2);
+  p.x_prev = Vec2(0, 0);  // moving at (1, 2) px per step
   body.particles = {p};
-  body.integrate(1.0);
+  body.integrate();
   EXPECT_NEAR(body.particles[0].x.x(), 2.0, 1e-12);
-  EXPECT_NEAR(body.particles[0].x.y(), 2.0, 1e-12);
-  EXPECT_NEAR(body.particles[0].x_prev.x(), 1.0, 1e-12);
-  EXPECT_TRUE(body.particles[0].a.isZero());
-  body.integrate(0.5);  // no force now: it keeps its velocity (1, 2)
-  EXPECT_NEAR(body.particles[0].x.x(), 3.0, 1e-12);
   EXPECT_NEAR(body.particles[0].x.y(), 4.0, 1e-12);
+  EXPECT_NEAR(body.particles[0].x_prev.x(), 1.0, 1e-12);
+  body.integrate();  // it keeps its velocity
+  EXPECT_NEAR(body.particles[0].x.x(), 3.0, 1e-12);
+  EXPECT_NEAR(body.particles[0].x.y(), 6.0, 1e-12);
 }
 
 TEST(Verlet, DragTakesItsShareOfTheSpeed) {
@@ -53,9 +51,9 @@ TEST(Verlet, DragTakesItsShareOfTheSpeed) {
   BodyParticle p = at(4, 0);
   p.x_prev = Vec2(0, 0);  // 4 px per step
   body.particles = {p};
-  body.integrate(1.0, 0.25);
+  body.integrate(0.25);
   EXPECT_NEAR(body.particles[0].x.x(), 7.0, 1e-12) << "three quarters of the speed kept";
-  body.integrate(1.0, 1.0);
+  body.integrate(1.0);
   EXPECT_NEAR(body.particles[0].x.x(), 7.0, 1e-12) << "full drag: it stops";
   EXPECT_NEAR(body.particles[0].x_prev.x(), 7.0, 1e-12);
 }
@@ -77,30 +75,6 @@ TEST(Constraint, HeavierMovesLess) {
   EXPECT_NEAR(p.x.x(), 0.5, 1e-12);
   EXPECT_NEAR(q.x.x(), 2.5, 1e-12);
   EXPECT_NEAR((q.x - p.x).norm(), 2.0, 1e-12);
-}
-
-TEST(Constraint, InfiniteMassNeverMoves) {
-  BodyParticle nail = at(0, 0, 0.0), q = at(0, 5, 1.0);
-  satisfy(nail, q, 2.0);
-  EXPECT_TRUE(nail.x.isZero());
-  EXPECT_NEAR(q.x.y(), 2.0, 1e-12);
-  BodyParticle n2 = at(3, 0, 0.0);
-  satisfy(nail, n2, 1.0);  // two nails: nothing moves
-  EXPECT_NEAR(n2.x.x(), 3.0, 1e-12);
-}
-
-TEST(Constraint, FollowerMovesFullyAndPullsNobody) {
-  BodyParticle follower = at(0, 0, BodyParticle::kFollower), q = at(4, 0, 1.0);
-  satisfy(follower, q, 1.0);
-  EXPECT_NEAR(follower.x.x(), 3.0, 1e-12);
-  EXPECT_NEAR(q.x.x(), 4.0, 1e-12);
-  BodyParticle f1 = at(0, 0, BodyParticle::kFollower), f2 = at(4, 0, BodyParticle::kFollower);
-  satisfy(f1, f2, 2.0);
-  EXPECT_NEAR(f1.x.x(), 1.0, 1e-12);
-  EXPECT_NEAR(f2.x.x(), 3.0, 1e-12);
-  BodyParticle nail = at(0, 0, 0.0), f3 = at(5, 0, BodyParticle::kFollower);
-  satisfy(nail, f3, 2.0);
-  EXPECT_NEAR(f3.x.x(), 2.0, 1e-12);
 }
 
 TEST(Relaxation, MoreIterationsAreStiffer) {

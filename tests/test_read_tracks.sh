@@ -2,8 +2,9 @@
 # The Python example reads both metas of every buffer through PyGObject (the particle meta by
 # the project's typelib) downstream of videoconvert and videoscale, and follows the ball.
 set -euo pipefail
-script="$1"
-out=$(/usr/bin/python3 "$script" --frames 61)
+python="$1"
+script="$2"
+out=$("$python" "$script" --frames 61)
 lines=$(grep -c '^pts=.* track=1 .* particles=[1-9]' <<<"$out")
 [ "$lines" -eq 61 ] || { echo "expected 61 tracked buffers, got $lines"; echo "$out" | tail; exit 1; }
 # videotestsrc's ball is at (293, 166) of 320x240 on frame 60: (586, 332) at 640x480.

@@ -7,6 +7,7 @@
 #include "swarmtrack/colour_contrast.h"
 #include "swarmtrack/look_hold.h"
 #include "swarmtrack/swarm_tracker.h"
+#include "swarmtrack/target_policy.h"
 #include "swarmtrack/track_verdict.h"
 #include "synthetic_scene.h"
 
@@ -201,13 +202,13 @@ TEST(SwarmTracker, LosesATargetThatVanishes) {
   Estimate e;
   for (int i = 0; i < 5; ++i) {
     e = t.update(empty);
-    verdict.judge(no_look, empty, t.lookWeight(), e);
+    verdict.judge(no_look, empty, 0.0, e);
   }
   EXPECT_LT(e.confidence, 0.05);
   EXPECT_TRUE(e.lost);
   for (int i = 0; i < 3; ++i) {
     e = t.update(a);
-    verdict.judge(no_look, a, t.lookWeight(), e);
+    verdict.judge(no_look, a, 0.0, e);
   }
   EXPECT_FALSE(e.lost);
 }
@@ -378,9 +379,10 @@ struct HeldSwarm {
   SwarmTracker tracker;
   FirstLook look;
   LookHold hold;
+  bool held;
 
   HeldSwarm(const SyntheticScene& scene, bool held, bool gray = false, cv::Rect2d start = {})
-      : tracker(params(held)) {
+      : tracker(params(held)), held(targetPolicy(tracker.params()).hold_to_look) {
     cv::Mat f;
     frameOf(scene, 0, gray, f);
     if (start.area() <= 0) start = scene.box(0);
@@ -395,7 +397,7 @@ struct HeldSwarm {
   }
   Estimate step(const cv::Mat& f) {
     Estimate e = tracker.update(f);
-    hold.step(look, f, tracker, e);
+    if (held) hold.step(look, f, tracker, e);
     return e;
   }
 };
@@ -418,7 +420,8 @@ double meanCentreError(const SyntheticScene& scene, bool held, int frames, bool 
 }  // namespace
 
 // The hold (issue 20, look_hold.h): a box beside the object is moved onto it, the swarm with
-// it; where the look does not answer, or the swarm does not ask for it, nothing moves.
+// it; where the look does not answer, nothing moves (whether the swarm is held at all is its
+// policy: TargetTracker.HoldsTheSwarmWhereItsPolicySays).
 TEST(LookHold, MovesTheSwarmOntoItsFirstLookNearby) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
     SyntheticScene scene({320, 240}, {40, 40}, seed);
@@ -454,12 +457,6 @@ TEST(LookHold, MovesTheSwarmOntoItsFirstLookNearby) {
     EXPECT_FALSE(s.hold.step(s.look, f, s.tracker, away)) << "seed " << seed;
     EXPECT_EQ(away.box, before.box);
 
-    HeldSwarm unheld(scene, false);
-    Estimate e;
-    e.box = truth + off;
-    e.centre = centreOf(e.box);
-    EXPECT_FALSE(unheld.hold.step(unheld.look, f, unheld.tracker, e));
-    EXPECT_EQ(e.box, truth + off);
   }
 }
 

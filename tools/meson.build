@@ -4,6 +4,7 @@ swarmtrack_render = executable('swarmtrack-render', 'render.cpp',
   install : true,
   install_rpath : '$ORIGIN/..' / get_option('libdir'))
 
+if get_option('tools').allowed()
 eval_lib = static_library('swarmtrack-eval',
   'evaluate/metrics.cpp', 'evaluate/dataset.cpp', 'evaluate/runner.cpp',
   'evaluate/mot_metrics.cpp', 'evaluate/mot_baselines.cpp', 'evaluate/mot_sequence.cpp',
@@ -15,3 +16,4 @@ eval_dep = declare_dependency(link_with : eval_lib,
 swarmtrack_evaluate = executable('swarmtrack-evaluate', 'evaluate/main.cpp',
   dependencies : [eval_dep],
   install : get_option('install-tools'))
+endif

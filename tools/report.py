@@ -243,7 +243,8 @@ def robustness(w, path, margin):
     w("")
 
 
-# Issue 16's validation sequences: never used to choose a setting (tools/experiments/changes.md).
+# Issue 16's validation sequences: never used to choose a setting
+# (docs/design/protocol.md#validation-set).
 VALIDATION = {"David", "Jogging1", "MountainBike", "Skiing"}
 
 

@@ -18,7 +18,7 @@ namespace swarmtrack {
 
 struct CorrelationParams {
   // The window is (1 + padding) times the box on each side. KCF's 1.5 measured worse here
-  // (tools/experiments/changes.md, "correlation padding").
+  // (docs/design/ragdoll.md#correlation-padding).
   double padding = 2.0;
   int cell = 4;             // model pixels per cell
   int cells = 24;           // the window is about cells x cells cells (its area kept)
@@ -34,7 +34,7 @@ struct CorrelationParams {
   // The colours' answer (ColourResponse) weighs this much in where the peak is (Staple's
   // 0.3); 0 places by the filter alone. Its histograms learn at colour_rate (Staple's 0.04),
   // the object's from the middle colour_inner of its box (Staple's inner padding of 0.2).
-  // Measured in tools/experiments/changes.md ("the colours' answer").
+  // Measured in docs/design/ragdoll.md#colour-answer.
   double colour_merge = 0.3;
   double colour_rate = 0.04;
   double colour_inner = 0.8;

@@ -51,6 +51,18 @@ class FeatureMaps {
   size_t bytes() const;
 
  private:
+  // compute()'s stages, over padded_: the colours (filtered or the frame's own), then from
+  // the grey levels the gradient, the Laplacian's zero crossings, LBP codes, motion against
+  // the previous frame and salient points.
+  void computeColours(const cv::Mat& frame, Preprocess preprocess, int aperture);
+  void computeGradient(cv::Size frame);
+  void computeZeroCrossings(cv::Size frame);
+  void computeLbp(cv::Size frame);
+  void computeMotion(cv::Size frame);
+  void computeSalient(cv::Size frame, double salient_radius);
+  // A view of kept storage `which` (a Store).
+  cv::Mat store(int which, cv::Size size, int type, cv::Size frame);
+
   cv::Rect region_, padded_;
   cv::Point o_;  // the padded region's top-left: buffers start there
   // Views of this frame's padded region into kept storage.

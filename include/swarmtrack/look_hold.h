@@ -3,7 +3,7 @@
 // particles hunt the object's colours wherever they lie on it, so its centroid drifts within
 // the object and, from there, off it, and it has no sense of size; the first look cannot
 // drift, and within two coarse pixels of the box it corrects, it never jumps
-// (tools/experiments/changes.md, "the swarm held on its first look").
+// (docs/design/swarm.md#look-hold).
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -33,7 +33,7 @@ class LookHold {
 
   // A track starts from `box`, the size of its first look.
   void start(const cv::Rect2d& box);
-  // For a tracker that holdsToLook(), after its update on `frame`: moves it, and `e` (its
+  // For a tracker whose policy holds it to its look (TargetPolicy), after its update on `frame`: moves it, and `e` (its
   // estimate there), to the look's best place and size near its centre when the look
   // answers there at least kLeast (other sizes tried from kLeastToSize). Whether it moved.
   bool step(FirstLook& look, const cv::Mat& frame, Tracker& tracker, Estimate& e);

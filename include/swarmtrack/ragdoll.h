@@ -2,7 +2,6 @@
 // held together by distance constraints solved by relaxation (Jakobsen 2001).
 #pragma once
 
-#include <limits>
 #include <vector>
 
 #include "swarmtrack/steering.h"  // Vec2
@@ -12,13 +11,10 @@ namespace swarmtrack {
 struct BodyParticle {
   Vec2 x = Vec2::Zero();       // position now
   Vec2 x_prev = Vec2::Zero();  // position at the previous step (x*)
-  Vec2 a = Vec2::Zero();       // accumulated acceleration
-  // Inverse mass, so that the cases of 5.3.3 are plain numbers:
-  //   > 0  an ordinary particle: the heavier (smaller inv_mass), the less it is corrected;
-  //   0    infinite mass: never moved by a constraint;
-  //   kFollower  the thesis' "zero mass": it is moved fully and pulls nobody.
+  // Inverse mass (> 0): the heavier the particle (the surer its patch), the less a constraint
+  // corrects it. The thesis' immovable and weightless particles (5.3.3) are not used: every
+  // mass comes from a patch's quality.
   double inv_mass = 1.0;
-  static constexpr double kFollower = std::numeric_limits<double>::infinity();
 };
 
 struct DistanceConstraint {
@@ -27,7 +23,7 @@ struct DistanceConstraint {
 };
 
 // Moves p and q along their line so that they stand `rest` apart, each by the share of its
-// inverse mass (an immovable particle does not move; a follower takes the whole correction).
+// inverse mass.
 void satisfy(BodyParticle& p, BodyParticle& q, double rest);
 
 class Body {
@@ -35,9 +31,9 @@ class Body {
   std::vector<BodyParticle> particles;
   std::vector<DistanceConstraint> links;
 
-  // Equation 5.1 for every particle, with Jakobsen's drag: x' = x + (1 - drag)(x - x*) + a dt^2
-  // (drag 0 is 5.1 itself: x' = 2x - x* + a dt^2); then accelerations are cleared.
-  void integrate(double dt = 1.0, double drag = 0.0);
+  // Equation 5.1 for every particle, with Jakobsen's drag: x' = x + (1 - drag)(x - x*) (drag 0
+  // is 5.1 itself, x' = 2x - x*, with no force: the patches move the particles, not forces).
+  void integrate(double drag = 0.0);
   // Relaxation: every constraint satisfied in turn, `iterations` times.
   void relax(int iterations);
   // (length - rest) / rest of link i.

@@ -36,8 +36,8 @@ struct RagdollParams {
   // Jakobsen's drag: the share of its velocity a particle loses each frame (x' = x + (1 -
   // drag)(x - x*)). 0 is the thesis' plain Verlet step (5.1). 0.4 keeps a wrong jump of the
   // root from being carried on as speed and gains one-pass in colour, but loses on fast
-  // objects, over 10 starts and on gray validation frames (tools/experiments/changes.md,
-  // "drag"): not the default.
+  // objects, over 10 starts and on gray validation frames (docs/design/ragdoll.md#drag): not
+  // the default.
   double drag = 0.0;
   // Below this confidence the ragdoll waits where it is: no inertia, no move, no scale
   // change, no new views, so it does not wander off over the background. (A motion decision
@@ -61,7 +61,7 @@ struct RagdollParams {
   // ... but only when the two are more than this many of the ragdoll's box diagonals apart.
   // Nearer, both are on the same object, and there the templates place it better than the
   // swarm's centroid does. 0: whenever one is clearly surer (measured in
-  // tools/experiments/changes.md, "partner reach").
+  // docs/design/ragdoll.md#partner-reach).
   double partner_reach = 0.5;
   // Look-alikes the root remembers and searches against (7.3, features chosen against the
   // context): 0 searches by likeness to its views alone, as in chapter 5.

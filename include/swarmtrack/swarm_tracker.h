@@ -37,7 +37,7 @@ enum class Weighting { Static, NoiseWave };            // 4.5.1, 4.5.2
 
 struct SwarmParams {
   // Fewer particles seeing further than the thesis' 150 with n = 11 (6.1.1): measured in
-  // tools/experiments/changes.md ("issue 20: prey that survive").
+  // docs/design/swarm.md#prey-that-survive.
   int particles = 15;
   // n, hunt window side (4.5); 0: from the first box, windowFor() (the thesis used 11).
   int window = 0;
@@ -114,12 +114,8 @@ class SwarmTracker : public Tracker {
   // Moves every particle by `d` (a partner tracker knows better where the target is).
   void shift(const Vec2& d);
   void relocate(const cv::Rect2d& box) override;
-  // A wide window finds prey colours off the object too, so comfort alone stays high there
-  // (tools/experiments/changes.md, "Issue 17: a confidence the background cannot fake", and
-  // "the swarm's look weighs half").
-  double lookWeight() const override { return 0.5; }
-  bool holdsToLook() const override { return params_.hold_look; }
-  void holdAt(const cv::Rect2d& box) override;
+  // The box has the size it started with until LookHold sizes it on the first look.
+  void resize(const cv::Size2d& size) override { box_size_ = size; }
 
   struct Scent {
     cv::Vec3b colour;

@@ -1,7 +1,7 @@
 // What is reported of a track (issue 17): the tracker's own confidence blended with its first
 // look's evidence at the box, which the background cannot fake, and `lost` decided on that
-// blend. Trackers whose own evidence a background can fake say how much the look weighs
-// (Tracker::lookWeight()).
+// blend. How much the look weighs is the tracker's policy (TargetPolicy::look_weight); the
+// formula as a whole is in target_tracker.h.
 #pragma once
 
 #include <opencv2/core.hpp>

@@ -13,7 +13,7 @@ struct Estimate {
   cv::Point2d velocity;        // pixels per frame
   double dispersion = 0.0;     // weighted RMS distance of the particles to the centre
   double confidence = 0.0;     // 0 (no evidence) .. 1 (as good as on the first frame)
-  bool lost = false;           // decided by TrackVerdict on the confidence; trackers leave it
+  bool lost = false;           // decided by TargetTracker on the confidence; trackers leave it
 };
 
 // One particle as applications see it (for drawing or analysis).
@@ -83,20 +83,15 @@ class Tracker {
   // whether it is on it.
   virtual void relocate(const cv::Rect2d& box) = 0;
 
-  // Whether the tracker's box is held on its first look after each update (LookHold): for
-  // trackers whose centre wanders over the object.
-  virtual bool holdsToLook() const { return false; }
-  // Puts the tracker's box at `box`, place and size (its first look answers best there).
-  virtual void holdAt(const cv::Rect2d& box) { relocate(box); }
+  // Gives the tracker's box `size` from now on: for a tracker with no sense of size of its own
+  // (the swarm, whose box LookHold sizes on the target's first look); others keep theirs.
+  virtual void resize(const cv::Size2d& size) { (void)size; }
 
   // The particles after the last init/update.
   virtual void particles(std::vector<ParticleSample>& out) const = 0;
   // The links between particles (none for trackers without structure).
   virtual void links(std::vector<LinkSample>& out) const { out.clear(); }
 
-  // How much the target's first look, checked at the box, weighs in the confidence reported
-  // for this tracker (TrackVerdict): 0 where its own evidence is enough.
-  virtual double lookWeight() const { return 0.0; }
 };
 
 }  // namespace swarmtrack

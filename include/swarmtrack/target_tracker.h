@@ -1,0 +1,93 @@
+// One target, followed (issue 40): its tracker, the target's first look, the look hold, the
+// verdict and the search that re-acquires it, put together once for every element.
+//
+// What is reported of the target on each frame, one formula:
+//   confidence = (1 - w) x c + w x look
+//     c     the tracker's own confidence (Estimate::confidence, 0..1 against its first
+//           frames: ConfidenceScale for the swarm's comfort, the ragdoll's patches' mean);
+//     look  the first look's evidence at the box (FirstLook::evidence), checked when the
+//           tracker doubts itself, while lost and every TrackVerdict::kRefresh frames;
+//     w     the tracker's policy (TargetPolicy::look_weight: 0.5 swarm, 0 ragdoll);
+//   lost    after LossDetector::lost_frames frames in a row below lost-threshold, found again
+//           at found-threshold; and whenever the detector no longer supports the track.
+// Plain C++, without GStreamer.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "swarmtrack/first_look.h"
+#include "swarmtrack/look_hold.h"
+#include "swarmtrack/target_policy.h"
+#include "swarmtrack/track_verdict.h"
+#include "swarmtrack/tracker.h"
+
+namespace swarmtrack {
+
+class TargetTracker {
+ public:
+  // Takes `tracker`, judged by `policy`; the target starts with start().
+  void build(std::unique_ptr<Tracker> tracker, const TargetPolicy& policy);
+  // Lets the tracker go (it is built again for the next start); what the target looked like
+  // stays until then.
+  void discard();
+  bool built() const { return tracker_ != nullptr; }
+  Tracker& tracker() { return *tracker_; }
+  const Tracker& tracker() const { return *tracker_; }
+  void setPolicy(const TargetPolicy& policy) { policy_ = policy; }
+  void setThresholds(double lost, double found) { verdict_.setThresholds(lost, found); }
+
+  // Starts on `box` of `frame` (8-bit BGR): the tracker, the first look, the hold and the
+  // verdict. `corrected`: a detection restarts the same target, whose new look is learnt
+  // against the background level already known.
+  void start(const cv::Mat& frame, const cv::Rect2d& box, bool corrected = false);
+  // Follows the target into `frame`: the tracker's update, the hold, the verdict; `starved`:
+  // no detection supports the track any more, so it is lost. While lost, and if `reacquire`,
+  // the first look searches beyond the tracker's window and moves the tracker onto a find.
+  // After a flush: nothing until the first look confirms a place (see flush()).
+  std::optional<Estimate> step(const cv::Mat& frame, const cv::Rect2d& box, bool reacquire,
+                               bool starved);
+  // A flush (a seek): the target may be anywhere. The tracker keeps what it learnt but is
+  // not stepped, so it learns nothing of what its box holds now, and the target is lost,
+  // until its first look confirms it where it was (step() goes on at once) or finds it
+  // elsewhere (the tracker is moved there, and found again once its confidence says so).
+  void flush();
+  bool resuming() const { return resuming_; }
+
+  // How well the target's first look answers at `box` of `frame` (0..1); -1 with no look.
+  double likeness(const cv::Mat& frame, const cv::Rect2d& box);
+  // The part of the next frame step() reads with the tracker.
+  cv::Rect readRegion(const cv::Size& frame_size) const { return tracker_->readRegion(frame_size); }
+  // The tile of the next frame the search reads beyond `tracked` (what the tracker reads),
+  // for a box of `size`; empty when it does not search (`reacquire` off, and no flush).
+  cv::Rect searchTile(const cv::Size& frame_size, const cv::Rect& tracked, const cv::Size2d& size,
+                      bool reacquire);
+  // Whether the last step moved the tracker onto a find of the search.
+  bool relocated() const { return relocated_; }
+
+  // A restart by a detection learns the new look of the same target; the level the
+  // background set is kept rather than searched for again over the whole frame, but for one
+  // restart in kLevelRefresh (the scene changes: never refreshed, a lost face was found
+  // again in 33% of its frames against 79%; docs/design/detection-rounds.md).
+  static constexpr unsigned kLevelRefresh = 30;
+
+ private:
+  // The first look confirms the target at `box` after a flush, or the search finds it;
+  // whether the tracker steps on this frame.
+  bool resume(const cv::Mat& frame, const cv::Rect2d& box);
+  void moveTo(const cv::Rect2d& find, const cv::Mat& frame);
+
+  std::unique_ptr<Tracker> tracker_;
+  TargetPolicy policy_;
+  FirstLook look_;
+  LookHold hold_;
+  TrackVerdict verdict_;
+  unsigned restarts_ = 0;  // by detections, since the target was first built
+  bool relocated_ = false;
+  bool resuming_ = false;
+};
+
+}  // namespace swarmtrack

@@ -1,0 +1,76 @@
+#include "swarmtrack/target_tracker.h"
+
+namespace swarmtrack {
+
+void TargetTracker::build(std::unique_ptr<Tracker> tracker, const TargetPolicy& policy) {
+  tracker_ = std::move(tracker);
+  policy_ = policy;
+  resuming_ = false;
+}
+
+void TargetTracker::discard() {
+  tracker_.reset();
+  relocated_ = resuming_ = false;
+}
+
+void TargetTracker::start(const cv::Mat& frame, const cv::Rect2d& box, bool corrected) {
+  relocated_ = false;
+  tracker_->init(frame, box);
+  look_.learn(frame, box, corrected && ++restarts_ % kLevelRefresh != 0);
+  hold_.start(box);
+  verdict_.reset();
+  resuming_ = false;
+}
+
+std::optional<Estimate> TargetTracker::step(const cv::Mat& frame, const cv::Rect2d& box,
+                                            bool reacquire, bool starved) {
+  relocated_ = false;
+  if (resuming_ && !resume(frame, box)) return std::nullopt;
+  Estimate e = tracker_->update(frame);
+  if (policy_.hold_to_look) hold_.step(look_, frame, *tracker_, e);
+  verdict_.judge(look_, frame, policy_.look_weight, e);
+  if (starved) e.lost = true;
+  if (!reacquire) {
+    look_.stop();
+  } else if (const auto find = look_.step(frame, e.lost)) {
+    moveTo(*find, frame);
+  }
+  return e;
+}
+
+void TargetTracker::flush() {
+  resuming_ = true;
+  verdict_.markLost();
+}
+
+bool TargetTracker::resume(const cv::Mat& frame, const cv::Rect2d& box) {
+  if (!look_.ready() || look_.confirms(frame, box)) {
+    // Without a look (a flat first box) only the tracker's confidence can tell: the verdict
+    // stays lost until it reaches found-threshold.
+    if (look_.ready()) verdict_.reset();
+    resuming_ = false;
+    return true;
+  }
+  if (const auto find = look_.step(frame, true)) {
+    moveTo(*find, frame);
+    resuming_ = false;
+  }
+  return false;
+}
+
+void TargetTracker::moveTo(const cv::Rect2d& find, const cv::Mat& frame) {
+  tracker_->relocate(find & cv::Rect2d(0, 0, frame.cols, frame.rows));
+  relocated_ = true;
+}
+
+double TargetTracker::likeness(const cv::Mat& frame, const cv::Rect2d& box) {
+  return look_.ready() ? look_.evidence(frame, box) : -1.0;
+}
+
+cv::Rect TargetTracker::searchTile(const cv::Size& frame_size, const cv::Rect& tracked,
+                                   const cv::Size2d& size, bool reacquire) {
+  if (!reacquire && !resuming_) return {};
+  return look_.plan(frame_size, tracked, size);
+}
+
+}  // namespace swarmtrack

@@ -1,0 +1,168 @@
+// The core's TargetTracker (issue 40): the reported confidence is the one formula of
+// target_tracker.h, the policy decides the hold, a starved track is lost, and after a flush the
+// tracker is not stepped until its first look confirms the target or finds it.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
+
+#include "swarmtrack/ragdoll_tracker.h"
+#include "swarmtrack/swarm_tracker.h"
+#include "swarmtrack/target_tracker.h"
+#include "synthetic_scene.h"
+
+using namespace swarmtrack;
+
+namespace {
+
+cv::Point2d centreOf(const cv::Rect2d& r) { return (r.tl() + r.br()) * 0.5; }
+
+template <class Core, class Params>
+TargetTracker targetOf(const Params& params) {
+  TargetTracker target;
+  target.build(std::make_unique<Core>(params), targetPolicy(params));
+  target.setThresholds(0.25, 0.4);
+  return target;
+}
+
+SwarmParams unheldSwarm() {
+  SwarmParams p;
+  p.hold_look = false;
+  return p;
+}
+
+}  // namespace
+
+// The swarm's reported confidence is half its own and half its look's evidence at its box; the
+// ragdoll's is its own. The box is the tracker's where the policy does not hold it.
+TEST(TargetTracker, ReportsTheDocumentedConfidence) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    SyntheticScene scene({320, 240}, {40, 40}, seed);
+    cv::Mat f0, f1;
+    scene.render(0, f0);
+    scene.render(1, f1);
+    const cv::Rect2d box = scene.box(0);
+
+    TargetTracker swarm = targetOf<SwarmTracker>(unheldSwarm());
+    SwarmTracker bare(unheldSwarm());
+    FirstLook look;
+    swarm.start(f0, box);
+    bare.init(f0, box);
+    look.learn(f0, box);
+    const std::optional<Estimate> e = swarm.step(f1, box, false, false);
+    ASSERT_TRUE(e);
+    const Estimate own = bare.update(f1);
+    EXPECT_EQ(e->box, own.box) << "not held: the swarm's own box";
+    EXPECT_NEAR(e->confidence, 0.5 * own.confidence + 0.5 * look.evidence(f1, own.box), 1e-12)
+        << "seed " << seed;
+
+    TargetTracker ragdoll = targetOf<RagdollTracker>(RagdollParams());
+    RagdollTracker bare_ragdoll;
+    ragdoll.start(f0, box);
+    bare_ragdoll.init(f0, box);
+    const std::optional<Estimate> r = ragdoll.step(f1, box, false, false);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->confidence, bare_ragdoll.update(f1).confidence) << "seed " << seed;
+  }
+}
+
+// Held (the swarm's default), the box is moved onto the first look: within a pixel or two of
+// the object, where the free swarm's centroid wanders several pixels off it.
+TEST(TargetTracker, HoldsTheSwarmWhereItsPolicySays) {
+  double held = 0.0, free = 0.0;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const SyntheticScene scene({320, 240}, {40, 40}, seed);
+    std::vector<cv::Mat> frames(100);
+    for (size_t i = 0; i < frames.size(); ++i) scene.render(int(i), frames[i]);
+    for (const bool hold : {true, false}) {
+      SwarmParams params;
+      params.hold_look = hold;
+      TargetTracker target = targetOf<SwarmTracker>(params);
+      target.start(frames[0], scene.box(0));
+      double& error = hold ? held : free;  // the centre's mean distance to the object's
+      for (int i = 1; i < 100; ++i)
+        error += cv::norm(target.step(frames[size_t(i)], scene.box(i), false, false)->centre -
+                          centreOf(scene.box(i))) / 396;
+    }
+  }
+  EXPECT_LE(held, 2.0);
+  EXPECT_LT(held, 0.5 * free) << "held " << held << " px, free " << free << " px";
+}
+
+// A track no detection supports any more is reported lost, however sure its tracker is.
+TEST(TargetTracker, AStarvedTrackIsLost) {
+  SyntheticScene scene({320, 240}, {40, 40}, 2);
+  TargetTracker target = targetOf<RagdollTracker>(RagdollParams());
+  cv::Mat f;
+  scene.render(0, f);
+  target.start(f, scene.box(0));
+  scene.render(1, f);
+  const std::optional<Estimate> e = target.step(f, scene.box(0), false, true);
+  ASSERT_TRUE(e);
+  EXPECT_GT(e->confidence, 0.5);
+  EXPECT_TRUE(e->lost);
+}
+
+// How well a detection looks like the target: its first look's answer, high on the object
+// and low beside it; -1 before the target has a look.
+TEST(TargetTracker, LikenessIsTheFirstLooksAnswer) {
+  SyntheticScene scene({320, 240}, {40, 40}, 3);
+  TargetTracker target = targetOf<SwarmTracker>(SwarmParams());
+  cv::Mat f;
+  scene.render(0, f);
+  EXPECT_EQ(target.likeness(f, scene.box(0)), -1.0);
+  target.start(f, scene.box(0));
+  scene.render(5, f);
+  const cv::Rect2d on = scene.box(5);
+  EXPECT_GE(target.likeness(f, on), 0.8);
+  EXPECT_LE(target.likeness(f, on + cv::Point2d(on.x > 160 ? -60 : 60, 0)), 0.2);
+}
+
+// After a flush the tracker is not stepped while its look sees nothing where the target was
+// (the object hidden), and the search runs even with re-acquisition off; once the object is
+// back, the look confirms or finds it and the track goes on, on the object.
+TEST(TargetTracker, AfterAFlushWaitsForTheLook) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    SyntheticScene scene({320, 240}, {40, 40}, seed);
+    scene.hide(20, 30);
+    TargetTracker target = targetOf<RagdollTracker>(RagdollParams());
+    cv::Mat f;
+    scene.render(0, f);
+    target.start(f, scene.box(0));
+    cv::Rect2d box = scene.box(0);
+    for (int i = 1; i < 20; ++i) {
+      scene.render(i, f);
+      box = target.step(f, box, false, false)->box;
+    }
+    const cv::Rect own = target.readRegion(f.size());
+    EXPECT_TRUE(target.searchTile(f.size(), own, box.size(), false).empty())
+        << "re-acquisition off: no search";
+    target.flush();
+    EXPECT_TRUE(target.resuming());
+    for (int i = 20; i < 30; ++i) {
+      // The sweep starts once the look has failed to confirm the target where it was.
+      if (i > 20) {
+        EXPECT_FALSE(target.searchTile(f.size(), own, box.size(), false).empty())
+            << "a flush searches anyway";
+      }
+      scene.render(i, f);
+      EXPECT_FALSE(target.step(f, box, false, false)) << "seed " << seed << ", frame " << i;
+    }
+    int back = -1;
+    for (int i = 30; i < 150 && back < 0; ++i) {
+      target.searchTile(f.size(), own, box.size(), false);
+      scene.render(i, f);
+      if (target.step(f, box, false, false) || target.relocated()) back = i;
+    }
+    ASSERT_GE(back, 0) << "seed " << seed << ": never found again";
+    EXPECT_FALSE(target.resuming());
+    std::optional<Estimate> e;
+    for (int i = back + 1; i < back + 6; ++i) {
+      scene.render(i, f);
+      e = target.step(f, box, false, false);
+      ASSERT_TRUE(e);
+      box = e->box;
+    }
+    EXPECT_LE(cv::norm(e->centre - centreOf(scene.box(back + 5))), 6.0) << "seed " << seed;
+  }
+}
