@@ -25,7 +25,7 @@ subdir('src')
 subdir('tools/scene')
 subdir('gst')
 subdir('tools')
-if get_option('benchmarks').allowed() and is_variable('eval_dep')
+if get_option('benchmarks').allowed()
   subdir('bench')
 endif
 if get_option('fuzzing')

@@ -81,8 +81,9 @@ bool buildTrackers(GstSwarmtrackBase* self, std::string* error) {
       // core not started yet, it is rebuilt (from where the target is now).
       if (t.target.built() && s.params_dirty &&
           (t.need_init || !klass->configure_tracker(self, &t.target))) {
-        t.target.discard();
+        t.target.discard();  // it starts again where it is: a flush before is over
         t.need_init = true;
+        t.lost_at_flush = false;
       }
       if (!t.target.built()) {
         injectFault(Entry::BuildTracker);
@@ -110,7 +111,7 @@ cv::Rect lookArea(const cv::Rect2d& box) {
 // associateDetections converted around every detection once; a track on a working scale
 // converts around `d` into its own picture.
 double likenessAt(State& st, Track& t, const GstVideoFrame* frame, const cv::Rect2d& d) {
-  if (!t.started || t.need_init) return -1.0;
+  if (!t.started || t.need_init || !t.target.hasLook()) return -1.0;
   if (!t.work.active()) return t.target.likeness(st.bgr, d);
   const cv::Rect2d box = t.work.in(d);
   cv::Mat& picture = st.working[size_t(t.work.step())];
@@ -264,7 +265,7 @@ void prepareWorking(State& st, Track& t, const GstVideoFrame* frame) {
   }
   const cv::Rect own = t.target.readRegion(size);
   frameRegionToScaledBgr(frame, own, s, t.working, st.scratch);
-  const cv::Rect tile = t.target.searchTile(size, own, t.work.in(t.box).size(), st.now.reacquire);
+  const cv::Rect tile = t.target.planSearch(size, own, t.work.in(t.box).size(), st.now.reacquire);
   if ((tile & own) != tile) frameRegionToScaledBgr(frame, tile, s, t.working, st.scratch);
 }
 
@@ -287,7 +288,7 @@ void prepareFrame(State& st, const GstVideoFrame* frame) {
     const cv::Rect own = t.target.readRegion(st.size);
     region |= own;
     if (!t.need_init) {
-      const cv::Rect tile = t.target.searchTile(st.size, own, t.box.size(), st.now.reacquire);
+      const cv::Rect tile = t.target.planSearch(st.size, own, t.box.size(), st.now.reacquire);
       if (!tile.empty()) st.search_tiles.push_back(tile);
     }
   }

@@ -1,5 +1,7 @@
 #include "swarmtrack/target_tracker.h"
 
+#include <cassert>
+
 namespace swarmtrack {
 
 void TargetTracker::build(std::unique_ptr<Tracker> tracker, const TargetPolicy& policy) {
@@ -14,6 +16,7 @@ void TargetTracker::discard() {
 }
 
 void TargetTracker::start(const cv::Mat& frame, const cv::Rect2d& box, bool corrected) {
+  assert(built());
   relocated_ = false;
   tracker_->init(frame, box);
   look_.learn(frame, box, corrected && ++restarts_ % kLevelRefresh != 0);
@@ -24,6 +27,7 @@ void TargetTracker::start(const cv::Mat& frame, const cv::Rect2d& box, bool corr
 
 std::optional<Estimate> TargetTracker::step(const cv::Mat& frame, const cv::Rect2d& box,
                                             bool reacquire, bool starved) {
+  assert(built());
   relocated_ = false;
   if (resuming_ && !resume(frame, box)) return std::nullopt;
   Estimate e = tracker_->update(frame);
@@ -67,8 +71,8 @@ double TargetTracker::likeness(const cv::Mat& frame, const cv::Rect2d& box) {
   return look_.ready() ? look_.evidence(frame, box) : -1.0;
 }
 
-cv::Rect TargetTracker::searchTile(const cv::Size& frame_size, const cv::Rect& tracked,
-                                   const cv::Size2d& size, bool reacquire) {
+cv::Rect TargetTracker::planSearch(const cv::Size& frame_size, const cv::Rect& tracked,
+                                  const cv::Size2d& size, bool reacquire) {
   if (!reacquire && !resuming_) return {};
   return look_.plan(frame_size, tracked, size);
 }

@@ -84,11 +84,21 @@ test('main_job', render_test, suite : 'user', timeout : 300,
   env : [plugin_path, 'GST_REGISTRY=' + registry_dir / 'main_job-registry.bin',
          'SWARMTRACK_BUILD=' + meson.project_build_root()])
 
+# A Python with PyGObject, for the Python example and the installed typelib: the one that runs
+# meson (Debian's, whose PyGObject the distribution packages), else the first python3 on PATH
+# that has it (not whichever is first: a pyenv one has no PyGObject).
+pymod = import('python')
+python_gi = pymod.find_installation(modules : ['gi'], required : false)
+if not python_gi.found()
+  python_gi = pymod.find_installation('python3', modules : ['gi'], required : false)
+endif
+
 # meson install into a scratch folder, and the plugin loaded from there (the plain build: an
 # uninstrumented gst-inspect-1.0 cannot load a sanitizer build's plugin).
 if scripts_tests
 test('install', find_program('test_install.sh'), suite : 'user', timeout : 120,
-  args : [meson.project_build_root()], depends : [gstswarmtrack, swarmtrack_render])
+  args : [meson.project_build_root(), python_gi.found() ? python_gi.full_path() : ''],
+  depends : [gstswarmtrack, swarmtrack_render])
 endif
 
 if is_variable('eval_dep')
@@ -103,10 +113,6 @@ test('evaluate', find_program('test_evaluate.sh'), suite : 'evaluation', timeout
   env : ['GST_PLUGIN_PATH=' + meson.project_build_root() / 'gst'])
 endif
 
-# The Python example, where the typelib was built and PyGObject is there. The Python that
-# runs meson (Debian's, whose PyGObject the distribution packages), not whichever python3 is
-# first on PATH (a pyenv one has no PyGObject).
-python_gi = import('python').find_installation(modules : ['gi'], required : false)
 if scripts_tests and python_gi.found() and is_variable('gir')
 test('python_example', find_program('test_read_tracks.sh'), suite : 'user', timeout : 120,
   args : [python_gi.full_path(), meson.project_source_root() / 'pipelines' / 'read-tracks.py'],

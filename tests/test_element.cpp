@@ -456,6 +456,28 @@ TEST_F(SwarmElement, PropertiesChangeWhilePlaying) {
   }
 }
 
+// hold-look turned off while playing reaches the running track (the element gives its core
+// the new policy): from then on the track is the one a swarm without the hold follows.
+TEST_F(SwarmElement, HoldLookTurnsOffWhilePlaying) {
+  std::vector<cv::Rect> boxes[2];
+  for (int k = 0; k < 2; ++k) {
+    gst_harness_teardown(h_);
+    h_ = gst_harness_new(name_.c_str());
+    setFormat(GST_VIDEO_FORMAT_BGRx, 320, 240);
+    set("hold-look", k == 0 ? "true" : "false");
+    set("roi", roiOf(0).c_str());
+    for (int t = 0; t < 40; ++t) {
+      GstBuffer* out = push(t);
+      if (t == 0) set("hold-look", "false");  // the track started on frame 0, not held yet
+      GstVideoRegionOfInterestMeta* m = roiMeta(out);
+      ASSERT_NE(m, nullptr);
+      boxes[k].push_back(cv::Rect(int(m->x), int(m->y), int(m->w), int(m->h)));
+      gst_buffer_unref(out);
+    }
+  }
+  EXPECT_EQ(boxes[0], boxes[1]);
+}
+
 TEST_F(RagdollElement, PropertiesChangeWhilePlaying) {
   set("layout", "delaunay-grid");
   set("roi", roiOf(0).c_str());

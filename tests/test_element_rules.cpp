@@ -422,6 +422,7 @@ struct ThrowingParams {
   int where = kInUpdate;
 };
 bool needsReinit(const ThrowingParams&, const ThrowingParams&) { return false; }
+TargetPolicy targetPolicy(const ThrowingParams&) { return {}; }
 
 // Starts fine, then throws on the first update.
 class ThrowingTracker : public Tracker {

@@ -2,8 +2,10 @@
 # `meson install` gives a working install: staged into a scratch folder, the plugin loads from
 # there and runs a pipeline, and the plugin and swarmtrack-render find the metadata library
 # by their run path (no LD_LIBRARY_PATH, no ldconfig). Usage: test_install.sh BUILD_DIR
+# [PYTHON] (one with PyGObject, to load the installed typelib; none: not checked)
 set -euo pipefail
 build="$1"
+python="${2:-}"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 unset LD_LIBRARY_PATH  # meson test points it at the build tree; an install must not need it
@@ -28,10 +30,10 @@ gst-launch-1.0 -q videotestsrc num-buffers=5 pattern=ball ! video/x-raw,width=16
   swarmtrack roi=60,40,30,30 ! fakesink || { echo "a pipeline through the installed plugin"; exit 1; }
 "$render" --help > /dev/null || { echo "the installed swarmtrack-render"; exit 1; }
 typelib=$(find "$dir/stage" -name 'GstSwarmtrack-1.0.typelib')
-if [ -n "$typelib" ] && /usr/bin/python3 -c "import gi" 2> /dev/null; then
+if [ -n "$typelib" ] && [ -n "$python" ]; then
   # In a scratch folder the loader needs telling where the library is; under /usr it finds it.
   GI_TYPELIB_PATH="$(dirname "$typelib")" LD_LIBRARY_PATH="$(dirname "$(dirname "$plugin")")" \
-    /usr/bin/python3 -c "import gi; gi.require_version('GstSwarmtrack', '1.0'); from gi.repository import GstSwarmtrack" ||
+    "$python" -c "import gi; gi.require_version('GstSwarmtrack', '1.0'); from gi.repository import GstSwarmtrack" ||
     { echo "the installed typelib"; exit 1; }
 fi
 echo ok

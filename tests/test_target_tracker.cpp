@@ -89,6 +89,26 @@ TEST(TargetTracker, HoldsTheSwarmWhereItsPolicySays) {
   EXPECT_LT(held, 0.5 * free) << "held " << held << " px, free " << free << " px";
 }
 
+// A policy given while running applies from the next step: a held swarm told not to hold
+// follows exactly as one that never held.
+TEST(TargetTracker, TakesANewPolicyWhileRunning) {
+  const SyntheticScene scene({320, 240}, {40, 40}, 2);
+  TargetTracker never = targetOf<SwarmTracker>(unheldSwarm());
+  TargetTracker told = targetOf<SwarmTracker>(SwarmParams());
+  cv::Mat f;
+  scene.render(0, f);
+  never.start(f, scene.box(0));
+  told.start(f, scene.box(0));
+  told.setPolicy(targetPolicy(unheldSwarm()));
+  for (int i = 1; i < 30; ++i) {
+    scene.render(i, f);
+    const Estimate a = *never.step(f, scene.box(i), false, false);
+    const Estimate b = *told.step(f, scene.box(i), false, false);
+    ASSERT_EQ(a.box, b.box) << "frame " << i;
+    ASSERT_EQ(a.confidence, b.confidence) << "frame " << i;
+  }
+}
+
 // A track no detection supports any more is reported lost, however sure its tracker is.
 TEST(TargetTracker, AStarvedTrackIsLost) {
   SyntheticScene scene({320, 240}, {40, 40}, 2);
@@ -135,14 +155,14 @@ TEST(TargetTracker, AfterAFlushWaitsForTheLook) {
       box = target.step(f, box, false, false)->box;
     }
     const cv::Rect own = target.readRegion(f.size());
-    EXPECT_TRUE(target.searchTile(f.size(), own, box.size(), false).empty())
+    EXPECT_TRUE(target.planSearch(f.size(), own, box.size(), false).empty())
         << "re-acquisition off: no search";
     target.flush();
     EXPECT_TRUE(target.resuming());
     for (int i = 20; i < 30; ++i) {
       // The sweep starts once the look has failed to confirm the target where it was.
       if (i > 20) {
-        EXPECT_FALSE(target.searchTile(f.size(), own, box.size(), false).empty())
+        EXPECT_FALSE(target.planSearch(f.size(), own, box.size(), false).empty())
             << "a flush searches anyway";
       }
       scene.render(i, f);
@@ -150,7 +170,7 @@ TEST(TargetTracker, AfterAFlushWaitsForTheLook) {
     }
     int back = -1;
     for (int i = 30; i < 150 && back < 0; ++i) {
-      target.searchTile(f.size(), own, box.size(), false);
+      target.planSearch(f.size(), own, box.size(), false);
       scene.render(i, f);
       if (target.step(f, box, false, false) || target.relocated()) back = i;
     }

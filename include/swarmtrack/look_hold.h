@@ -33,9 +33,10 @@ class LookHold {
 
   // A track starts from `box`, the size of its first look.
   void start(const cv::Rect2d& box);
-  // For a tracker whose policy holds it to its look (TargetPolicy), after its update on `frame`: moves it, and `e` (its
-  // estimate there), to the look's best place and size near its centre when the look
-  // answers there at least kLeast (other sizes tried from kLeastToSize). Whether it moved.
+  // For a tracker whose policy holds it to its look (TargetPolicy), after its update on
+  // `frame`: moves it, and `e` (its estimate there), to the look's best place and size near
+  // its centre when the look answers there at least kLeast (other sizes tried from
+  // kLeastToSize). Whether it moved.
   bool step(FirstLook& look, const cv::Mat& frame, Tracker& tracker, Estimate& e);
   // The box's size now (the frame may cut the box reported).
   cv::Size2d size() const { return size_; }

@@ -24,10 +24,6 @@ struct TargetPolicy {
 TargetPolicy targetPolicy(const SwarmParams& params);
 // The ragdoll's patches answer only where their own texture is: its confidence stands alone.
 TargetPolicy targetPolicy(const RagdollParams& params);
-// Any other tracker: its own confidence alone, its box as it says.
-template <class Params>
-TargetPolicy targetPolicy(const Params&) {
-  return {};
-}
+// A new kind of tracker says its own (element_template.h asks for one per Params type).
 
 }  // namespace swarmtrack

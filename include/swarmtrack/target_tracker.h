@@ -7,9 +7,12 @@
 //           frames: ConfidenceScale for the swarm's comfort, the ragdoll's patches' mean);
 //     look  the first look's evidence at the box (FirstLook::evidence), checked when the
 //           tracker doubts itself, while lost and every TrackVerdict::kRefresh frames;
-//     w     the tracker's policy (TargetPolicy::look_weight: 0.5 swarm, 0 ragdoll);
+//     w     the tracker's policy (TargetPolicy::look_weight: 0.5 swarm, 0 ragdoll), and 0
+//           while the target has no look (a flat first box);
 //   lost    after LossDetector::lost_frames frames in a row below lost-threshold, found again
 //           at found-threshold; and whenever the detector no longer supports the track.
+// After a flush the tracker is not stepped (step() gives nothing: the element reports the
+// box lost, with no confidence) until the first look confirms the target or finds it.
 // Plain C++, without GStreamer.
 #pragma once
 
@@ -35,6 +38,7 @@ class TargetTracker {
   // stays until then.
   void discard();
   bool built() const { return tracker_ != nullptr; }
+  // The tracker (built() only, as start(), step() and readRegion()).
   Tracker& tracker() { return *tracker_; }
   const Tracker& tracker() const { return *tracker_; }
   void setPolicy(const TargetPolicy& policy) { policy_ = policy; }
@@ -46,8 +50,9 @@ class TargetTracker {
   void start(const cv::Mat& frame, const cv::Rect2d& box, bool corrected = false);
   // Follows the target into `frame`: the tracker's update, the hold, the verdict; `starved`:
   // no detection supports the track any more, so it is lost. While lost, and if `reacquire`,
-  // the first look searches beyond the tracker's window and moves the tracker onto a find.
-  // After a flush: nothing until the first look confirms a place (see flush()).
+  // the first look searches the tile planSearch() chose beyond the tracker's window and
+  // moves the tracker onto a find. After a flush: nothing until the first look confirms the
+  // target at `box` (where it was, in `frame`'s pixels) or finds it (see flush()).
   std::optional<Estimate> step(const cv::Mat& frame, const cv::Rect2d& box, bool reacquire,
                                bool starved);
   // A flush (a seek): the target may be anywhere. The tracker keeps what it learnt but is
@@ -58,12 +63,15 @@ class TargetTracker {
   bool resuming() const { return resuming_; }
 
   // How well the target's first look answers at `box` of `frame` (0..1); -1 with no look.
+  // (Not const: the look keeps its scratch.)
   double likeness(const cv::Mat& frame, const cv::Rect2d& box);
+  bool hasLook() const { return look_.ready(); }
   // The part of the next frame step() reads with the tracker.
   cv::Rect readRegion(const cv::Size& frame_size) const { return tracker_->readRegion(frame_size); }
-  // The tile of the next frame the search reads beyond `tracked` (what the tracker reads),
-  // for a box of `size`; empty when it does not search (`reacquire` off, and no flush).
-  cv::Rect searchTile(const cv::Size& frame_size, const cv::Rect& tracked, const cv::Size2d& size,
+  // Chooses the tile of the next frame the search reads beyond `tracked` (what the tracker
+  // reads), for a box of `size`, and returns it; empty when it does not search
+  // (`reacquire` off, and no flush). Once per frame, before step(), which searches it.
+  cv::Rect planSearch(const cv::Size& frame_size, const cv::Rect& tracked, const cv::Size2d& size,
                       bool reacquire);
   // Whether the last step moved the tracker onto a find of the search.
   bool relocated() const { return relocated_; }
@@ -71,7 +79,7 @@ class TargetTracker {
   // A restart by a detection learns the new look of the same target; the level the
   // background set is kept rather than searched for again over the whole frame, but for one
   // restart in kLevelRefresh (the scene changes: never refreshed, a lost face was found
-  // again in 33% of its frames against 79%; docs/design/detection-rounds.md).
+  // again in 33% of its frames against 79%; docs/design/detection-rounds.md#keep-level).
   static constexpr unsigned kLevelRefresh = 30;
 
  private:

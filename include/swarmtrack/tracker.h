@@ -91,7 +91,6 @@ class Tracker {
   virtual void particles(std::vector<ParticleSample>& out) const = 0;
   // The links between particles (none for trackers without structure).
   virtual void links(std::vector<LinkSample>& out) const { out.clear(); }
-
 };
 
 }  // namespace swarmtrack
