@@ -45,16 +45,19 @@ const Property < Settings > kTable[] = {
   {PropertyKind::UInt, "lost-rounds", "Lost rounds",
       "With roi-from: a track started by detections that no detection matches for this "
       "many rounds in a row is reported lost (an <element>-lost message, reason "
-      "no-detections); the visual tracker carries it in between and after, and a "
-      "detection that matches it again, that its look answers at a likeness of 0.5 or "
-      "more and that no other track overlaps, finds it, with its id. Not below "
+      "no-detections); the visual tracker carries it in between and after, and it is "
+      "found again, with its id, by a detection that matches it (its look answering at a "
+      "likeness of 0.5 or more, no other track overlapping it), or by a new track about to "
+      "be confirmed within a diagonal of it that its look answers at 0.2 or more. Not below "
       "end-rounds: it ends without going lost. 0: for the detection-interval, as "
-      "end-rounds' own default (so a track goes lost only where end-rounds is raised)",
+      "confirm-rounds",
       0, 1000, nullptr, SWARMTRACK_FIELD (Settings, stream.rules.lost_rounds)},
   {PropertyKind::UInt, "end-rounds", "End rounds",
       "With roi-from: a track started by detections that no detection matches for this "
       "many rounds in a row ends, with an <element>-ended message (reason "
-      "no-detections). 0: for the detection-interval, as confirm-rounds", 0, 1000, nullptr,
+      "no-detections). 0: for the detection-interval, 30 frames' worth (30 rounds with a "
+      "detector on every frame, 6 with one every 5th frame; at least confirm-rounds)",
+      0, 1000, nullptr,
       SWARMTRACK_FIELD (Settings, stream.rules.end_rounds)},
   {PropertyKind::UInt, "trail-length", "Trail length",
       "How many of the centroid's last positions draw=trails draws", 0, Trail::kLength,

@@ -1,6 +1,7 @@
 #include "track_set.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "swarmtrack/assignment.h"
 #include "swarmtrack/geometry.h"
@@ -41,10 +42,15 @@ unsigned DetectionRules::roundsFor(unsigned interval) {
   return std::max(kLeastRounds, (kFrames + interval - 1) / interval);
 }
 
+unsigned DetectionRules::endRoundsFor(unsigned interval) {
+  const unsigned frames = kEndFrames, every = std::max(1u, interval);
+  return std::max(roundsFor(interval), (frames + every - 1) / every);
+}
+
 DetectionRules DetectionRules::resolved(unsigned interval) const {
   DetectionRules r = *this;
   if (!r.confirm_rounds) r.confirm_rounds = roundsFor(interval);
-  if (!r.end_rounds) r.end_rounds = roundsFor(interval);
+  if (!r.end_rounds) r.end_rounds = endRoundsFor(interval);
   if (!r.lost_rounds) r.lost_rounds = roundsFor(interval);
   return r;
 }
@@ -176,6 +182,30 @@ cv::Mat TrackSet::costs(const std::vector<Detection>& detections, const Likeness
   return cost;
 }
 
+int TrackSet::lostLookAlike(const cv::Rect2d& detection, const Likeness& likeness) {
+  int best = -1;
+  double best_like = kLeastLikeness;
+  const cv::Point2d at = (detection.tl() + detection.br()) * 0.5;
+  const double reach = kReidentifyReach * std::hypot(detection.width, detection.height);
+  for (size_t j = 0; j < tracks_.size(); ++j) {
+    Track& lost = tracks_[j];
+    if (!lost.starved || matched_[j]) continue;
+    if (cv::norm((lost.box.tl() + lost.box.br()) * 0.5 - at) > reach) continue;
+    const double like = likeness(lost, detection);
+    if (like >= best_like) best = int(j), best_like = like;
+  }
+  return best;
+}
+
+void TrackSet::takeOver(Track& lost, const Detection& d) {
+  lost.hits = 1;
+  lost.missed = 0;
+  lost.starved = false;
+  lost.rearm(d.box, true);
+  lost.corrected = true;
+  lost.parent_id = d.id;
+}
+
 bool TrackSet::isDouble(const Track& other, const Track& lost) {
   return &other != &lost && other.seeded && other.born_round > lost.starved_round &&
          overlap(other.box, lost.box) > kMerge;
@@ -189,16 +219,26 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
   const DetectionRules rules = given.resolved(0);  // fields left to choose: as every frame
   match_ = assignment_.solve(costs(detections, likeness), kForbidden);
   matched_.assign(tracks_.size(), 0);
+  for (int j : match_)
+    if (j >= 0) matched_[size_t(j)] = 1;
   born_.clear();
   for (size_t i = 0; i < detections.size(); ++i) {
     const Detection& d = detections[i];
     if (match_[i] >= 0) {
       Track& t = tracks_[size_t(match_[i])];
-      matched_[size_t(match_[i])] = 1;
       ++t.hits;
       t.missed = 0;
       t.starved = false;
-      if (t.hits >= rules.confirm_rounds) t.confirmed = true;
+      if (!t.confirmed && t.hits >= rules.confirm_rounds) {
+        const int j = likeness ? lostLookAlike(d.box, likeness) : -1;
+        if (j >= 0) {  // the lost track goes on here, with its id; this one ends unseen
+          matched_[size_t(match_[i])] = 0;
+          takeOver(tracks_[size_t(j)], d);
+          matched_[size_t(j)] = 1;
+          continue;
+        }
+        t.confirmed = true;
+      }
       if (correction == Correction::Always || (correction == Correction::WhenLost && t.lost)) {
         t.rearm(d.box, true);
         t.corrected = true;

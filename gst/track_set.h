@@ -51,14 +51,18 @@ struct DetectionRules {
   // ... and for this many it ends.
   unsigned end_rounds = 0;
 
-  // For a detector run every `interval` frames (0: not known): confirming and ending take at
-  // least three frames and at least two rounds (3 rounds with detections on every frame, as
-  // SORT's min_hits; 2 from every other frame on: +0.03 MOTA and IDF1 every 5th frame on
-  // TUD-Stadtmitte and KITTI-17, docs/design/detection-rounds.md#interval). lost_rounds
-  // likewise, so there is a lost stage only where end_rounds is raised (a longer life
-  // measured mixed on pedestrians, #lost-rounds).
+  // For a detector run every `interval` frames (0: not known): confirming and going lost
+  // take at least three frames and at least two rounds (3 rounds with detections on every
+  // frame, as SORT's min_hits; 2 from every other frame on: +0.03 MOTA and IDF1 every 5th
+  // frame on TUD-Stadtmitte and KITTI-17, docs/design/detection-rounds.md#interval); ending
+  // takes kEndFrames, so that a lost track can be found again by its look when a detection
+  // of it returns (docs/design/detection-rounds.md#reidentify).
   DetectionRules resolved(unsigned interval) const;
   static unsigned roundsFor(unsigned interval);
+  static unsigned endRoundsFor(unsigned interval);
+  // Frames without a detection before a track ends: 30 measured against 10 and 100 (every
+  // frame), and against 50 and 150 with detections every 5th frame.
+  static constexpr unsigned kEndFrames = 30;
 };
 
 // The centroid's recent path, oldest first, in a fixed ring (no allocation per frame).
@@ -186,6 +190,12 @@ class TrackSet {
   // end-rounds=300: one id on the face 79% -> 93%; docs/design/detection-rounds.md).
   static constexpr double kDoubleYields = 1.0;
   static constexpr double kMerge = 0.6;  // IoU above which two tracks follow one object
+  // A tentative track about to be confirmed is a lost track found again, which goes on with
+  // its id in its place, where the lost track's look answers at its detection at least
+  // kLeastLikeness and the detection is within this many of its diagonals of the lost
+  // track's box (1 measured against 0.5, 2 and 3 on TUD-Stadtmitte and KITTI-17:
+  // docs/design/detection-rounds.md#reidentify).
+  static constexpr double kReidentifyReach = 1.0;
   // Rounds in a row a track must go unmatched on an older one's object before it merges: two
   // people who cross each keep their own detection, a duplicate track has none (2 measured
   // alike on TUD-Stadtmitte and KITTI-17, docs/design/detection-rounds.md#merge-rounds).
@@ -209,6 +219,11 @@ class TrackSet {
   void endUnmatched(const DetectionRules& rules);
   void mergeDoubles();
   size_t admitBirths(size_t max_tracks, const std::function<unsigned()>& new_id);
+  // The track lost for want of detections, unmatched on this round, that looks most like
+  // `detection` (at least kLeastLikeness) within kReidentifyReach of it; -1 if none.
+  int lostLookAlike(const cv::Rect2d& detection, const Likeness& likeness);
+  // `lost` goes on from detection `d`, found again with its id.
+  static void takeOver(Track& lost, const Detection& d);
   // Whether `other` started on `lost`'s own object since it was lost: its double, not a
   // neighbour.
   static bool isDouble(const Track& other, const Track& lost);

@@ -44,7 +44,8 @@ PY
 # --mot: SORT, the IOU tracker and an element on a generated MOTChallenge-style sequence (one
 # object detected on every frame, a false detection on the background every 10th frame).
 "$make_sequence" --mot "$dir/mot/GeneratedMot" 60
-"$evaluate" --mot "$dir/mot" -t swarmtrack > "$dir/mot.txt" 2>&1 || { cat "$dir/mot.txt"; exit 1; }
+"$evaluate" --mot "$dir/mot" -t swarmtrack --mot-results "$dir/results" > "$dir/mot.txt" 2>&1 ||
+  { cat "$dir/mot.txt"; exit 1; }
 cat "$dir/mot.txt"
 python3 - "$dir/mot.txt" <<'PY'
 import sys
@@ -58,4 +59,16 @@ assert set(rows) == {"SORT", "IOU tracker", "swarmtrack roi-from=det"}, rows.key
 assert rows["SORT"]["mota"] > 0.9 and rows["SORT"]["fp"] == 0, rows["SORT"]  # never confirms a one-off
 assert rows["swarmtrack roi-from=det"]["idf1"] > 0.6, rows
 print("mot ok")
+PY
+# --mot-results: each tracker's boxes in MOTChallenge's result format, the object's track on
+# nearly every one of the 60 frames (frames and pixels from 1).
+python3 - "$dir/results" <<'PY'
+import os, sys
+root = sys.argv[1]
+assert sorted(os.listdir(root)) == ["0-SORT", "1-IOU_tracker", "2-swarmtrack_roi-from_det"], os.listdir(root)
+rows = [l.strip().split(",") for l in open(os.path.join(root, "2-swarmtrack_roi-from_det", "GeneratedMot.txt"))]
+assert all(len(r) == 10 and r[6:] == ["1", "-1", "-1", "-1"] for r in rows), rows[:3]
+frames = {int(r[0]) for r in rows}
+assert min(frames) >= 1 and max(frames) <= 60 and len(frames) >= 50, sorted(frames)
+print("mot results ok")
 PY

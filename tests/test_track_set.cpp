@@ -398,17 +398,19 @@ TEST(WorkingScale, BoundsTheAreaAndMapsBack) {
   EXPECT_EQ(l[0].strain, 0.1f);
 }
 
-// Rounds left to choose (0) follow the detector's interval: at least three frames and two
-// rounds; a lost stage only where end_rounds is raised; what the user set stays.
+// Rounds left to choose (0) follow the detector's interval: confirming and going lost take at
+// least three frames and two rounds, ending at least 30 frames; what the user set stays.
 TEST(TrackSet, DetectionRulesFollowTheInterval) {
   const DetectionRules chosen;
   EXPECT_EQ(chosen.resolved(1).confirm_rounds, 3u);
-  EXPECT_EQ(chosen.resolved(1).end_rounds, 3u);
+  EXPECT_EQ(chosen.resolved(1).lost_rounds, 3u);
+  EXPECT_EQ(chosen.resolved(1).end_rounds, 30u);
   EXPECT_EQ(chosen.resolved(0).confirm_rounds, 3u) << "interval not known: as every frame";
+  EXPECT_EQ(chosen.resolved(0).end_rounds, 30u) << "interval not known: as every frame";
   for (unsigned k : {2u, 3u, 5u, 30u}) {
     EXPECT_EQ(chosen.resolved(k).confirm_rounds, 2u) << k;
-    EXPECT_EQ(chosen.resolved(k).end_rounds, 2u) << k;
-    EXPECT_EQ(chosen.resolved(k).lost_rounds, 2u) << "no lost stage, " << k;
+    EXPECT_EQ(chosen.resolved(k).lost_rounds, 2u) << k;
+    EXPECT_EQ(chosen.resolved(k).end_rounds, std::max(2u, (30 + k - 1) / k)) << k;
   }
   DetectionRules set;
   set.confirm_rounds = 5;
@@ -417,6 +419,43 @@ TEST(TrackSet, DetectionRulesFollowTheInterval) {
   EXPECT_EQ(r.confirm_rounds, 5u);
   EXPECT_EQ(r.end_rounds, 300u);
   EXPECT_EQ(r.lost_rounds, 2u) << "lost after the usual rounds, ended after 300";
+}
+
+// A lost track that drifted off its object (no detection overlaps it) is found again where a
+// detection that looks like it, within a diagonal of its box, would be confirmed as a new
+// track: it goes on there with its id, and the tentative track ends unseen. One that looks
+// nothing like it, or one too far, leaves the new track its own id.
+TEST_F(DetectionRounds, ALostTrackIsFoundAgainByItsLookWhereANewTrackWouldBeConfirmed) {
+  const DetectionRules rules = lostThenEnded(1, 100);
+  const cv::Rect2d a(50, 50, 20, 40);
+  for (const double like : {0.9, 0.1}) {
+    for (const double away : {20.0, 60.0}) {  // the lost track's drift; a's diagonal is 45
+      TrackSet s;
+      unsigned n = 1;
+      auto id = [&n] { return n++; };
+      double look = 0.9;  // track 1's look at the detections
+      auto likeness = [&](Track& t, const cv::Rect2d&) { return t.id == 1 ? look : 0.9; };
+      for (int r = 0; r < 3; ++r) s.associate({{r, a}}, Correction::Never, 16, rules, id, likeness);
+      s.associate({}, Correction::Never, 16, rules, id, likeness);
+      ASSERT_TRUE(s.tracks()[0].starved);
+      s.tracks()[0].box = a + cv::Point2d(away, 0);  // drifted: IoU with a below the gate
+      look = like;
+      for (int r = 0; r < 3; ++r)
+        s.associate({{10 + r, a}}, Correction::Never, 16, rules, id, likeness);
+      const bool found = like >= TrackSet::kLeastLikeness && away < 45;
+      if (found) {
+        EXPECT_EQ(ids(s), (std::vector<unsigned>{1})) << like << " " << away;
+        EXPECT_FALSE(s.tracks()[0].starved);
+        EXPECT_EQ(s.tracks()[0].box, a) << "it goes on from the detection";
+        EXPECT_EQ(s.tracks()[0].parent_id, 12);
+        EXPECT_EQ(endings(s), (Ends{{2, EndReason::Unconfirmed}}));
+      } else {
+        EXPECT_EQ(ids(s), (std::vector<unsigned>{1, 2})) << like << " " << away;
+        EXPECT_TRUE(s.tracks()[1].confirmed);
+        EXPECT_TRUE(s.tracks()[0].starved);
+      }
+    }
+  }
 }
 
 // A track started on a lost track's own object while it was lost is its double, not a

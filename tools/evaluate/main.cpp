@@ -93,6 +93,7 @@ int main(int argc, char** argv) {
   gchar* mot = nullptr;
   gint det_every = 1;
   gdouble min_score = 10.0;
+  gchar* mot_results = nullptr;
   GOptionEntry entries[] = {
       {"mot", 0, 0, G_OPTION_ARG_FILENAME, &mot,
        "Folder of MOTChallenge sequences: score detection-driven tracking (SORT, the IOU "
@@ -101,6 +102,9 @@ int main(int argc, char** argv) {
        "With --mot: detections only on frames 1, 1 + K, ... (1)", "K"},
       {"min-score", 0, 0, G_OPTION_ARG_DOUBLE, &min_score,
        "With --mot: detections scoring at least this (10)", "S"},
+      {"mot-results", 0, 0, G_OPTION_ARG_FILENAME, &mot_results,
+       "With --mot: write every tracker's boxes here in MOTChallenge's result format "
+       "(DIR/<k>-<tracker>/<sequence>.txt)", "DIR"},
       {"datasets", 'd', 0, G_OPTION_ARG_STRING, &datasets, "Folder of OTB-style sequences", "DIR"},
       {"sequences", 's', 0, G_OPTION_ARG_STRING, &sequences,
        "Comma-separated sequence names, in this order (default: all)", "LIST"},
@@ -146,7 +150,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> lines;
     for (gchar** t = trackers; t && *t; ++t) lines.push_back(*t);
     return runMotEvaluation(mot, lines, det_every, min_score, sequences ? sequences : "",
-                            json ? json : "");
+                            json ? json : "", mot_results ? mot_results : "");
   }
   Input input;
   input.gray = gray;

@@ -43,11 +43,29 @@ bool writeJson(const std::string& path, int every, double min_score, const std::
   return fclose(f) == 0;
 }
 
+// A tracker's label as a folder name: letters, digits, '-' and '.' kept, the rest '_'.
+std::string folderName(size_t index, const std::string& label) {
+  std::string name = std::to_string(index) + "-" + label;
+  for (char& c : name)
+    if (!g_ascii_isalnum(c) && c != '-' && c != '.') c = '_';
+  return name;
+}
+
+// MOTChallenge's result format: frame,id,x,y,w,h,conf,-1,-1,-1 (frames and pixels from 1).
+bool writeResults(const std::string& path, const std::vector<MotBox>& tracks) {
+  FILE* f = fopen(path.c_str(), "w");
+  if (!f) return false;
+  for (const MotBox& b : tracks)
+    fprintf(f, "%d,%d,%.2f,%.2f,%.2f,%.2f,1,-1,-1,-1\n", b.frame, b.id, b.box.x + 1,
+            b.box.y + 1, b.box.width, b.box.height);
+  return fclose(f) == 0;
+}
+
 }  // namespace
 
 int runMotEvaluation(const std::string& root, const std::vector<std::string>& elements,
                      int every, double min_score, const std::string& sequences,
-                     const std::string& json) {
+                     const std::string& json, const std::string& results) {
   std::vector<Row> rows;
   std::vector<std::string> dirs = motSequenceDirs(root);
   if (!sequences.empty()) {
@@ -80,7 +98,8 @@ int runMotEvaluation(const std::string& root, const std::vector<std::string>& el
       return 2;
     }
     const MotInput in = motInput(s, min_score, every);
-    for (const std::string& label : labels) {
+    for (size_t k = 0; k < labels.size(); ++k) {
+      const std::string& label = labels[k];
       double ms = 0.0;
       std::vector<MotBox> tracks;
       if (label == "SORT") {
@@ -91,6 +110,14 @@ int runMotEvaluation(const std::string& root, const std::vector<std::string>& el
         tracks = runElementOnMot(s, in, label, &ms, &why);
         if (!why.empty()) {
           g_printerr("%s on %s: %s\n", label.c_str(), s.name.c_str(), why.c_str());
+          return 1;
+        }
+      }
+      if (!results.empty()) {
+        const std::string folder = results + "/" + folderName(k, label);
+        if (g_mkdir_with_parents(folder.c_str(), 0755) != 0 ||
+            !writeResults(folder + "/" + s.name + ".txt", tracks)) {
+          g_printerr("cannot write the results into %s\n", folder.c_str());
           return 1;
         }
       }
