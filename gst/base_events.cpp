@@ -48,7 +48,7 @@ stop (GstBaseTransform * trans)
   return guarded (self, Entry::StateChange,[&] {
         st.tracks.rearm (true); // back to READY: the next run starts from the first boxes
         st.tracks.resetRounds ();
-        st.frame_index = 0;
+        st.pace.restart ();
         st.warned_max = false;
         st.bgr.release ();
         for (cv::Mat & picture:st.working)
@@ -119,7 +119,7 @@ follow_stream (GstSwarmtrackBase * self, GstEvent * event)
               "confirms the target");
           st.tracks.flush ();
           st.tracks.resetRounds ();
-          st.frame_index = 0;
+          st.pace.restart ();
         } else if (GST_EVENT_TYPE (event) == GST_EVENT_STREAM_START) {
           GST_DEBUG_OBJECT (self, "new stream: the user's targets start again");
           st.new_stream = true;

@@ -32,8 +32,10 @@ const Property < Settings > kTable[] = {
   {PropertyKind::UInt, "detection-interval", "Detection interval",
       "With roi-from: the detector runs every this many frames, from the stream's first "
       "(a run that found nothing leaves no meta); those frames, and any carrying a "
-      "detection, are detection rounds, which confirm and end tracks. 0: only frames "
-      "carrying a detection are rounds", 0, 10000, nullptr,
+      "detection, are detection rounds, which confirm and end tracks. 0 (the default): "
+      "inferred, as the smallest gap between the last 9 frames that carried detections, "
+      "counted from the last of them (until two did, only frames carrying detections are "
+      "rounds)", 0, 10000, nullptr,
       SWARMTRACK_FIELD (Settings, stream.detection_interval)},
   {PropertyKind::UInt, "confirm-rounds", "Confirm rounds",
       "With roi-from: a new detection starts a tentative track, reported (with its id, "

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "detector_pace.h"
 #include "frame_convert.h"
 #include "gstswarmtrackbase.h"
 #include "mouse_selection.h"
@@ -35,7 +36,7 @@ struct StreamSettings {
   double lost_threshold = kDefaultLostThreshold;
   guint max_targets = kDefaultMaxTargets;
   Correction correction = Correction::Always;  // measured: docs/design/detection-rounds.md
-  guint detection_interval = 1;  // frames from one detector run to the next (0: unknown)
+  guint detection_interval = 0;  // frames from one detector run to the next (0: inferred)
   DetectionRules rules;
   guint lost_timeout = 0;        // frames lost after which a track ends (0: never)
   gboolean reacquire = TRUE;     // a lost track searches the whole frame
@@ -71,7 +72,7 @@ struct State {
   Overlay overlay;
   bool new_stream = false;  // a STREAM_START came: restart before the next frame
   bool failed = false;      // this buffer's preparation failed: its transform returns an error
-  guint64 frame_index = 0;  // frames since the stream (re)started: which are detection rounds
+  DetectorPace pace;  // which frames are detection rounds, since the stream (re)started
   size_t refused_births = 0;  // this frame's, by max-targets
   bool warned_max = false;    // once a stream
   // This frame's snapshot of the settings, and buffers reused from frame to frame.

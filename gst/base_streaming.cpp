@@ -49,7 +49,7 @@ void syncTracks(GstSwarmtrackBase* self, GstBuffer* buf) {
   if (st.new_stream) {
     st.tracks.restart();
     st.tracks.resetRounds();
-    st.frame_index = 0;
+    st.pace.restart();
     st.warned_max = false;
     st.new_stream = false;
   }
@@ -60,10 +60,9 @@ void syncTracks(GstSwarmtrackBase* self, GstBuffer* buf) {
   }
   readDetections(buf, s.roi_from, st.size, st.detections);
   st.now = s.stream;
-  const guint k = st.now.detection_interval;
-  st.round = s.roi_from && (!st.detections.empty() || (k > 0 && st.frame_index % k == 0));
-  ++st.frame_index;
-  st.rules = st.now.rules.resolved(st.now.detection_interval);
+  const bool detector_ran = st.pace.next(!st.detections.empty(), st.now.detection_interval);
+  st.round = s.roi_from && detector_ran;
+  st.rules = st.now.rules.resolved(st.pace.interval());
   st.draw = s.draw;
 }
 

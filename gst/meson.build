@@ -17,6 +17,7 @@ gst_shell_sources = files(
   'roi_parse.cpp',          # the roi property's syntax
   'target_requests.cpp',    # the user's targets and their ids
   'track_set.cpp',          # the tracks: follow, associate, rescale, end
+  'detector_pace.cpp',      # which frames were the detector's runs
   'frame_convert.cpp',      # frame regions to BGR, in the caps' colorimetry
   'yuv420_to_bgr.cpp',      # 4:2:0 to BGR in one pass, for any matrix and range
   'overlay.cpp',            # shapes drawn on any layout

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "detector_pace.h"
 #include "mouse_selection.h"
 #include "roi_parse.h"
 #include "target_requests.h"
@@ -456,6 +457,40 @@ TEST_F(DetectionRounds, ALostTrackIsFoundAgainByItsLookWhereANewTrackWouldBeConf
       }
     }
   }
+}
+
+// The detector's runs: every set interval from the stream's first frame; inferred, every
+// smallest gap between the frames that carried detections, from the last of them (a run that
+// found nothing is still a round), following a detector that changes pace; forgotten on a
+// restart.
+TEST(DetectorPace, RoundsAreTheDetectorsRuns) {
+  auto rounds = [](DetectorPace& pace, const std::vector<int>& carrying, int frames,
+                   unsigned set) {
+    std::vector<int> out;
+    for (int f = 0; f < frames; ++f) {
+      const bool carries = std::find(carrying.begin(), carrying.end(), f) != carrying.end();
+      if (pace.next(carries, set)) out.push_back(f);
+    }
+    return out;
+  };
+  DetectorPace pace;
+  EXPECT_EQ(rounds(pace, {0, 7}, 16, 5), (std::vector<int>{0, 5, 7, 10, 15}));
+  EXPECT_EQ(pace.interval(), 5u);
+  pace.restart();
+  // Runs every 5th frame; those on 15 and 20 found nothing.
+  EXPECT_EQ(rounds(pace, {0, 5, 10, 25}, 31, 0), (std::vector<int>{0, 5, 10, 15, 20, 25, 30}));
+  EXPECT_EQ(pace.interval(), 5u);
+  pace.restart();
+  EXPECT_EQ(pace.interval(), 0u);
+  EXPECT_EQ(rounds(pace, {3}, 10, 0), (std::vector<int>{3})) << "one carrying frame: no pace";
+  // Every frame from 10 on (the gaps of 5 before leave the window): a round on every frame.
+  pace.restart();
+  std::vector<int> carrying = {0, 5};
+  for (int f = 10; f < 30; ++f) carrying.push_back(f);
+  const std::vector<int> r = rounds(pace, carrying, 40, 0);
+  EXPECT_EQ(pace.interval(), 1u);
+  EXPECT_EQ(r.back(), 39) << "frames after the last detection are still the detector's runs";
+  EXPECT_EQ(r.size(), size_t(2 + 30)) << "0, 5, then every frame from 10";
 }
 
 // A track started on a lost track's own object while it was lost is its double, not a
