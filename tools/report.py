@@ -673,7 +673,7 @@ def main():
     input_paths(w, [("one-pass", path, arg(9)), ("gray", arg(4), arg(10)),
                     ("10 starts", arg(5), arg(11))], (arg(6), arg(9)))
     detection_driven(w, [("Detections on every frame", sys.argv[7] if len(sys.argv) > 7 else None),
-                         ("Detections every 5th frame (the elements at their defaults infer the interval)",
+                         ("Detections every 5th frame (interval inferred)",
                           sys.argv[8] if len(sys.argv) > 8 else None)], plots)
     # The ledger of kept changes: measured when each was made, with more starts than a report
     # run has time for, so it is kept by hand beside the experiment lists.
