@@ -68,6 +68,13 @@ void Track::rearm(const cv::Rect2d& from, bool fresh) {
   trail.clear();
 }
 
+void Track::correct(const cv::Rect2d& detection) {
+  const bool was_lost = lost;
+  rearm(detection, true);
+  corrected = true;
+  lost = was_lost;  // a lost track found by a detection says so (a found message)
+}
+
 void Track::flush() {
   if (!started || need_init || !target.built()) return;  // it starts from its box anyway
   target.flush();
@@ -201,8 +208,7 @@ void TrackSet::takeOver(Track& lost, const Detection& d) {
   lost.hits = 1;
   lost.missed = 0;
   lost.starved = false;
-  lost.rearm(d.box, true);
-  lost.corrected = true;
+  lost.correct(d.box);
   lost.parent_id = d.id;
 }
 
@@ -240,8 +246,7 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
         t.confirmed = true;
       }
       if (correction == Correction::Always || (correction == Correction::WhenLost && t.lost)) {
-        t.rearm(d.box, true);
-        t.corrected = true;
+        t.correct(d.box);
       }
       t.parent_id = d.id;
       continue;

@@ -124,6 +124,9 @@ struct Track {
   // (`fresh`: the user's or a detection's), or going on from where it is (a new picture size,
   // a flush, new settings).
   void rearm(const cv::Rect2d& from, bool fresh = false);
+  // Starts again from a matched detection, learning its look anew (`corrected`); a lost
+  // track is reported found on the next frame.
+  void correct(const cv::Rect2d& detection);
   // A flush: a started track waits for its look to confirm a place
   // (TargetTracker::flush()); one not started yet (or waiting on a flat box) is left as it
   // is: it starts from its box.

@@ -211,6 +211,30 @@ TEST_F(DetectionRounds, TracksWithoutDetectionsAreLostThenFoundOrEnded) {
   EXPECT_EQ(endings(set), (Ends{{1, EndReason::NoDetections}}));
 }
 
+// A lost track a detection restarts stays lost until its next estimate, so that the element
+// reports it found (a found message), as any track that stops being lost.
+TEST_F(DetectionRounds, ALostTrackRestartedByADetectionIsReportedFound) {
+  const DetectionRules rules = lostThenEnded(1, 100);
+  const cv::Rect2d person(50, 50, 20, 40);
+  auto likeness = [](Track&, const cv::Rect2d&) { return 0.9; };
+  for (int r = 0; r < 3; ++r)
+    set.associate({{r, person}}, Correction::Always, 16, rules, new_id, likeness);
+  set.associate({}, Correction::Always, 16, rules, new_id, likeness);
+  Track& t = set.tracks()[0];
+  ASSERT_TRUE(t.starved);
+  Estimate lost;
+  lost.box = person;
+  lost.lost = true;
+  t.record(lost);  // what the element reported on that frame
+  set.associate({{5, person}}, Correction::Always, 16, rules, new_id, likeness);
+  EXPECT_TRUE(t.need_init) << "restarted from the detection";
+  EXPECT_TRUE(t.lost) << "still lost until its next estimate";
+  Estimate found;
+  found.box = person;
+  t.record(found);
+  EXPECT_TRUE(t.lost_changed) << "found: a found message";
+}
+
 // A lost track does not come back on a detection another track overlaps too (a look-alike
 // neighbour in a crowd), and it makes way for a birth when max_tracks are running.
 TEST_F(DetectionRounds, ALostTrackLeavesContestedDetectionsAndMakesWay) {
