@@ -33,9 +33,9 @@ const Property < Settings > kTable[] = {
       "With roi-from: the detector runs every this many frames, from the stream's first "
       "(a run that found nothing leaves no meta); those frames, and any carrying a "
       "detection, are detection rounds, which confirm and end tracks. 0 (the default): "
-      "inferred, as the smallest gap between the last 9 frames that carried detections, "
-      "counted from the last of them (until two did, only frames carrying detections are "
-      "rounds)", 0, 10000, nullptr,
+      "inferred, as the smallest gap seen twice between the last 9 frames that carried "
+      "detections, counted from the last of them (until two did, only frames carrying "
+      "detections are rounds)", 0, 10000, nullptr,
       SWARMTRACK_FIELD (Settings, stream.detection_interval)},
   {PropertyKind::UInt, "confirm-rounds", "Confirm rounds",
       "With roi-from: a new detection starts a tentative track, reported (with its id, "
@@ -52,13 +52,13 @@ const Property < Settings > kTable[] = {
       "likeness of 0.5 or more, no other track overlapping it), or by a new track about to "
       "be confirmed within a diagonal of it that its look answers at 0.2 or more. Not below "
       "end-rounds: it ends without going lost. 0: for the detection-interval, as "
-      "confirm-rounds",
+      "confirm-rounds' default",
       0, 1000, nullptr, SWARMTRACK_FIELD (Settings, stream.rules.lost_rounds)},
   {PropertyKind::UInt, "end-rounds", "End rounds",
       "With roi-from: a track started by detections that no detection matches for this "
       "many rounds in a row ends, with an <element>-ended message (reason "
       "no-detections). 0: for the detection-interval, 30 frames' worth (30 rounds with a "
-      "detector on every frame, 6 with one every 5th frame; at least confirm-rounds)",
+      "detector on every frame, 6 with one every 5th frame; at least confirm-rounds' default)",
       0, 1000, nullptr,
       SWARMTRACK_FIELD (Settings, stream.rules.end_rounds)},
   {PropertyKind::UInt, "trail-length", "Trail length",

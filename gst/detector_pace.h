@@ -19,7 +19,8 @@ class DetectorPace {
   // it (every interval() frames from the last frame that carried some).
   bool next(bool carries, unsigned set_interval);
   // The detector's interval: the one set, or the smallest gap between the last kGaps + 1
-  // frames that carried detections (0 until two did: only frames carrying them are rounds).
+  // frames that carried detections that was seen twice (any, until one was; 0 until two
+  // frames carried some: only frames carrying them are rounds).
   unsigned interval() const { return interval_; }
   static constexpr size_t kGaps = 8;
 

@@ -278,9 +278,11 @@ void TrackSet::endUnmatched(const DetectionRules& rules) {
     if (matched_[j] || !t.seeded) continue;
     t.hits = 0;
     ++t.missed;
-    if (!t.confirmed) end(t.id, EndReason::Unconfirmed);
-    else if (t.missed >= rules.end_rounds) end(t.id, EndReason::NoDetections);
-    else if (t.missed >= rules.lost_rounds && !t.starved) {
+    const bool ends = !t.confirmed || t.missed >= rules.end_rounds;
+    if (ends) {
+      matched_.erase(matched_.begin() + long(j));  // matched_ stays in step for mergeDoubles
+      end(t.id, t.confirmed ? EndReason::NoDetections : EndReason::Unconfirmed);
+    } else if (t.missed >= rules.lost_rounds && !t.starved) {
       t.starved = true;
       t.starved_round = rounds_;
     }

@@ -227,12 +227,49 @@ TEST_F(DetectionRounds, ALostTrackRestartedByADetectionIsReportedFound) {
   lost.lost = true;
   t.record(lost);  // what the element reported on that frame
   set.associate({{5, person}}, Correction::Always, 16, rules, new_id, likeness);
-  EXPECT_TRUE(t.need_init) << "restarted from the detection";
-  EXPECT_TRUE(t.lost) << "still lost until its next estimate";
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1}));
+  Track& again = set.tracks()[0];
+  EXPECT_TRUE(again.need_init) << "restarted from the detection";
+  EXPECT_TRUE(again.lost) << "still lost until its next estimate";
   Estimate found;
   found.box = person;
-  t.record(found);
-  EXPECT_TRUE(t.lost_changed) << "found: a found message";
+  again.record(found);
+  EXPECT_TRUE(again.lost_changed) << "found: a found message";
+}
+
+// Two new tracks that both look like one lost track: one takes it over, the other is
+// confirmed as someone new (the lost track is not taken twice, nor are both dropped).
+TEST_F(DetectionRounds, ALostTrackIsTakenOverOnce) {
+  const DetectionRules rules = lostThenEnded(1, 100);
+  const cv::Rect2d a(50, 50, 20, 40), left(40, 50, 20, 40), right(60, 50, 20, 40);
+  auto likeness = [](Track&, const cv::Rect2d&) { return 0.9; };
+  for (int r = 0; r < 3; ++r) set.associate({{r, a}}, Correction::Never, 16, rules, new_id, likeness);
+  set.associate({}, Correction::Never, 16, rules, new_id, likeness);
+  ASSERT_TRUE(set.tracks()[0].starved);
+  set.tracks()[0].box = a + cv::Point2d(0, 30);  // drifted: no detection overlaps it
+  for (int r = 0; r < 3; ++r)
+    set.associate({{10 + r, left}, {20 + r, right}}, Correction::Never, 16, rules, new_id,
+                  likeness);
+  ASSERT_EQ(set.tracks().size(), 2u);
+  EXPECT_EQ(set.tracks()[0].id, 1u) << "taken over";
+  EXPECT_FALSE(set.tracks()[0].starved);
+  EXPECT_TRUE(set.tracks()[1].confirmed);
+}
+
+// A tentative track that ends before a matched track in the set does not lend it its
+// "unmatched": the matched one, though on an older track's object, does not merge.
+TEST_F(DetectionRounds, AnEndingTrackDoesNotShiftAnothersMatch) {
+  const cv::Rect2d a(50, 50, 40, 80), one_off(300, 50, 20, 20), b(300, 150, 40, 80);
+  const DetectionRules rules;
+  for (int r = 0; r < 4; ++r) set.associate({{r, a}}, Correction::Never, 16, rules, new_id);
+  set.associate({{4, a}, {5, one_off}, {6, b}}, Correction::Never, 16, rules, new_id);
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1, 2, 3}));
+  // The third one comes onto the first one's object with its own detection; the one-off
+  // has none and ends.
+  const cv::Rect2d onto = a + cv::Point2d(4, 0);
+  set.tracks()[2].box = onto;
+  set.associate({{7, onto}}, Correction::Never, 16, rules, new_id);
+  EXPECT_EQ(ids(set), (std::vector<unsigned>{1, 3})) << "the one-off ended, the third goes on";
 }
 
 // A lost track does not come back on a detection another track overlaps too (a look-alike
@@ -515,6 +552,10 @@ TEST(DetectorPace, RoundsAreTheDetectorsRuns) {
   EXPECT_EQ(pace.interval(), 1u);
   EXPECT_EQ(r.back(), 39) << "frames after the last detection are still the detector's runs";
   EXPECT_EQ(r.size(), size_t(2 + 30)) << "0, 5, then every frame from 10";
+  // Every 5th frame, one frame dropped on the way (a gap of 4, once): still every 5th.
+  pace.restart();
+  rounds(pace, {0, 5, 10, 15, 19, 24, 29, 34}, 36, 0);
+  EXPECT_EQ(pace.interval(), 5u);
 }
 
 // A track started on a lost track's own object while it was lost is its double, not a
