@@ -196,7 +196,7 @@ int TrackSet::lostLookAlike(const cv::Rect2d& detection, const Likeness& likenes
   const double reach = kReidentifyReach * std::hypot(detection.width, detection.height);
   for (size_t j = 0; j < tracks_.size(); ++j) {
     Track& lost = tracks_[j];
-    if (!lost.starved || matched_[j]) continue;
+    if (!lost.starved || lost.matched) continue;
     if (cv::norm((lost.box.tl() + lost.box.br()) * 0.5 - at) > reach) continue;
     const double like = likeness(lost, detection);
     if (like >= best_like) best = int(j), best_like = like;
@@ -224,9 +224,9 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
   ++rounds_;
   const DetectionRules rules = given.resolved(0);  // fields left to choose: as every frame
   match_ = assignment_.solve(costs(detections, likeness), kForbidden);
-  matched_.assign(tracks_.size(), 0);
+  for (Track& t : tracks_) t.matched = false;
   for (int j : match_)
-    if (j >= 0) matched_[size_t(j)] = 1;
+    if (j >= 0) tracks_[size_t(j)].matched = true;
   born_.clear();
   for (size_t i = 0; i < detections.size(); ++i) {
     const Detection& d = detections[i];
@@ -238,9 +238,9 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
       if (!t.confirmed && t.hits >= rules.confirm_rounds) {
         const int j = likeness ? lostLookAlike(d.box, likeness) : -1;
         if (j >= 0) {  // the lost track goes on here, with its id; this one ends unseen
-          matched_[size_t(match_[i])] = 0;
+          t.matched = false;
           takeOver(tracks_[size_t(j)], d);
-          matched_[size_t(j)] = 1;
+          tracks_[size_t(j)].matched = true;
           continue;
         }
         t.confirmed = true;
@@ -275,14 +275,12 @@ void TrackSet::endUnmatched(const DetectionRules& rules) {
   // a confirmed one is lost after lost_rounds rounds and ends after end_rounds.
   for (size_t j = tracks_.size(); j-- > 0;) {
     Track& t = tracks_[j];
-    if (matched_[j] || !t.seeded) continue;
+    if (t.matched || !t.seeded) continue;
     t.hits = 0;
     ++t.missed;
-    const bool ends = !t.confirmed || t.missed >= rules.end_rounds;
-    if (ends) {
-      matched_.erase(matched_.begin() + long(j));  // matched_ stays in step for mergeDoubles
-      end(t.id, t.confirmed ? EndReason::NoDetections : EndReason::Unconfirmed);
-    } else if (t.missed >= rules.lost_rounds && !t.starved) {
+    if (!t.confirmed) end(t.id, EndReason::Unconfirmed);
+    else if (t.missed >= rules.end_rounds) end(t.id, EndReason::NoDetections);
+    else if (t.missed >= rules.lost_rounds && !t.starved) {
       t.starved = true;
       t.starved_round = rounds_;
     }
@@ -294,7 +292,7 @@ void TrackSet::mergeDoubles() {
   // matched for kMergeRounds rounds, ends; the older id goes on.
   for (size_t b = tracks_.size(); b-- > 1;) {
     Track& t = tracks_[b];
-    const bool own = b < matched_.size() && matched_[b];
+    const bool own = t.matched;
     const bool doubled = t.seeded && !own && std::any_of(tracks_.begin(), tracks_.begin() + long(b),
         [&](const Track& older) { return overlap(older.box, t.box) > kMerge; });
     t.doubled = doubled ? t.doubled + 1 : 0;

@@ -112,6 +112,7 @@ struct Track {
   // Detection-driven life (DetectionRules): user tracks are confirmed from the start.
   bool confirmed = true;
   unsigned age = 0;     // frames it has been followed, since it started (a restart keeps it)
+  bool matched = false;  // a detection matched it on the last round (associate())
   unsigned hits = 0;    // rounds in a row a detection matched it
   unsigned missed = 0;  // rounds in a row no detection did
   unsigned doubled = 0;  // rounds in a row unmatched on an older track's object
@@ -245,7 +246,6 @@ class TrackSet {
   MinCostAssignment assignment_;
   std::vector<Track> born_;
   std::vector<int> match_;
-  std::vector<char> matched_;
 };
 
 // Intersection over union of two boxes (0 when they do not meet).
