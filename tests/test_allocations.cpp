@@ -1,11 +1,16 @@
 // Once tracking has started the cores allocate nothing per frame: checked by counting every
-// malloc-family call made from this process while frames are tracked.
+// malloc-family call made from this process while frames are tracked. OpenCV's loops run on
+// the calling thread here: a worker thread takes its per-thread state (3 allocations) the
+// first time it runs a loop body, and on a loaded machine a worker may first join a loop long
+// after the warm-up (seen once in CI). Every loop body still runs, and is counted, here.
 #include <string>
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+
+#include <opencv2/core/utility.hpp>
 
 #include "overlay.h"
 #include "swarmtrack/ragdoll_tracker.h"
@@ -73,6 +78,13 @@ extern "C" void* memalign(size_t align, size_t n) {
 using namespace swarmtrack;
 
 namespace {
+
+// Before any test runs (a global environment).
+class OneThread : public ::testing::Environment {
+ public:
+  void SetUp() override { cv::setNumThreads(1); }
+};
+const auto* const kOneThread = ::testing::AddGlobalTestEnvironment(new OneThread);
 
 #ifdef SWARMTRACK_UNDER_ASAN
 #define SKIP_UNDER_ASAN() GTEST_SKIP() << "AddressSanitizer replaces malloc"
@@ -160,8 +172,8 @@ const Variant<SwarmParams> kSwarmVariants[] = {
 };
 
 // Every scent, intensity, weighting, preprocessing and behaviour of chapter 4, alone or
-// together, on OpenCV's default worker threads: nothing allocated per frame but by the OpenCV
-// filters named above, and those within their bound.
+// together: nothing allocated per frame but by the OpenCV filters named above, and those
+// within their bound.
 TEST(Allocations, SwarmTrackerAllocatesNothingPerFrame) {
   SKIP_UNDER_ASAN();
   SyntheticScene scene({320, 240}, {40, 40}, 2);
@@ -208,8 +220,7 @@ const Variant<RagdollParams> kRagdollVariants[] = {
 // tables at every non-integer scale), transforms its correlation root's features with
 // cv::hal::DFT2D plans made at the start (cv::dft allocates on every call), and its view banks
 // take their memory at the start: with the correlation root nothing is allocated per frame,
-// while the banks fill or after, on OpenCV's default worker threads, in every layout, update
-// and mass policy. The SSD root's distractors still take theirs as they come (below).
+// while the banks fill or after, in every layout, update and mass policy. The SSD root's distractors still take theirs as they come (below).
 TEST(Allocations, RagdollTrackerAllocatesNothingPerFrame) {
   SKIP_UNDER_ASAN();
   SyntheticScene scene({320, 240}, {60, 60}, 2);

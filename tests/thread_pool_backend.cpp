@@ -41,7 +41,7 @@ void ThreadPoolBackend::runTasks(std::unique_lock<std::mutex>& lock) {
 void ThreadPoolBackend::work(int index) {
   t_index = index;
   std::unique_lock<std::mutex> lock(m_);
-  unsigned seen = job_;
+  unsigned seen = 0;  // job_ when the pool was made: a job posted before this thread ran is seen
   for (;;) {
     wake_.wait(lock, [&] { return stop_ || job_ != seen; });
     if (stop_) return;
