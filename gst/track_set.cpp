@@ -47,8 +47,15 @@ unsigned DetectionRules::endRoundsFor(unsigned interval) {
   return std::max(roundsFor(interval), (frames + every - 1) / every);
 }
 
+unsigned DetectionRules::endAloneRoundsFor(unsigned interval) {
+  const unsigned every = std::max(1u, interval);
+  return std::max(endRoundsFor(interval), (kAloneEndFrames + every - 1) / every);
+}
+
 DetectionRules DetectionRules::resolved(unsigned interval) const {
   DetectionRules r = *this;
+  if (!r.alone_end_rounds)
+    r.alone_end_rounds = r.end_rounds ? r.end_rounds : endAloneRoundsFor(interval);
   if (!r.confirm_rounds) r.confirm_rounds = roundsFor(interval);
   if (!r.end_rounds) r.end_rounds = endRoundsFor(interval);
   if (!r.lost_rounds) r.lost_rounds = roundsFor(interval);
@@ -198,15 +205,32 @@ int TrackSet::lostLookAlike(const cv::Rect2d& detection, const Likeness& likenes
     Track& lost = tracks_[j];
     if (!lost.starved || lost.matched) continue;
     if (cv::norm((lost.box.tl() + lost.box.br()) * 0.5 - at) > reach) continue;
-    const double like = likeness(lost, detection);
+    double like = likeness(lost, detection);
+    // Where nobody else is, a lost track still on the detection is its object, however its
+    // look has changed (a face that turned away and back).
+    if (like < kLeastLikeness && overlap(lost.box, detection) >= kGate && alone(j))
+      like = kLeastLikeness;
     if (like >= best_like) best = int(j), best_like = like;
   }
   return best;
 }
 
+bool TrackSet::alone(size_t track) const {
+  const Track& t = tracks_[track];
+  const cv::Point2d at = (t.box.tl() + t.box.br()) * 0.5;
+  const double reach = kAloneReach * std::hypot(t.box.width, t.box.height);
+  for (size_t k = 0; k < tracks_.size(); ++k) {
+    const Track& o = tracks_[k];
+    if (k != track && o.confirmed && !o.starved &&
+        cv::norm((o.box.tl() + o.box.br()) * 0.5 - at) <= reach)
+      return false;
+  }
+  return true;
+}
+
 void TrackSet::takeOver(Track& lost, const Detection& d) {
   lost.hits = 1;
-  lost.missed = 0;
+  lost.missed = lost.missed_near = 0;
   lost.starved = false;
   lost.correct(d.box);
   lost.parent_id = d.id;
@@ -233,7 +257,7 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
     if (match_[i] >= 0) {
       Track& t = tracks_[size_t(match_[i])];
       ++t.hits;
-      t.missed = 0;
+      t.missed = t.missed_near = 0;
       t.starved = false;
       if (!t.confirmed && t.hits >= rules.confirm_rounds) {
         const int j = likeness ? lostLookAlike(d.box, likeness) : -1;
@@ -272,14 +296,17 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
 
 void TrackSet::endUnmatched(const DetectionRules& rules) {
   // Seeded tracks no detection matched: a tentative one ends (its detection was a one-off),
-  // a confirmed one is lost after lost_rounds rounds and ends after end_rounds.
+  // a confirmed one is lost after lost_rounds rounds and ends after end_rounds of them with
+  // another track near it, or after alone_end_rounds in all.
   for (size_t j = tracks_.size(); j-- > 0;) {
     Track& t = tracks_[j];
     if (t.matched || !t.seeded) continue;
     t.hits = 0;
     ++t.missed;
+    if (!alone(j)) ++t.missed_near;
     if (!t.confirmed) end(t.id, EndReason::Unconfirmed);
-    else if (t.missed >= rules.end_rounds) end(t.id, EndReason::NoDetections);
+    else if (t.missed_near >= rules.end_rounds || t.missed >= rules.alone_end_rounds)
+      end(t.id, EndReason::NoDetections);
     else if (t.missed >= rules.lost_rounds && !t.starved) {
       t.starved = true;
       t.starved_round = rounds_;

@@ -48,8 +48,12 @@ struct DetectionRules {
   // lost (the visual tracker still carries it, and a detection that matches finds it again,
   // same id) ...
   unsigned lost_rounds = 0;
-  // ... and for this many it ends.
+  // ... and after this many it ends, counting the rounds another track was near it
+  // (TrackSet::alone) ...
   unsigned end_rounds = 0;
+  // ... or after this many in all, alone or not (0: chosen for the interval where end_rounds
+  // is too, else end_rounds).
+  unsigned alone_end_rounds = 0;
 
   // For a detector run every `interval` frames (0: not known): confirming and going lost
   // take at least three frames and at least two rounds (3 rounds with detections on every
@@ -63,6 +67,12 @@ struct DetectionRules {
   // Frames without a detection before a track ends: 30 measured against 10 and 100 (every
   // frame), and against 50 and 150 with detections every 5th frame.
   static constexpr unsigned kEndFrames = 30;
+  // A lost track with nobody near it has nobody to be confused with: it waits for its object
+  // (a face the detector misses while it turns away) up to kAloneEndFrames (Girl with
+  // facedetect: one id on the face in 38% of the frames it is detected -> 95%, 150 frames
+  // the same; MOT scores identical: docs/design/detection-rounds.md#alone).
+  static constexpr unsigned kAloneEndFrames = 300;
+  static unsigned endAloneRoundsFor(unsigned interval);
 };
 
 // The centroid's recent path, oldest first, in a fixed ring (no allocation per frame).
@@ -115,6 +125,7 @@ struct Track {
   bool matched = false;  // a detection matched it on the last round (associate())
   unsigned hits = 0;    // rounds in a row a detection matched it
   unsigned missed = 0;  // rounds in a row no detection did
+  unsigned missed_near = 0;  // of those, the rounds it was not alone (TrackSet::alone)
   unsigned doubled = 0;  // rounds in a row unmatched on an older track's object
   bool starved = false;    // no detection matched it for lost_rounds rounds: reported lost
   unsigned born_round = 0;   // the detection round it started on (seeded tracks)
@@ -200,6 +211,9 @@ class TrackSet {
   // track's box (1 measured against 0.5, 2 and 3 on TUD-Stadtmitte and KITTI-17:
   // docs/design/detection-rounds.md#reidentify).
   static constexpr double kReidentifyReach = 1.0;
+  // Where a lost track is alone (2 measured alike with 4 and above 1 on TUD-Stadtmitte and
+  // KITTI-17, and Girl: docs/design/detection-rounds.md#alone).
+  static constexpr double kAloneReach = 2.0;
   // Rounds in a row a track must go unmatched on an older one's object before it merges: two
   // people who cross each keep their own detection, a duplicate track has none (2 measured
   // alike on TUD-Stadtmitte and KITTI-17, docs/design/detection-rounds.md#merge-rounds).
@@ -224,8 +238,12 @@ class TrackSet {
   void mergeDoubles();
   size_t admitBirths(size_t max_tracks, const std::function<unsigned()>& new_id);
   // The track lost for want of detections, unmatched on this round, that looks most like
-  // `detection` (at least kLeastLikeness) within kReidentifyReach of it; -1 if none.
+  // `detection` (at least kLeastLikeness, or alone and overlapping it within the gate) within
+  // kReidentifyReach of it; -1 if none.
   int lostLookAlike(const cv::Rect2d& detection, const Likeness& likeness);
+  // Whether no other confirmed track that is not lost has its centre within kAloneReach of
+  // `track`'s diagonals of its centre: nothing near it to take for its object.
+  bool alone(size_t track) const;
   // `lost` goes on from detection `d`, found again with its id.
   static void takeOver(Track& lost, const Detection& d);
   // Whether `other` started on `lost`'s own object since it was lost: its double, not a

@@ -581,3 +581,75 @@ TEST_F(DetectionRounds, ADoubleBornWhileATrackWasLostDoesNotContestIt) {
   EXPECT_EQ(set.tracks()[0].parent_id, 6);
   EXPECT_EQ(ids(set), (std::vector<unsigned>{1})) << "the double merged into it";
 }
+
+// A lost track with no other live track near it has nobody to be confused with: it waits
+// for its object up to DetectionRules::kAloneEndFrames rather than kEndFrames, and ends after
+// kEndFrames where a track that is still followed comes near it (two of its diagonals).
+TEST_F(DetectionRounds, ALoneLostTrackWaitsLongerForItsObject) {
+  const DetectionRules rules;  // the defaults: every frame, 30 rounds, 300 alone
+  const DetectionRules r = rules.resolved(0);
+  ASSERT_EQ(r.end_rounds, DetectionRules::kEndFrames);
+  ASSERT_EQ(r.alone_end_rounds, DetectionRules::kAloneEndFrames);
+  const cv::Rect2d face(50, 50, 40, 40), far(400, 50, 40, 40), near(130, 50, 40, 40);
+  auto likeness = [](Track&, const cv::Rect2d&) { return 0.9; };
+  for (const cv::Rect2d& other : {far, near}) {
+    TrackSet s;
+    unsigned n = 1;
+    auto id = [&n] { return n++; };
+    for (int k = 0; k < 3; ++k)
+      s.associate({{1, face}, {2, other}}, Correction::Never, 16, rules, id, likeness);
+    ASSERT_EQ(ids(s), (std::vector<unsigned>{1, 2}));
+    int rounds = 0;  // the face's detections stop; the other's go on
+    while (s.tracks().size() == 2 && rounds < 1000) {
+      s.associate({{3, other}}, Correction::Never, 16, rules, id, likeness);
+      ++rounds;
+    }
+    EXPECT_EQ(ids(s), (std::vector<unsigned>{2}));
+    EXPECT_EQ(endings(s), (Ends{{1, EndReason::NoDetections}}));
+    EXPECT_EQ(rounds, int(other == far ? r.alone_end_rounds : r.end_rounds))
+        << (other == far ? "alone" : "near a track that is followed");
+  }
+  // A user's end-rounds is the life, alone or not.
+  DetectionRules set;
+  set.end_rounds = 50;
+  EXPECT_EQ(set.resolved(0).alone_end_rounds, 50u);
+}
+
+// Alone, a lost track still on the place of a new track about to be confirmed (overlapping
+// its detection within the gate) is its object even where its look no longer answers there
+// (a face that turned away and back): it goes on with its id. With a followed track near it,
+// its look must vouch for it as before.
+TEST_F(DetectionRounds, ALoneLostTrackOnANewTracksPlaceIsItsObject) {
+  const DetectionRules rules = lostThenEnded(1, 100);
+  const cv::Rect2d face(50, 50, 40, 40), moved(58, 52, 40, 40);
+  for (const bool neighbour : {false, true}) {
+    TrackSet s;
+    unsigned n = 1;
+    auto id = [&n] { return n++; };
+    double look = 0.9;  // track 1's look at the detections
+    auto likeness = [&](Track& t, const cv::Rect2d&) { return t.id == 1 ? look : 0.9; };
+    std::vector<Detection> others;
+    if (neighbour) others.push_back({9, cv::Rect2d(120, 50, 40, 40)});
+    auto with = [&](std::vector<Detection> d) {
+      d.insert(d.end(), others.begin(), others.end());
+      return d;
+    };
+    for (int k = 0; k < 3; ++k)
+      s.associate(with({{1, face}}), Correction::Never, 16, rules, id, likeness);
+    s.associate(with({}), Correction::Never, 16, rules, id, likeness);
+    ASSERT_TRUE(s.tracks()[0].starved);
+    look = 0.0;
+    for (int k = 0; k < 3; ++k)
+      s.associate(with({{10 + k, moved}}), Correction::Never, 16, rules, id, likeness);
+    if (!neighbour) {
+      EXPECT_EQ(ids(s), (std::vector<unsigned>{1}));
+      EXPECT_FALSE(s.tracks()[0].starved);
+      EXPECT_EQ(s.tracks()[0].parent_id, 12);
+    } else {
+      ASSERT_EQ(s.tracks().size(), 3u);
+      EXPECT_TRUE(s.tracks()[0].starved) << "not alone: a new track";
+      EXPECT_EQ(s.tracks()[2].id, 3u);
+      EXPECT_TRUE(s.tracks()[2].confirmed);
+    }
+  }
+}
