@@ -51,9 +51,9 @@ const Property < Settings > kTable[] = {
       "found again, with its id, by a detection that matches it (its look answering at a "
       "likeness of 0.5 or more, no other track overlapping it), or by a new track about to "
       "be confirmed within a diagonal of it that its look answers at 0.2 or more (or that "
-      "it overlaps, where no other followed track is near it). Not below "
-      "end-rounds: it ends without going lost. 0: for the detection-interval, as "
-      "confirm-rounds' default",
+      "it overlaps, where no other followed track is near it). At end-rounds or above, it "
+      "ends without going lost (unless no other followed track is near it). 0: for the "
+      "detection-interval, as confirm-rounds' default",
       0, 1000, nullptr, SWARMTRACK_FIELD (Settings, stream.rules.lost_rounds)},
   {PropertyKind::UInt, "end-rounds", "End rounds",
       "With roi-from: a track started by detections that no detection matches for this "
@@ -62,7 +62,7 @@ const Property < Settings > kTable[] = {
       "detector on every frame, 6 with one every 5th frame; at least confirm-rounds' "
       "default), counting only the rounds another followed track was within two of its "
       "diagonals: a track with nobody near ends after 300 frames' worth. A value set here "
-      "is the life, alone or not",
+      "is the life, alone or not (only 0 keeps the longer life alone)",
       0, 1000, nullptr,
       SWARMTRACK_FIELD (Settings, stream.rules.end_rounds)},
   {PropertyKind::UInt, "trail-length", "Trail length",

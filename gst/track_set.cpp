@@ -197,22 +197,22 @@ cv::Mat TrackSet::costs(const std::vector<Detection>& detections, const Likeness
 }
 
 int TrackSet::lostLookAlike(const cv::Rect2d& detection, const Likeness& likeness) {
-  int best = -1;
-  double best_like = kLeastLikeness;
+  int best = -1, lone = -1;
+  double best_like = kLeastLikeness, lone_overlap = kGate;
   const cv::Point2d at = (detection.tl() + detection.br()) * 0.5;
   const double reach = kReidentifyReach * std::hypot(detection.width, detection.height);
   for (size_t j = 0; j < tracks_.size(); ++j) {
     Track& lost = tracks_[j];
     if (!lost.starved || lost.matched) continue;
     if (cv::norm((lost.box.tl() + lost.box.br()) * 0.5 - at) > reach) continue;
-    double like = likeness(lost, detection);
-    // Where nobody else is, a lost track still on the detection is its object, however its
-    // look has changed (a face that turned away and back).
-    if (like < kLeastLikeness && overlap(lost.box, detection) >= kGate && alone(j))
-      like = kLeastLikeness;
+    const double like = likeness(lost, detection);
     if (like >= best_like) best = int(j), best_like = like;
+    // Where nobody else is, a lost track still on the detection is its object, however its
+    // look has changed (a face that turned away and back), or without a look at all.
+    const double o = overlap(lost.box, detection);
+    if (o >= lone_overlap && alone(j)) lone = int(j), lone_overlap = o;
   }
-  return best;
+  return best >= 0 ? best : lone;
 }
 
 bool TrackSet::alone(size_t track) const {
@@ -291,7 +291,7 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
   }
   endUnmatched(rules);
   mergeDoubles();
-  return admitBirths(max_tracks, new_id);
+  return admitBirths(max_tracks, new_id, rules);
 }
 
 void TrackSet::endUnmatched(const DetectionRules& rules) {
@@ -303,10 +303,12 @@ void TrackSet::endUnmatched(const DetectionRules& rules) {
     if (t.matched || !t.seeded) continue;
     t.hits = 0;
     ++t.missed;
+    if (!t.confirmed) {
+      end(t.id, EndReason::Unconfirmed);
+      continue;
+    }
     if (!alone(j)) ++t.missed_near;
-    if (!t.confirmed) end(t.id, EndReason::Unconfirmed);
-    else if (t.missed_near >= rules.end_rounds || t.missed >= rules.alone_end_rounds)
-      end(t.id, EndReason::NoDetections);
+    if (roundsLeft(t, rules) == 0) end(t.id, EndReason::NoDetections);
     else if (t.missed >= rules.lost_rounds && !t.starved) {
       t.starved = true;
       t.starved_round = rounds_;
@@ -328,12 +330,13 @@ void TrackSet::mergeDoubles() {
   }
 }
 
-size_t TrackSet::admitBirths(size_t max_tracks, const std::function<unsigned()>& new_id) {
-  // Room for the births: a track lost longest for want of detections makes way, or the
-  // birth is refused.
+size_t TrackSet::admitBirths(size_t max_tracks, const std::function<unsigned()>& new_id,
+                             const DetectionRules& rules) {
+  // Room for the births: the track lost for want of detections nearest its end makes way,
+  // or the birth is refused.
   size_t refused = 0;
   for (Track& t : born_) {
-    if (tracks_.size() >= max_tracks && !evictLongestLost()) {
+    if (tracks_.size() >= max_tracks && !evictNearestEnd(rules)) {
       ++refused;
       continue;
     }
@@ -354,10 +357,16 @@ bool TrackSet::contested(size_t track, const cv::Rect2d& detection) const {
   return false;
 }
 
-bool TrackSet::evictLongestLost() {
-  const auto lost = std::max_element(tracks_.begin(), tracks_.end(),
-      [](const Track& a, const Track& b) { return a.starved < b.starved ||
-          (a.starved == b.starved && a.missed < b.missed); });
+unsigned TrackSet::roundsLeft(const Track& t, const DetectionRules& rules) {
+  const unsigned near = rules.end_rounds - std::min(rules.end_rounds, t.missed_near);
+  const unsigned all = rules.alone_end_rounds - std::min(rules.alone_end_rounds, t.missed);
+  return std::min(near, all);
+}
+
+bool TrackSet::evictNearestEnd(const DetectionRules& rules) {
+  const auto lost = std::min_element(tracks_.begin(), tracks_.end(),
+      [&](const Track& a, const Track& b) { return a.starved > b.starved ||
+          (a.starved == b.starved && roundsLeft(a, rules) < roundsLeft(b, rules)); });
   if (lost == tracks_.end() || !lost->starved) return false;
   end(lost->id, EndReason::NoDetections);
   return true;

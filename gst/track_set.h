@@ -24,7 +24,7 @@ enum class EndReason {
   OutsideFrame,  // its box has no pixel in the frame
   Failed,        // the core tracker failed (OpenCV raised an error)
   NewStream,     // a new stream started (STREAM_START): detection-seeded tracks end
-  NoDetections,  // a detection-seeded track no detection matched for end-rounds rounds
+  NoDetections,  // a detection-seeded track no detection matched for its rounds (DetectionRules)
   Merged,        // it followed the same object as an older track, which goes on
   Unconfirmed,   // a tentative track a round did not match (never reported: no message)
 };
@@ -48,8 +48,8 @@ struct DetectionRules {
   // lost (the visual tracker still carries it, and a detection that matches finds it again,
   // same id) ...
   unsigned lost_rounds = 0;
-  // ... and after this many it ends, counting the rounds another track was near it
-  // (TrackSet::alone) ...
+  // ... and after this many it ends, counting only the rounds it was not alone (another
+  // confirmed track, not lost, near it: TrackSet::alone) ...
   unsigned end_rounds = 0;
   // ... or after this many in all, alone or not (0: chosen for the interval where end_rounds
   // is too, else end_rounds).
@@ -60,7 +60,8 @@ struct DetectionRules {
   // frame, as SORT's min_hits; 2 from every other frame on: +0.03 MOTA and IDF1 every 5th
   // frame on TUD-Stadtmitte and KITTI-17, docs/design/detection-rounds.md#interval); ending
   // takes kEndFrames, so that a lost track can be found again by its look when a detection
-  // of it returns (docs/design/detection-rounds.md#reidentify).
+  // of it returns (docs/design/detection-rounds.md#reidentify), and kAloneEndFrames for a
+  // track alone.
   DetectionRules resolved(unsigned interval) const;
   static unsigned roundsFor(unsigned interval);
   static unsigned endRoundsFor(unsigned interval);
@@ -176,7 +177,7 @@ class TrackSet {
   // track's predicted box, at least kGate); matched tracks are restarted as `correction`
   // says and count towards confirmation; seeded tracks no detection matched end as `rules`
   // say; the other detections start tentative tracks (up to `max_tracks`, for which the
-  // track lost longest for want of detections makes way; ids from `new_id`);
+  // track lost for want of detections nearest its end makes way; ids from `new_id`);
   // a seeded track on the same object as an older one ends (Merged). Returns how many
   // births max_tracks refused.
   // `likeness`, if given, says how well a detection looks like a track (the track's own first
@@ -211,8 +212,10 @@ class TrackSet {
   // track's box (1 measured against 0.5, 2 and 3 on TUD-Stadtmitte and KITTI-17:
   // docs/design/detection-rounds.md#reidentify).
   static constexpr double kReidentifyReach = 1.0;
-  // Where a lost track is alone (2 measured alike with 4 and above 1 on TUD-Stadtmitte and
-  // KITTI-17, and Girl: docs/design/detection-rounds.md#alone).
+  // A lost track is alone when no other confirmed track that is not lost has its centre
+  // within this many of its diagonals of its centre (2 and 4 measured alike on TUD-Stadtmitte,
+  // KITTI-17 and Girl, 1 a little lower on TUD + KITTI, with an earlier count of who is near:
+  // docs/design/detection-rounds.md#alone).
   static constexpr double kAloneReach = 2.0;
   // Rounds in a row a track must go unmatched on an older one's object before it merges: two
   // people who cross each keep their own detection, a duplicate track has none (2 measured
@@ -236,13 +239,13 @@ class TrackSet {
   cv::Mat costs(const std::vector<Detection>& detections, const Likeness& likeness);
   void endUnmatched(const DetectionRules& rules);
   void mergeDoubles();
-  size_t admitBirths(size_t max_tracks, const std::function<unsigned()>& new_id);
-  // The track lost for want of detections, unmatched on this round, that looks most like
-  // `detection` (at least kLeastLikeness, or alone and overlapping it within the gate) within
-  // kReidentifyReach of it; -1 if none.
+  size_t admitBirths(size_t max_tracks, const std::function<unsigned()>& new_id,
+                     const DetectionRules& rules);
+  // The track lost for want of detections, unmatched on this round, within kReidentifyReach
+  // of `detection`, that looks most like it (at least kLeastLikeness); else the one alone
+  // that overlaps it most (at least kGate); -1 if none.
   int lostLookAlike(const cv::Rect2d& detection, const Likeness& likeness);
-  // Whether no other confirmed track that is not lost has its centre within kAloneReach of
-  // `track`'s diagonals of its centre: nothing near it to take for its object.
+  // Whether nothing is near `track` to be taken for its object (kAloneReach).
   bool alone(size_t track) const;
   // `lost` goes on from detection `d`, found again with its id.
   static void takeOver(Track& lost, const Detection& d);
@@ -252,9 +255,11 @@ class TrackSet {
   // Whether a track other than `track` (its doubles aside) overlaps `detection` within the
   // gate.
   bool contested(size_t track, const cv::Rect2d& detection) const;
-  // Ends the track lost longest for want of detections, to make room for a birth; false if
-  // no track is lost so.
-  bool evictLongestLost();
+  // The rounds without a detection a confirmed seeded track has left before it ends.
+  static unsigned roundsLeft(const Track& t, const DetectionRules& rules);
+  // Ends the track lost for want of detections that is nearest its end, to make room for a
+  // birth; false if no track is lost so.
+  bool evictNearestEnd(const DetectionRules& rules);
 
   std::vector<Track> tracks_;
   std::vector<EndedTrack> ended_;

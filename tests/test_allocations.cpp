@@ -220,7 +220,8 @@ const Variant<RagdollParams> kRagdollVariants[] = {
 // tables at every non-integer scale), transforms its correlation root's features with
 // cv::hal::DFT2D plans made at the start (cv::dft allocates on every call), and its view banks
 // take their memory at the start: with the correlation root nothing is allocated per frame,
-// while the banks fill or after, in every layout, update and mass policy. The SSD root's distractors still take theirs as they come (below).
+// while the banks fill or after, in every layout, update and mass policy. The SSD root's
+// distractors still take theirs as they come (below).
 TEST(Allocations, RagdollTrackerAllocatesNothingPerFrame) {
   SKIP_UNDER_ASAN();
   SyntheticScene scene({320, 240}, {60, 60}, 2);

@@ -585,7 +585,7 @@ TEST_F(DetectionRounds, ADoubleBornWhileATrackWasLostDoesNotContestIt) {
 // A lost track with no other live track near it has nobody to be confused with: it waits
 // for its object up to DetectionRules::kAloneEndFrames rather than kEndFrames, and ends after
 // kEndFrames where a track that is still followed comes near it (two of its diagonals).
-TEST_F(DetectionRounds, ALoneLostTrackWaitsLongerForItsObject) {
+TEST(AloneRounds, ALoneLostTrackWaitsLongerForItsObject) {
   const DetectionRules rules;  // the defaults: every frame, 30 rounds, 300 alone
   const DetectionRules r = rules.resolved(0);
   ASSERT_EQ(r.end_rounds, DetectionRules::kEndFrames);
@@ -610,19 +610,23 @@ TEST_F(DetectionRounds, ALoneLostTrackWaitsLongerForItsObject) {
         << (other == far ? "alone" : "near a track that is followed");
   }
   // A user's end-rounds is the life, alone or not.
-  DetectionRules set;
-  set.end_rounds = 50;
-  EXPECT_EQ(set.resolved(0).alone_end_rounds, 50u);
+  DetectionRules user;
+  user.end_rounds = 50;
+  EXPECT_EQ(user.resolved(0).alone_end_rounds, 50u);
 }
 
 // Alone, a lost track still on the place of a new track about to be confirmed (overlapping
 // its detection within the gate) is its object even where its look no longer answers there
 // (a face that turned away and back): it goes on with its id. With a followed track near it,
 // its look must vouch for it as before.
-TEST_F(DetectionRounds, ALoneLostTrackOnANewTracksPlaceIsItsObject) {
-  const DetectionRules rules = lostThenEnded(1, 100);
-  const cv::Rect2d face(50, 50, 40, 40), moved(58, 52, 40, 40);
-  for (const bool neighbour : {false, true}) {
+TEST(AloneRounds, ALoneLostTrackOnANewTracksPlaceIsItsObject) {
+  DetectionRules rules;
+  rules.lost_rounds = 1;
+  rules.end_rounds = 100;
+  const cv::Rect2d face(50, 50, 40, 40);
+  for (const int variant : {0, 1, 2}) {  // alone; a followed track near; alone, drifted off
+    const bool neighbour = variant == 1;
+    const cv::Rect2d moved = variant == 2 ? cv::Rect2d(80, 52, 40, 40) : cv::Rect2d(58, 52, 40, 40);
     TrackSet s;
     unsigned n = 1;
     auto id = [&n] { return n++; };
@@ -641,15 +645,105 @@ TEST_F(DetectionRounds, ALoneLostTrackOnANewTracksPlaceIsItsObject) {
     look = 0.0;
     for (int k = 0; k < 3; ++k)
       s.associate(with({{10 + k, moved}}), Correction::Never, 16, rules, id, likeness);
-    if (!neighbour) {
+    if (variant == 0) {
       EXPECT_EQ(ids(s), (std::vector<unsigned>{1}));
       EXPECT_FALSE(s.tracks()[0].starved);
       EXPECT_EQ(s.tracks()[0].parent_id, 12);
     } else {
-      ASSERT_EQ(s.tracks().size(), 3u);
-      EXPECT_TRUE(s.tracks()[0].starved) << "not alone: a new track";
-      EXPECT_EQ(s.tracks()[2].id, 3u);
-      EXPECT_TRUE(s.tracks()[2].confirmed);
+      const size_t n_tracks = neighbour ? 3u : 2u;
+      ASSERT_EQ(s.tracks().size(), n_tracks) << variant;
+      EXPECT_TRUE(s.tracks()[0].starved) << (neighbour ? "not alone" : "not on its place");
+      EXPECT_EQ(s.tracks().back().id, unsigned(n_tracks));
+      EXPECT_TRUE(s.tracks().back().confirmed);
     }
   }
+}
+
+// Only the rounds with a followed track near count towards end_rounds: a track alone for 100
+// rounds ends end_rounds after one comes near; a match (or a take-over) starts the count
+// again; a neighbour that is itself lost does not count.
+TEST(AloneRounds, OnlyTheRoundsWithANeighbourCount) {
+  const DetectionRules rules;  // the defaults: every frame, 30 rounds, 300 alone
+  const unsigned end = rules.resolved(0).end_rounds;
+  const cv::Rect2d face(50, 50, 40, 40), far(400, 50, 40, 40), near(130, 50, 40, 40);
+  auto likeness = [](Track&, const cv::Rect2d&) { return 0.9; };
+  struct Scene {
+    TrackSet s;
+    unsigned n = 1;
+    std::function<unsigned()> id = [this] { return n++; };
+  };
+  auto start = [&](Scene& sc, const cv::Rect2d& other) {
+    for (int k = 0; k < 3; ++k)
+      sc.s.associate({{1, face}, {2, other}}, Correction::Never, 16, rules, sc.id, likeness);
+    ASSERT_EQ(ids(sc.s), (std::vector<unsigned>{1, 2}));
+  };
+  auto roundsToEnd = [&](Scene& sc, const std::vector<Detection>& each) {
+    int rounds = 0;
+    while (sc.s.tracks().front().id == 1 && rounds < 1000) {
+      sc.s.associate(each, Correction::Never, 16, rules, sc.id, likeness);
+      ++rounds;
+    }
+    return rounds;
+  };
+  {  // alone for 100 rounds, then the other track comes near
+    Scene sc;
+    start(sc, far);
+    for (int k = 0; k < 100; ++k)
+      sc.s.associate({{3, far}}, Correction::Never, 16, rules, sc.id, likeness);
+    ASSERT_EQ(sc.s.tracks().size(), 2u) << "alone: still waiting";
+    sc.s.tracks()[1].box = near;
+    EXPECT_EQ(roundsToEnd(sc, {{3, near}}), int(end));
+  }
+  {  // near for 20 rounds, found again by a detection, then lost near again
+    Scene sc;
+    start(sc, near);
+    for (int k = 0; k < 20; ++k)
+      sc.s.associate({{3, near}}, Correction::Never, 16, rules, sc.id, likeness);
+    sc.s.associate({{4, face}, {3, near}}, Correction::Never, 16, rules, sc.id, likeness);
+    ASSERT_FALSE(sc.s.tracks()[0].starved) << "found again";
+    EXPECT_EQ(roundsToEnd(sc, {{3, near}}), int(end)) << "the count starts again";
+  }
+  {  // near for 20 rounds, taken over by a new track on its object, then lost near again
+    Scene sc;
+    start(sc, near);
+    for (int k = 0; k < 20; ++k)
+      sc.s.associate({{3, near}}, Correction::Never, 16, rules, sc.id, likeness);
+    sc.s.tracks()[0].box = face + cv::Point2d(0, 25);  // drifted: the detections miss it
+    for (int k = 0; k < 3; ++k)
+      sc.s.associate({{5, face}, {3, near}}, Correction::Never, 16, rules, sc.id, likeness);
+    ASSERT_EQ(ids(sc.s), (std::vector<unsigned>{1, 2})) << "taken over";
+    ASSERT_FALSE(sc.s.tracks()[0].starved);
+    EXPECT_EQ(roundsToEnd(sc, {{3, near}}), int(end)) << "the count starts again";
+  }
+  {  // the neighbour is lost too: neither has a followed track near
+    Scene sc;
+    start(sc, near);
+    for (int k = 0; k < 100; ++k)
+      sc.s.associate({}, Correction::Never, 16, rules, sc.id, likeness);
+    EXPECT_EQ(ids(sc.s), (std::vector<unsigned>{1, 2})) << "both alone, both waiting";
+  }
+}
+
+// When max_tracks run, the lost track nearest its end makes way for a birth: not a lone one
+// lost longer, which has more rounds left.
+TEST(AloneRounds, TheLostTrackNearestItsEndMakesWay) {
+  const DetectionRules rules;
+  const cv::Rect2d lone(50, 50, 40, 40), crowded(400, 50, 40, 40), neighbour(460, 50, 40, 40),
+      newcomer(200, 300, 40, 40);
+  auto likeness = [](Track&, const cv::Rect2d&) { return 0.9; };
+  TrackSet s;
+  unsigned n = 1;
+  auto id = [&n] { return n++; };
+  for (int k = 0; k < 3; ++k)
+    s.associate({{1, lone}, {2, crowded}, {3, neighbour}}, Correction::Never, 3, rules, id,
+                likeness);
+  for (int k = 0; k < 5; ++k)  // the lone one's detections stop first
+    s.associate({{2, crowded}, {3, neighbour}}, Correction::Never, 3, rules, id, likeness);
+  for (int k = 0; k < 26; ++k)
+    s.associate({{3, neighbour}}, Correction::Never, 3, rules, id, likeness);
+  ASSERT_EQ(ids(s), (std::vector<unsigned>{1, 2, 3}));
+  ASSERT_TRUE(s.tracks()[0].starved && s.tracks()[1].starved);
+  EXPECT_EQ(s.associate({{3, neighbour}, {4, newcomer}}, Correction::Never, 3, rules, id,
+                        likeness), 0u);
+  EXPECT_EQ(ids(s), (std::vector<unsigned>{1, 3, 4})) << "track 2 had 3 rounds left, 1 had 269";
 }
