@@ -186,3 +186,29 @@ TEST(TargetTracker, AfterAFlushWaitsForTheLook) {
     EXPECT_LE(cv::norm(e->centre - centreOf(scene.box(back + 5))), 6.0) << "seed " << seed;
   }
 }
+
+// A restart by a detection keeps the level the background set when the target was first
+// seen, but for one restart in kLevelRefresh, which searches the frame for the best
+// look-alike again: here a copy of the target that appeared after the first look.
+TEST(TargetTracker, ARestartKeepsTheLookLevelButForOneInKLevelRefresh) {
+  cv::RNG rng(7);
+  cv::Mat patch(40, 40, CV_8UC3);
+  rng.fill(patch, cv::RNG::UNIFORM, 0, 255);
+  cv::Mat alone(240, 320, CV_8UC3, cv::Scalar(90, 90, 90));
+  const cv::Rect box(40, 40, 40, 40), copy(220, 150, 40, 40);
+  patch.copyTo(alone(box));
+  cv::Mat twin = alone.clone();
+  patch.copyTo(twin(copy));  // a look-alike the first frame did not have
+  TargetTracker target = targetOf<RagdollTracker>(RagdollParams());
+  target.start(alone, box);
+  const double first = target.lookLevel();
+  for (unsigned k = 1; k < TargetTracker::kLevelRefresh; ++k) {
+    target.start(twin, box, true);
+    ASSERT_EQ(target.lookLevel(), first) << "restart " << k << " keeps the level";
+  }
+  target.start(twin, box, true);
+  EXPECT_GT(target.lookLevel(), first + 0.1) << "restart " << TargetTracker::kLevelRefresh
+                                             << " sees the look-alike";
+  target.start(twin, box);
+  EXPECT_GT(target.lookLevel(), first + 0.1) << "a fresh start searches too";
+}

@@ -66,6 +66,8 @@ class TargetTracker {
   // (Not const: the look keeps its scratch.)
   double likeness(const cv::Mat& frame, const cv::Rect2d& box);
   bool hasLook() const { return look_.ready(); }
+  // The level a find of the look must reach (what the background's best look-alike did).
+  double lookLevel() const { return look_.fineLevel(); }
   // The part of the next frame step() reads with the tracker.
   cv::Rect readRegion(const cv::Size& frame_size) const { return tracker_->readRegion(frame_size); }
   // Chooses the tile of the next frame the search reads beyond `tracked` (what the tracker
