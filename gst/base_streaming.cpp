@@ -8,6 +8,7 @@
 
 #include "base_private.h"
 #include "entry_guard.h"
+#include "swarmtrack/geometry.h"
 #include "track_output.h"
 
 #define GST_CAT_DEFAULT (GST_SWARMTRACK_BASE_GET_CLASS (self)->debug_category)
@@ -203,7 +204,7 @@ void publishTracks(GstSwarmtrackBase* self) {
 void holdBox(Track& t, bool lost) {
   t.estimate = Estimate();
   t.estimate.box = t.box;
-  t.estimate.centre = (t.box.tl() + t.box.br()) * 0.5;
+  t.estimate.centre = centreOf(t.box);
   t.estimate.confidence = lost ? 0.0 : 1.0;
   t.estimate.lost = lost;
 }

@@ -42,14 +42,18 @@ unsigned DetectionRules::roundsFor(unsigned interval) {
   return std::max(kLeastRounds, (kFrames + interval - 1) / interval);
 }
 
+// The rounds a detector run every `interval` frames makes in `frames` frames, rounded up.
+static unsigned roundsIn(unsigned frames, unsigned interval) {
+  const unsigned every = std::max(1u, interval);
+  return (frames + every - 1) / every;
+}
+
 unsigned DetectionRules::endRoundsFor(unsigned interval) {
-  const unsigned frames = kEndFrames, every = std::max(1u, interval);
-  return std::max(roundsFor(interval), (frames + every - 1) / every);
+  return std::max(roundsFor(interval), roundsIn(kEndFrames, interval));
 }
 
 unsigned DetectionRules::endAloneRoundsFor(unsigned interval) {
-  const unsigned every = std::max(1u, interval);
-  return std::max(endRoundsFor(interval), (kAloneEndFrames + every - 1) / every);
+  return std::max(endRoundsFor(interval), roundsIn(kAloneEndFrames, interval));
 }
 
 DetectionRules DetectionRules::resolved(unsigned interval) const {
@@ -199,12 +203,12 @@ cv::Mat TrackSet::costs(const std::vector<Detection>& detections, const Likeness
 int TrackSet::lostLookAlike(const cv::Rect2d& detection, const Likeness& likeness) {
   int best = -1, lone = -1;
   double best_like = kLeastLikeness, lone_overlap = kGate;
-  const cv::Point2d at = (detection.tl() + detection.br()) * 0.5;
+  const cv::Point2d at = centreOf(detection);
   const double reach = kReidentifyReach * std::hypot(detection.width, detection.height);
   for (size_t j = 0; j < tracks_.size(); ++j) {
     Track& lost = tracks_[j];
     if (!lost.starved || lost.matched) continue;
-    if (cv::norm((lost.box.tl() + lost.box.br()) * 0.5 - at) > reach) continue;
+    if (cv::norm(centreOf(lost.box) - at) > reach) continue;
     const double like = likeness(lost, detection);
     if (like >= best_like) best = int(j), best_like = like;
     // Where nobody else is, a lost track still on the detection is its object, however its
@@ -217,12 +221,12 @@ int TrackSet::lostLookAlike(const cv::Rect2d& detection, const Likeness& likenes
 
 bool TrackSet::alone(size_t track) const {
   const Track& t = tracks_[track];
-  const cv::Point2d at = (t.box.tl() + t.box.br()) * 0.5;
+  const cv::Point2d at = centreOf(t.box);
   const double reach = kAloneReach * std::hypot(t.box.width, t.box.height);
   for (size_t k = 0; k < tracks_.size(); ++k) {
     const Track& o = tracks_[k];
     if (k != track && o.confirmed && !o.starved &&
-        cv::norm((o.box.tl() + o.box.br()) * 0.5 - at) <= reach)
+        cv::norm(centreOf(o.box) - at) <= reach)
       return false;
   }
   return true;

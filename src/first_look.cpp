@@ -192,7 +192,7 @@ FirstLook::Candidate FirstLook::answer(const cv::Mat& frame, const cv::Rect2d& b
   if (!ready()) return {};
   const double zoom =
       std::clamp(std::sqrt(box.area() / first_size_.area()), kLeastScale, kMostScale);
-  return fineCheck(frame, (box.tl() + box.br()) * 0.5, zoom, {{0, 0}, frame.size()}, aligned);
+  return fineCheck(frame, swarmtrack::centreOf(box), zoom, {{0, 0}, frame.size()}, aligned);
 }
 
 double FirstLook::evidence(const cv::Mat& frame, const cv::Rect2d& box) {

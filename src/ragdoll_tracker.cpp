@@ -372,7 +372,7 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
 
 // The whole body, and its partner swarm, jump onto the box; the body keeps its shape and scale.
 void RagdollTracker::relocate(const cv::Rect2d& box) {
-  const cv::Point2d to = (box.tl() + box.br()) * 0.5;
+  const cv::Point2d to = centreOf(box);
   jump(Vec2(to.x, to.y) - centre());
   if (swarm_) swarm_->relocate(box);
 }

@@ -1,6 +1,7 @@
 #include "swarmtrack/swarm_tracker.h"
 
 #include "swarmtrack/colour_contrast.h"
+#include "swarmtrack/geometry.h"
 
 #include <algorithm>
 #include <cmath>
@@ -383,7 +384,7 @@ void SwarmTracker::shift(const Vec2& d) {
 }
 
 void SwarmTracker::relocate(const cv::Rect2d& box) {
-  const cv::Point2d to = (box.tl() + box.br()) * 0.5;
+  const cv::Point2d to = centreOf(box);
   shift(Vec2(to.x - centre_.x(), to.y - centre_.y()));
   centre_ = Vec2(to.x, to.y);
   for (Particle& p : swarm_) p.v = Vec2::Zero();  // a jump, not a speed

@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "swarmtrack/colour_contrast.h"
+#include "swarmtrack/geometry.h"
 #include "swarmtrack/look_hold.h"
 #include "swarmtrack/swarm_tracker.h"
 #include "swarmtrack/target_policy.h"
@@ -363,7 +364,6 @@ TEST(SwarmTracker, AutomaticWindowFollowsTheFirstBox) {
 }
 
 namespace {
-cv::Point2d centreOf(const cv::Rect2d& r) { return (r.tl() + r.br()) * 0.5; }
 
 // Frame `t` of `scene`, or its gray copy (three equal channels, as a monochrome camera gives).
 void frameOf(const SyntheticScene& scene, int t, bool gray, cv::Mat& f) {

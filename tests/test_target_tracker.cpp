@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "swarmtrack/geometry.h"
 #include "swarmtrack/ragdoll_tracker.h"
 #include "swarmtrack/swarm_tracker.h"
 #include "swarmtrack/target_tracker.h"
@@ -15,7 +16,6 @@ using namespace swarmtrack;
 
 namespace {
 
-cv::Point2d centreOf(const cv::Rect2d& r) { return (r.tl() + r.br()) * 0.5; }
 
 template <class Core, class Params>
 TargetTracker targetOf(const Params& params) {
