@@ -575,6 +575,30 @@ def detection_driven(w, paths, plots):
     w("![MOTA and IDF1, every frame and every 5th](results/mot.png)\n")
 
 
+def faces(w, path):
+    """Issue 37: one id per face after facedetect (tools/evaluate/face_identity.py --json)."""
+    if not path or not os.path.exists(path):
+        return
+    r = json.load(open(path))
+    w("### One identity per face, after `facedetect`\n")
+    w("`facedetect ! <element> roi-from=face`, each element at its defaults "
+      "(`tools/evaluate/face_identity.py`). A frame counts where facedetect finds the annotated "
+      f"face (IoU ≥ {r['on_iou']:g}); a track is on it when it is reported, not lost, and "
+      f"overlaps the annotation at IoU ≥ {r['on_iou']:g}. The issue's target: one id on the face "
+      "on at least 90% of those frames. The tracks never on the face are false detections "
+      "that were confirmed; their frames are how long each was reported, lost or not.\n")
+    w("| sequence | element | frames with the face detected | one id on it | ids on it | "
+      "tracks never on the face (their frames) |")
+    w("|---|---|---|---|---|---|")
+    for x in r["rows"]:
+        share = x["best_frames"] / max(1, x["detected"])
+        never = ", ".join(str(n) for n in x["never_on_face"]) or "-"
+        w(f"| {x['sequence']} | {x['tracker']} | {x['detected']} of {x['frames']} | "
+          f"{x['best_frames']} ({share:.0%}) | {x['ids_on_face']} | "
+          f"{len(x['never_on_face'])} ({never}) |")
+    w("")
+
+
 def main():
     path = sys.argv[1]
     out = sys.argv[2] if len(sys.argv) > 2 else "docs"
@@ -675,6 +699,7 @@ def main():
     detection_driven(w, [("Detections on every frame", sys.argv[7] if len(sys.argv) > 7 else None),
                          ("Detections every 5th frame (interval inferred)",
                           sys.argv[8] if len(sys.argv) > 8 else None)], plots)
+    faces(w, arg(12))
     # The ledger of kept changes: measured when each was made, with more starts than a report
     # run has time for, so it is kept by hand beside the experiment lists.
     changes = os.path.join(os.path.dirname(os.path.abspath(__file__)), "experiments", "changes.md")

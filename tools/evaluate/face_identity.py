@@ -3,7 +3,7 @@
 (img/0001.jpg..., groundtruth_rect.txt) and says on how many of the frames where facedetect
 found the face one track id is on it, and which confirmed tracks never were on the face.
 
-Usage: face_identity.py SEQUENCE_DIR [-t "ragdolltrack ..."]...
+Usage: face_identity.py SEQUENCE_DIR... [-t "ragdolltrack ..."]... [--json FILE]
 Uninstalled, run it with GST_PLUGIN_PATH=build/gst GI_TYPELIB_PATH=build/gst
 LD_LIBRARY_PATH=build/gst. A face counts as detected on a frame when a facedetect box overlaps
 the annotated one (IoU >= 0.3: Haar boxes are squarer than the annotation); a track is on the
@@ -11,6 +11,7 @@ face when it is reported, not lost, and overlaps the annotation at IoU >= 0.3.
 """
 import argparse
 import collections
+import json
 import os
 import re
 import sys
@@ -84,20 +85,29 @@ def run(seq, tracker):
             on_face[tid] += 1
     best, share = (on_face.most_common(1)[0] if on_face else (None, 0))
     never = sorted(tid for tid in frames_of if tid not in seen_on)
-    print(f"{tracker}: face detected on {detected} of {len(truth)} frames; track {best} on it "
-          f"in {share} ({share / max(1, detected):.0%}); ids on it {len(on_face)}; confirmed "
-          f"tracks never on the face: {len(never)} (their frames: "
+    print(f"{os.path.basename(seq)}, {tracker}: face detected on {detected} of {len(truth)} "
+          f"frames; track {best} on it in {share} ({share / max(1, detected):.0%}); ids on it "
+          f"{len(on_face)}; confirmed tracks never on the face: {len(never)} (their frames: "
           f"{', '.join(str(frames_of[t]) for t in never) or '-'})")
+    return {"sequence": os.path.basename(seq), "tracker": tracker, "frames": len(truth),
+            "detected": detected, "best_id": best, "best_frames": share,
+            "ids_on_face": len(on_face), "never_on_face": [frames_of[t] for t in never]}
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("sequence")
+    ap.add_argument("sequence", nargs="+")
     ap.add_argument("-t", "--tracker", action="append")
+    ap.add_argument("--json", help="write every result here")
     a = ap.parse_args()
     Gst.init(None)
-    for tracker in a.tracker or ["ragdolltrack", "swarmtrack"]:
-        run(a.sequence.rstrip("/"), tracker)
+    if not Gst.ElementFactory.find("facedetect"):
+        sys.exit("facedetect (gst-plugins-bad's OpenCV plugin) is not installed")
+    rows = [run(seq.rstrip("/"), tracker) for seq in a.sequence
+            for tracker in a.tracker or ["ragdolltrack", "swarmtrack"]]
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump({"on_iou": ON, "rows": rows}, f, indent=1)
     return 0
 
 
