@@ -15,15 +15,31 @@ cv::Mat plane(const GstVideoFrame* frame, int index, int type, int comp) {
                  size_t(GST_VIDEO_FRAME_PLANE_STRIDE(frame, index)));
 }
 
-// Packed RGB layouts differ only in where R, G and B sit in the pixel.
-void packedToBgr(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr) {
+// Packed RGB layouts differ only in where R, G and B sit in the pixel. cvtColor's swizzles
+// take the common ones 6 times faster than mixChannels (12 against 71 us for a 300 x 300
+// region, docs/design/conversion.md#packed-rgb); mixChannels takes the rest (alpha first).
+void packedToBgr(const GstVideoFrame* frame, const cv::Mat& src, cv::Mat dst) {
+  const int r = GST_VIDEO_FRAME_COMP_POFFSET(frame, 0);
+  const int g = GST_VIDEO_FRAME_COMP_POFFSET(frame, 1);
+  const int b = GST_VIDEO_FRAME_COMP_POFFSET(frame, 2);
+  const bool rgb_order = r == 0 && g == 1 && b == 2, bgr_order = b == 0 && g == 1 && r == 2;
+  if (src.channels() == 3 && bgr_order) {
+    src.copyTo(dst);
+  } else if (src.channels() == 3 && rgb_order) {
+    cv::cvtColor(src, dst, cv::COLOR_RGB2BGR);
+  } else if (src.channels() == 4 && rgb_order) {
+    cv::cvtColor(src, dst, cv::COLOR_RGBA2BGR);
+  } else if (src.channels() == 4 && bgr_order) {
+    cv::cvtColor(src, dst, cv::COLOR_BGRA2BGR);
+  } else {
+    const int from_to[] = {b, 0, g, 1, r, 2};
+    cv::mixChannels(&src, 1, &dst, 1, from_to, 3);
+  }
+}
+
+void packedRegion(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr) {
   const int pstride = GST_VIDEO_FRAME_COMP_PSTRIDE(frame, 0);
-  cv::Mat src = plane(frame, 0, CV_8UC(pstride), 0)(r);
-  cv::Mat dst = bgr(r);
-  const int from_to[] = {int(GST_VIDEO_FRAME_COMP_POFFSET(frame, 2)), 0,
-                         int(GST_VIDEO_FRAME_COMP_POFFSET(frame, 1)), 1,
-                         int(GST_VIDEO_FRAME_COMP_POFFSET(frame, 0)), 2};
-  cv::mixChannels(&src, 1, &dst, 1, from_to, 3);
+  packedToBgr(frame, plane(frame, 0, CV_8UC(pstride), 0)(r), bgr(r));
 }
 
 // The affine map from (Y, U, V, 1) codes to (B, G, R) that `c` defines.
@@ -226,10 +242,7 @@ void frameRegionToScaledBgr(const GstVideoFrame* frame, const cv::Rect& region, 
     default: {  // packed RGB in any order
       const int pstride = GST_VIDEO_FRAME_COMP_PSTRIDE(frame, 0);
       sampleScaled(plane(frame, 0, CV_8UC(pstride), 0), r, scale, whole, s.packed);
-      const int from_to[] = {int(GST_VIDEO_FRAME_COMP_POFFSET(frame, 2)), 0,
-                             int(GST_VIDEO_FRAME_COMP_POFFSET(frame, 1)), 1,
-                             int(GST_VIDEO_FRAME_COMP_POFFSET(frame, 0)), 2};
-      cv::mixChannels(&s.packed, 1, &dst, 1, from_to, 3);
+      packedToBgr(frame, s.packed, dst);
       break;
     }
   }
@@ -302,7 +315,7 @@ void frameRegionToBgr(const GstVideoFrame* frame, const cv::Rect& region, cv::Ma
     case GST_VIDEO_FORMAT_YUY2:
     case GST_VIDEO_FORMAT_UYVY: yuv422Region(frame, r, bgr, scratch); break;
     case GST_VIDEO_FORMAT_GRAY8: grayRegion(frame, r, bgr); break;
-    default: packedToBgr(frame, r, bgr); break;
+    default: packedRegion(frame, r, bgr); break;
   }
 }
 

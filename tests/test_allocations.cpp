@@ -12,6 +12,7 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "frame_convert.h"
 #include "overlay.h"
 #include "swarmtrack/ragdoll_tracker.h"
 #include "swarmtrack/first_look.h"
@@ -367,6 +368,40 @@ TEST(Allocations, DrawingAllocatesNothingOnceWarm) {
       EXPECT_EQ(drawn(everything_but_ids), 0) << gst_video_format_to_string(format);
       EXPECT_LE(drawn(everything_but_ids | kDrawIds), planes) << "putText, once per plane";
     }
+    gst_buffer_unref(buf);
+  }
+}
+
+// Reading a region of a frame into the trackers' BGR picture, whole or scaled: once the scratch
+// buffers have grown, nothing (cvtColor's swizzles for packed RGB included). Not yet for the
+// scaled picture of a four-byte layout: cv::resize on four channels allocates its tables on
+// every call (4.2 KB here), so only its whole-frame region is checked.
+TEST(Allocations, FrameConversionAllocatesNothingOnceWarm) {
+  SKIP_UNDER_ASAN();
+  gst_init(nullptr, nullptr);
+  for (GstVideoFormat format :
+       {GST_VIDEO_FORMAT_RGB, GST_VIDEO_FORMAT_BGR, GST_VIDEO_FORMAT_RGBx, GST_VIDEO_FORMAT_BGRA,
+        GST_VIDEO_FORMAT_xRGB, GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_GRAY8}) {
+    GstVideoInfo info;
+    gst_video_info_set_format(&info, format, 320, 240);
+    GstBuffer* buf = gst_buffer_new_allocate(nullptr, info.size, nullptr);
+    GstVideoFrame frame;
+    ASSERT_TRUE(gst_video_frame_map(&frame, &info, buf, GST_MAP_READ));
+    cv::Mat bgr(240, 320, CV_8UC3), scaled(120, 160, CV_8UC3);
+    ConvertScratch scratch;
+    auto convert = [&] {
+      frameRegionToBgr(&frame, cv::Rect(31, 17, 150, 101), bgr, scratch);
+      if (GST_VIDEO_INFO_COMP_PSTRIDE(&info, 0) != 4)
+        frameRegionToScaledBgr(&frame, cv::Rect(15, 8, 75, 50), 0.5, scaled, scratch);
+    };
+    convert();  // warm
+    counting = true;
+    const long before = allocations.load();
+    for (int i = 0; i < 5; ++i) convert();
+    const long n = allocations.load() - before;
+    counting = false;
+    EXPECT_EQ(n, 0) << gst_video_format_to_string(format);
+    gst_video_frame_unmap(&frame);
     gst_buffer_unref(buf);
   }
 }
