@@ -372,28 +372,27 @@ TEST(Allocations, DrawingAllocatesNothingOnceWarm) {
   }
 }
 
-// Reading a region of a frame into the trackers' BGR picture, whole or scaled: once the scratch
-// buffers have grown, nothing (cvtColor's swizzles for packed RGB included). Not yet for the
-// scaled picture of a four-byte layout: cv::resize on four channels allocates its tables on
-// every call (4.2 KB here), so only its whole-frame region is checked.
+// Reading a region of a frame into the trackers' BGR picture: once the scratch buffers have
+// grown, nothing, in any layout (cvtColor's swizzles for packed RGB included). The scaled
+// picture (frameRegionToScaledBgr, frames above the working size) is not checked: it samples
+// with cv::resize, whose coefficient tables go on the heap once they outgrow about 1 KB, which
+// is at almost every scale and region (docs/design/conversion.md#packed-rgb).
 TEST(Allocations, FrameConversionAllocatesNothingOnceWarm) {
   SKIP_UNDER_ASAN();
   gst_init(nullptr, nullptr);
   for (GstVideoFormat format :
        {GST_VIDEO_FORMAT_RGB, GST_VIDEO_FORMAT_BGR, GST_VIDEO_FORMAT_RGBx, GST_VIDEO_FORMAT_BGRA,
-        GST_VIDEO_FORMAT_xRGB, GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_GRAY8}) {
+        GST_VIDEO_FORMAT_xRGB, GST_VIDEO_FORMAT_ABGR, GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_NV12,
+        GST_VIDEO_FORMAT_YUY2, GST_VIDEO_FORMAT_UYVY, GST_VIDEO_FORMAT_GRAY8}) {
     GstVideoInfo info;
     gst_video_info_set_format(&info, format, 320, 240);
     GstBuffer* buf = gst_buffer_new_allocate(nullptr, info.size, nullptr);
+    gst_buffer_memset(buf, 0, 0x80, info.size);
     GstVideoFrame frame;
     ASSERT_TRUE(gst_video_frame_map(&frame, &info, buf, GST_MAP_READ));
-    cv::Mat bgr(240, 320, CV_8UC3), scaled(120, 160, CV_8UC3);
+    cv::Mat bgr(240, 320, CV_8UC3);
     ConvertScratch scratch;
-    auto convert = [&] {
-      frameRegionToBgr(&frame, cv::Rect(31, 17, 150, 101), bgr, scratch);
-      if (GST_VIDEO_INFO_COMP_PSTRIDE(&info, 0) != 4)
-        frameRegionToScaledBgr(&frame, cv::Rect(15, 8, 75, 50), 0.5, scaled, scratch);
-    };
+    auto convert = [&] { frameRegionToBgr(&frame, cv::Rect(31, 17, 150, 101), bgr, scratch); };
     convert();  // warm
     counting = true;
     const long before = allocations.load();

@@ -580,7 +580,7 @@ def faces(w, path):
     if not path or not os.path.exists(path):
         return
     r = json.load(open(path))
-    w("### One identity per face, after `facedetect`\n")
+    w("## One identity per face, after `facedetect` (issue 37)\n")
     w("`facedetect ! <element> roi-from=face`, each element at its defaults "
       "(`tools/evaluate/face_identity.py`). A frame counts where facedetect finds the annotated "
       f"face (IoU ≥ {r['on_iou']:g}); a track is on it when it is reported, not lost, and "
