@@ -5,6 +5,9 @@
 #include "dataset.h"
 #include "metrics.h"
 #include "mot_metrics.h"
+#include "runner.h"
+
+#include <gst/video/gstvideometa.h>
 
 using namespace swarmtrack::eval;
 
@@ -220,4 +223,22 @@ TEST(MotMetrics, APairHoldsWhileItOverlaps) {
   const MotScore s = scoreMot(truth, tracks);
   EXPECT_EQ(s.switches, 0);
   EXPECT_EQ(s.false_positives, 3);
+}
+
+// cvtracker reports a box that reaches past the left or top edge as it is, and ROI meta keeps
+// coordinates unsigned: x = -5 arrives as 2^32 - 5. Read wrapped, it put CSRT's box 4e9 pixels
+// away on a frame of Deer and Girl (a mean centre error of 2.5e7 px, and an IoU of 0 there).
+TEST(Metrics, ReportReadsABoxPastTheTopLeftEdge) {
+  gst_init(nullptr, nullptr);
+  GstBuffer* buf = gst_buffer_new();
+  gst_buffer_add_video_region_of_interest_meta(buf, "object", guint(-5), guint(-3), 20, 30);
+  const Report r = reportOf(buf);
+  EXPECT_TRUE(r.reported);
+  EXPECT_DOUBLE_EQ(r.box.x, -5.0);
+  EXPECT_DOUBLE_EQ(r.box.y, -3.0);
+  EXPECT_DOUBLE_EQ(r.box.width, 20.0);
+  EXPECT_DOUBLE_EQ(r.box.height, 30.0);
+  EXPECT_DOUBLE_EQ(r.centre.x, 5.0);
+  EXPECT_DOUBLE_EQ(r.centre.y, 12.0);
+  gst_buffer_unref(buf);
 }

@@ -90,14 +90,14 @@ std::string withInitialBox(const std::string& tracker, const cv::Rect2d& b) {
   return out;
 }
 
-namespace {
-
 Report reportOf(GstBuffer* buf) {
   Report r;
   GstVideoRegionOfInterestMeta* roi = gst_buffer_get_video_region_of_interest_meta(buf);
   if (!roi) return r;
   r.reported = true;
-  r.box = cv::Rect2d(roi->x, roi->y, roi->w, roi->h);
+  // ROI meta holds unsigned coordinates: a box reaching past the left or top edge (cvtracker
+  // reports those) arrives wrapped round, near 2^32. Read it as the signed value it was.
+  r.box = cv::Rect2d(gint32(roi->x), gint32(roi->y), roi->w, roi->h);
   r.centre = (r.box.tl() + r.box.br()) * 0.5;
   if (GstStructure* s = gst_video_region_of_interest_meta_get_param(roi, "tracking")) {
     gboolean lost = FALSE;
@@ -117,6 +117,8 @@ Report reportOf(GstBuffer* buf) {
   }
   return r;
 }
+
+namespace {
 
 struct Probe {
   gint64 entered = 0;

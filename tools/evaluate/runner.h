@@ -33,6 +33,10 @@ struct Input {
 // decoded frames). A sequence scaled by scaledBy() is upscaled as it plays.
 Run runTracker(const Sequence& seq, const std::string& tracker, const Input& input = {});
 
+// What a tracker reported on `buf`: its first ROI meta's box (and the `tracking` params'
+// centre, lost flag and confidence, and a ragdoll's furthest particle as its size).
+Report reportOf(GstBuffer* buf);
+
 // Buffer probes on the sink and src pads of the element named "tracker" in `pipeline`, both
 // given `data`; the element's factory name.
 std::string probeTracker(GstElement* pipeline, GstPadProbeCallback on_sink,
