@@ -41,6 +41,21 @@ assert frames == [44, 89], frames
 assert all(x["precision20"] > 0.95 for x in r["results"]), [x["precision20"] for x in r["results"]]
 print("starts ok")
 PY
+# --scale 2 (frames and truth upscaled before the tracker) with each format, and gray: the
+# size and the format go into one caps filter, which gst-launch needs.
+for args in "--scale 2" "--scale 2 --format RGB --gray"; do
+  # shellcheck disable=SC2086
+  "$evaluate" -d "$dir/datasets" -t swarmtrack $args --json "$dir/scaled.json" > "$dir/scaled" 2>&1 ||
+    { cat "$dir/scaled"; exit 1; }
+  python3 - "$dir/scaled.json" "$args" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["scale"] == 2, r["scale"]
+x = r["results"][0]
+assert x["frames"] == 89 and x["precision20"] > 0.9, (sys.argv[2], x["frames"], x["precision20"])
+print("scaled ok:", sys.argv[2])
+PY
+done
 # --mot: SORT, the IOU tracker and an element on a generated MOTChallenge-style sequence (one
 # object detected on every frame, a false detection on the background every 10th frame).
 "$make_sequence" --mot "$dir/mot/GeneratedMot" 60

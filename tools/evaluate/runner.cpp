@@ -17,7 +17,8 @@ namespace {
 
 // Upscaled frames (seq.scale > 1) keep their format: bilinear videoscale to the first
 // image's size times the scale.
-std::string upscale(const Sequence& seq) {
+// The caps fields that upscale a sequence scaled by scaledBy() (after a videoscale), or none.
+std::string upscaledSize(const Sequence& seq) {
   if (seq.scale <= 1) return "";
   const std::string path = cv::format("%s/img/%04d.jpg", seq.dir.c_str(), seq.first);
   const cv::Mat first = cv::imread(path);
@@ -25,16 +26,22 @@ std::string upscale(const Sequence& seq) {
     g_printerr("cannot read %s to upscale its sequence\n", path.c_str());
     std::exit(1);
   }
-  return " ! videoscale ! video/x-raw,width=" + std::to_string(first.cols * seq.scale) +
+  return ",width=" + std::to_string(first.cols * seq.scale) +
          ",height=" + std::to_string(first.rows * seq.scale);
 }
 
+// The decoded frames, gray or not, upscaled or not, in the format asked: one caps filter for
+// size and format (gst-launch takes no caps filter straight after another).
 std::string source(const Sequence& seq, const Input& input) {
+  const std::string size = upscaledSize(seq);
+  const std::string format = input.format.empty() ? "" : ",format=" + input.format;
+  std::string caps;
+  if (!size.empty()) caps = " ! videoscale";
+  if (!size.empty() || !format.empty()) caps += " ! video/x-raw" + size + format;
   return "multifilesrc location=\"" + seq.dir + "/img/%04d.jpg\" index=" +
          std::to_string(seq.first) + " start-index=" + std::to_string(seq.first) +
          " caps=image/jpeg,framerate=30/1 ! jpegdec ! videoconvert" +
-         (input.gray ? " ! video/x-raw,format=GRAY8 ! videoconvert" : "") + upscale(seq) +
-         (input.format.empty() ? "" : " ! video/x-raw,format=" + input.format) + " ! queue";
+         (input.gray ? " ! video/x-raw,format=GRAY8 ! videoconvert" : "") + caps + " ! queue";
 }
 
 // The factory of the element named first in `line` (unref it), or null.
