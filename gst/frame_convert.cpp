@@ -15,6 +15,14 @@ cv::Mat plane(const GstVideoFrame* frame, int index, int type, int comp) {
                  size_t(GST_VIDEO_FRAME_PLANE_STRIDE(frame, index)));
 }
 
+// A continuous image of `size` and `type` in `buffer`, which grows (to twice what it held, at
+// least) only when it is too small.
+cv::Mat held(std::vector<uchar>& buffer, cv::Size size, int type) {
+  const size_t bytes = size_t(size.area()) * CV_ELEM_SIZE(type);
+  if (buffer.size() < bytes) buffer.resize(std::max(bytes, 2 * buffer.size()));
+  return cv::Mat(size, type, buffer.data());
+}
+
 // Packed RGB layouts differ only in where R, G and B sit in the pixel. cvtColor's swizzles
 // take the common ones 6 times faster than mixChannels (12 against 71 us for a 300 x 300
 // region, docs/design/conversion.md#packed-rgb); mixChannels takes the rest (alpha first).
@@ -69,11 +77,10 @@ Yuv420Planes planesOf(const GstVideoFrame* frame, bool nv12) {
 // replicated) in the contiguous layout it expects, convert, keep the requested part.
 void yuv420ByCvtColor(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
                       ConvertScratch& s, bool nv12) {
-  cv::Mat& scratch = s.i420;
   const int x0 = r.x & ~1, y0 = r.y & ~1;
   const int w = r.x + r.width - x0, h = r.y + r.height - y0;
   const int w2 = (w + 1) & ~1, h2 = (h + 1) & ~1;
-  scratch.create(h2 * 3 / 2, w2, CV_8UC1);
+  cv::Mat scratch = held(s.i420, cv::Size(w2, h2 * 3 / 2), CV_8UC1);
 
   cv::Mat y_src = plane(frame, 0, CV_8UC1, 0)(cv::Rect(x0, y0, w, h));
   cv::Mat y_dst = scratch.rowRange(0, h2);
@@ -105,7 +112,7 @@ void yuv420ByCvtColor(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bg
     cv::Mat dst = bgr(even);
     cv::cvtColor(scratch, dst, code);
   } else {  // the region touches an odd right or bottom edge
-    cv::Mat converted;
+    cv::Mat converted = held(s.converted, cv::Size(w2, h2), CV_8UC3);
     cv::cvtColor(scratch, converted, code);
     converted(cv::Rect(r.x - x0, r.y - y0, r.width, r.height)).copyTo(bgr(r));
   }
@@ -123,7 +130,8 @@ void yuv420Region(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
 }
 
 // Gray: the level in every channel, from the caps' range to 0..255.
-void grayRegion(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr) {
+void grayRegion(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
+                ConvertScratch& s) {
   const YuvCoding c = yuvCoding(&frame->info);
   cv::Mat src = plane(frame, 0, CV_8UC1, 0)(r);
   cv::Mat dst = bgr(r);
@@ -132,7 +140,7 @@ void grayRegion(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr) {
     return;
   }
   const double gain = 255.0 / c.y_scale;
-  cv::Mat levels;
+  cv::Mat levels = held(s.levels, r.size(), CV_8UC1);
   src.convertTo(levels, CV_8U, gain, -c.y_offset * gain);
   cv::cvtColor(levels, dst, cv::COLOR_GRAY2BGR);
 }
@@ -146,16 +154,21 @@ void yuv422Region(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
                        GST_VIDEO_FRAME_PLANE_DATA(frame, 0),
                        size_t(GST_VIDEO_FRAME_PLANE_STRIDE(frame, 0)));
   const int x0 = r.x & ~1, x1 = std::min(2 * pairs, (r.x + r.width + 1) & ~1);
+  const cv::Size unpacked(2 * ((x1 - x0 + 1) / 2), r.height);
+  cv::Mat yuv = held(s.yuv, unpacked, CV_8UC3), out = held(s.bgr, unpacked, CV_8UC3);
   unpackYuv422(packed.rowRange(r.y, r.y + r.height), x0, x1,
-               yuv422Layout(GST_VIDEO_FRAME_FORMAT(frame)), s.yuv);
-  cv::transform(s.yuv, s.bgr, yuvToBgrMap(yuvCoding(&frame->info)));
-  s.bgr(cv::Rect(r.x - x0, 0, r.width, r.height)).copyTo(bgr(r));
+               yuv422Layout(GST_VIDEO_FRAME_FORMAT(frame)), yuv);
+  cv::transform(yuv, out, yuvToBgrMap(yuvCoding(&frame->info)));
+  out(cv::Rect(r.x - x0, 0, r.width, r.height)).copyTo(bgr(r));
 }
 
 // Samples `region` of the scaled picture from `plane`, whose pixel k covers frame pixels
-// [k, k + 1) * step (each axis): the plane's area under the region resized bilinearly
-// (cv::resize reads only the rows and columns it samples, so the cost follows the region).
-// The area's edges are whole plane pixels: a region is off by less than one of them.
+// [k, k + 1) * step (each axis), into `out` (of the region's size and the plane's type): the
+// plane's area under the region resized bilinearly (cv::resize reads only the rows and columns
+// it samples, so the cost follows the region). The area's edges are whole plane pixels: a
+// region is off by less than one of them. cv::resize allocates its tables on every call at most
+// scales; SquareSampler, which does not, costs 34-59% more here, as it reads every column
+// between its taps (docs/design/conversion.md#packed-rgb).
 void sampleScaled(const cv::Mat& plane, const cv::Rect& region, double scale, cv::Point2d step,
                   cv::Mat& out) {
   auto span = [&](int lo, int hi, double st, int limit, int* a, int* b) {
@@ -187,22 +200,26 @@ void frameRegionToScaledBgr(const GstVideoFrame* frame, const cv::Rect& region, 
       const bool nv12 = format == GST_VIDEO_FORMAT_NV12;
       const cv::Rect even(r.x & ~1, r.y & ~1, r.br().x - (r.x & ~1), r.br().y - (r.y & ~1));
       const cv::Rect chroma(even.x / 2, even.y / 2, (even.width + 1) / 2, (even.height + 1) / 2);
-      sampleScaled(plane(frame, 0, CV_8UC1, 0), even, scale, whole, s.planes[0]);
+      cv::Mat luma = held(s.planes[0], even.size(), CV_8UC1);
+      sampleScaled(plane(frame, 0, CV_8UC1, 0), even, scale, whole, luma);
       Yuv420Planes p;
-      p.y = s.planes[0].data;
-      p.y_stride = s.planes[0].step;
+      p.y = luma.data;
+      p.y_stride = luma.step;
       if (nv12) {  // chroma pixels cover as many frame chroma pixels as luma ones do
-        sampleScaled(plane(frame, 1, CV_8UC2, 1), chroma, scale, whole, s.packed);
-        p.u = s.packed.data;
+        cv::Mat uv = held(s.packed, chroma.size(), CV_8UC2);
+        sampleScaled(plane(frame, 1, CV_8UC2, 1), chroma, scale, whole, uv);
+        p.u = uv.data;
         p.v = p.u + 1;
-        p.c_stride = s.packed.step;
+        p.c_stride = uv.step;
         p.c_step = 2;
       } else {
-        sampleScaled(plane(frame, 1, CV_8UC1, 1), chroma, scale, whole, s.planes[1]);
-        sampleScaled(plane(frame, 2, CV_8UC1, 2), chroma, scale, whole, s.planes[2]);
-        p.u = s.planes[1].data;
-        p.v = s.planes[2].data;
-        p.c_stride = s.planes[1].step;
+        cv::Mat u = held(s.planes[1], chroma.size(), CV_8UC1);
+        cv::Mat v = held(s.planes[2], chroma.size(), CV_8UC1);
+        sampleScaled(plane(frame, 1, CV_8UC1, 1), chroma, scale, whole, u);
+        sampleScaled(plane(frame, 2, CV_8UC1, 2), chroma, scale, whole, v);
+        p.u = u.data;
+        p.v = v.data;
+        p.c_stride = u.step;
         p.c_step = 1;
       }
       cv::Mat into = scaled(even);
@@ -216,33 +233,36 @@ void frameRegionToScaledBgr(const GstVideoFrame* frame, const cv::Rect& region, 
       const cv::Mat macro(GST_VIDEO_FRAME_HEIGHT(frame), pairs, CV_8UC4,
                           GST_VIDEO_FRAME_PLANE_DATA(frame, 0),
                           size_t(GST_VIDEO_FRAME_PLANE_STRIDE(frame, 0)));
-      sampleScaled(macro, r, scale, half, s.packed);
+      cv::Mat sampled = held(s.packed, r.size(), CV_8UC4);
+      sampleScaled(macro, r, scale, half, sampled);
       const Yuv422Layout l = yuv422Layout(format);
-      s.yuv.create(r.size(), CV_8UC3);
+      cv::Mat yuv = held(s.yuv, r.size(), CV_8UC3);
       for (int y = 0; y < r.height; ++y) {
-        const uchar* in = s.packed.ptr(y);
-        uchar* out = s.yuv.ptr(y);
+        const uchar* in = sampled.ptr(y);
+        uchar* out = yuv.ptr(y);
         for (int x = 0; x < r.width; ++x, in += 4, out += 3) {
           out[0] = uchar((in[l.y0] + in[l.y1] + 1) / 2);
           out[1] = in[l.u];
           out[2] = in[l.v];
         }
       }
-      cv::transform(s.yuv, dst, yuvToBgrMap(coding));
+      cv::transform(yuv, dst, yuvToBgrMap(coding));
       break;
     }
     case GST_VIDEO_FORMAT_GRAY8: {
-      sampleScaled(plane(frame, 0, CV_8UC1, 0), r, scale, whole, s.planes[0]);
+      cv::Mat levels = held(s.planes[0], r.size(), CV_8UC1);
+      sampleScaled(plane(frame, 0, CV_8UC1, 0), r, scale, whole, levels);
       const double gain = 255.0 / coding.y_scale;
       if (coding.y_offset != 0 || coding.y_scale != 255)
-        s.planes[0].convertTo(s.planes[0], CV_8U, gain, -coding.y_offset * gain);
-      cv::cvtColor(s.planes[0], dst, cv::COLOR_GRAY2BGR);
+        levels.convertTo(levels, CV_8U, gain, -coding.y_offset * gain);
+      cv::cvtColor(levels, dst, cv::COLOR_GRAY2BGR);
       break;
     }
     default: {  // packed RGB in any order
       const int pstride = GST_VIDEO_FRAME_COMP_PSTRIDE(frame, 0);
-      sampleScaled(plane(frame, 0, CV_8UC(pstride), 0), r, scale, whole, s.packed);
-      packedToBgr(frame, s.packed, dst);
+      cv::Mat sampled = held(s.packed, r.size(), CV_8UC(pstride));
+      sampleScaled(plane(frame, 0, CV_8UC(pstride), 0), r, scale, whole, sampled);
+      packedToBgr(frame, sampled, dst);
       break;
     }
   }
@@ -314,7 +334,7 @@ void frameRegionToBgr(const GstVideoFrame* frame, const cv::Rect& region, cv::Ma
     case GST_VIDEO_FORMAT_NV12: yuv420Region(frame, r, bgr, scratch, true); break;
     case GST_VIDEO_FORMAT_YUY2:
     case GST_VIDEO_FORMAT_UYVY: yuv422Region(frame, r, bgr, scratch); break;
-    case GST_VIDEO_FORMAT_GRAY8: grayRegion(frame, r, bgr); break;
+    case GST_VIDEO_FORMAT_GRAY8: grayRegion(frame, r, bgr, scratch); break;
     default: packedRegion(frame, r, bgr); break;
   }
 }

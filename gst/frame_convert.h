@@ -3,6 +3,8 @@
 #pragma once
 
 #include <gst/video/video.h>
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 namespace swarmtrack {
@@ -16,12 +18,16 @@ struct YuvCoding {
 };
 YuvCoding yuvCoding(const GstVideoInfo* info);
 
-// Buffers kept between calls, so conversion allocates only when the region grows.
+// Buffers kept between calls: they only grow, so conversion stops allocating once the largest
+// region has been seen (cv::Mat::create would reallocate on every change of size, and regions
+// change size from frame to frame).
 struct ConvertScratch {
-  cv::Mat i420;  // the region gathered for cvtColor
-  cv::Mat yuv;   // a 4:2:2 region unpacked to 4:4:4
-  cv::Mat bgr;   // ... and converted, before the part asked for is kept
-  cv::Mat planes[3], packed;  // frameRegionToScaledBgr's samples
+  std::vector<uchar> i420;       // the region gathered for cvtColor
+  std::vector<uchar> converted;  // ... and converted, where the region ends on an odd edge
+  std::vector<uchar> yuv;        // a 4:2:2 region unpacked to 4:4:4
+  std::vector<uchar> bgr;        // ... and converted, before the part asked for is kept
+  std::vector<uchar> levels;     // gray levels brought to full range
+  std::vector<uchar> planes[3], packed;  // frameRegionToScaledBgr's samples
 };
 
 // Whether the packed 4:2:2 format puts luma first in each pair (YUY2) or second (UYVY), and

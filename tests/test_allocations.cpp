@@ -373,10 +373,10 @@ TEST(Allocations, DrawingAllocatesNothingOnceWarm) {
 }
 
 // Reading a region of a frame into the trackers' BGR picture: once the scratch buffers have
-// grown, nothing, in any layout (cvtColor's swizzles for packed RGB included). The scaled
-// picture (frameRegionToScaledBgr, frames above the working size) is not checked: it samples
-// with cv::resize, whose coefficient tables go on the heap once they outgrow about 1 KB, which
-// is at almost every scale and region (docs/design/conversion.md#packed-rgb).
+// grown to the largest region, nothing, in any layout, as regions change size from frame to
+// frame (cvtColor's swizzles for packed RGB included). The scaled picture of a target above the
+// working size is not checked: cv::resize allocates its tables there on every call
+// (docs/design/conversion.md#packed-rgb).
 TEST(Allocations, FrameConversionAllocatesNothingOnceWarm) {
   SKIP_UNDER_ASAN();
   gst_init(nullptr, nullptr);
@@ -384,15 +384,20 @@ TEST(Allocations, FrameConversionAllocatesNothingOnceWarm) {
        {GST_VIDEO_FORMAT_RGB, GST_VIDEO_FORMAT_BGR, GST_VIDEO_FORMAT_RGBx, GST_VIDEO_FORMAT_BGRA,
         GST_VIDEO_FORMAT_xRGB, GST_VIDEO_FORMAT_ABGR, GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_NV12,
         GST_VIDEO_FORMAT_YUY2, GST_VIDEO_FORMAT_UYVY, GST_VIDEO_FORMAT_GRAY8}) {
-    GstVideoInfo info;
-    gst_video_info_set_format(&info, format, 320, 240);
+    GstVideoInfo info;  // odd sizes: regions that end on an odd edge take another path
+    gst_video_info_set_format(&info, format, 321, 241);
     GstBuffer* buf = gst_buffer_new_allocate(nullptr, info.size, nullptr);
     gst_buffer_memset(buf, 0, 0x80, info.size);
     GstVideoFrame frame;
     ASSERT_TRUE(gst_video_frame_map(&frame, &info, buf, GST_MAP_READ));
-    cv::Mat bgr(240, 320, CV_8UC3);
+    cv::Mat bgr(241, 321, CV_8UC3);
     ConvertScratch scratch;
-    auto convert = [&] { frameRegionToBgr(&frame, cv::Rect(31, 17, 150, 101), bgr, scratch); };
+    // A box moving to the edge, a search tile: three sizes, one of them on the odd corner.
+    auto convert = [&] {
+      frameRegionToBgr(&frame, cv::Rect(31, 17, 150, 101), bgr, scratch);
+      frameRegionToBgr(&frame, cv::Rect(200, 150, 121, 91), bgr, scratch);
+      frameRegionToBgr(&frame, cv::Rect(3, 5, 40, 30), bgr, scratch);
+    };
     convert();  // warm
     counting = true;
     const long before = allocations.load();
