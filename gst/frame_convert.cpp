@@ -15,14 +15,6 @@ cv::Mat plane(const GstVideoFrame* frame, int index, int type, int comp) {
                  size_t(GST_VIDEO_FRAME_PLANE_STRIDE(frame, index)));
 }
 
-// A continuous image of `size` and `type` in `buffer`, which grows (to twice what it held, at
-// least) only when it is too small.
-cv::Mat held(std::vector<uchar>& buffer, cv::Size size, int type) {
-  const size_t bytes = size_t(size.area()) * CV_ELEM_SIZE(type);
-  if (buffer.size() < bytes) buffer.resize(std::max(bytes, 2 * buffer.size()));
-  return cv::Mat(size, type, buffer.data());
-}
-
 // Packed RGB layouts differ only in where R, G and B sit in the pixel. cvtColor's swizzles
 // take the common ones 6 times faster than mixChannels (12 against 71 us for a 300 x 300
 // region, docs/design/conversion.md#packed-rgb); mixChannels takes the rest (alpha first).
@@ -80,7 +72,7 @@ void yuv420ByCvtColor(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bg
   const int x0 = r.x & ~1, y0 = r.y & ~1;
   const int w = r.x + r.width - x0, h = r.y + r.height - y0;
   const int w2 = (w + 1) & ~1, h2 = (h + 1) & ~1;
-  cv::Mat scratch = held(s.i420, cv::Size(w2, h2 * 3 / 2), CV_8UC1);
+  cv::Mat scratch = s.i420.continuous(cv::Size(w2, h2 * 3 / 2), CV_8UC1);
 
   cv::Mat y_src = plane(frame, 0, CV_8UC1, 0)(cv::Rect(x0, y0, w, h));
   cv::Mat y_dst = scratch.rowRange(0, h2);
@@ -112,7 +104,7 @@ void yuv420ByCvtColor(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bg
     cv::Mat dst = bgr(even);
     cv::cvtColor(scratch, dst, code);
   } else {  // the region touches an odd right or bottom edge
-    cv::Mat converted = held(s.converted, cv::Size(w2, h2), CV_8UC3);
+    cv::Mat converted = s.converted.continuous(cv::Size(w2, h2), CV_8UC3);
     cv::cvtColor(scratch, converted, code);
     converted(cv::Rect(r.x - x0, r.y - y0, r.width, r.height)).copyTo(bgr(r));
   }
@@ -140,7 +132,7 @@ void grayRegion(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
     return;
   }
   const double gain = 255.0 / c.y_scale;
-  cv::Mat levels = held(s.levels, r.size(), CV_8UC1);
+  cv::Mat levels = s.levels.continuous(r.size(), CV_8UC1);
   src.convertTo(levels, CV_8U, gain, -c.y_offset * gain);
   cv::cvtColor(levels, dst, cv::COLOR_GRAY2BGR);
 }
@@ -155,7 +147,8 @@ void yuv422Region(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
                        size_t(GST_VIDEO_FRAME_PLANE_STRIDE(frame, 0)));
   const int x0 = r.x & ~1, x1 = std::min(2 * pairs, (r.x + r.width + 1) & ~1);
   const cv::Size unpacked(2 * ((x1 - x0 + 1) / 2), r.height);
-  cv::Mat yuv = held(s.yuv, unpacked, CV_8UC3), out = held(s.bgr, unpacked, CV_8UC3);
+  cv::Mat yuv = s.yuv.continuous(unpacked, CV_8UC3);
+  cv::Mat out = s.bgr.continuous(unpacked, CV_8UC3);
   unpackYuv422(packed.rowRange(r.y, r.y + r.height), x0, x1,
                yuv422Layout(GST_VIDEO_FRAME_FORMAT(frame)), yuv);
   cv::transform(yuv, out, yuvToBgrMap(yuvCoding(&frame->info)));
@@ -200,21 +193,21 @@ void frameRegionToScaledBgr(const GstVideoFrame* frame, const cv::Rect& region, 
       const bool nv12 = format == GST_VIDEO_FORMAT_NV12;
       const cv::Rect even(r.x & ~1, r.y & ~1, r.br().x - (r.x & ~1), r.br().y - (r.y & ~1));
       const cv::Rect chroma(even.x / 2, even.y / 2, (even.width + 1) / 2, (even.height + 1) / 2);
-      cv::Mat luma = held(s.planes[0], even.size(), CV_8UC1);
+      cv::Mat luma = s.planes[0].continuous(even.size(), CV_8UC1);
       sampleScaled(plane(frame, 0, CV_8UC1, 0), even, scale, whole, luma);
       Yuv420Planes p;
       p.y = luma.data;
       p.y_stride = luma.step;
       if (nv12) {  // chroma pixels cover as many frame chroma pixels as luma ones do
-        cv::Mat uv = held(s.packed, chroma.size(), CV_8UC2);
+        cv::Mat uv = s.packed.continuous(chroma.size(), CV_8UC2);
         sampleScaled(plane(frame, 1, CV_8UC2, 1), chroma, scale, whole, uv);
         p.u = uv.data;
         p.v = p.u + 1;
         p.c_stride = uv.step;
         p.c_step = 2;
       } else {
-        cv::Mat u = held(s.planes[1], chroma.size(), CV_8UC1);
-        cv::Mat v = held(s.planes[2], chroma.size(), CV_8UC1);
+        cv::Mat u = s.planes[1].continuous(chroma.size(), CV_8UC1);
+        cv::Mat v = s.planes[2].continuous(chroma.size(), CV_8UC1);
         sampleScaled(plane(frame, 1, CV_8UC1, 1), chroma, scale, whole, u);
         sampleScaled(plane(frame, 2, CV_8UC1, 2), chroma, scale, whole, v);
         p.u = u.data;
@@ -233,10 +226,10 @@ void frameRegionToScaledBgr(const GstVideoFrame* frame, const cv::Rect& region, 
       const cv::Mat macro(GST_VIDEO_FRAME_HEIGHT(frame), pairs, CV_8UC4,
                           GST_VIDEO_FRAME_PLANE_DATA(frame, 0),
                           size_t(GST_VIDEO_FRAME_PLANE_STRIDE(frame, 0)));
-      cv::Mat sampled = held(s.packed, r.size(), CV_8UC4);
+      cv::Mat sampled = s.packed.continuous(r.size(), CV_8UC4);
       sampleScaled(macro, r, scale, half, sampled);
       const Yuv422Layout l = yuv422Layout(format);
-      cv::Mat yuv = held(s.yuv, r.size(), CV_8UC3);
+      cv::Mat yuv = s.yuv.continuous(r.size(), CV_8UC3);
       for (int y = 0; y < r.height; ++y) {
         const uchar* in = sampled.ptr(y);
         uchar* out = yuv.ptr(y);
@@ -250,7 +243,7 @@ void frameRegionToScaledBgr(const GstVideoFrame* frame, const cv::Rect& region, 
       break;
     }
     case GST_VIDEO_FORMAT_GRAY8: {
-      cv::Mat levels = held(s.planes[0], r.size(), CV_8UC1);
+      cv::Mat levels = s.planes[0].continuous(r.size(), CV_8UC1);
       sampleScaled(plane(frame, 0, CV_8UC1, 0), r, scale, whole, levels);
       const double gain = 255.0 / coding.y_scale;
       if (coding.y_offset != 0 || coding.y_scale != 255)
@@ -260,7 +253,7 @@ void frameRegionToScaledBgr(const GstVideoFrame* frame, const cv::Rect& region, 
     }
     default: {  // packed RGB in any order
       const int pstride = GST_VIDEO_FRAME_COMP_PSTRIDE(frame, 0);
-      cv::Mat sampled = held(s.packed, r.size(), CV_8UC(pstride));
+      cv::Mat sampled = s.packed.continuous(r.size(), CV_8UC(pstride));
       sampleScaled(plane(frame, 0, CV_8UC(pstride), 0), r, scale, whole, sampled);
       packedToBgr(frame, sampled, dst);
       break;

@@ -3,9 +3,9 @@
 #pragma once
 
 #include <gst/video/video.h>
-#include <vector>
-
 #include <opencv2/core.hpp>
+
+#include "swarmtrack/kept_buffer.h"
 
 namespace swarmtrack {
 
@@ -22,12 +22,12 @@ YuvCoding yuvCoding(const GstVideoInfo* info);
 // region has been seen (cv::Mat::create would reallocate on every change of size, and regions
 // change size from frame to frame).
 struct ConvertScratch {
-  std::vector<uchar> i420;       // the region gathered for cvtColor
-  std::vector<uchar> converted;  // ... and converted, where the region ends on an odd edge
-  std::vector<uchar> yuv;        // a 4:2:2 region unpacked to 4:4:4
-  std::vector<uchar> bgr;        // ... and converted, before the part asked for is kept
-  std::vector<uchar> levels;     // gray levels brought to full range
-  std::vector<uchar> planes[3], packed;  // frameRegionToScaledBgr's samples
+  KeptBuffer i420;       // the region gathered for cvtColor
+  KeptBuffer converted;  // ... and converted, where the region ends on an odd edge
+  KeptBuffer yuv;        // a 4:2:2 region unpacked to 4:4:4
+  KeptBuffer bgr;        // ... and converted, before the part asked for is kept
+  KeptBuffer levels;     // gray levels brought to full range
+  KeptBuffer planes[3], packed;  // frameRegionToScaledBgr's samples
 };
 
 // Whether the packed 4:2:2 format puts luma first in each pair (YUY2) or second (UYVY), and

@@ -24,6 +24,15 @@ class KeptBuffer {
     }
     return cv::Mat(size, type, storage_.data, storage_.step);
   }
+  // A continuous image of `size` and `type` (its rows back to back, as cvtColor's planar YUV
+  // layouts need): the storage is then one row of bytes, grown to twice what it held when too
+  // small. Use one buffer either way, views or continuous images, not both.
+  cv::Mat continuous(cv::Size size, int type) {
+    const size_t need = size_t(size.area()) * CV_ELEM_SIZE(type);
+    const size_t have = storage_.type() == CV_8UC1 && storage_.rows == 1 ? storage_.total() : 0;
+    if (have < need) storage_.create(1, int(std::max(need, 2 * have)), CV_8UC1);
+    return cv::Mat(size, type, storage_.data);
+  }
   size_t bytes() const { return storage_.total() * storage_.elemSize(); }
 
  private:
