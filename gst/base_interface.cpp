@@ -53,7 +53,8 @@ const Property < Settings > kTable[] = {
       "be confirmed within a diagonal of it that its look answers at 0.2 or more (or that "
       "it overlaps, where no other followed track is near it). At end-rounds or above, it "
       "ends without going lost (unless no other followed track is near it). 0: for the "
-      "detection-interval, as confirm-rounds' default",
+      "detection-interval, as confirm-rounds' default; swarmtrack's tracks are reported "
+      "lost from the first unmatched round that spans three frames",
       0, 1000, nullptr, SWARMTRACK_FIELD (Settings, stream.rules.lost_rounds)},
   {PropertyKind::UInt, "end-rounds", "End rounds",
       "With roi-from: a track started by detections that no detection matches for this "

@@ -228,7 +228,7 @@ void stepTrack(Track& t, const cv::Mat& shared, bool reacquire, std::string* fat
     }
     const bool resuming = t.target.resuming();
     const std::optional<Estimate> e =
-        t.target.step(bgr, t.work.in(t.box), reacquire, t.starved);
+        t.target.step(bgr, t.work.in(t.box), reacquire, t.starved || t.doubted);
     if (!e) {  // after a flush, the target not confirmed yet
       holdBox(t, true);
       return;
@@ -360,7 +360,7 @@ void postMessages(GstSwarmtrackBase* self, GstBuffer* buf) {
       GST_INFO_OBJECT(self, "track %u %s", t.id, t.lost ? "lost" : "found again");
       postTrack(GST_BASE_TRANSFORM(self), buf, name, t, t.lost ? "lost" : "found",
                 !t.lost ? nullptr : t.lost_at_flush ? "flush"
-                                  : t.starved  ? "no-detections" : nullptr);
+                                  : t.starved || t.doubted ? "no-detections" : nullptr);
       t.lost_at_flush = false;
     }
   }

@@ -36,10 +36,18 @@ bool isFeatureless(const cv::Mat& bgr, const cv::Rect2d& box) {
   return sd[0] <= kFlatLevels && sd[1] <= kFlatLevels && sd[2] <= kFlatLevels;
 }
 
+namespace {
+constexpr unsigned kRuleFrames = 3;  // confirming and going lost take at least this many frames
+}
+
 unsigned DetectionRules::roundsFor(unsigned interval) {
-  constexpr unsigned kFrames = 3, kLeastRounds = 2;
-  if (interval == 0) return kFrames;  // as if on every frame
-  return std::max(kLeastRounds, (kFrames + interval - 1) / interval);
+  constexpr unsigned kLeastRounds = 2;
+  return std::max(kLeastRounds, doubtRoundsFor(interval));
+}
+
+unsigned DetectionRules::doubtRoundsFor(unsigned interval) {
+  if (interval == 0) return kRuleFrames;  // as if on every frame
+  return (kRuleFrames + interval - 1) / interval;
 }
 
 // The rounds a detector run every `interval` frames makes in `frames` frames, rounded up.
@@ -62,6 +70,7 @@ DetectionRules DetectionRules::resolved(unsigned interval) const {
     r.alone_end_rounds = r.end_rounds ? r.end_rounds : endAloneRoundsFor(interval);
   if (!r.confirm_rounds) r.confirm_rounds = roundsFor(interval);
   if (!r.end_rounds) r.end_rounds = endRoundsFor(interval);
+  if (!r.doubt_rounds) r.doubt_rounds = r.lost_rounds ? r.lost_rounds : doubtRoundsFor(interval);
   if (!r.lost_rounds) r.lost_rounds = roundsFor(interval);
   return r;
 }
@@ -235,7 +244,7 @@ bool TrackSet::alone(size_t track) const {
 void TrackSet::takeOver(Track& lost, const Detection& d) {
   lost.hits = 1;
   lost.missed = lost.missed_near = 0;
-  lost.starved = false;
+  lost.starved = lost.doubted = false;
   lost.correct(d.box);
   lost.parent_id = d.id;
 }
@@ -262,7 +271,7 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
       Track& t = tracks_[size_t(match_[i])];
       ++t.hits;
       t.missed = t.missed_near = 0;
-      t.starved = false;
+      t.starved = t.doubted = false;
       if (!t.confirmed && t.hits >= rules.confirm_rounds) {
         const int j = likeness ? lostLookAlike(d.box, likeness) : -1;
         if (j >= 0) {  // the lost track goes on here, with its id; this one ends unseen
@@ -300,8 +309,9 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
 
 void TrackSet::endUnmatched(const DetectionRules& rules) {
   // Seeded tracks no detection matched: a tentative one ends (its detection was a one-off),
-  // a confirmed one is lost after lost_rounds rounds and ends after end_rounds of them with
-  // another track near it, or after alone_end_rounds in all.
+  // a confirmed one is lost after lost_rounds rounds (doubt_rounds if its tracker does not
+  // hold between rounds) and ends after end_rounds of them with another track near it, or
+  // after alone_end_rounds in all.
   for (size_t j = tracks_.size(); j-- > 0;) {
     Track& t = tracks_[j];
     if (t.matched || !t.seeded) continue;
@@ -312,11 +322,16 @@ void TrackSet::endUnmatched(const DetectionRules& rules) {
       continue;
     }
     if (!alone(j)) ++t.missed_near;
-    if (roundsLeft(t, rules) == 0) end(t.id, EndReason::NoDetections);
-    else if (t.missed >= rules.lost_rounds && !t.starved) {
+    if (roundsLeft(t, rules) == 0) {
+      end(t.id, EndReason::NoDetections);
+      continue;
+    }
+    if (t.missed >= rules.lost_rounds && !t.starved) {
       t.starved = true;
       t.starved_round = rounds_;
     }
+    if (!t.target.policy().holds_between_rounds && t.missed >= rules.doubt_rounds)
+      t.doubted = true;
   }
 }
 

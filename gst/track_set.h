@@ -48,6 +48,11 @@ struct DetectionRules {
   // lost (the visual tracker still carries it, and a detection that matches finds it again,
   // same id) ...
   unsigned lost_rounds = 0;
+  // ... or, for a tracker that does not hold its object between rounds
+  // (TargetPolicy::holds_between_rounds), reported lost after this many, matched meanwhile
+  // as a followed track is (0: lost_rounds where it is set, else the rounds of three frames:
+  // 3 on every frame, 1 from every 3rd frame on; docs/design/detection-rounds.md#doubt) ...
+  unsigned doubt_rounds = 0;
   // ... and after this many it ends, counting only the rounds it was not alone (another
   // confirmed track, not lost, near it: TrackSet::alone) ...
   unsigned end_rounds = 0;
@@ -64,6 +69,7 @@ struct DetectionRules {
   // track alone.
   DetectionRules resolved(unsigned interval) const;
   static unsigned roundsFor(unsigned interval);
+  static unsigned doubtRoundsFor(unsigned interval);
   static unsigned endRoundsFor(unsigned interval);
   // Frames without a detection before a track ends: 30 measured against 10 and 100 (every
   // frame), and against 50 and 150 with detections every 5th frame.
@@ -129,6 +135,9 @@ struct Track {
   unsigned missed_near = 0;  // of those, the rounds it was not alone (TrackSet::alone)
   unsigned doubled = 0;  // rounds in a row unmatched on an older track's object
   bool starved = false;    // no detection matched it for lost_rounds rounds: reported lost
+  // No detection matched it for doubt_rounds rounds, and its tracker does not hold between
+  // rounds: reported lost, though it matches detections as a followed track does.
+  bool doubted = false;
   unsigned born_round = 0;   // the detection round it started on (seeded tracks)
   unsigned starved_round = 0;  // the round it was last reported lost for want of detections
   bool corrected = false;  // restarted from a matched detection (TargetTracker::start)

@@ -9,6 +9,7 @@ TargetPolicy targetPolicy(const SwarmParams& params) {
   TargetPolicy p;
   p.hold_to_look = params.hold_look;
   p.look_weight = 0.5;
+  p.holds_between_rounds = false;
   return p;
 }
 

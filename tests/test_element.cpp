@@ -650,6 +650,40 @@ TEST_P(Element, TracksSeededFromUpstreamDetections) {
   EXPECT_EQ(ended_at, last_frame_with_track_1) << "the message comes with the track's last frame";
 }
 
+// With a detector every 5th frame, a round that misses the object: the swarm, whose box does
+// not hold a person the detector missed (TargetPolicy::holds_between_rounds), reports its track
+// lost from that round on; the ragdoll's stays reported until lost-rounds (2 rounds). The next
+// detection finds it again, with its id.
+TEST_P(Element, ARoundThatMissesTheObjectLosesTheTrackIfItsTrackerDoesNotHold) {
+  set("roi-from", "det");
+  set("detection-interval", "5");
+  scene_.setSpeed(0.3);
+  const bool holds = name_ == "ragdolltrack";
+  for (int t = 0; t < 25; ++t) {
+    cv::Mat bgr;
+    scene_.render(t, bgr);
+    GstBuffer* in = makeBuffer(bgr, info_, GstClockTime(t) * GST_SECOND / 30);
+    if (t % 5 == 0 && t != 15) {  // the detector runs; on frame 15 it misses the object
+      const cv::Rect2d b = scene_.box(t);
+      gst_buffer_add_video_region_of_interest_meta(in, "det", guint(b.x), guint(b.y),
+                                                   guint(b.width), guint(b.height));
+    }
+    GstBuffer* out = gst_harness_push_and_pull(h_, in);
+    std::map<int, GstVideoRegionOfInterestMeta*> ours;
+    for (const auto& [id, m] : roiMetas(out))
+      if (g_quark_to_string(m->roi_type) == name_) ours[id] = m;
+    ASSERT_EQ(ours.size(), 1u) << "frame " << t;
+    ASSERT_EQ(ours.begin()->first, 1) << "one id throughout, frame " << t;
+    const bool lost = roiParam(ours.at(1), "lost") != 0.0;
+    if (t >= 15 && t < 20) {
+      EXPECT_EQ(lost, !holds) << "frame " << t << " after the round that missed it";
+    } else if (t != 20) {  // 20: restarted by the detection, reported found from 21
+      EXPECT_FALSE(lost) << "frame " << t;
+    }
+    gst_buffer_unref(out);
+  }
+}
+
 // The association asks each track's own look, read from the frame, how a detection looks like
 // it: a detection on the track's object is matched; the same box on a different-looking
 // object that took its place is not (the track is not restarted there, and nothing starts).

@@ -211,6 +211,35 @@ TEST_F(DetectionRounds, TracksWithoutDetectionsAreLostThenFoundOrEnded) {
   EXPECT_EQ(endings(set), (Ends{{1, EndReason::NoDetections}}));
 }
 
+// A track whose tracker does not hold its object between rounds is reported lost (doubted)
+// from doubt_rounds on, yet matched meanwhile as a followed track is: by a detection its look
+// vouches for less than a starved track's needs. One that holds goes on until lost_rounds.
+TEST_F(DetectionRounds, ATrackerThatDoesNotHoldIsDoubtedFromDoubtRounds) {
+  const DetectionRules rules = DetectionRules().resolved(5);
+  ASSERT_EQ(rules.doubt_rounds, 1u);
+  ASSERT_EQ(rules.lost_rounds, 2u);
+  const cv::Rect2d a(50, 50, 20, 40), b(150, 50, 20, 40);
+  for (int r = 0; r < 3; ++r)
+    set.associate({{r, a}, {10 + r, b}}, Correction::Never, 16, rules, new_id);
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1, 2}));
+  TargetPolicy drifts;
+  drifts.holds_between_rounds = false;
+  set.tracks()[0].target.setPolicy(drifts);
+  auto likeness = [](Track&, const cv::Rect2d&) {
+    return (TrackSet::kLeastLikeness + TrackSet::kStarvedLikeness) / 2;
+  };
+  set.associate({}, Correction::Never, 16, rules, new_id, likeness);
+  EXPECT_TRUE(set.tracks()[0].doubted) << "one round missed, its tracker does not hold";
+  EXPECT_FALSE(set.tracks()[0].starved) << "matched as a followed track";
+  EXPECT_FALSE(set.tracks()[1].doubted) << "its tracker holds";
+  EXPECT_FALSE(set.tracks()[1].starved);
+  set.associate({{20, a}, {21, b}}, Correction::Never, 16, rules, new_id, likeness);
+  ASSERT_EQ(ids(set), (std::vector<unsigned>{1, 2})) << "both found again, same ids";
+  EXPECT_FALSE(set.tracks()[0].doubted);
+  EXPECT_EQ(set.tracks()[0].parent_id, 20);
+  EXPECT_EQ(set.tracks()[1].parent_id, 21);
+}
+
 // A lost track a detection restarts stays lost until its next estimate, so that the element
 // reports it found (a found message), as any track that stops being lost.
 TEST_F(DetectionRounds, ALostTrackRestartedByADetectionIsReportedFound) {
@@ -466,12 +495,14 @@ TEST(TrackSet, DetectionRulesFollowTheInterval) {
   const DetectionRules chosen;
   EXPECT_EQ(chosen.resolved(1).confirm_rounds, 3u);
   EXPECT_EQ(chosen.resolved(1).lost_rounds, 3u);
+  EXPECT_EQ(chosen.resolved(1).doubt_rounds, 3u) << "three frames, as lost_rounds";
   EXPECT_EQ(chosen.resolved(1).end_rounds, 30u);
   EXPECT_EQ(chosen.resolved(0).confirm_rounds, 3u) << "interval not known: as every frame";
   EXPECT_EQ(chosen.resolved(0).end_rounds, 30u) << "interval not known: as every frame";
   for (unsigned k : {2u, 3u, 5u, 30u}) {
     EXPECT_EQ(chosen.resolved(k).confirm_rounds, 2u) << k;
     EXPECT_EQ(chosen.resolved(k).lost_rounds, 2u) << k;
+    EXPECT_EQ(chosen.resolved(k).doubt_rounds, k < 3 ? 2u : 1u) << k;
     EXPECT_EQ(chosen.resolved(k).end_rounds, std::max(2u, (30 + k - 1) / k)) << k;
   }
   DetectionRules set;
@@ -481,6 +512,9 @@ TEST(TrackSet, DetectionRulesFollowTheInterval) {
   EXPECT_EQ(r.confirm_rounds, 5u);
   EXPECT_EQ(r.end_rounds, 300u);
   EXPECT_EQ(r.lost_rounds, 2u) << "lost after the usual rounds, ended after 300";
+  EXPECT_EQ(r.doubt_rounds, 1u) << "the rounds of three frames";
+  set.lost_rounds = 4;
+  EXPECT_EQ(set.resolved(5).doubt_rounds, 4u) << "what the user set is for every tracker";
 }
 
 // A lost track that drifted off its object (no detection overlaps it) is found again where a

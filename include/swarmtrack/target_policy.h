@@ -14,13 +14,20 @@ struct TargetPolicy {
   // The share of the first look's evidence in the reported confidence (TargetTracker): 0
   // where the tracker's own evidence cannot be faked by the background.
   double look_weight = 0.0;
+  // Whether the tracker alone holds a detector's object through a round that did not detect
+  // it: if not, a track such a round left unmatched is reported lost from the first round
+  // that spans three frames, rather than after lost-rounds (DetectionRules::doubt_rounds).
+  bool holds_between_rounds = true;
 };
 
 // The swarm's particles settle on any pixels of the target's colours, on the object or off
 // it (a wide window finds prey colours off the object too), so their comfort alone cannot
 // tell a background of those colours from the target: the look weighs half (issue 17;
 // docs/design/swarm.md#look-weight), and the box is held on it (issue 20;
-// docs/design/swarm.md#look-hold) unless hold-look is off.
+// docs/design/swarm.md#look-hold) unless hold-look is off. Between a detector's rounds its box
+// slides off a person the detector missed more often than it stays (on the tuning sequences,
+// 34-40% of such frames on a person, the ragdoll's 54%): it does not hold between rounds
+// (docs/design/detection-rounds.md#doubt).
 TargetPolicy targetPolicy(const SwarmParams& params);
 // The ragdoll's patches answer only where their own texture is: its confidence stands alone.
 TargetPolicy targetPolicy(const RagdollParams& params);

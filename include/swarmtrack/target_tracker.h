@@ -42,6 +42,7 @@ class TargetTracker {
   Tracker& tracker() { return *tracker_; }
   const Tracker& tracker() const { return *tracker_; }
   void setPolicy(const TargetPolicy& policy) { policy_ = policy; }
+  const TargetPolicy& policy() const { return policy_; }
   void setThresholds(double lost, double found) { verdict_.setThresholds(lost, found); }
 
   // Starts on `box` of `frame` (8-bit BGR): the tracker, the first look, the hold and the
