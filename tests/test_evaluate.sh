@@ -75,14 +75,15 @@ assert rows["SORT"]["mota"] > 0.9 and rows["SORT"]["fp"] == 0, rows["SORT"]  # n
 assert rows["swarmtrack roi-from=det"]["idf1"] > 0.6, rows
 print("mot ok")
 PY
-# --mot-results: each tracker's boxes in MOTChallenge's result format, the object's track on
+# --mot-results: each tracker's boxes in MOTChallenge's result format with its confidence, the object's track on
 # nearly every one of the 60 frames (frames and pixels from 1).
 python3 - "$dir/results" <<'PY'
 import os, sys
 root = sys.argv[1]
 assert sorted(os.listdir(root)) == ["0-SORT", "1-IOU_tracker", "2-swarmtrack_roi-from_det"], os.listdir(root)
 rows = [l.strip().split(",") for l in open(os.path.join(root, "2-swarmtrack_roi-from_det", "GeneratedMot.txt"))]
-assert all(len(r) == 10 and r[6:] == ["1", "-1", "-1", "-1"] for r in rows), rows[:3]
+assert all(len(r) == 10 and 0 <= float(r[6]) <= 1 and r[7:] == ["-1", "-1", "-1"] for r in rows), rows[:3]
+assert len({r[6] for r in rows}) > 1, "the element's confidence, not a constant"
 frames = {int(r[0]) for r in rows}
 assert min(frames) >= 1 and max(frames) <= 60 and len(frames) >= 50, sorted(frames)
 print("mot results ok")

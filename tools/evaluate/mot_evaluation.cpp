@@ -56,8 +56,8 @@ bool writeResults(const std::string& path, const std::vector<MotBox>& tracks) {
   FILE* f = fopen(path.c_str(), "w");
   if (!f) return false;
   for (const MotBox& b : tracks)
-    fprintf(f, "%d,%d,%.2f,%.2f,%.2f,%.2f,1,-1,-1,-1\n", b.frame, b.id, b.box.x + 1,
-            b.box.y + 1, b.box.width, b.box.height);
+    fprintf(f, "%d,%d,%.2f,%.2f,%.2f,%.2f,%.4f,-1,-1,-1\n", b.frame, b.id, b.box.x + 1,
+            b.box.y + 1, b.box.width, b.box.height, b.confidence);
   return fclose(f) == 0;
 }
 

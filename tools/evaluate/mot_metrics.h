@@ -15,6 +15,7 @@ struct MotBox {
   int id = 0;
   cv::Rect2d box;
   bool ignore = false;  // ground truth not to score (MOTChallenge's conf 0)
+  double confidence = 1.0;  // a tracker's, as it reported it (the baselines report none)
 };
 
 struct MotScore {

@@ -130,9 +130,16 @@ GstPadProbeReturn collectTracks(GstPad*, GstPadProbeInfo* info, gpointer data) {
     auto* roi = reinterpret_cast<GstVideoRegionOfInterestMeta*>(meta);
     if (run->roi_type != g_quark_to_string(roi->roi_type)) continue;
     gboolean lost = FALSE;
-    if (GstStructure* s = gst_video_region_of_interest_meta_get_param(roi, "tracking"))
+    MotBox b;
+    b.frame = f;
+    b.id = roi->id;
+    // The meta's x and y are unsigned: a box past the left or top edge wraps (runner.cpp).
+    b.box = cv::Rect2d(gint32(roi->x), gint32(roi->y), roi->w, roi->h);
+    if (GstStructure* s = gst_video_region_of_interest_meta_get_param(roi, "tracking")) {
       gst_structure_get_boolean(s, "lost", &lost);
-    if (!lost) run->tracks.push_back({f, roi->id, {double(roi->x), double(roi->y), double(roi->w), double(roi->h)}});
+      gst_structure_get_double(s, "confidence", &b.confidence);
+    }
+    if (!lost) run->tracks.push_back(b);
   }
   return GST_PAD_PROBE_OK;
 }
