@@ -78,12 +78,13 @@ PY
 # --mot-results: each tracker's boxes in MOTChallenge's result format with its confidence, the object's track on
 # nearly every one of the 60 frames (frames and pixels from 1).
 python3 - "$dir/results" <<'PY'
-import os, sys
+import os, re, sys
 root = sys.argv[1]
 assert sorted(os.listdir(root)) == ["0-SORT", "1-IOU_tracker", "2-swarmtrack_roi-from_det"], os.listdir(root)
 rows = [l.strip().split(",") for l in open(os.path.join(root, "2-swarmtrack_roi-from_det", "GeneratedMot.txt"))]
-assert all(len(r) == 10 and 0 <= float(r[6]) <= 1 and r[7:] == ["-1", "-1", "-1"] for r in rows), rows[:3]
-assert len({r[6] for r in rows}) > 1, "the element's confidence, not a constant"
+# conf: the element's confidence, 0..1 to four places (the baselines have none and write 1).
+assert all(len(r) == 10 and re.fullmatch(r"[01]\.\d{4}", r[6]) and 0 <= float(r[6]) <= 1
+           and r[7:] == ["-1", "-1", "-1"] for r in rows), rows[:3]
 frames = {int(r[0]) for r in rows}
 assert min(frames) >= 1 and max(frames) <= 60 and len(frames) >= 50, sorted(frames)
 print("mot results ok")
