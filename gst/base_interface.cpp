@@ -53,8 +53,11 @@ const Property < Settings > kTable[] = {
       "be confirmed within a diagonal of it that its look answers at 0.2 or more (or that "
       "it overlaps, where no other followed track is near it). At end-rounds or above, it "
       "ends without going lost (unless no other followed track is near it). 0: for the "
-      "detection-interval, as confirm-rounds' default; swarmtrack's tracks are reported "
-      "lost from the first unmatched round that spans three frames",
+      "detection-interval, as confirm-rounds' default, except for an element whose tracker "
+      "does not hold a missed object between rounds (swarmtrack): its track is reported lost "
+      "once its unmatched rounds span three frames (1 round with a detector every 3rd frame "
+      "or sparser), still matched as a followed track until the rounds above. Set, it is "
+      "the rounds of every element",
       0, 1000, nullptr, SWARMTRACK_FIELD (Settings, stream.rules.lost_rounds)},
   {PropertyKind::UInt, "end-rounds", "End rounds",
       "With roi-from: a track started by detections that no detection matches for this "

@@ -217,8 +217,9 @@ void stepTrack(Track& t, const cv::Mat& shared, bool reacquire, std::string* fat
   try {
     if (t.need_init) {
       // A waiting track (see prepareFrame) reports its box as lost, with no confidence, and
-      // tries again on the next frame rather than drift.
-      holdBox(t, t.waiting);
+      // tries again on the next frame rather than drift; one lost for want of detections
+      // (restarted by new settings or a new picture size) stays lost.
+      holdBox(t, t.waiting || t.lostForWantOfDetections());
       if (t.waiting) return;
       t.target.start(bgr, t.work.in(t.box), t.corrected);
       t.corrected = false;
@@ -228,7 +229,7 @@ void stepTrack(Track& t, const cv::Mat& shared, bool reacquire, std::string* fat
     }
     const bool resuming = t.target.resuming();
     const std::optional<Estimate> e =
-        t.target.step(bgr, t.work.in(t.box), reacquire, t.starved || t.doubted);
+        t.target.step(bgr, t.work.in(t.box), reacquire, t.lostForWantOfDetections());
     if (!e) {  // after a flush, the target not confirmed yet
       holdBox(t, true);
       return;
@@ -360,7 +361,7 @@ void postMessages(GstSwarmtrackBase* self, GstBuffer* buf) {
       GST_INFO_OBJECT(self, "track %u %s", t.id, t.lost ? "lost" : "found again");
       postTrack(GST_BASE_TRANSFORM(self), buf, name, t, t.lost ? "lost" : "found",
                 !t.lost ? nullptr : t.lost_at_flush ? "flush"
-                                  : t.starved || t.doubted ? "no-detections" : nullptr);
+                                  : t.lostForWantOfDetections() ? "no-detections" : nullptr);
       t.lost_at_flush = false;
     }
   }

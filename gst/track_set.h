@@ -54,14 +54,14 @@ struct DetectionRules {
   // 3 on every frame, 1 from every 3rd frame on; docs/design/detection-rounds.md#doubt) ...
   unsigned doubt_rounds = 0;
   // ... and after this many it ends, counting only the rounds it was not alone (another
-  // confirmed track, not lost, near it: TrackSet::alone) ...
+  // confirmed track, not starved, near it: TrackSet::alone) ...
   unsigned end_rounds = 0;
   // ... or after this many in all, alone or not (0: chosen for the interval where end_rounds
   // is too, else end_rounds).
   unsigned alone_end_rounds = 0;
 
   // For a detector run every `interval` frames (0: not known): confirming and going lost
-  // take at least three frames and at least two rounds (3 rounds with detections on every
+  // (doubt_rounds aside) take at least three frames and at least two rounds (3 rounds with detections on every
   // frame, as SORT's min_hits; 2 from every other frame on: +0.03 MOTA and IDF1 every 5th
   // frame on TUD-Stadtmitte and KITTI-17, docs/design/detection-rounds.md#interval); ending
   // takes kEndFrames, so that a lost track can be found again by its look when a detection
@@ -136,8 +136,11 @@ struct Track {
   unsigned doubled = 0;  // rounds in a row unmatched on an older track's object
   bool starved = false;    // no detection matched it for lost_rounds rounds: reported lost
   // No detection matched it for doubt_rounds rounds, and its tracker does not hold between
-  // rounds: reported lost, though it matches detections as a followed track does.
+  // rounds: reported lost, though it is still associated as a followed track is (it covers
+  // its place against new tracks, is not taken over or evicted, and counts as near).
   bool doubted = false;
+  // Reported lost because detections stopped matching it (starved or doubted).
+  bool lostForWantOfDetections() const { return starved || doubted; }
   unsigned born_round = 0;   // the detection round it started on (seeded tracks)
   unsigned starved_round = 0;  // the round it was last reported lost for want of detections
   bool corrected = false;  // restarted from a matched detection (TargetTracker::start)

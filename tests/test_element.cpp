@@ -681,6 +681,16 @@ TEST_P(Element, ARoundThatMissesTheObjectLosesTheTrackIfItsTrackerDoesNotHold) {
       EXPECT_FALSE(lost) << "frame " << t;
     }
     gst_buffer_unref(out);
+    if (t == 15) {  // the lost message, with its reason
+      bool no_detections = false;
+      while (GstMessage* msg = gst_bus_pop_filtered(bus_, GST_MESSAGE_ELEMENT)) {
+        const GstStructure* st = gst_message_get_structure(msg);
+        if (gst_structure_has_name(st, message("-lost").c_str()))
+          no_detections |= g_strcmp0(gst_structure_get_string(st, "reason"), "no-detections") == 0;
+        gst_message_unref(msg);
+      }
+      EXPECT_EQ(no_detections, !holds) << "a lost message says why";
+    }
   }
 }
 

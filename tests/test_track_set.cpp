@@ -230,7 +230,7 @@ TEST_F(DetectionRounds, ATrackerThatDoesNotHoldIsDoubtedFromDoubtRounds) {
   };
   set.associate({}, Correction::Never, 16, rules, new_id, likeness);
   EXPECT_TRUE(set.tracks()[0].doubted) << "one round missed, its tracker does not hold";
-  EXPECT_FALSE(set.tracks()[0].starved) << "matched as a followed track";
+  EXPECT_FALSE(set.tracks()[0].starved) << "not starved: a followed track's match rules";
   EXPECT_FALSE(set.tracks()[1].doubted) << "its tracker holds";
   EXPECT_FALSE(set.tracks()[1].starved);
   set.associate({{20, a}, {21, b}}, Correction::Never, 16, rules, new_id, likeness);
@@ -532,8 +532,12 @@ TEST_F(DetectionRounds, ALostTrackIsFoundAgainByItsLookWhereANewTrackWouldBeConf
       double look = 0.9;  // track 1's look at the detections
       auto likeness = [&](Track& t, const cv::Rect2d&) { return t.id == 1 ? look : 0.9; };
       for (int r = 0; r < 3; ++r) s.associate({{r, a}}, Correction::Never, 16, rules, id, likeness);
+      TargetPolicy drifts;  // reported lost as the swarm's are: doubted too
+      drifts.holds_between_rounds = false;
+      s.tracks()[0].target.setPolicy(drifts);
       s.associate({}, Correction::Never, 16, rules, id, likeness);
       ASSERT_TRUE(s.tracks()[0].starved);
+      ASSERT_TRUE(s.tracks()[0].doubted);
       s.tracks()[0].box = a + cv::Point2d(away, 0);  // drifted: IoU with a below the gate
       look = like;
       for (int r = 0; r < 3; ++r)
@@ -541,7 +545,7 @@ TEST_F(DetectionRounds, ALostTrackIsFoundAgainByItsLookWhereANewTrackWouldBeConf
       const bool found = like >= TrackSet::kLeastLikeness && away < 45;
       if (found) {
         EXPECT_EQ(ids(s), (std::vector<unsigned>{1})) << like << " " << away;
-        EXPECT_FALSE(s.tracks()[0].starved);
+        EXPECT_FALSE(s.tracks()[0].lostForWantOfDetections()) << "found, reported again";
         EXPECT_EQ(s.tracks()[0].box, a) << "it goes on from the detection";
         EXPECT_EQ(s.tracks()[0].parent_id, 12);
         EXPECT_EQ(endings(s), (Ends{{2, EndReason::Unconfirmed}}));

@@ -15,8 +15,9 @@ struct TargetPolicy {
   // where the tracker's own evidence cannot be faked by the background.
   double look_weight = 0.0;
   // Whether the tracker alone holds a detector's object through a round that did not detect
-  // it: if not, a track such a round left unmatched is reported lost from the first round
-  // that spans three frames, rather than after lost-rounds (DetectionRules::doubt_rounds).
+  // it (the rounds are the plugin's: gst/track_set.h). If not, a track such rounds left
+  // unmatched is reported lost once they span three frames, rather than after the default
+  // lost-rounds (DetectionRules::doubt_rounds).
   bool holds_between_rounds = true;
 };
 

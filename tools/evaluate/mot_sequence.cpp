@@ -133,7 +133,8 @@ GstPadProbeReturn collectTracks(GstPad*, GstPadProbeInfo* info, gpointer data) {
     MotBox b;
     b.frame = f;
     b.id = roi->id;
-    // The meta's x and y are unsigned: a box past the left or top edge wraps (runner.cpp).
+    // The meta's x and y are unsigned: read signed, as runner.cpp does, for a tracker whose box
+    // may reach past the left or top edge (ours clamp theirs to the frame).
     b.box = cv::Rect2d(gint32(roi->x), gint32(roi->y), roi->w, roi->h);
     if (GstStructure* s = gst_video_region_of_interest_meta_get_param(roi, "tracking")) {
       gst_structure_get_boolean(s, "lost", &lost);
