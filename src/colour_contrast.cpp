@@ -17,22 +17,34 @@ cv::Mat histogram(const cv::Mat& frame, const cv::Mat& mask, int bins) {
   return h;
 }
 
-// The 8 bin centres around a colour (16, 48, ..., 240 per channel for 8 bins), as flat indices
-// into a bins^3 table, with their trilinear weights; a channel beyond the end centres holds
-// there.
+// Where each level of a channel falls between the bin centres (16, 48, ..., 240 for 8 bins):
+// the lower centre's bin and the share of the upper one; beyond the end centres it holds
+// there. Worked out once for the 256 levels: every pixel of a box and its ring asks, and a
+// detector's restarts ask on every round.
+struct ChannelSplit {
+  int lo[256];
+  double t[256];
+  int bins;
+  explicit ChannelSplit(int n) : bins(n) {
+    const double width = 256.0 / bins;  // levels per bin
+    for (int v = 0; v < 256; ++v) {
+      const double u = std::clamp((v - width / 2) / width, 0.0, double(bins - 1));
+      lo[v] = std::min(int(u), bins - 2);
+      t[v] = u - lo[v];
+    }
+  }
+};
+
+// The 8 bin centres around a colour, as flat indices into a bins^3 table, with their
+// trilinear weights.
 struct Corners {
   int index[8];
   double weight[8];
 };
-Corners cornersOf(const cv::Vec3b& c, int bins) {
-  int lo[3];
-  double t[3];
-  for (int k = 0; k < 3; ++k) {
-    const double width = 256.0 / bins;  // levels per bin
-    const double u = std::clamp((c[k] - width / 2) / width, 0.0, double(bins - 1));
-    lo[k] = std::min(int(u), bins - 2);
-    t[k] = u - lo[k];
-  }
+Corners cornersOf(const cv::Vec3b& c, const ChannelSplit& split) {
+  const int bins = split.bins;
+  const int lo[3] = {split.lo[c[0]], split.lo[c[1]], split.lo[c[2]]};
+  const double t[3] = {split.t[c[0]], split.t[c[1]], split.t[c[2]]};
   Corners out;
   for (int corner = 0; corner < 8; ++corner) {
     int i[3];
@@ -48,23 +60,35 @@ Corners cornersOf(const cv::Vec3b& c, int bins) {
   return out;
 }
 
-// Every pixel of `image` with `inside(x, y)` equal to `want` votes into the bins around its
-// colour; the votes as a density (summing to 1), into `d` (its storage kept).
+// Every pixel of `image` votes into the bins around its colour, of `in` where `inside(x, y)`
+// and of `out` elsewhere; each as a density (summing to 1), its storage kept. One pass for
+// both.
 template <class Inside>
-void softDensity(const cv::Mat& image, int bins, Inside inside, bool want, std::vector<double>& d) {
-  d.assign(size_t(bins) * bins * bins, 0.0);
-  double total = 0.0;
+void softDensities(const cv::Mat& image, const ChannelSplit& split, Inside inside,
+                   std::vector<double>& in, std::vector<double>& out) {
+  const size_t cells = size_t(split.bins) * split.bins * split.bins;
+  in.assign(cells, 0.0);
+  out.assign(cells, 0.0);
+  double total_in = 0.0, total_out = 0.0;
   for (int y = 0; y < image.rows; ++y) {
     const cv::Vec3b* row = image.ptr<cv::Vec3b>(y);
     for (int x = 0; x < image.cols; ++x) {
-      if (inside(x, y) != want) continue;
-      const Corners c = cornersOf(row[x], bins);
+      const bool is_in = inside(x, y);
+      std::vector<double>& d = is_in ? in : out;
+      const Corners c = cornersOf(row[x], split);
       for (int k = 0; k < 8; ++k) d[size_t(c.index[k])] += c.weight[k];
-      total += 1.0;
+      (is_in ? total_in : total_out) += 1.0;
     }
   }
-  if (total > 0)
-    for (double& v : d) v /= total;
+  if (total_in > 0)
+    for (double& v : in) v /= total_in;
+  if (total_out > 0)
+    for (double& v : out) v /= total_out;
+}
+
+const ChannelSplit& splitOf8() {
+  static const ChannelSplit split(8);
+  return split;
 }
 }  // namespace
 
@@ -87,8 +111,8 @@ void ColourContrast::build(const cv::Mat& frame, const cv::Rect& box, double rin
 
   const cv::Rect in = inner - outer.tl();
   const auto inBox = [&](int x, int y) { return in.contains({x, y}); };
-  softDensity(frame(outer), kBins, inBox, true, soft_object_);
-  softDensity(frame(outer), kBins, inBox, false, soft_context_);
+  static_assert(kBins == 8);
+  softDensities(frame(outer), splitOf8(), inBox, soft_object_, soft_context_);
 }
 
 void ColourContrast::patchObjectness(const cv::Mat& image, cv::Size patch, cv::Mat& out,
@@ -124,7 +148,7 @@ double ColourContrast::objectness(const cv::Vec3b& c) const {
 
 double ColourContrast::smoothObjectness(const cv::Vec3b& colour) const {
   if (soft_object_.empty()) return 0.5;
-  const Corners c = cornersOf(colour, kBins);
+  const Corners c = cornersOf(colour, splitOf8());
   double object = 0.0, context = 0.0;
   for (int k = 0; k < 8; ++k) {
     object += c.weight[k] * soft_object_[size_t(c.index[k])];

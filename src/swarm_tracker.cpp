@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace swarmtrack {
 
@@ -222,21 +223,31 @@ void SwarmTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   const cv::Rect inside = cv::Rect(box) & maps_.region();
   const double least = params_.min_objectness;
   ColourContrast contrast;
-  if (least > 0) contrast.build(frame, cv::Rect(box));
-  const auto objectness = [&](const cv::Vec3b& c) {
-    return params_.interpolated_objectness ? contrast.smoothObjectness(c) : contrast.objectness(c);
+  cv::Mat known;  // the objectness of the pixels of `inside` asked so far
+  if (least > 0) {
+    contrast.build(frame, cv::Rect(box));
+    known = objectness_.view(inside.size(), CV_64F);
+    known.setTo(std::numeric_limits<double>::quiet_NaN());
+  }
+  const auto objectness = [&](int x, int y) {
+    double& o = known.at<double>(y - inside.y, x - inside.x);
+    if (std::isnan(o)) {
+      const cv::Vec3b& c = maps_.colour(x, y);
+      o = params_.interpolated_objectness ? contrast.smoothObjectness(c) : contrast.objectness(c);
+    }
+    return o;
   };
   for (Particle& p : swarm_) {
     int px = std::clamp(int(p.x.x()), inside.x, inside.x + inside.width - 1);
     int py = std::clamp(int(p.x.y()), inside.y, inside.y + inside.height - 1);
-    const double own = least > 0 ? objectness(maps_.colour(px, py)) : 1.0;
+    const double own = least > 0 ? objectness(px, py) : 1.0;
     if (own < least) {
       // A colour its surroundings have as well: the most telling prey of its window instead.
       const cv::Rect w = cv::Rect(px - half, py - half, 2 * half + 1, 2 * half + 1) & inside;
       double best = own;
       for (int y = w.y; y < w.y + w.height; ++y)
         for (int x = w.x; x < w.x + w.width; ++x) {
-          const double o = objectness(maps_.colour(x, y));
+          const double o = objectness(x, y);
           if (o > best) best = o, px = x, py = y;
         }
       p.x = Vec2(px, py);

@@ -8,6 +8,7 @@
 
 #include "swarmtrack/colour_distances.h"
 #include "swarmtrack/feature_maps.h"
+#include "swarmtrack/kept_buffer.h"
 #include "swarmtrack/noise_wave.h"
 #include "swarmtrack/pheromone_map.h"
 #include "swarmtrack/steering.h"
@@ -188,6 +189,10 @@ class SwarmTracker : public Tracker {
   cv::Size2d box_size_;
   Vec2 centre_ = Vec2::Zero();  // the last estimate's
   ConfidenceScale confidence_;
+  // init()'s objectness of each pixel of the box, worked out once where a particle first asks
+  // (NaN until then): the windows of neighbouring particles overlap, and a detector's restarts
+  // run init() on every round.
+  KeptBuffer objectness_;
   bool initialised_ = false;
 };
 
