@@ -62,6 +62,18 @@ class ElementTest : public ::testing::Test {
     }
     return n;
   }
+  // Whether one of the element messages waiting on the bus (all taken) is this element's
+  // -lost message with `reason`.
+  bool lostWithReason(const char* reason) {
+    bool seen = false;
+    while (GstMessage* m = gst_bus_pop_filtered(bus_, GST_MESSAGE_ELEMENT)) {
+      const GstStructure* st = gst_message_get_structure(m);
+      if (gst_structure_has_name(st, message("-lost").c_str()))
+        seen |= g_strcmp0(gst_structure_get_string(st, "reason"), reason) == 0;
+      gst_message_unref(m);
+    }
+    return seen;
+  }
   bool popWarning(std::string* text) {
     GstMessage* m = gst_bus_pop_filtered(bus_, GST_MESSAGE_WARNING);
     if (!m) return false;

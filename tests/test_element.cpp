@@ -148,14 +148,7 @@ TEST_P(Element, SeekBackFindsTheTargetWithoutRelearning) {
   EXPECT_TRUE(roiParam(m, "lost") != 0.0) << "lost at once after the seek";
   EXPECT_EQ(roiParam(m, "confidence"), 0.0);
   gst_buffer_unref(first);
-  bool flush_reason = false;
-  while (GstMessage* msg = gst_bus_pop_filtered(bus_, GST_MESSAGE_ELEMENT)) {
-    const GstStructure* st = gst_message_get_structure(msg);
-    if (gst_structure_has_name(st, message("-lost").c_str()))
-      flush_reason |= g_strcmp0(gst_structure_get_string(st, "reason"), "flush") == 0;
-    gst_message_unref(msg);
-  }
-  EXPECT_TRUE(flush_reason) << "a lost message says why";
+  EXPECT_TRUE(lostWithReason("flush")) << "a lost message says why";
 
   int found_at = -1;
   for (int t = 1; t < 60; ++t) {
@@ -682,14 +675,7 @@ TEST_P(Element, ARoundThatMissesTheObjectLosesTheTrackIfItsTrackerDoesNotHold) {
     }
     gst_buffer_unref(out);
     if (t == 15) {  // the lost message, with its reason
-      bool no_detections = false;
-      while (GstMessage* msg = gst_bus_pop_filtered(bus_, GST_MESSAGE_ELEMENT)) {
-        const GstStructure* st = gst_message_get_structure(msg);
-        if (gst_structure_has_name(st, message("-lost").c_str()))
-          no_detections |= g_strcmp0(gst_structure_get_string(st, "reason"), "no-detections") == 0;
-        gst_message_unref(msg);
-      }
-      EXPECT_EQ(no_detections, !holds) << "a lost message says why";
+      EXPECT_EQ(lostWithReason("no-detections"), !holds) << "a lost message says why";
     }
   }
 }
