@@ -221,12 +221,13 @@ void SwarmTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   const int half = window_ / 2;
   std::uniform_int_distribution<int> offset(-half, half);
   const cv::Rect inside = cv::Rect(box) & maps_.region();
-  const double least = params_.min_objectness;
+  // (A box under a pixel wide can round to an empty `inside`: nothing to weigh there.)
+  const double least = inside.empty() ? 0.0 : params_.min_objectness;
   ColourContrast contrast;
   cv::Mat known;  // the objectness of the pixels of `inside` asked so far
   if (least > 0) {
     contrast.build(frame, cv::Rect(box));
-    known = objectness_.view(inside.size(), CV_64F);
+    known = objectness_.view(inside.size(), CV_64F, inside.size());  // no more than the box
     known.setTo(std::numeric_limits<double>::quiet_NaN());
   }
   const auto objectness = [&](int x, int y) {
