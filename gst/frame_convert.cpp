@@ -160,8 +160,8 @@ void yuv422Region(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
 // plane's area under the region resized bilinearly (cv::resize reads only the rows and columns
 // it samples, so the cost follows the region). The area's edges are whole plane pixels: a
 // region is off by less than one of them. cv::resize allocates its tables on every call at most
-// scales; SquareSampler, which does not, costs 34-59% more here, as it reads every column
-// between its taps (docs/design/conversion.md#packed-rgb).
+// scales; two samplers that do not (SquareSampler, and a bilinear one that reads only its
+// taps) cost 34% to several times more here (docs/design/conversion.md#packed-rgb).
 void sampleScaled(const cv::Mat& plane, const cv::Rect& region, double scale, cv::Point2d step,
                   cv::Mat& out) {
   auto span = [&](int lo, int hi, double st, int limit, int* a, int* b) {

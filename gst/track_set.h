@@ -61,12 +61,12 @@ struct DetectionRules {
   unsigned alone_end_rounds = 0;
 
   // For a detector run every `interval` frames (0: not known): confirming and going lost
-  // (doubt_rounds aside) take at least three frames and at least two rounds (3 rounds with detections on every
-  // frame, as SORT's min_hits; 2 from every other frame on: +0.03 MOTA and IDF1 every 5th
-  // frame on TUD-Stadtmitte and KITTI-17, docs/design/detection-rounds.md#interval); ending
-  // takes kEndFrames, so that a lost track can be found again by its look when a detection
-  // of it returns (docs/design/detection-rounds.md#reidentify), and kAloneEndFrames for a
-  // track alone.
+  // (doubt_rounds aside) take at least three frames and at least two rounds (3 rounds with
+  // detections on every frame, as SORT's min_hits; 2 from every other frame on: +0.03 MOTA
+  // and IDF1 every 5th frame on TUD-Stadtmitte and KITTI-17,
+  // docs/design/detection-rounds.md#interval); ending takes kEndFrames, so that a lost track
+  // can be found again by its look when a detection of it returns
+  // (docs/design/detection-rounds.md#reidentify), and kAloneEndFrames for a track alone.
   DetectionRules resolved(unsigned interval) const;
   static unsigned roundsFor(unsigned interval);
   static unsigned doubtRoundsFor(unsigned interval);

@@ -75,8 +75,8 @@ assert rows["SORT"]["mota"] > 0.9 and rows["SORT"]["fp"] == 0, rows["SORT"]  # n
 assert rows["swarmtrack roi-from=det"]["idf1"] > 0.6, rows
 print("mot ok")
 PY
-# --mot-results: each tracker's boxes in MOTChallenge's result format with its confidence, the object's track on
-# nearly every one of the 60 frames (frames and pixels from 1).
+# --mot-results: each tracker's boxes in MOTChallenge's result format with its confidence, the
+# object's track on nearly every one of the 60 frames (frames and pixels from 1).
 python3 - "$dir/results" <<'PY'
 import os, re, sys
 root = sys.argv[1]
