@@ -157,22 +157,12 @@ void yuv422Region(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
 
 // Samples `region` of the scaled picture from `plane`, whose pixel k covers frame pixels
 // [k, k + 1) * step (each axis), into `out` (of the region's size and the plane's type): the
-// plane's area under the region resized bilinearly (cv::resize reads only the rows and columns
-// it samples, so the cost follows the region). The area's edges are whole plane pixels: a
-// region is off by less than one of them. cv::resize allocates its tables on every call at most
-// scales; two samplers that do not (SquareSampler, and a bilinear one that reads only its
-// taps) cost 34% to several times more here (docs/design/conversion.md#packed-rgb).
+// plane resized bilinearly to `scale`, read only under the region. BilinearSampler rather than
+// cv::resize, which allocates its tables on every call at almost every scale
+// (docs/design/conversion.md#scaled-sampler).
 void sampleScaled(const cv::Mat& plane, const cv::Rect& region, double scale, cv::Point2d step,
-                  cv::Mat& out) {
-  auto span = [&](int lo, int hi, double st, int limit, int* a, int* b) {
-    *a = std::clamp(int(std::floor(lo / (scale * st))), 0, limit - 1);
-    *b = std::clamp(int(std::ceil(hi / (scale * st))), *a + 1, limit);
-  };
-  int x0, x1, y0, y1;
-  span(region.x, region.br().x, step.x, plane.cols, &x0, &x1);
-  span(region.y, region.br().y, step.y, plane.rows, &y0, &y1);
-  cv::resize(plane(cv::Rect(x0, y0, x1 - x0, y1 - y0)), out, region.size(), 0, 0,
-             cv::INTER_LINEAR);
+                  cv::Mat& out, BilinearSampler& sampler) {
+  sampler.sample(plane, region, scale * step.x, scale * step.y, out);
 }
 
 }  // namespace
@@ -194,13 +184,13 @@ void frameRegionToScaledBgr(const GstVideoFrame* frame, const cv::Rect& region, 
       const cv::Rect even(r.x & ~1, r.y & ~1, r.br().x - (r.x & ~1), r.br().y - (r.y & ~1));
       const cv::Rect chroma(even.x / 2, even.y / 2, (even.width + 1) / 2, (even.height + 1) / 2);
       cv::Mat luma = s.planes[0].continuous(even.size(), CV_8UC1);
-      sampleScaled(plane(frame, 0, CV_8UC1, 0), even, scale, whole, luma);
+      sampleScaled(plane(frame, 0, CV_8UC1, 0), even, scale, whole, luma, s.sampler);
       Yuv420Planes p;
       p.y = luma.data;
       p.y_stride = luma.step;
       if (nv12) {  // chroma pixels cover as many frame chroma pixels as luma ones do
         cv::Mat uv = s.packed.continuous(chroma.size(), CV_8UC2);
-        sampleScaled(plane(frame, 1, CV_8UC2, 1), chroma, scale, whole, uv);
+        sampleScaled(plane(frame, 1, CV_8UC2, 1), chroma, scale, whole, uv, s.sampler);
         p.u = uv.data;
         p.v = p.u + 1;
         p.c_stride = uv.step;
@@ -208,8 +198,8 @@ void frameRegionToScaledBgr(const GstVideoFrame* frame, const cv::Rect& region, 
       } else {
         cv::Mat u = s.planes[1].continuous(chroma.size(), CV_8UC1);
         cv::Mat v = s.planes[2].continuous(chroma.size(), CV_8UC1);
-        sampleScaled(plane(frame, 1, CV_8UC1, 1), chroma, scale, whole, u);
-        sampleScaled(plane(frame, 2, CV_8UC1, 2), chroma, scale, whole, v);
+        sampleScaled(plane(frame, 1, CV_8UC1, 1), chroma, scale, whole, u, s.sampler);
+        sampleScaled(plane(frame, 2, CV_8UC1, 2), chroma, scale, whole, v, s.sampler);
         p.u = u.data;
         p.v = v.data;
         p.c_stride = u.step;
@@ -227,7 +217,7 @@ void frameRegionToScaledBgr(const GstVideoFrame* frame, const cv::Rect& region, 
                           GST_VIDEO_FRAME_PLANE_DATA(frame, 0),
                           size_t(GST_VIDEO_FRAME_PLANE_STRIDE(frame, 0)));
       cv::Mat sampled = s.packed.continuous(r.size(), CV_8UC4);
-      sampleScaled(macro, r, scale, half, sampled);
+      sampleScaled(macro, r, scale, half, sampled, s.sampler);
       const Yuv422Layout l = yuv422Layout(format);
       cv::Mat yuv = s.yuv.continuous(r.size(), CV_8UC3);
       for (int y = 0; y < r.height; ++y) {
@@ -244,7 +234,7 @@ void frameRegionToScaledBgr(const GstVideoFrame* frame, const cv::Rect& region, 
     }
     case GST_VIDEO_FORMAT_GRAY8: {
       cv::Mat levels = s.planes[0].continuous(r.size(), CV_8UC1);
-      sampleScaled(plane(frame, 0, CV_8UC1, 0), r, scale, whole, levels);
+      sampleScaled(plane(frame, 0, CV_8UC1, 0), r, scale, whole, levels, s.sampler);
       const double gain = 255.0 / coding.y_scale;
       if (coding.y_offset != 0 || coding.y_scale != 255)
         levels.convertTo(levels, CV_8U, gain, -coding.y_offset * gain);
@@ -254,7 +244,7 @@ void frameRegionToScaledBgr(const GstVideoFrame* frame, const cv::Rect& region, 
     default: {  // packed RGB in any order
       const int pstride = GST_VIDEO_FRAME_COMP_PSTRIDE(frame, 0);
       cv::Mat sampled = s.packed.continuous(r.size(), CV_8UC(pstride));
-      sampleScaled(plane(frame, 0, CV_8UC(pstride), 0), r, scale, whole, sampled);
+      sampleScaled(plane(frame, 0, CV_8UC(pstride), 0), r, scale, whole, sampled, s.sampler);
       packedToBgr(frame, sampled, dst);
       break;
     }

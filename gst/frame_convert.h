@@ -5,6 +5,7 @@
 #include <gst/video/video.h>
 #include <opencv2/core.hpp>
 
+#include "swarmtrack/bilinear_sampler.h"
 #include "swarmtrack/kept_buffer.h"
 
 namespace swarmtrack {
@@ -28,6 +29,7 @@ struct ConvertScratch {
   KeptBuffer bgr;        // ... and converted, before the part asked for is kept
   KeptBuffer levels;     // gray levels brought to full range
   KeptBuffer planes[3], packed;  // frameRegionToScaledBgr's samples
+  BilinearSampler sampler;       // ... and what takes them
 };
 
 // Whether the packed 4:2:2 format puts luma first in each pair (YUY2) or second (UYVY), and

@@ -1,5 +1,6 @@
 core_sources = files(
   'assignment.cpp',
+  'bilinear_sampler.cpp',
   'cell_features.cpp',
   'colour_contrast.cpp',
   'colour_distances.cpp',

@@ -374,9 +374,8 @@ TEST(Allocations, DrawingAllocatesNothingOnceWarm) {
 
 // Reading a region of a frame into the trackers' BGR picture: once the scratch buffers have
 // grown to the largest region, nothing, in any layout, as regions change size from frame to
-// frame (cvtColor's swizzles for packed RGB included). The scaled picture of a target above the
-// working size is not checked: cv::resize allocates its tables there on every call
-// (docs/design/conversion.md#packed-rgb).
+// frame (cvtColor's swizzles for packed RGB included); nor into the scaled picture of a target
+// above the working size (BilinearSampler, where cv::resize allocated its tables on every call).
 TEST(Allocations, FrameConversionAllocatesNothingOnceWarm) {
   SKIP_UNDER_ASAN();
   gst_init(nullptr, nullptr);
@@ -390,13 +389,16 @@ TEST(Allocations, FrameConversionAllocatesNothingOnceWarm) {
     gst_buffer_memset(buf, 0, 0x80, info.size);
     GstVideoFrame frame;
     ASSERT_TRUE(gst_video_frame_map(&frame, &info, buf, GST_MAP_READ));
-    cv::Mat bgr(241, 321, CV_8UC3);
+    cv::Mat bgr(241, 321, CV_8UC3), scaled(89, 118, CV_8UC3);
     ConvertScratch scratch;
     // A box moving to the edge, a search tile: three sizes, one of them on the odd corner.
     auto convert = [&] {
       frameRegionToBgr(&frame, cv::Rect(31, 17, 150, 101), bgr, scratch);
       frameRegionToBgr(&frame, cv::Rect(200, 150, 121, 91), bgr, scratch);
       frameRegionToBgr(&frame, cv::Rect(3, 5, 40, 30), bgr, scratch);
+      frameRegionToScaledBgr(&frame, cv::Rect(10, 7, 61, 40), 0.37, scaled, scratch);
+      frameRegionToScaledBgr(&frame, cv::Rect(70, 51, 48, 38), 0.37, scaled, scratch);
+      frameRegionToScaledBgr(&frame, cv::Rect(1, 1, 15, 12), 0.37, scaled, scratch);
     };
     convert();  // warm
     counting = true;

@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "swarmtrack/bilinear_sampler.h"
 #include "swarmtrack/distractors.h"
 #include "swarmtrack/layout.h"
 #include "swarmtrack/patch_matcher.h"
@@ -273,6 +274,35 @@ TEST(Matcher, SquareSamplerEqualsOpenCvResize) {
     cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
     EXPECT_LE(worst, 1.0) << c.square << " -> " << c.size;  // OpenCV rounds in fixed point
   }
+}
+
+// The scaled picture's bilinear sampler gives what cv::resize's INTER_LINEAR gives on the
+// whole picture, in every channel count, shrinking and enlarging; a region of it is that
+// region of the whole, wherever it lies (the frame conversion samples only the tracker's).
+TEST(Matcher, BilinearSamplerEqualsOpenCvResizeOfTheWhole) {
+  const cv::Mat colour = texture({97, 71}, 6);
+  cv::Mat one, two, four;
+  cv::extractChannel(colour, one, 1);
+  cv::cvtColor(colour, four, cv::COLOR_BGR2BGRA);
+  cv::Mat pair[] = {one, 255 - one};
+  cv::merge(pair, 2, two);
+  BilinearSampler sampler;
+  for (const cv::Mat& img : {one, two, colour, four})
+    for (cv::Size size : {cv::Size(41, 29), cv::Size(60, 45), cv::Size(150, 110), cv::Size(13, 9)}) {
+      cv::Mat whole;
+      cv::resize(img, whole, size, 0, 0, cv::INTER_LINEAR);
+      const double sx = double(size.width) / img.cols, sy = double(size.height) / img.rows;
+      for (const cv::Rect& region : {cv::Rect({0, 0}, size), cv::Rect(3, 2, size.width / 2, size.height / 3),
+                                     cv::Rect(size.width - 5, size.height - 4, 5, 4)}) {
+        cv::Mat ours(region.size(), img.type());
+        sampler.sample(img, region, sx, sy, ours);
+        cv::Mat diff;
+        cv::absdiff(ours, whole(region), diff);
+        double worst;
+        cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
+        EXPECT_LE(worst, 1.0) << img.channels() << " channels, " << size << ", " << region;
+      }
+    }
 }
 
 TEST(Delaunay, LinksOfKnownPointSets) {
