@@ -57,9 +57,9 @@ void frameRegionToBgr(const GstVideoFrame* frame, const cv::Rect& region, cv::Ma
 
 // `region` (in pixels of `scaled`, clipped to it) of the frame scaled by `scale` (< 1), into
 // `scaled` (CV_8UC3, the frame's size times `scale`, rounded down): each pixel sampled
-// bilinearly where it falls in the frame, so the cost follows the scaled region, not the
-// frame's; a region lands within one frame pixel of where the whole picture's would. Same
-// formats and colorimetry as frameRegionToBgr.
+// bilinearly where it falls in the frame, reading only the frame under the region (its cost
+// follows the region's area over `scale`, not the frame's); a region's pixels are exactly the
+// whole picture's there. Same formats and colorimetry as frameRegionToBgr.
 void frameRegionToScaledBgr(const GstVideoFrame* frame, const cv::Rect& region, double scale,
                             cv::Mat& scaled, ConvertScratch& scratch);
 

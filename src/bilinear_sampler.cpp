@@ -14,6 +14,8 @@ namespace {
 // value, and a pair of those meets its two weights in one v_dotprod.
 constexpr int kOne = 128;
 constexpr int kShift = 14;  // both weights' bits
+// Output bytes a stripe of rows takes before the rows are spread over the cores.
+constexpr double kStripeBytes = 1 << 15;
 
 // Output pixel `i`'s left tap and its right tap's weight, at `scale` of a source `limit`
 // pixels long: cv::resize's centre mapping, the border repeated.
@@ -36,21 +38,41 @@ void tapOf(int i, double scale, int limit, int* at, int* weight) {
 
 }  // namespace
 
-// Each output row: its two source rows blended over the columns read (vectorised by the
-// compiler) into the row of `blended` at the start of the call's range (a call's rows reuse
-// it; calls running at once have different starts), then each output byte from its two
-// blended taps.
+// Stripe i of the output rows: each row's two source rows blended over the columns read
+// (vectorised by the compiler) into the stripe's own row of `blended`, then each output byte
+// from its two blended taps.
 struct BilinearSampler::Rows : cv::ParallelLoopBody {
   const cv::Mat& plane;
   cv::Mat& out;
   const BilinearSampler& s;
   cv::Mat& blended;
   int first_col, cols;  // the source columns read, as bytes: [first_col, first_col + cols)
-  Rows(const cv::Mat& p, cv::Mat& o, const BilinearSampler& sm, cv::Mat& b, int f, int c)
-      : plane(p), out(o), s(sm), blended(b), first_col(f), cols(c) {}
-  // Several channels: each output pixel's left and right taps are one load, zipped into
-  // pairs that meet the pixel's two weights in one product; 4 bytes stored per pixel (the
-  // extra ones are the next pixel's, written after). Returns the bytes done.
+  int stripes;
+  Rows(const cv::Mat& p, cv::Mat& o, const BilinearSampler& sm, cv::Mat& b, int f, int c, int n)
+      : plane(p), out(o), s(sm), blended(b), first_col(f), cols(c), stripes(n) {}
+
+  // One channel: four outputs' pairs of taps gathered at once (memcpy: a pair need not be
+  // aligned as an int), each pair against its two weights in one product. Returns the bytes
+  // done.
+  int onePlane(const short* row, uint8_t* o, int bytes) const {
+    const int* at = s.x_at_.data();
+    const short* w = s.x_pairs_.data();
+    const cv::v_int32x4 half = cv::v_setall_s32(1 << (kShift - 1));
+    auto four = [&](int j) {
+      int p[4];
+      for (int k = 0; k < 4; ++k) std::memcpy(&p[k], row + at[j + k], sizeof(int));
+      const cv::v_int16x8 pairs = cv::v_reinterpret_as_s16(cv::v_int32x4(p[0], p[1], p[2], p[3]));
+      return cv::v_dotprod(pairs, cv::v_load(w + 2 * j), half) >> kShift;
+    };
+    int j = 0;
+    for (; j + 8 <= bytes; j += 8) cv::v_pack_u_store(o + j, cv::v_pack(four(j), four(j + 4)));
+    return j;
+  }
+
+  // Two to four channels: each output pixel's left and right taps are one load, zipped into
+  // pairs that meet the pixel's two weights in one product, two pixels packed at once; 4
+  // bytes stored per pixel (the extra ones are the next pixel's, written after). Returns the
+  // bytes done.
   int packedPixels(const short* row, uint8_t* o, int bytes, int cn) const {
     const int* at = s.x_at_.data();
     const int* w = s.x_packed_.data();
@@ -69,7 +91,7 @@ struct BilinearSampler::Rows : cv::ParallelLoopBody {
     };
     int x = 0;
     uint8_t two[16];
-    for (; (x + 1) * cn + 4 <= bytes; x += 2) {  // two pixels a pack
+    for (; (x + 1) * cn + 4 <= bytes; x += 2) {
       const cv::v_int16x8 p16 = cv::v_pack(pixel(x), pixel(x + 1));
       cv::v_store(two, cv::v_pack_u(p16, p16));
       std::memcpy(o + x * cn, two, 4);
@@ -80,32 +102,23 @@ struct BilinearSampler::Rows : cv::ParallelLoopBody {
 
   void operator()(const cv::Range& r) const override {
     const int cn = out.channels(), bytes = out.cols * cn;
-    const int* at = s.x_at_.data();
-    for (int y = r.start; y < r.end; ++y) {
-      const int y0 = s.y_at_[size_t(y)];
-      const int y1 = std::min(y0 + 1, plane.rows - 1);
-      const short wy = s.y_weight_[size_t(y)], wy0 = short(kOne - wy);
-      const uint8_t* a = plane.ptr<uint8_t>(y0) + first_col;
-      const uint8_t* b = plane.ptr<uint8_t>(y1) + first_col;
-      short* row = blended.ptr<short>(r.start);  // this call's rows, one after another
-      for (int j = 0; j < cols; ++j) row[j] = short(a[j] * wy0 + b[j] * wy);
-      uint8_t* o = out.ptr<uint8_t>(y);
-      int j = 0;
-      if (cn == 1) {  // each output's pair of taps at once, and its two weights in one product
-        const short* w = s.x_pairs_.data();
-        const cv::v_int32x4 half = cv::v_setall_s32(1 << (kShift - 1));
-        for (; j + 8 <= bytes; j += 8) {
-          const cv::v_int32x4 lo = cv::v_dotprod(cv::v_lut_pairs(row, at + j), cv::v_load(w + 2 * j), half);
-          const cv::v_int32x4 hi =
-              cv::v_dotprod(cv::v_lut_pairs(row, at + j + 4), cv::v_load(w + 2 * j + 8), half);
-          cv::v_pack_u_store(o + j, cv::v_pack(lo >> kShift, hi >> kShift));
+    for (int i = r.start; i < r.end; ++i) {
+      short* row = blended.ptr<short>(i);
+      for (int y = i * out.rows / stripes; y < (i + 1) * out.rows / stripes; ++y) {
+        const int y0 = s.y_at_[size_t(y)];
+        const int y1 = std::min(y0 + 1, plane.rows - 1);
+        const short wy = s.y_weight_[size_t(y)], wy0 = short(kOne - wy);
+        const uint8_t* a = plane.ptr<uint8_t>(y0) + first_col;
+        const uint8_t* b = plane.ptr<uint8_t>(y1) + first_col;
+        for (int j = 0; j < cols; ++j) row[j] = short(a[j] * wy0 + b[j] * wy);
+        uint8_t* o = out.ptr<uint8_t>(y);
+        int j = cn == 1 ? onePlane(row, o, bytes) : packedPixels(row, o, bytes, cn);
+        const int* at = s.x_at_.data();
+        const short* w = s.x_weight_.data();
+        for (; j < bytes; ++j) {
+          const int left = row[at[j]], right = row[at[j] + cn];
+          o[j] = uint8_t((left * (kOne - w[j]) + right * w[j] + (1 << (kShift - 1))) >> kShift);
         }
-      }
-      if (cn > 1) j = packedPixels(row, o, bytes, cn);
-      const short* w = s.x_weight_.data();
-      for (; j < bytes; ++j) {
-        const int left = row[at[j]], right = row[at[j] + cn];
-        o[j] = uint8_t((left * (kOne - w[j]) + right * w[j] + (1 << (kShift - 1))) >> kShift);
       }
     }
   }
@@ -113,13 +126,13 @@ struct BilinearSampler::Rows : cv::ParallelLoopBody {
 
 void BilinearSampler::sample(const cv::Mat& plane, const cv::Rect& region, double sx, double sy,
                              cv::Mat& out) {
-  CV_Assert(plane.depth() == CV_8U && out.type() == plane.type() &&
+  CV_Assert(plane.depth() == CV_8U && plane.channels() <= 4 && out.type() == plane.type() &&
             out.size() == region.size() && !plane.empty() && sx > 0 && sy > 0);
+  if (region.empty()) return;
   const int cn = plane.channels();
   const int bytes = region.width * cn;
   x_at_.resize(size_t(bytes));
   x_weight_.resize(size_t(bytes));
-  x_pairs_.resize(size_t(2 * bytes));
   y_at_.resize(size_t(region.height));
   y_weight_.resize(size_t(region.height));
   int lo = plane.cols, hi = 0, at, weight;
@@ -132,32 +145,40 @@ void BilinearSampler::sample(const cv::Mat& plane, const cv::Rect& region, doubl
       x_weight_[size_t(x * cn + c)] = short(weight);
     }
   }
-  // The right taps: one column past the last left tap (or the same one, in a one-column plane).
-  const int last = std::min(hi + 1, plane.cols - 1);
   for (int& a : x_at_) a -= lo * cn;
-  for (size_t j = 0; j < x_weight_.size(); ++j) {
-    x_pairs_[2 * j] = short(kOne - x_weight_[j]);
-    x_pairs_[2 * j + 1] = x_weight_[j];
-  }
-  // Per output pixel, its two weights as one 32-bit lane: left in the low half.
-  x_packed_.resize(size_t(region.width));
-  for (int x = 0; x < region.width; ++x) {
-    const int wr = x_weight_[size_t(x * cn)];
-    x_packed_[size_t(x)] = int(uint32_t(kOne - wr) | (uint32_t(wr) << 16));
+  if (cn == 1) {  // both weights of each output, left then right
+    x_pairs_.resize(size_t(2 * bytes));
+    for (size_t j = 0; j < x_weight_.size(); ++j) {
+      x_pairs_[2 * j] = short(kOne - x_weight_[j]);
+      x_pairs_[2 * j + 1] = x_weight_[j];
+    }
+  } else {  // per output pixel, its two weights as one 32-bit lane: left in the low half
+    x_packed_.resize(size_t(region.width));
+    for (int x = 0; x < region.width; ++x) {
+      const int wr = x_weight_[size_t(x * cn)];
+      x_packed_[size_t(x)] = int(uint32_t(kOne - wr) | (uint32_t(wr) << 16));
+    }
   }
   for (int y = 0; y < region.height; ++y) {
     tapOf(region.y + y, sy, plane.rows, &at, &weight);
     y_at_[size_t(y)] = at;
     y_weight_[size_t(y)] = short(weight);
   }
+  // The right taps reach one column past the last left tap (the same one in a one-column
+  // plane, at weight 0).
+  const int last = std::min(hi + 1, plane.cols - 1);
   const int cols = (last - lo + 1) * cn;
-  // Each blended row is followed by 8 values: a one-column plane's missing right tap (weight
-  // 0) and what an 8-value load from the last left tap reads past the row.
-  cv::Mat blended = blended_.view({cols + 8, region.height}, CV_16SC1);
-  for (int y = 0; y < region.height; ++y)
-    std::fill(blended.ptr<short>(y) + cols, blended.ptr<short>(y) + cols + 8, short(0));
-  cv::parallel_for_(cv::Range(0, region.height), Rows(plane, out, *this, blended, lo * cn, cols),
-                    double(out.total() * out.channels()) / (1 << 17));
+  const int stripes = std::clamp(int(double(out.total()) * cn / kStripeBytes), 1, region.height);
+  // One blended row a stripe, followed by 8 values: a one-column plane's missing right tap
+  // and what an 8-value load from the last left tap reads past the row.
+  cv::Mat blended = blended_.view({cols + 8, stripes}, CV_16SC1);
+  for (int i = 0; i < stripes; ++i)
+    std::fill(blended.ptr<short>(i) + cols, blended.ptr<short>(i) + cols + 8, short(0));
+  const Rows rows(plane, out, *this, blended, lo * cn, cols, stripes);
+  if (stripes == 1)
+    rows(cv::Range(0, 1));
+  else
+    cv::parallel_for_(cv::Range(0, stripes), rows, stripes);
 }
 
 }  // namespace swarmtrack

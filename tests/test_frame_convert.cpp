@@ -212,7 +212,9 @@ TEST_P(Layouts, ScaledRegionsMatchTheResizedFrame) {
   const bool yuv420 = c.format == GST_VIDEO_FORMAT_I420 || c.format == GST_VIDEO_FORMAT_NV12;
   EXPECT_LT(cv::mean(diff.reshape(1))[0], yuv420 ? 8.0 : isYuv(c.format) ? 6.0 : 3.0);
   cv::absdiff(whole, halves, diff);
-  EXPECT_LT(cv::mean(diff.reshape(1))[0], 2.0) << "regions land where the whole picture's do";
+  double worst;
+  cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
+  EXPECT_EQ(worst, 0.0) << "regions are the whole picture's pixels";
   gst_buffer_unref(buf);
 }
 

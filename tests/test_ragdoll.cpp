@@ -277,32 +277,52 @@ TEST(Matcher, SquareSamplerEqualsOpenCvResize) {
 }
 
 // The scaled picture's bilinear sampler gives what cv::resize's INTER_LINEAR gives on the
-// whole picture, in every channel count, shrinking and enlarging; a region of it is that
-// region of the whole, wherever it lies (the frame conversion samples only the tracker's).
+// whole picture, in every channel count (each channel different), shrinking (at 0.5 too,
+// where cv::resize averages 2 x 2) and enlarging, on planes one pixel wide or high; a region
+// of it is that region of the whole, wherever it lies, and past the picture the border
+// repeats (the frame conversion samples only what a tracker reads, and 4:2:0 chroma regions
+// can end a pixel past their plane).
 TEST(Matcher, BilinearSamplerEqualsOpenCvResizeOfTheWhole) {
-  const cv::Mat colour = texture({97, 71}, 6);
+  const cv::Mat colour = texture({96, 70}, 6);
   cv::Mat one, two, four;
   cv::extractChannel(colour, one, 1);
-  cv::cvtColor(colour, four, cv::COLOR_BGR2BGRA);
-  cv::Mat pair[] = {one, 255 - one};
+  const cv::Mat pair[] = {one, 255 - one};
   cv::merge(pair, 2, two);
+  std::vector<cv::Mat> planes;
+  cv::split(colour, planes);
+  planes.push_back(255 - planes[0]);
+  cv::merge(planes, four);
   BilinearSampler sampler;
-  for (const cv::Mat& img : {one, two, colour, four})
-    for (cv::Size size : {cv::Size(41, 29), cv::Size(60, 45), cv::Size(150, 110), cv::Size(13, 9)}) {
-      cv::Mat whole;
-      cv::resize(img, whole, size, 0, 0, cv::INTER_LINEAR);
-      const double sx = double(size.width) / img.cols, sy = double(size.height) / img.rows;
-      for (const cv::Rect& region : {cv::Rect({0, 0}, size), cv::Rect(3, 2, size.width / 2, size.height / 3),
-                                     cv::Rect(size.width - 5, size.height - 4, 5, 4)}) {
-        cv::Mat ours(region.size(), img.type());
-        sampler.sample(img, region, sx, sy, ours);
-        cv::Mat diff;
-        cv::absdiff(ours, whole(region), diff);
-        double worst;
-        cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
-        EXPECT_LE(worst, 1.0) << img.channels() << " channels, " << size << ", " << region;
-      }
+  auto check = [&](const cv::Mat& img, cv::Size size) {
+    cv::Mat whole;
+    cv::resize(img, whole, size, 0, 0, cv::INTER_LINEAR);
+    const double sx = double(size.width) / img.cols, sy = double(size.height) / img.rows;
+    for (const cv::Rect& region :
+         {cv::Rect({0, 0}, size), cv::Rect(size.width / 3, size.height / 4, (size.width + 1) / 2, (size.height + 2) / 3),
+          cv::Rect(size.width - 1, size.height - 1, 1, 1)}) {
+      cv::Mat ours(region.size(), img.type());
+      sampler.sample(img, region, sx, sy, ours);
+      cv::Mat diff;
+      cv::absdiff(ours, whole(region), diff);
+      double worst;
+      cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
+      EXPECT_LE(worst, 1.0) << img.channels() << " channels, " << img.size() << " -> " << size
+                            << ", " << region;
     }
+  };
+  for (const cv::Mat& img : {one, two, colour, four})
+    for (cv::Size size : {cv::Size(41, 29), cv::Size(48, 35), cv::Size(60, 45), cv::Size(150, 110),
+                          cv::Size(13, 9)})
+      check(img, size);
+  check(one.col(7).clone(), {1, 40});
+  check(one.col(7).clone(), {1, 100});
+  check(colour.row(9).clone(), {40, 1});
+  check(four.row(9).clone(), {150, 1});
+  // Past the picture's right and bottom edges: the plane's last column and row again.
+  cv::Mat past(3, 3, one.type());
+  sampler.sample(one, cv::Rect(48, 35, 3, 3), 0.5, 0.5, past);
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 3; ++x) EXPECT_EQ(past.at<uchar>(y, x), one.at<uchar>(69, 95)) << x << "," << y;
 }
 
 TEST(Delaunay, LinksOfKnownPointSets) {
