@@ -157,8 +157,8 @@ void yuv422Region(const GstVideoFrame* frame, const cv::Rect& r, cv::Mat& bgr,
 
 // Samples `region` of the scaled picture from `plane`, whose pixel k covers frame pixels
 // [k, k + 1) * step (each axis), into `out` (of the region's size and the plane's type): the
-// plane resized bilinearly to `scale` x `step`, read only under the region. BilinearSampler rather than
-// cv::resize, which allocates its tables on every call at almost every scale
+// plane resized bilinearly to `scale` x `step`, read only under the region. BilinearSampler
+// rather than cv::resize, which allocates its tables on every call at almost every scale
 // (docs/design/conversion.md#scaled-sampler).
 void sampleScaled(const cv::Mat& plane, const cv::Rect& region, double scale, cv::Point2d step,
                   cv::Mat& out, BilinearSampler& sampler) {

@@ -47,9 +47,13 @@ struct BilinearSampler::Rows : cv::ParallelLoopBody {
   const BilinearSampler& s;
   cv::Mat& blended;
   int first_col, cols;  // the source columns read, as bytes: [first_col, first_col + cols)
+  int first_row;        // the region's first row in the scaled picture
+  double sy;
   int stripes;
-  Rows(const cv::Mat& p, cv::Mat& o, const BilinearSampler& sm, cv::Mat& b, int f, int c, int n)
-      : plane(p), out(o), s(sm), blended(b), first_col(f), cols(c), stripes(n) {}
+  Rows(const cv::Mat& p, cv::Mat& o, const BilinearSampler& sm, cv::Mat& b, int f, int c,
+       int r, double scale_y, int n)
+      : plane(p), out(o), s(sm), blended(b), first_col(f), cols(c), first_row(r), sy(scale_y),
+        stripes(n) {}
 
   // One channel: four outputs' pairs of taps gathered at once (memcpy: a pair need not be
   // aligned as an int), each pair against its two weights in one product. Returns the bytes
@@ -105,12 +109,13 @@ struct BilinearSampler::Rows : cv::ParallelLoopBody {
     for (int i = r.start; i < r.end; ++i) {
       short* row = blended.ptr<short>(i);
       for (int y = i * out.rows / stripes; y < (i + 1) * out.rows / stripes; ++y) {
-        const int y0 = s.y_at_[size_t(y)];
+        int y0, wy;
+        tapOf(first_row + y, sy, plane.rows, &y0, &wy);
         const int y1 = std::min(y0 + 1, plane.rows - 1);
-        const short wy = s.y_weight_[size_t(y)], wy0 = short(kOne - wy);
+        const short lower = short(wy), upper = short(kOne - wy);  // 16-bit products below
         const uint8_t* a = plane.ptr<uint8_t>(y0) + first_col;
         const uint8_t* b = plane.ptr<uint8_t>(y1) + first_col;
-        for (int j = 0; j < cols; ++j) row[j] = short(a[j] * wy0 + b[j] * wy);
+        for (int j = 0; j < cols; ++j) row[j] = short(a[j] * upper + b[j] * lower);
         uint8_t* o = out.ptr<uint8_t>(y);
         int j = cn == 1 ? onePlane(row, o, bytes) : packedPixels(row, o, bytes, cn);
         const int* at = s.x_at_.data();
@@ -133,19 +138,17 @@ void BilinearSampler::sample(const cv::Mat& plane, const cv::Rect& region, doubl
   const int bytes = region.width * cn;
   x_at_.resize(size_t(bytes));
   x_weight_.resize(size_t(bytes));
-  y_at_.resize(size_t(region.height));
-  y_weight_.resize(size_t(region.height));
-  int lo = plane.cols, hi = 0, at, weight;
+  // The left taps rise with x: the first and last outputs' bound the columns read.
+  int lo, hi, at, weight;
+  tapOf(region.x, sx, plane.cols, &lo, &weight);
+  tapOf(region.br().x - 1, sx, plane.cols, &hi, &weight);
   for (int x = 0; x < region.width; ++x) {
     tapOf(region.x + x, sx, plane.cols, &at, &weight);
-    lo = std::min(lo, at);
-    hi = std::max(hi, at);
     for (int c = 0; c < cn; ++c) {
-      x_at_[size_t(x * cn + c)] = at * cn + c;
+      x_at_[size_t(x * cn + c)] = (at - lo) * cn + c;
       x_weight_[size_t(x * cn + c)] = short(weight);
     }
   }
-  for (int& a : x_at_) a -= lo * cn;
   if (cn == 1) {  // both weights of each output, left then right
     x_pairs_.resize(size_t(2 * bytes));
     for (size_t j = 0; j < x_weight_.size(); ++j) {
@@ -159,11 +162,6 @@ void BilinearSampler::sample(const cv::Mat& plane, const cv::Rect& region, doubl
       x_packed_[size_t(x)] = int(uint32_t(kOne - wr) | (uint32_t(wr) << 16));
     }
   }
-  for (int y = 0; y < region.height; ++y) {
-    tapOf(region.y + y, sy, plane.rows, &at, &weight);
-    y_at_[size_t(y)] = at;
-    y_weight_[size_t(y)] = short(weight);
-  }
   // The right taps reach one column past the last left tap (the same one in a one-column
   // plane, at weight 0).
   const int last = std::min(hi + 1, plane.cols - 1);
@@ -174,7 +172,7 @@ void BilinearSampler::sample(const cv::Mat& plane, const cv::Rect& region, doubl
   cv::Mat blended = blended_.view({cols + 8, stripes}, CV_16SC1);
   for (int i = 0; i < stripes; ++i)
     std::fill(blended.ptr<short>(i) + cols, blended.ptr<short>(i) + cols + 8, short(0));
-  const Rows rows(plane, out, *this, blended, lo * cn, cols, stripes);
+  const Rows rows(plane, out, *this, blended, lo * cn, cols, region.y, sy, stripes);
   if (stripes == 1)
     rows(cv::Range(0, 1));
   else

@@ -27,9 +27,7 @@ class BilinearSampler {
   std::vector<short> x_weight_;  // ... and the right tap's weight
   std::vector<short> x_pairs_;   // ... both weights, left then right (one channel)
   std::vector<int> x_packed_;    // per output pixel: both weights in one 32-bit value
-  std::vector<int> y_at_;        // per output row: the upper source row
-  std::vector<short> y_weight_;  // ... and the lower row's weight
-  KeptBuffer blended_;           // per output row: its two source rows blended (16 bits)
+  KeptBuffer blended_;           // per stripe of rows: a row's two source rows blended (16 bits)
 };
 
 }  // namespace swarmtrack
