@@ -112,6 +112,40 @@ TEST(CorrelationVisual, FindsAShiftedPatchToSubPixelAccuracy) {
   }
 }
 
+// A small target is resampled to the working size, as CSRT and ECO resample theirs: a 10-pixel
+// box gets as many cells as a 40- or 160-pixel one, and is found to a fraction of its pixels,
+// shifted by most of its side.
+TEST(CorrelationVisual, ASmallTargetIsSearchedAtTheWorkingSize) {
+  auto small = [](double dx, double dy) {
+    cv::Mat base(120, 160, CV_8UC3);
+    cv::RNG rng(5);
+    rng.fill(base, cv::RNG::UNIFORM, 0, 255);
+    cv::GaussianBlur(base, base, cv::Size(0, 0), 1.5);
+    cv::rectangle(base, cv::Rect(75, 55, 10, 10), cv::Scalar(30, 200, 240), -1);
+    cv::circle(base, cv::Point(80, 60), 2, cv::Scalar(200, 40, 60), -1);
+    cv::GaussianBlur(base, base, cv::Size(0, 0), 0.7);
+    cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, dx, 0, 1, dy), out;
+    cv::warpAffine(base, out, m, base.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+    return out;
+  };
+  CorrelationVisual large, tiny;
+  large.init(scene(0, 0), kBox);
+  tiny.init(small(0, 0), cv::Rect2d(75, 55, 10, 10));
+  EXPECT_EQ(tiny.grid(), large.grid()) << "the same cells for a 10- and a 40-pixel box";
+  CorrelationVisual huge;
+  cv::Mat big;
+  cv::resize(scene(0, 0), big, cv::Size(), 4.0, 4.0, cv::INTER_LINEAR);
+  huge.init(big, cv::Rect2d(kBox.x * 4, kBox.y * 4, kBox.width * 4, kBox.height * 4));
+  EXPECT_EQ(huge.grid(), large.grid()) << "and for a 160-pixel one";
+  const cv::Point2d centre(80, 60);
+  for (cv::Point2d shift : {cv::Point2d(1.3, -0.8), cv::Point2d(-4.5, 3.25), cv::Point2d(6.0, 5.5)}) {
+    const CorrelationMatch m = tiny.locate(small(shift.x, shift.y), centre, 1.0);
+    EXPECT_NEAR(m.at.x, centre.x + shift.x, 0.3) << shift;
+    EXPECT_NEAR(m.at.y, centre.y + shift.y, 0.3) << shift;
+    EXPECT_GT(m.sharpness, 8.0) << shift;
+  }
+}
+
 TEST(CorrelationVisual, RecoversAZoom) {
   for (double zoom : {0.85, 0.92, 1.1, 1.2}) {
     CorrelationVisual v;

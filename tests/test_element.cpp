@@ -1,5 +1,6 @@
 // GstHarness tests of both elements (and so of the shared tracker base), and of what is
 // particular to each.
+#include <functional>
 #include <map>
 
 #include "element_fixture.h"
@@ -361,6 +362,71 @@ TEST_P(Element, ALargeTargetIsTrackedAtItsWorkingScale) {
   }
   EXPECT_GE(inside, 38);
   EXPECT_GT(particles_inside, 0.8 * particles) << "particles in frame pixels, on the object";
+}
+
+// What came out of `frames` frames of `scene` (pushed by `push`): the frames whose box centre
+// lies on the object, and the mean overlap (IoU) of box and object.
+struct Followed {
+  int inside = 0;
+  double iou = 0.0;
+};
+static Followed follow(const SyntheticScene& scene, int frames,
+                       const std::function<GstBuffer*(int)>& push) {
+  Followed f;
+  for (int i = 0; i < frames; ++i) {
+    GstBuffer* out = push(i);
+    GstVideoRegionOfInterestMeta* m = roiMeta(out);
+    EXPECT_NE(m, nullptr) << i;
+    if (m) {
+      const cv::Rect2d box(m->x, m->y, m->w, m->h), truth = scene.box(i);
+      f.inside += centreInside(m, truth);
+      f.iou += (box & truth).area() / (box | truth).area() / frames;
+    }
+    gst_buffer_unref(out);
+  }
+  return f;
+}
+
+// A small target (12 pixels: a ball, a face in a crowd) is tracked at the working size of
+// each tracker (the ragdoll's root resamples it to its filter's cells): on every frame, with
+// its box on it.
+TEST_P(Element, ASmallTargetIsFollowed) {
+  setFormat(GST_VIDEO_FORMAT_I420, 320, 240);
+  scene_ = SyntheticScene({320, 240}, {12, 12}, 1);
+  set("roi", roiOf(0).c_str());
+  const Followed f = follow(scene_, 90, [this](int t) { return push(t); });
+  EXPECT_EQ(f.inside, 90);
+  EXPECT_GT(f.iou, 0.75);
+}
+
+// A target that moves three quarters of its side between frames (18 pixels a frame for a
+// 24-pixel one): beyond the swarm's hunt windows and the ragdoll's part windows, it is
+// followed by the swarm's flocking and the ragdoll's root and inertia.
+TEST_P(Element, AFastTargetIsFollowed) {
+  setFormat(GST_VIDEO_FORMAT_I420, 320, 240);
+  scene_ = SyntheticScene({320, 240}, {24, 24}, 1);
+  scene_.setSpeed(5.0);
+  double fastest = 0.0;
+  for (int t = 1; t < 90; ++t)
+    fastest = std::max(fastest, cv::norm(scene_.box(t).tl() - scene_.box(t - 1).tl()));
+  ASSERT_GT(fastest, 0.75 * 24);
+  set("roi", roiOf(0).c_str());
+  const Followed f = follow(scene_, 90, [this](int t) { return push(t); });
+  EXPECT_GE(f.inside, 87);
+  EXPECT_GT(f.iou, 0.7);
+}
+
+// Faster still for the ragdoll: a 12-pixel target moving up to 19 pixels (1.6 of its sides)
+// a frame. The root's window, three times the box, and the Verlet step's inertia reach it;
+// without the root the parts lag (IoU 0.43 measured).
+TEST_F(RagdollElement, ASmallTargetMovingFasterThanItsSizeIsFollowed) {
+  setFormat(GST_VIDEO_FORMAT_I420, 320, 240);
+  scene_ = SyntheticScene({320, 240}, {12, 12}, 1);
+  scene_.setSpeed(5.0);
+  set("roi", roiOf(0).c_str());
+  const Followed f = follow(scene_, 90, [this](int t) { return push(t); });
+  EXPECT_EQ(f.inside, 90);
+  EXPECT_GT(f.iou, 0.85);
 }
 
 TEST_P(Element, TracksInEveryFormat) {

@@ -70,6 +70,9 @@ class CorrelationVisual {
   cv::Rect readRegion(cv::Point2d centre, double scale) const;
 
   bool colour() const { return colour_; }
+  // The translation filter's cells: the working size every box is resampled to, about
+  // CorrelationParams::cells on a side, whatever the box's size in the frame.
+  cv::Size grid() const { return grid_; }
   // The colours' weight (CorrelationParams::colour_merge) from now on; turned on while
   // tracking, the colours are learnt at the next learn().
   void setColourMerge(double weight) { params_.colour_merge = weight; }
