@@ -4,11 +4,76 @@
 #include <cmath>
 
 #include <opencv2/core/hal/intrin.hpp>
+#include <opencv2/core/utility.hpp>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SWARMTRACK_NCC_AVX2 1
+#include <immintrin.h>
+#endif
 
 namespace swarmtrack {
 
 namespace {
 constexpr int kLanes = cv::v_int16x8::nlanes;
+
+// The cross term sum I T of one place: `rows` rows of `padded` 16-bit values (a multiple of
+// kLanes) of the image from `a` and of the template from `b`, by pairs of products
+// (v_dotprod). Two sums, so that each product does not wait for the one before; at most
+// 255^2 * 2 * (rows x vectors) / 2 in a lane.
+int64_t crossTerm(const int16_t* a, size_t a_step, const int16_t* b, size_t b_step, int rows,
+                  int padded) {
+  cv::v_int32x4 even = cv::v_setzero_s32(), odd = cv::v_setzero_s32();
+  for (int j = 0; j < rows; ++j, a += a_step, b += b_step) {
+    int k = 0;
+    for (; k + kLanes < padded; k += 2 * kLanes) {
+      even = cv::v_dotprod(cv::v_load(a + k), cv::v_load(b + k), even);
+      odd = cv::v_dotprod(cv::v_load(a + k + kLanes), cv::v_load(b + k + kLanes), odd);
+    }
+    if (k < padded) even = cv::v_dotprod(cv::v_load(a + k), cv::v_load(b + k), even);
+  }
+  return int64_t(cv::v_reduce_sum(even)) + cv::v_reduce_sum(odd);
+}
+
+#ifdef SWARMTRACK_NCC_AVX2
+// The same with 256-bit vectors where the processor has AVX2 (OpenCV's universal intrinsics
+// are 128 bits wide outside OpenCV's own build): 16 values a step, the last 8 as before. The
+// same integer sums, so the same answers.
+__attribute__((target("avx2"))) inline __m256i madd16(const int16_t* x, const int16_t* y) {
+  return _mm256_madd_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x)),
+                           _mm256_loadu_si256(reinterpret_cast<const __m256i*>(y)));
+}
+
+__attribute__((target("avx2"))) int64_t crossTermAvx2(const int16_t* a, size_t a_step,
+                                                      const int16_t* b, size_t b_step, int rows,
+                                                      int padded) {
+  __m256i even = _mm256_setzero_si256(), odd = _mm256_setzero_si256();
+  __m128i tail = _mm_setzero_si128();
+  for (int j = 0; j < rows; ++j, a += a_step, b += b_step) {
+    int k = 0;
+    for (; k + 4 * kLanes <= padded; k += 4 * kLanes) {
+      even = _mm256_add_epi32(even, madd16(a + k, b + k));
+      odd = _mm256_add_epi32(odd, madd16(a + k + 2 * kLanes, b + k + 2 * kLanes));
+    }
+    if (k + 2 * kLanes <= padded) even = _mm256_add_epi32(even, madd16(a + k, b + k)), k += 2 * kLanes;
+    if (k < padded)
+      tail = _mm_add_epi32(tail, _mm_madd_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(a + k)),
+                                                _mm_loadu_si128(reinterpret_cast<const __m128i*>(b + k))));
+  }
+  const __m256i both = _mm256_add_epi32(even, odd);
+  const __m128i sum = _mm_add_epi32(
+      _mm_add_epi32(_mm256_castsi256_si128(both), _mm256_extracti128_si256(both, 1)), tail);
+  alignas(16) int32_t lanes[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(lanes), sum);
+  return int64_t(lanes[0]) + lanes[1] + lanes[2] + lanes[3];
+}
+#endif
+
+using CrossTerm = int64_t (*)(const int16_t*, size_t, const int16_t*, size_t, int, int);
+#ifdef SWARMTRACK_NCC_AVX2
+const CrossTerm kCrossTerm = cv::checkHardwareSupport(CV_CPU_AVX2) ? crossTermAvx2 : crossTerm;
+#else
+const CrossTerm kCrossTerm = crossTerm;
+#endif
 
 // Values widened to 16 bits, then zeros up to `length`.
 void widen(const uint8_t* from, int values, int16_t* to, int length) {
@@ -76,7 +141,6 @@ cv::Mat NccSurface::compute(const cv::Mat& image) {
   // The cross term sum I T, by pairs of 16-bit products (v_dotprod): the image's rows widened
   // with room for the last place's padded template row, so every place reads whole vectors
   // and the template's padding adds 0.
-  const int lanes = kLanes;
   const int image_row = image.cols * cn + padded;
   const cv::Mat t16 = templ16_.view(cv::Size(padded, ts.height), CV_16S);
   cv::Mat i16 = image16_.view(cv::Size(image_row, image.rows), CV_16S);
@@ -85,6 +149,7 @@ cv::Mat NccSurface::compute(const cv::Mat& image) {
 
   const int w = image.cols - ts.width + 1, h = image.rows - ts.height + 1;
   cv::Mat surface = surface_.view(cv::Size(w, h), CV_32F);
+  const size_t i16_step = i16.step1(), t16_step = t16.step1();
   const int window = ts.width * cn;
   for (int y = 0; y < h; ++y) {
     if (y > 0) {
@@ -93,7 +158,8 @@ cv::Mat NccSurface::compute(const cv::Mat& image) {
     }
     // The first place's window sums, then each place's from the one before.
     int64_t sum[4] = {0, 0, 0, 0}, sum2[4] = {0, 0, 0, 0};
-    for (int k = 0; k < window; ++k) sum[k % cn] += column[k], sum2[k % cn] += column2[k];
+    for (int k = 0; k < window; k += cn)
+      for (int c = 0; c < cn; ++c) sum[c] += column[k + c], sum2[c] += column2[k + c];
     float* out = surface.ptr<float>(y);
     for (int x = 0; x < w; ++x) {
       if (x > 0)
@@ -102,20 +168,8 @@ cv::Mat NccSurface::compute(const cv::Mat& image) {
           sum[c] += column[enter] - column[leave];
           sum2[c] += column2[enter] - column2[leave];
         }
-      // Two sums, so that each product does not wait for the one before; at most 255^2 * 2
-      // * (rows x vectors) / 2 in a lane.
-      cv::v_int32x4 even = cv::v_setzero_s32(), odd = cv::v_setzero_s32();
-      for (int j = 0; j < ts.height; ++j) {
-        const int16_t* a = i16.ptr<int16_t>(y + j) + x * cn;
-        const int16_t* b = t16.ptr<int16_t>(j);
-        int k = 0;
-        for (; k + lanes < padded; k += 2 * lanes) {
-          even = cv::v_dotprod(cv::v_load(a + k), cv::v_load(b + k), even);
-          odd = cv::v_dotprod(cv::v_load(a + k + lanes), cv::v_load(b + k + lanes), odd);
-        }
-        if (k < padded) even = cv::v_dotprod(cv::v_load(a + k), cv::v_load(b + k), even);
-      }
-      const int64_t cross = int64_t(cv::v_reduce_sum(even)) + cv::v_reduce_sum(odd);
+      const int64_t cross = kCrossTerm(i16.ptr<int16_t>(y) + x * cn, i16_step,
+                                       t16.ptr<int16_t>(0), t16_step, ts.height, padded);
       // Centring: sum (I - mean I)(T - mean T) = sum I T - sum_c S_c mean_c.
       double num = double(cross), var = 0.0;
       for (int c = 0; c < cn; ++c) {
