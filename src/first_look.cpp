@@ -62,6 +62,7 @@ void FirstLook::learn(const cv::Mat& frame, const cv::Rect2d& box, bool keep_lev
   const bool keep = keep_level && ready();
   coarse_.release();
   fine_.release();
+  recent_.release();
   looks_zoom_ = 0.0;
   searching_ = false;
   const cv::Rect r = inside(cv::Rect(box), frame.size());
@@ -84,6 +85,7 @@ void FirstLook::learn(const cv::Mat& frame, const cv::Rect2d& box, bool keep_lev
   const double fine = rival.score > -1.0 ? fineCheck(frame, rival.centre, 1.0, whole).score : 0.0;
   coarse_level_ = std::max(kLeastCoarse, rival.score);
   fine_level_ = std::max(kLeastFine, fine + kMargin * (1.0 - fine));
+  place_level_ = std::max(kLeastFine, fine);
 }
 
 cv::Rect FirstLook::plan(const cv::Size& frame_size, const cv::Rect& tracked,
@@ -190,9 +192,14 @@ FirstLook::Candidate FirstLook::nextPeak(const cv::Rect& area) {
 FirstLook::Candidate FirstLook::answer(const cv::Mat& frame, const cv::Rect2d& box,
                                       bool aligned) {
   if (!ready()) return {};
+  return answerOf(fine_ncc_, frame, box, aligned);
+}
+
+FirstLook::Candidate FirstLook::answerOf(NccSurface& ncc, const cv::Mat& frame,
+                                        const cv::Rect2d& box, bool aligned) {
   const double zoom =
       std::clamp(std::sqrt(box.area() / first_size_.area()), kLeastScale, kMostScale);
-  return fineCheck(frame, swarmtrack::centreOf(box), zoom, {{0, 0}, frame.size()}, aligned);
+  return fineCheck(ncc, frame, swarmtrack::centreOf(box), zoom, {{0, 0}, frame.size()}, aligned);
 }
 
 double FirstLook::evidence(const cv::Mat& frame, const cv::Rect2d& box) {
@@ -200,8 +207,24 @@ double FirstLook::evidence(const cv::Mat& frame, const cv::Rect2d& box) {
   return std::clamp((score - kAnswerNone) / (kAnswerFull - kAnswerNone), 0.0, 1.0);
 }
 
+void FirstLook::remember(const cv::Mat& frame, const cv::Rect2d& box) {
+  if (!ready() || (box & cv::Rect2d(0, 0, frame.cols, frame.rows)) != box || box.empty()) return;
+  shrink(frame, box, fine_.size(), small_).copyTo(recent_);
+  recent_ncc_.setTemplate(recent_);
+}
+
+bool FirstLook::recalls(const cv::Mat& frame, const cv::Rect2d& box) {
+  return ready() && !recent_.empty() && answerOf(recent_ncc_, frame, box, true).score >= place_level_;
+}
+
 FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom,
                                           const cv::Rect& within, bool aligned) {
+  return fineCheck(fine_ncc_, frame, near, zoom, within, aligned);
+}
+
+FirstLook::Candidate FirstLook::fineCheck(NccSurface& ncc, const cv::Mat& frame,
+                                          cv::Point2d near, double zoom, const cv::Rect& within,
+                                          bool aligned) {
   Candidate best;
   const cv::Size2d size = first_size_ * zoom;
   // Two coarse pixels of play around the coarse place.
@@ -218,7 +241,7 @@ FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near
   area.width = n.width / scale;
   area.height = n.height / scale;
   const cv::Mat small = shrink(frame, area, n, small_);
-  const cv::Mat response = fine_ncc_.compute(small);
+  const cv::Mat response = ncc.compute(small);
   cv::Point at;
   cv::minMaxLoc(response, nullptr, &best.score, nullptr, &at);
   // To a fraction of a cell (a parabola through the peak's neighbours), and the answer of the
@@ -235,7 +258,7 @@ FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near
                           into(best.centre.y - size.height / 2, area.y, area.br().y - size.height),
                           size.width, size.height);
   const cv::Mat there = shrink(frame, placed, fine_.size(), small_);
-  best.score = std::max(best.score, double(fine_ncc_.compute(there).at<float>(0, 0)));
+  best.score = std::max(best.score, double(ncc.compute(there).at<float>(0, 0)));
   return best;
 }
 

@@ -23,6 +23,7 @@ void TargetTracker::start(const cv::Mat& frame, const cv::Rect2d& box, bool corr
   hold_.start(box);
   verdict_.reset();
   resuming_ = false;
+  since_remembered_ = 0;
 }
 
 std::optional<Estimate> TargetTracker::step(const cv::Mat& frame, const cv::Rect2d& box,
@@ -34,6 +35,12 @@ std::optional<Estimate> TargetTracker::step(const cv::Mat& frame, const cv::Rect
   if (policy_.hold_to_look) hold_.step(look_, frame, *tracker_, e);
   verdict_.judge(look_, frame, policy_.look_weight, e);
   if (starved) e.lost = true;
+  // While it is followed, now and then, the look as it is now: after a flush it knows the
+  // target where it was though it has changed since its first frame.
+  if (!e.lost && ++since_remembered_ >= kRememberEvery) {
+    look_.remember(frame, e.box);
+    since_remembered_ = 0;
+  }
   if (!reacquire) {
     look_.stop();
   } else if (const auto find = look_.step(frame, e.lost)) {
@@ -48,7 +55,7 @@ void TargetTracker::flush() {
 }
 
 bool TargetTracker::resume(const cv::Mat& frame, const cv::Rect2d& box) {
-  if (!look_.ready() || look_.confirms(frame, box)) {
+  if (!look_.ready() || look_.confirms(frame, box) || look_.recalls(frame, box)) {
     // Without a look (a flat first box) only the tracker's confidence can tell: the verdict
     // stays lost until it reaches found-threshold.
     if (look_.ready()) verdict_.reset();

@@ -260,6 +260,8 @@ TEST(Allocations, FirstLookChecksAndSearchesWithoutAllocating) {
     for (int i = from; i < to; ++i) {
       look.plan(f[size_t(i)].size(), {0, 0, 80, 80}, scene.box(i).size());
       look.evidence(f[size_t(i)], scene.box(i));
+      look.remember(f[size_t(i)], scene.box(i));  // the recent look, and its check after a flush
+      look.recalls(f[size_t(i)], scene.box(i));
       look.step(f[size_t(i)], lost);
     }
   };

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <opencv2/imgproc.hpp>
 #include <vector>
 
 #include "swarmtrack/geometry.h"
@@ -211,4 +212,55 @@ TEST(TargetTracker, ARestartKeepsTheLookLevelButForOneInKLevelRefresh) {
                                              << " sees the look-alike";
   target.start(twin, box);
   EXPECT_GT(target.lookLevel(), first + 0.1) << "a fresh start searches too";
+}
+
+// A target that no longer looks like its first frame (its texture fades into another over 40
+// frames) is still known after a flush where it was, by the recent look taken while it was
+// followed, so the track goes on at once; after a flush that leaves background at the box, it
+// is not (the target moved on while the stream jumped).
+TEST(TargetTracker, AfterAFlushTheRecentLookKnowsAChangedTarget) {
+  cv::RNG rng(3);
+  cv::Mat background(240, 320, CV_8UC3), first(40, 40, CV_8UC3), later(40, 40, CV_8UC3);
+  rng.fill(background, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(background, background, cv::Size(0, 0), 2.0);
+  rng.fill(first, cv::RNG::UNIFORM, 0, 255);
+  rng.fill(later, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(first, first, cv::Size(0, 0), 1.0);
+  cv::GaussianBlur(later, later, cv::Size(0, 0), 1.0);
+  auto frame = [&](int t, cv::Point at, cv::Mat& f) {
+    background.copyTo(f);
+    const double a = 0.45 * std::min(1.0, t / 40.0);
+    cv::Mat object;
+    cv::addWeighted(first, 1.0 - a, later, a, 0.0, object);
+    object.copyTo(f(cv::Rect(at, cv::Size(40, 40))));
+    return cv::Rect2d(at.x, at.y, 40, 40);
+  };
+  auto path = [](int t) { return cv::Point(100 + t / 2, 90 + (t % 20) / 4); };
+  for (const bool moved : {false, true}) {
+    SCOPED_TRACE(moved ? "background at the box after the flush" : "the target where it was");
+    TargetTracker target = targetOf<RagdollTracker>(RagdollParams());
+    cv::Mat f;
+    cv::Rect2d box = frame(0, path(0), f);
+    target.start(f, box);
+    for (int t = 1; t <= 60; ++t) {
+      frame(t, path(t), f);
+      const std::optional<Estimate> e = target.step(f, box, false, false);
+      ASSERT_TRUE(e);
+      EXPECT_FALSE(e->lost) << t;
+      box = e->box;
+    }
+    EXPECT_LT(target.likeness(f, box), 0.5) << "the first look no longer knows it";
+    target.flush();
+    const cv::Point after = moved ? cv::Point(220, 170) : path(61);
+    frame(61, after, f);
+    const std::optional<Estimate> e = target.step(f, box, false, false);
+    if (moved) {
+      EXPECT_FALSE(e) << "the background at the box is not taken for the target";
+      EXPECT_TRUE(target.resuming());
+    } else {
+      ASSERT_TRUE(e) << "followed on at once";
+      EXPECT_FALSE(target.resuming());
+      EXPECT_TRUE(cv::Rect2d(after, cv::Size2d(40, 40)).contains(e->centre)) << "on the object";
+    }
+  }
 }

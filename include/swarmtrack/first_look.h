@@ -56,6 +56,16 @@ class FirstLook {
     return ready() && answer(frame, box).score >= fine_level_;
   }
 
+  // A recent look beside the first: the fine look taken again from `box` of `frame`, where
+  // the target is followed surely now (the same size as the first fine look, so nothing is
+  // allocated once the first was taken). A box partly outside the frame is not taken.
+  void remember(const cv::Mat& frame, const cv::Rect2d& box);
+  // Whether the recent look answers at `box` better than the first frame's best look-alike
+  // answered the first look (and at least 0.6): after a flush, the target is still where it
+  // was, though it may no longer look like its first frame. One place is checked, not a
+  // whole frame, so it needs none of the margin a find must clear. False before remember().
+  bool recalls(const cv::Mat& frame, const cv::Rect2d& box);
+
  private:
   // How well the coarse look answers at every place of `area` of `frame`, at `zoom` of the
   // first size; places centred in `skip` (frame pixels) do not count.
@@ -71,6 +81,11 @@ class FirstLook {
   // only `within`, and where.
   Candidate fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom, const cv::Rect& within,
                       bool aligned = true);
+  // answer() for the fine look that `ncc` holds (the first or the recent one).
+  Candidate answerOf(NccSurface& ncc, const cv::Mat& frame, const cv::Rect2d& box, bool aligned);
+  // fineCheck() for the fine look that `ncc` holds.
+  Candidate fineCheck(NccSurface& ncc, const cv::Mat& frame, cv::Point2d near, double zoom,
+                      const cv::Rect& within, bool aligned);
 
   cv::Mat coarse_, fine_;           // the first look at the two resolutions
   // Scratch, in buffers that stop growing (no allocation per frame once the largest sizes
@@ -78,11 +93,14 @@ class FirstLook {
   cv::Mat coarse_zoomed_, response_;
   KeptBuffer zoomed_, small_;
   NccSurface coarse_ncc_, fine_ncc_;
+  cv::Mat recent_;          // the recent look, at the fine look's size (empty: none yet)
+  NccSurface recent_ncc_;
   SquareSampler sampler_;
   double looks_zoom_ = 0.0;  // the zoom of coarse_zoomed_
   cv::Size2d first_size_;
   double coarse_scale_ = 1.0, fine_scale_ = 1.0;  // of the frame, for each look
   double coarse_level_ = 1.0, fine_level_ = 1.0;
+  double place_level_ = 1.0;  // the first frame's best look-alike's fine answer (at least 0.6)
   bool searching_ = false;
   cv::Point next_;       // where the tile of the next frame starts
   int sweep_ = 0;        // sweeps done: each tries the next zoom

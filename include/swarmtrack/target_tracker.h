@@ -12,7 +12,8 @@
 //   lost    after LossDetector::lost_frames frames in a row below lost-threshold, found again
 //           at found-threshold; and whenever the detector no longer supports the track.
 // After a flush the tracker is not stepped (step() gives nothing: the element reports the
-// box lost, with no confidence) until the first look confirms the target or finds it.
+// box lost, with no confidence) until the first look, or the recent look taken where it was
+// last followed, confirms the target where it was, or the first look finds it.
 // Plain C++, without GStreamer.
 #pragma once
 
@@ -58,8 +59,10 @@ class TargetTracker {
                                bool starved);
   // A flush (a seek): the target may be anywhere. The tracker keeps what it learnt but is
   // not stepped, so it learns nothing of what its box holds now, and the target is lost,
-  // until its first look confirms it where it was (step() goes on at once) or finds it
-  // elsewhere (the tracker is moved there, and found again once its confidence says so).
+  // until its first look or its recent look (taken every kRememberEvery frames while it was
+  // followed) confirms it where it was (step() goes on at once), or its first look
+  // finds it elsewhere (the tracker is moved there, and found again once its confidence
+  // says so).
   void flush();
   bool resuming() const { return resuming_; }
 
@@ -84,10 +87,12 @@ class TargetTracker {
   // restart in kLevelRefresh (the scene changes: never refreshed, a lost face was found
   // again in 33% of its frames against 79%; docs/design/detection-rounds.md#keep-level).
   static constexpr unsigned kLevelRefresh = 30;
+  // Frames between two recent looks (FirstLook::remember) while the target is followed.
+  static constexpr int kRememberEvery = 10;
 
  private:
-  // The first look confirms the target at `box` after a flush, or the search finds it;
-  // whether the tracker steps on this frame.
+  // The first or the recent look confirms the target at `box` after a flush, or the search
+  // finds it; whether the tracker steps on this frame.
   bool resume(const cv::Mat& frame, const cv::Rect2d& box);
   void moveTo(const cv::Rect2d& find, const cv::Mat& frame);
 
@@ -99,6 +104,7 @@ class TargetTracker {
   unsigned restarts_ = 0;  // by detections, since the target was first built
   bool relocated_ = false;
   bool resuming_ = false;
+  int since_remembered_ = 0;
 };
 
 }  // namespace swarmtrack
