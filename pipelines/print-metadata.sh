@@ -2,6 +2,7 @@
 # The track printed to the terminal, one element message per frame (box, centre, confidence,
 # running-time) and one when it is lost, found again or ends; no video output. Usage: print-metadata.sh [--print] IN x,y,w,h
 source "$(dirname "$0")/common.sh"
+need 2
 in="${1:?input video}"; roi="${2:?x,y,w,h of the target}"
 if [ "${PRINT_ONLY:-0}" = 1 ]; then
   run_pipeline filesrc location="$in" ! decodebin ! videoconvert ! $tracker roi="$roi" draw=0 post-messages=true ! fakesink

@@ -1,6 +1,7 @@
 // Every script in pipelines/ builds a pipeline that parses, and the file ones run.
 #include <glib/gstdio.h>
 #include <gst/gst.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <gtest/gtest.h>
 
@@ -114,6 +115,23 @@ TEST_F(Pipelines, FacesParses) {
   expectParses({"faces.sh", clip_});
   expectRunsToTheEnd({"faces.sh", clip_});
 }
+// --help prints the script's header, its usage among it, and exits 0; a script short of its
+// arguments prints the same and exits 2 (not bash's "1: input video").
+TEST_F(Pipelines, HelpAndMissingArgumentsShowTheUsage) {
+  for (const char* script : {"render-file.sh", "print-metadata.sh"}) {
+    SCOPED_TRACE(script);
+    std::string out;
+    int status = -1;
+    ASSERT_TRUE(run({"bash", sourceDir() + "/pipelines/" + script, "--help"}, &out, &status));
+    EXPECT_TRUE(g_spawn_check_wait_status(status, nullptr)) << out;
+    EXPECT_NE(out.find(std::string("Usage: ") + script), std::string::npos) << out;
+    ASSERT_TRUE(run({"bash", sourceDir() + "/pipelines/" + script, "--print"}, &out, &status));
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << out;
+    EXPECT_NE(out.find(std::string("Usage: ") + script), std::string::npos) << out;
+    EXPECT_EQ(out.find("line "), std::string::npos) << "no bash error: " << out;
+  }
+}
+
 TEST_F(Pipelines, PrintMetadataParses) { expectParses({"print-metadata.sh", clip_, "60,40,30,30"}); }
 
 // A decoded frame of a file, as packed RGB.

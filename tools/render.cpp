@@ -429,6 +429,10 @@ int main(int argc, char** argv) {
   }
   std::string source;
   if (o.input) {
+    if (!gst_uri_is_valid(o.input) && !g_file_test(o.input, G_FILE_TEST_EXISTS)) {
+      g_printerr("--input %s: no such file or folder\n", o.input);
+      return 2;
+    }
     source = sourceFor(o.input);
     if (roi.empty()) roi = otbFirstBox(o.input);
     if (roi.empty()) {
@@ -438,10 +442,12 @@ int main(int argc, char** argv) {
   } else {
     job.scene = std::make_unique<swarmtrack::SyntheticScene>(cv::Size(640, 480),
                                                              cv::Size(64, 64), 11);
-    const cv::Rect2d b = job.scene->box(0);
-    gchar* s = g_strdup_printf("%.0f,%.0f,%.0f,%.0f", b.x, b.y, b.width, b.height);
-    roi = s;
-    g_free(s);
+    if (roi.empty()) {  // the generated object, unless the user chose another box
+      const cv::Rect2d b = job.scene->box(0);
+      gchar* s = g_strdup_printf("%.0f,%.0f,%.0f,%.0f", b.x, b.y, b.width, b.height);
+      roi = s;
+      g_free(s);
+    }
     source = "appsrc name=clip format=time is-live=false "
              "caps=video/x-raw,format=BGR,width=640,height=480,framerate=30/1";
     if (!o.quiet)
