@@ -36,6 +36,10 @@ refused "property particles: 999999 is out of its range" --tracker "swarmtrack p
 refused 'no property "nosuch"' --tracker "swarmtrack nosuch=1"
 refused "template-size must be odd" --tracker "ragdolltrack template-size=10"
 refused "does not go in WebM" --codec h264
+refused "no such file or folder" --input "$dir/nonexistent.webm"
+# The generated clip takes the user's --roi: a box outside it tracks nothing (exit 3).
+status=0; "$render" --frames 5 --output "$dir/o.webm" --track "$dir/o.csv" --roi 900,900,10,10 > "$dir/log" 2>&1 || status=$?
+[ "$status" = 3 ] && grep -q "nothing was tracked" "$dir/log" || { cat "$dir/log"; echo "--roi on the generated clip: status $status"; exit 1; }
 if ! gst-inspect-1.0 x264enc > /dev/null 2>&1; then
   refused "gstreamer1.0-plugins-ugly" --output "$dir/x.mp4"
 fi
