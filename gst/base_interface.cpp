@@ -159,7 +159,8 @@ install_properties (GObjectClass * gobject_class)
           "The targets as \"x,y,w,h\" in pixels of the incoming frames, several separated by "
           "\";\". Setting it (also while playing) starts new tracks on the next frame, with "
           "new ids (see tracks); an empty string stops tracking. A box partly outside the "
-          "frame is clipped; a malformed value is refused with a warning.", "", rw));
+          "frame is clipped; a malformed value is refused with a warning.", "",
+          GParamFlags (rw | G_PARAM_EXPLICIT_NOTIFY)));
   install (gobject_class, PROP_TRACKS,
       g_param_spec_string ("tracks", "Tracks",
           "The live tracks as \"id:x,y,w,h\" separated by \";\" (after the last frame), then "

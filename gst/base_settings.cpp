@@ -95,7 +95,8 @@ add_target (GstSwarmtrackBase * self, gdouble x, gdouble y, gdouble w,
         }
         if (!id)
           warn_refused (self, "add-target", x, y, w, h,
-              "already " + std::to_string (max) + " tracks (max-targets)");
+              "already " + std::to_string (max) + (max == 1 ? " track" : " tracks") +
+              " (max-targets)");
         else
           notify_targets (self);
       });
@@ -152,10 +153,15 @@ set_roi (GstSwarmtrackBase * self, const gchar * text)
     else
       s.requests.set (boxes, max);
   }
-  notify (self, PROP_TRACKS);   /* roi itself: GObject notifies it after set_property */
+  /* roi notifies explicitly: a refused value leaves it as it was, and says nothing */
+  notify (self, PROP_ROI);
+  notify (self, PROP_TRACKS);
   if (boxes.size () > max) {
-    gchar *msg = g_strdup_printf ("roi has %zu boxes: only the first %u are tracked "
-        "(max-targets).", boxes.size (), max);
+    gchar *msg = max == 1
+        ? g_strdup_printf ("roi has %zu boxes: only the first is tracked (max-targets).",
+            boxes.size ())
+        : g_strdup_printf ("roi has %zu boxes: only the first %u are tracked (max-targets).",
+            boxes.size (), max);
     gst_swarmtrack_base_warn (self, msg);
     g_free (msg);
   }

@@ -101,10 +101,10 @@ const Property < SwarmParams > kProperties[] = {
       SWARMTRACK_FIELD (SwarmParams, min_objectness)},
   {PropertyKind::Boolean, "hold-look", "Hold on the first look",
       "Each frame, move the swarm to the place near its box where the target's first look "
-      "answers best, and every 4 frames size the box (5% larger or smaller) as the look "
-      "answers best, wherever the look answers with a correlation of at least 0.6: the "
-      "swarm's centre wanders over the object, and it has no sense of size; false keeps "
-      "the box the size it was given", 0, 0, nullptr,
+      "answers best, wherever it answers with a correlation of at least 0.4, and every 4 "
+      "frames size the box (5% larger or smaller) as the look answers best, where it answers "
+      "at least 0.6: the swarm's centre wanders over the object, and it has no sense of "
+      "size; false keeps the box the size it was given", 0, 0, nullptr,
       SWARMTRACK_FIELD (SwarmParams, hold_look)},
   {PropertyKind::Double, "wave-min-step", "Noise wave minimum step",
       "Noise-wave weights: the slowest change per frame (1/longest section)", 0.001, 1, nullptr,

@@ -203,7 +203,12 @@ TEST_P(Element, FlushWhereTheTargetIsGoesOn) {
 }
 
 TEST_P(Element, MalformedRoiWarnsAndKeepsTheTarget) {
+  int notified = 0;
+  g_signal_connect(h_->element, "notify::roi", G_CALLBACK(+[](GObject*, GParamSpec*, gpointer n) {
+                     ++*static_cast<int*>(n);
+                   }), &notified);
   set("roi", "10,20,30,40");
+  EXPECT_EQ(notified, 1) << "a box set notifies roi";
   gst_buffer_unref(push(0));
   for (const char* bad : {"1,2,3", "a,b,c,d", "10,20,0,40", "10,20,30,-4", "1,2,3,4,5",
                           "10;20;30;40", "nan,1,2,3", "1e400,0,5,5", "10,20,30,40;",
@@ -217,6 +222,7 @@ TEST_P(Element, MalformedRoiWarnsAndKeepsTheTarget) {
     EXPECT_STREQ(roi, "10,20,30,40");
     g_free(roi);
   }
+  EXPECT_EQ(notified, 1) << "a refused roi is unchanged, and not notified";
   GstBuffer* out = push(1);
   ASSERT_NE(roiMeta(out), nullptr);
   EXPECT_EQ(roiMeta(out)->id, 1);  // still the first track

@@ -303,7 +303,7 @@ TEST_P(Rules, RefusedAddTargetWarns) {
   g_signal_emit_by_name(h_->element, "add-target", 30.0, 10.0, 10.0, 10.0, &id);
   EXPECT_EQ(id, 0u);
   ASSERT_TRUE(popWarning(&text));
-  EXPECT_NE(text.find("already 1 tracks (max-targets)"), std::string::npos) << text;
+  EXPECT_NE(text.find("already 1 track (max-targets)"), std::string::npos) << text;
 }
 
 TEST_P(Rules, EvenSizesAreRoundedToOddWithAWarning) {

@@ -424,7 +424,9 @@ TEST(RoiParse, RefusalsSayWhatIsWrong) {
   const std::pair<const char*, const char*> cases[] = {
       {"abc", "it has 1 value, not 4"},
       {"NaN,1,2,3", "x nan is not a finite pixel position"},
-      {"1,2,3e7,4", "width 3e+07 is not a finite pixel position"},
+      {"1,2,3e7,4", "width 3e+07 is too large for a pixel position"},
+      {"1e30,1,2,3", "x 1e+30 is too large for a pixel position"},
+      {"0x10,10,40,40", "x \"0x10\" is not a number"},
       {"10,10,20", "it has 3 values, not 4"},
       {"10,10,0,0", "its width and height are not positive"},
       {"10,10,5,-1", "its height is not positive"},
