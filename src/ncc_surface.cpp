@@ -36,8 +36,8 @@ int64_t crossTerm(const int16_t* a, size_t a_step, const int16_t* b, size_t b_st
 
 #ifdef SWARMTRACK_NCC_AVX2
 // The same with 256-bit vectors where the processor has AVX2 (OpenCV's universal intrinsics
-// are 128 bits wide outside OpenCV's own build): 16 values a step, the last 8 as before. The
-// same integer sums, so the same answers.
+// are 128 bits wide outside OpenCV's own build): 32 values a step in two sums, then 16, then
+// the last 8 in 128 bits. The same integer sums, so the same answers.
 __attribute__((target("avx2"))) inline __m256i madd16(const int16_t* x, const int16_t* y) {
   return _mm256_madd_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x)),
                            _mm256_loadu_si256(reinterpret_cast<const __m256i*>(y)));

@@ -57,8 +57,8 @@ class FirstLook {
   }
 
   // A recent look beside the first: the fine look taken again from `box` of `frame`, where
-  // the target is followed surely now (the same size as the first fine look, so nothing is
-  // allocated once the first was taken). A box partly outside the frame is not taken.
+  // the target is followed now (at the first fine look's size, so nothing is allocated
+  // after the first one). A box partly outside the frame is not taken.
   void remember(const cv::Mat& frame, const cv::Rect2d& box);
   // Whether the recent look answers at `box` better than the first frame's best look-alike
   // answered the first look (and at least 0.6): after a flush, the target is still where it
