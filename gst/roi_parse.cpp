@@ -1,6 +1,7 @@
 #include "roi_parse.h"
 
 #include <cmath>
+#include <cstring>
 #include <glib.h>
 
 namespace swarmtrack {
@@ -21,8 +22,9 @@ std::string boxProblem(double x, double y, double w, double h) {
     if (!std::isfinite(v[i]) || std::fabs(v[i]) >= 1e7) {
       gchar buf[G_ASCII_DTOSTR_BUF_SIZE];
       return std::string(names[i]) + " " + g_ascii_formatd(buf, sizeof buf, "%g", v[i]) +
-             (std::isfinite(v[i]) ? " is too large for a pixel position (10 million or more)"
-                                  : " is not a finite pixel position");
+             (std::isfinite(v[i])
+                  ? " is too large for a pixel position (10 million or more either way)"
+                  : " is not a finite pixel position");
     }
   if (w <= 0.0 && h <= 0.0) return "its width and height are not positive";
   if (w <= 0.0) return "its width is not positive";
@@ -45,7 +47,7 @@ bool parseRoi(const char* text, cv::Rect2d* box, std::string* why) {
       gchar* end = nullptr;
       v[i] = g_ascii_strtod(field, &end);
       // Decimal only: strtod also reads hexadecimal ("0x10" as 16), which no one means here.
-      const bool hex = g_strrstr(field, "x") || g_strrstr(field, "X");
+      const bool hex = strpbrk(field, "xX") != nullptr;
       if (end == field || *end != '\0' || hex)
         problem = std::string(names[i]) + " \"" + field + "\" is not a number";
     }

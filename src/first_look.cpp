@@ -208,13 +208,20 @@ double FirstLook::evidence(const cv::Mat& frame, const cv::Rect2d& box) {
 }
 
 void FirstLook::remember(const cv::Mat& frame, const cv::Rect2d& box) {
-  if (!ready() || (box & cv::Rect2d(0, 0, frame.cols, frame.rows)) != box || box.empty()) return;
-  shrink(frame, box, fine_.size(), small_).copyTo(recent_);
+  if (!ready() || box.empty()) return;
+  // What recalls() compares it with: the first look's shape at the box's zoom (a box the
+  // tracker clipped at the frame's edge has another shape), around the box's centre.
+  const double zoom =
+      std::clamp(std::sqrt(box.area() / first_size_.area()), kLeastScale, kMostScale);
+  const cv::Rect2d area = rectAround(swarmtrack::centreOf(box), first_size_ * zoom);
+  if ((area & cv::Rect2d(0, 0, frame.cols, frame.rows)) != area) return;
+  shrink(frame, area, fine_.size(), small_).copyTo(recent_);
   recent_ncc_.setTemplate(recent_);
 }
 
 bool FirstLook::recalls(const cv::Mat& frame, const cv::Rect2d& box) {
-  return ready() && !recent_.empty() && answerOf(recent_ncc_, frame, box, true).score >= place_level_;
+  return ready() && !recent_.empty() &&
+         answerOf(recent_ncc_, frame, box, true).score >= place_level_;
 }
 
 FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom,

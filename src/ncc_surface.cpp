@@ -54,17 +54,23 @@ __attribute__((target("avx2"))) int64_t crossTermAvx2(const int16_t* a, size_t a
       even = _mm256_add_epi32(even, madd16(a + k, b + k));
       odd = _mm256_add_epi32(odd, madd16(a + k + 2 * kLanes, b + k + 2 * kLanes));
     }
-    if (k + 2 * kLanes <= padded) even = _mm256_add_epi32(even, madd16(a + k, b + k)), k += 2 * kLanes;
+    if (k + 2 * kLanes <= padded) {
+      even = _mm256_add_epi32(even, madd16(a + k, b + k));
+      k += 2 * kLanes;
+    }
     if (k < padded)
-      tail = _mm_add_epi32(tail, _mm_madd_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(a + k)),
-                                                _mm_loadu_si128(reinterpret_cast<const __m128i*>(b + k))));
+      tail = _mm_add_epi32(
+          tail, _mm_madd_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(a + k)),
+                               _mm_loadu_si128(reinterpret_cast<const __m128i*>(b + k))));
   }
-  const __m256i both = _mm256_add_epi32(even, odd);
-  const __m128i sum = _mm_add_epi32(
-      _mm_add_epi32(_mm256_castsi256_si128(both), _mm256_extracti128_si256(both, 1)), tail);
-  alignas(16) int32_t lanes[4];
-  _mm_store_si128(reinterpret_cast<__m128i*>(lanes), sum);
-  return int64_t(lanes[0]) + lanes[1] + lanes[2] + lanes[3];
+  // Every lane summed in 64 bits (a lane holds fewer products than one of the SSE path's).
+  alignas(32) int32_t lanes[20];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), even);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(lanes + 8), odd);
+  _mm_store_si128(reinterpret_cast<__m128i*>(lanes + 16), tail);
+  int64_t sum = 0;
+  for (int32_t v : lanes) sum += v;
+  return sum;
 }
 #endif
 

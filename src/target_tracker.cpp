@@ -35,9 +35,11 @@ std::optional<Estimate> TargetTracker::step(const cv::Mat& frame, const cv::Rect
   if (policy_.hold_to_look) hold_.step(look_, frame, *tracker_, e);
   verdict_.judge(look_, frame, policy_.look_weight, e);
   if (starved) e.lost = true;
-  // While it is followed, now and then, the look as it is now: after a flush it knows the
-  // target where it was though it has changed since its first frame.
-  if (!e.lost && ++since_remembered_ >= kRememberEvery) {
+  // Where it is followed as surely as a find needs, now and then, the look as it is now:
+  // after a flush it knows the target where it was though it has changed since its first
+  // frame. (Not merely not lost: a track drifting off is lost only frames later.)
+  if (!e.lost && e.confidence >= verdict_.foundThreshold() &&
+      ++since_remembered_ >= kRememberEvery) {
     look_.remember(frame, e.box);
     since_remembered_ = 0;
   }

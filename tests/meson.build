@@ -44,6 +44,13 @@ foreach name : ['frame_convert', 'element', 'element_rules', 'confidence', 'reli
     link_with : support_lib, dependencies : element_test_deps + [gtest_main_dep])
   test(name, exe, suite : 'element', timeout : 300, protocol : 'gtest',
     env : ['GST_PLUGIN_SYSTEM_PATH_1_0=', 'GST_REGISTRY_UPDATE=no'])
+  if name == 'reacquisition'
+    # NccSurface's 128-bit cross term, which AVX2 processors otherwise never run.
+    test('ncc_without_avx2', exe, suite : 'core', protocol : 'gtest',
+      args : ['--gtest_filter=NccSurface.*'],
+      env : ['OPENCV_CPU_DISABLE=AVX2,AVX512_SKX', 'GST_PLUGIN_SYSTEM_PATH_1_0=',
+             'GST_REGISTRY_UPDATE=no'])
+  endif
 endforeach
 
 # The soak: 3,000 frames per element here; `swarmtrack-soak ELEMENT 100000` is the long run.

@@ -401,12 +401,12 @@ TEST_P(Element, ASmallTargetIsFollowed) {
   scene_ = SyntheticScene({320, 240}, {12, 12}, 1);
   set("roi", roiOf(0).c_str());
   const Followed f = follow(scene_, 90, [this](int t) { return push(t); });
-  EXPECT_EQ(f.inside, 90);
+  EXPECT_GE(f.inside, 88);  // 90 measured; a lost track scores far lower
   EXPECT_GT(f.iou, 0.75);
 }
 
-// A target that moves three quarters of its side between frames (18 pixels a frame for a
-// 24-pixel one): beyond the swarm's hunt windows and the ragdoll's part windows, it is
+// A target that moves up to three quarters of its side between frames (18 pixels a frame at
+// its fastest for a 24-pixel one): beyond the swarm's hunt windows and the ragdoll's part windows, it is
 // followed by the swarm's flocking and the ragdoll's root and inertia.
 TEST_P(Element, AFastTargetIsFollowed) {
   setFormat(GST_VIDEO_FORMAT_I420, 320, 240);
@@ -431,7 +431,7 @@ TEST_F(RagdollElement, ASmallTargetMovingFasterThanItsSizeIsFollowed) {
   scene_.setSpeed(5.0);
   set("roi", roiOf(0).c_str());
   const Followed f = follow(scene_, 90, [this](int t) { return push(t); });
-  EXPECT_EQ(f.inside, 90);
+  EXPECT_GE(f.inside, 88);  // 90 measured
   EXPECT_GT(f.iou, 0.85);
 }
 

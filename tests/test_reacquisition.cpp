@@ -115,6 +115,45 @@ TEST(NccSurface, SameAsOpenCv) {
     }
 }
 
+// Against the sums written out (each channel centred on its own mean, as matchTemplate's
+// TM_CCOEFF_NORMED), for 1 to 4 channels and every template width up to 24: every row length
+// meets each step and tail of the cross term's vector loops. The meson test
+// ncc_without_avx2 runs this again with OPENCV_CPU_DISABLE=AVX2, on the 128-bit path.
+TEST(NccSurface, ExactForEveryChannelCountAndWidth) {
+  cv::RNG rng(11);
+  NccSurface ncc;
+  for (int cn = 1; cn <= 4; ++cn)
+    for (int w = 1; w <= 24; ++w) {
+      cv::Mat templ(3, w, CV_8UC(cn)), image(5, w + 4, CV_8UC(cn));
+      rng.fill(templ, cv::RNG::UNIFORM, 0, 256);
+      rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+      const cv::Mat got = ncc.compute(image, templ);
+      ASSERT_EQ(got.size(), cv::Size(5, 3));
+      const int n = templ.rows * templ.cols;
+      double tmean[4] = {0, 0, 0, 0}, tnorm = 0.0;
+      for (int j = 0; j < templ.rows; ++j)
+        for (int k = 0; k < w * cn; ++k) tmean[k % cn] += templ.ptr<uint8_t>(j)[k] / double(n);
+      for (int j = 0; j < templ.rows; ++j)
+        for (int k = 0; k < w * cn; ++k)
+          tnorm += std::pow(templ.ptr<uint8_t>(j)[k] - tmean[k % cn], 2);
+      for (int y = 0; y < got.rows; ++y)
+        for (int x = 0; x < got.cols; ++x) {
+          double imean[4] = {0, 0, 0, 0}, num = 0.0, var = 0.0;
+          for (int j = 0; j < templ.rows; ++j)
+            for (int k = 0; k < w * cn; ++k)
+              imean[k % cn] += image.ptr<uint8_t>(y + j)[x * cn + k] / double(n);
+          for (int j = 0; j < templ.rows; ++j)
+            for (int k = 0; k < w * cn; ++k) {
+              const double i = image.ptr<uint8_t>(y + j)[x * cn + k] - imean[k % cn];
+              num += i * (templ.ptr<uint8_t>(j)[k] - tmean[k % cn]);
+              var += i * i;
+            }
+          ASSERT_NEAR(got.at<float>(y, x), num / std::sqrt(var * tnorm), 1e-5)
+              << cn << " channels, width " << w << ", place " << x << "," << y;
+        }
+    }
+}
+
 // The first look searches a shrunk whole frame when it learns, for each target: the scratch
 // must stay a 16-bit copy of the image and the float answers (about 12 bytes a value with the
 // kept buffers' room to grow); integral images of doubles added 128 more.

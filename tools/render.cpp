@@ -517,7 +517,9 @@ int main(int argc, char** argv) {
                "warnings above).\n", roi.c_str(), o.input ? o.input : "the generated clip");
     return 3;
   }
-  if (job.scene && !o.quiet) {  // the generated clip has a ground truth: say how it went
+  // The generated clip has a ground truth, for its object: say how that went (a --roi
+  // elsewhere tracks something else).
+  if (job.scene && !o.quiet && !o.roi) {
     int inside = 0, scored = 0;
     double error = 0.0;
     for (const Row& r : job.rows) {

@@ -56,9 +56,10 @@ class FirstLook {
     return ready() && answer(frame, box).score >= fine_level_;
   }
 
-  // A recent look beside the first: the fine look taken again from `box` of `frame`, where
-  // the target is followed now (at the first fine look's size, so nothing is allocated
-  // after the first one). A box partly outside the frame is not taken.
+  // A recent look beside the first: the fine look taken again at `box` of `frame`, where the
+  // target is followed surely now: the first look's shape at the box's size, around its
+  // centre (so that recalls() reads the same), at the fine look's size (allocated once after
+  // each learn(), then reused). Not taken where that shape reaches past the frame.
   void remember(const cv::Mat& frame, const cv::Rect2d& box);
   // Whether the recent look answers at `box` better than the first frame's best look-alike
   // answered the first look (and at least 0.6): after a flush, the target is still where it

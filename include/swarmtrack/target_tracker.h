@@ -59,8 +59,8 @@ class TargetTracker {
                                bool starved);
   // A flush (a seek): the target may be anywhere. The tracker keeps what it learnt but is
   // not stepped, so it learns nothing of what its box holds now, and the target is lost,
-  // until its first look or its recent look (taken every kRememberEvery frames while it was
-  // followed) confirms it where it was (step() goes on at once), or its first look
+  // until its first look or its recent look (taken every kRememberEvery frames it was
+  // followed at found-threshold or more) confirms it where it was (step() goes on at once), or its first look
   // finds it elsewhere (the tracker is moved there, and found again once its confidence
   // says so).
   void flush();
@@ -87,7 +87,8 @@ class TargetTracker {
   // restart in kLevelRefresh (the scene changes: never refreshed, a lost face was found
   // again in 33% of its frames against 79%; docs/design/detection-rounds.md#keep-level).
   static constexpr unsigned kLevelRefresh = 30;
-  // Frames between two recent looks (FirstLook::remember) while the target is followed.
+  // Frames between two recent looks (FirstLook::remember), counting those the target is
+  // followed at found-threshold or more.
   static constexpr int kRememberEvery = 10;
 
  private:

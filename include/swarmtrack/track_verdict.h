@@ -17,6 +17,7 @@ class TrackVerdict {
   void setThresholds(double lost, double found);
   // The track is lost until its confidence reaches the found threshold again.
   void markLost() { loss_.markLost(); }
+  double foundThreshold() const { return loss_.found_threshold; }
   // Replaces `e`'s confidence and lost. The look is checked on `frame` when the tracker
   // doubts itself (its confidence below kDoubt), while lost, and every kRefresh frames; in
   // between its last evidence is held, so a confident track pays for it rarely.
