@@ -6,7 +6,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 run_pipeline() {
   if [ "${PRINT_ONLY:-0}" = 1 ]; then echo "$*"; else exec gst-launch-1.0 -e "$@"; fi
 }
-usage() { sed -n '2,/^source/{/^source/d;s/^# \{0,1\}//;p}' "$0"; }
+usage() { sed -n '2,/^[^#]/s/^# \{0,1\}//p' "$0"; }  # the header comment
 args=()
 for arg in "$@"; do
   case "$arg" in

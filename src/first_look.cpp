@@ -92,7 +92,7 @@ cv::Rect FirstLook::plan(const cv::Size& frame_size, const cv::Rect& tracked,
                          const cv::Size2d& size) {
   tile_ = {};
   if (!searching_ || !ready()) return tile_;
-  zoom_ = std::clamp(std::sqrt(size.area() / first_size_.area()), kLeastScale, kMostScale) *
+  zoom_ = zoomOf(size) *
           kZooms[sweep_ % std::size(kZooms)];
   // Tiles overlap by one target, so that each holds it whole somewhere; row by row over the
   // frame. Four targets each way, unless that reads more than the tracker does or kTilePixels
@@ -197,9 +197,12 @@ FirstLook::Candidate FirstLook::answer(const cv::Mat& frame, const cv::Rect2d& b
 
 FirstLook::Candidate FirstLook::answerOf(NccSurface& ncc, const cv::Mat& frame,
                                         const cv::Rect2d& box, bool aligned) {
-  const double zoom =
-      std::clamp(std::sqrt(box.area() / first_size_.area()), kLeastScale, kMostScale);
-  return fineCheck(ncc, frame, swarmtrack::centreOf(box), zoom, {{0, 0}, frame.size()}, aligned);
+  return fineCheck(ncc, frame, swarmtrack::centreOf(box), zoomOf(box.size()),
+                   {{0, 0}, frame.size()}, aligned);
+}
+
+double FirstLook::zoomOf(const cv::Size2d& size) const {
+  return std::clamp(std::sqrt(size.area() / first_size_.area()), kLeastScale, kMostScale);
 }
 
 double FirstLook::evidence(const cv::Mat& frame, const cv::Rect2d& box) {
@@ -211,9 +214,7 @@ void FirstLook::remember(const cv::Mat& frame, const cv::Rect2d& box) {
   if (!ready() || box.empty()) return;
   // What recalls() compares it with: the first look's shape at the box's zoom (a box the
   // tracker clipped at the frame's edge has another shape), around the box's centre.
-  const double zoom =
-      std::clamp(std::sqrt(box.area() / first_size_.area()), kLeastScale, kMostScale);
-  const cv::Rect2d area = rectAround(swarmtrack::centreOf(box), first_size_ * zoom);
+  const cv::Rect2d area = rectAround(swarmtrack::centreOf(box), first_size_ * zoomOf(box.size()));
   if ((area & cv::Rect2d(0, 0, frame.cols, frame.rows)) != area) return;
   shrink(frame, area, fine_.size(), small_).copyTo(recent_);
   recent_ncc_.setTemplate(recent_);

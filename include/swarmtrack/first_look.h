@@ -82,6 +82,9 @@ class FirstLook {
   // only `within`, and where.
   Candidate fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom, const cv::Rect& within,
                       bool aligned = true);
+  // A box of `size` against the first box, as the looks compare them (clamped to the zooms
+  // a look is tried at).
+  double zoomOf(const cv::Size2d& size) const;
   // answer() for the fine look that `ncc` holds (the first or the recent one).
   Candidate answerOf(NccSurface& ncc, const cv::Mat& frame, const cv::Rect2d& box, bool aligned);
   // fineCheck() for the fine look that `ncc` holds.
