@@ -102,6 +102,17 @@ void BM_SsdSurface(benchmark::State& state) {
 }
 BENCHMARK(BM_SsdSurface)->Arg(2)->Arg(1)->Arg(0);
 
+// The window's part of a particle's search alone: its pixel pairs and summed squares.
+void BM_SsdPrepare(benchmark::State& state) {
+  const auto [w, t] = randomWindowAndTemplate({33, 33}, {11, 11});
+  SsdSearch search;
+  for (auto _ : state) {
+    search.prepare(w, t.size());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_SsdPrepare);
+
 // The first look's answer near a box (the look hold's step, every swarm frame): a 20 x 20
 // BGR look, set once as the first look does, over the 30 x 30 shrunk area, against
 // cv::matchTemplate.

@@ -81,6 +81,27 @@ constexpr CrossRow kCrossRowAvx2[kBlock / kWideLanes + 1] = {
 const bool kHasAvx2 = cv::checkHardwareSupport(CV_CPU_AVX2);
 #endif
 
+// One window row's channels apart, as 16-bit values: `lines` holds `cn` lines `stride` apart.
+void deinterleaveRow(const uint8_t* in, int cols, int cn, int16_t* lines, size_t stride) {
+  int x = 0;
+#if CV_SIMD128
+  if (cn == 3) {  // BGR, what the ragdoll's parts see: 16 pixels per load
+    for (; x + 16 <= cols; x += 16) {
+      cv::v_uint8x16 v[3];
+      cv::v_load_deinterleave(in + 3 * x, v[0], v[1], v[2]);
+      for (int c = 0; c < 3; ++c) {
+        cv::v_uint16x8 lo, hi;
+        cv::v_expand(v[c], lo, hi);
+        cv::v_store(lines + c * stride + x, cv::v_reinterpret_as_s16(lo));
+        cv::v_store(lines + c * stride + x + 8, cv::v_reinterpret_as_s16(hi));
+      }
+    }
+  }
+#endif
+  for (; x < cols; ++x)
+    for (int c = 0; c < cn; ++c) lines[c * stride + x] = in[x * cn + c];
+}
+
 }  // namespace
 
 void SsdSearch::prepare(const cv::Mat& window, cv::Size templ) {
@@ -97,54 +118,58 @@ void SsdSearch::prepare(const cv::Mat& window, cv::Size templ) {
   // second value one further: zeros beyond the window.
   row_pairs_ = size_t(places_ + 2 * taps_per_row);
   pairs_.resize(size_t(cn_) * window.rows * row_pairs_ * 2);
-  // One channel of a row, zeros beyond the window, and room for a whole vector more.
-  const int line = int(row_pairs_) + 1;
-  line_.assign(size_t(line + kLanes * 2), 0);
-  for (int c = 0; c < cn_; ++c)
-    for (int r = 0; r < window.rows; ++r) {
-      const uint8_t* in = window.ptr<uint8_t>(r) + c;
-      for (int x = 0; x < window.cols; ++x) line_[size_t(x)] = in[x * cn_];
+  // Each channel of a row, zeros beyond the window, and room for a whole vector more.
+  const size_t line = std::max(row_pairs_ + 1, size_t(window.cols)) + kLanes * 2;
+  line_.assign(size_t(cn_) * line, 0);
+  pixel_squares_.resize(size_t(window.cols));
+  row_squares_.resize(size_t(window.rows) * w);
+  const int cols = window.cols;  // a local: the stores below could alias window's members
+  for (int r = 0; r < window.rows; ++r) {
+    deinterleaveRow(window.ptr<uint8_t>(r), cols, cn_, line_.data(), line);
+    for (int c = 0; c < cn_; ++c) {
+      const int16_t* in = line_.data() + c * line;
       int16_t* out = pairs_.data() + (size_t(c) * window.rows + r) * row_pairs_ * 2;
       size_t x = 0;
 #if CV_SIMD128
       for (; x + 8 <= row_pairs_; x += 8) {  // (w[x], w[x + 1]) for 8 x: two zipped loads
         cv::v_int16x8 lo, hi;
-        cv::v_zip(cv::v_load(line_.data() + x), cv::v_load(line_.data() + x + 1), lo, hi);
+        cv::v_zip(cv::v_load(in + x), cv::v_load(in + x + 1), lo, hi);
         cv::v_store(out + 2 * x, lo);
         cv::v_store(out + 2 * x + 8, hi);
       }
 #endif
       for (; x < row_pairs_; ++x) {
-        out[2 * x] = line_[x];
-        out[2 * x + 1] = line_[x + 1];
+        out[2 * x] = in[x];
+        out[2 * x + 1] = in[x + 1];
       }
     }
-  // Squares summed along each row over the template's width, then down over its height.
-  row_squares_.resize(size_t(window.rows) * w);
-  const int run = templ.width * cn_;
-  for (int r = 0; r < window.rows; ++r) {
-    const uint8_t* in = window.ptr<uint8_t>(r);
+    // Each pixel's squares over its channels, then summed over the template's width.
+    int32_t* squares = pixel_squares_.data();
+    std::fill(squares, squares + cols, 0);
+    for (int c = 0; c < cn_; ++c) {
+      const int16_t* in = line_.data() + c * line;
+      for (int x = 0; x < cols; ++x) squares[x] += int32_t(in[x]) * in[x];
+    }
     int32_t* out = row_squares_.data() + size_t(r) * w;
     int32_t s = 0;
-    for (int k = 0; k < run; ++k) s += int32_t(in[k]) * in[k];
+    for (int k = 0; k < templ.width; ++k) s += squares[k];
     out[0] = s;
-    for (int x = 1; x < w; ++x) {
-      for (int c = 0; c < cn_; ++c) {
-        const int32_t gone = in[(x - 1) * cn_ + c], come = in[(x - 1) * cn_ + run + c];
-        s += come * come - gone * gone;
-      }
-      out[x] = s;
-    }
+    for (int x = 1; x < w; ++x) out[x] = s += squares[x - 1 + templ.width] - squares[x - 1];
   }
+  // ... then down over its height, a whole row at a time.
   squares_.create(h, w, CV_32S);
-  for (int x = 0; x < w; ++x) {
-    int32_t s = 0;
-    for (int j = 0; j < templ.height; ++j) s += row_squares_[size_t(j) * w + x];
-    squares_.at<int32_t>(0, x) = s;
-    for (int y = 1; y < h; ++y) {
-      s += row_squares_[size_t(y - 1 + templ.height) * w + x] - row_squares_[size_t(y - 1) * w + x];
-      squares_.at<int32_t>(y, x) = s;
-    }
+  int32_t* first = squares_.ptr<int32_t>(0);
+  std::fill(first, first + w, 0);
+  for (int j = 0; j < templ.height; ++j) {
+    const int32_t* in = row_squares_.data() + size_t(j) * w;
+    for (int x = 0; x < w; ++x) first[x] += in[x];
+  }
+  for (int y = 1; y < h; ++y) {
+    const int32_t* above = squares_.ptr<int32_t>(y - 1);
+    const int32_t* come = row_squares_.data() + size_t(y - 1 + templ.height) * w;
+    const int32_t* gone = row_squares_.data() + size_t(y - 1) * w;
+    int32_t* out = squares_.ptr<int32_t>(y);
+    for (int x = 0; x < w; ++x) out[x] = above[x] + come[x] - gone[x];
   }
   ready_ = true;
 }

@@ -27,7 +27,8 @@ class SsdSearch {
   int cn_ = 0, places_ = 0;  // channels; places per row, rounded up to whole vectors
   std::vector<int16_t> pairs_;  // per channel and window row: (w[x], w[x + 1]) for each x
   size_t row_pairs_ = 0;        // pairs per row of pairs_
-  std::vector<int16_t> line_;   // one channel of one window row, while preparing
+  std::vector<int16_t> line_;   // one window row's channels apart, while preparing
+  std::vector<int32_t> pixel_squares_;  // ... and its pixels' squares summed over channels
   std::vector<int32_t> row_squares_;  // sum of squares of each template-wide run of a row
   cv::Mat squares_;             // CV_32S: sum of squares of each template-sized place
   std::vector<int32_t> taps_;   // the template's values as packed pairs, per channel and row
