@@ -56,6 +56,23 @@ assert x["frames"] == 89 and x["precision20"] > 0.9, (sys.argv[2], x["frames"], 
 print("scaled ok:", sys.argv[2])
 PY
 done
+# --frame-step 3: every third image (1, 4, ..., 88), linked under a temporary folder that is
+# removed afterwards; 30 frames, 29 of them scored.
+mkdir "$dir/tmp"
+TMPDIR="$dir/tmp" "$evaluate" -d "$dir/datasets" -t swarmtrack --frame-step 3 --json "$dir/step.json" \
+  > "$dir/step" 2>&1 || { cat "$dir/step"; exit 1; }
+[ -z "$(ls -A "$dir/tmp")" ] || { echo "--frame-step left $(ls "$dir/tmp") behind"; exit 1; }
+python3 - "$dir/step.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["frame_step"] == 3, r["frame_step"]
+assert r["sequences"] == [{"name": "Generated", "frames": 30}], r["sequences"]
+x = r["results"][0]
+assert x["frames"] == 29 and x["precision20"] > 0.9, (x["frames"], x["precision20"])
+print("frame step ok")
+PY
+"$evaluate" -d "$dir/datasets" -t swarmtrack --frame-step 9 > /dev/null 2> "$dir/err" && exit 1
+grep -q -- "--frame-step 9: expected 1 to 8" "$dir/err" || { cat "$dir/err"; exit 1; }
 # --mot: SORT, the IOU tracker and an element on a generated MOTChallenge-style sequence (one
 # object detected on every frame, a false detection on the background every 10th frame).
 "$make_sequence" --mot "$dir/mot/GeneratedMot" 60

@@ -1,6 +1,8 @@
 #include "dataset.h"
 
 #include <glib.h>
+#include <glib/gstdio.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -61,6 +63,34 @@ Sequence scaledBy(const Sequence& seq, int factor) {
   for (cv::Rect2d& b : out.truth)
     b = cv::Rect2d(b.x * factor, b.y * factor, b.width * factor, b.height * factor);
   return out;
+}
+
+bool everyKth(const Sequence& seq, int k, const std::string& folder, Sequence* out) {
+  *out = seq;
+  out->dir = folder + "/" + seq.name;
+  out->first = 1;
+  out->truth.clear();
+  if (g_mkdir_with_parents((out->dir + "/img").c_str(), 0700) != 0) return false;
+  for (size_t i = 0, n = 1; i < seq.truth.size(); i += size_t(k), ++n) {
+    const std::string from = cv::format("%s/img/%04d.jpg", seq.dir.c_str(), seq.first + int(i));
+    gchar* absolute = g_canonicalize_filename(from.c_str(), nullptr);
+    const std::string link = cv::format("%s/img/%04zu.jpg", out->dir.c_str(), n);
+    const bool made = symlink(absolute, link.c_str()) == 0;
+    g_free(absolute);
+    if (!made) return false;
+    out->truth.push_back(seq.truth[i]);
+  }
+  return true;
+}
+
+void removeEveryKth(const std::vector<Sequence>& made, const std::string& folder) {
+  for (const Sequence& s : made) {
+    for (size_t n = 1; n <= s.truth.size(); ++n)
+      g_remove(cv::format("%s/img/%04zu.jpg", s.dir.c_str(), n).c_str());
+    g_rmdir((s.dir + "/img").c_str());
+    g_rmdir(s.dir.c_str());
+  }
+  g_rmdir(folder.c_str());
 }
 
 Sequence startingAt(const Sequence& seq, size_t start) {

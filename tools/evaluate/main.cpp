@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
   gint repeat = 1, starts = 1;
   gboolean gray = FALSE;
   gchar* format = nullptr;
-  gint scale = 1;
+  gint scale = 1, frame_step = 1;
   gchar* mot = nullptr;
   gint det_every = 1;
   gdouble min_score = 10.0;
@@ -127,6 +127,9 @@ int main(int argc, char** argv) {
       {"scale", 0, 0, G_OPTION_ARG_INT, &scale,
        "Upscale every frame and its truth N times before the tracker (1-8; every tracker "
        "alike): does a tracker hold on high-resolution video?", "N"},
+      {"frame-step", 0, 0, G_OPTION_ARG_INT, &frame_step,
+       "Feed every K-th frame only, and score those (1-8; every tracker alike): the target "
+       "moves K times as far between frames: does a tracker hold on fast motion?", "K"},
       {"json", 'j', 0, G_OPTION_ARG_FILENAME, &json, "Write every score, per frame, here", "FILE"},
       {nullptr, 0, 0, G_OPTION_ARG_NONE, nullptr, nullptr, nullptr}};
   GOptionContext* ctx = g_option_context_new("- score trackers on annotated sequences");
@@ -164,6 +167,22 @@ int main(int argc, char** argv) {
     g_printerr("--scale %d: expected 1 to 8\n", scale);
     return 2;
   }
+  if (frame_step < 1 || frame_step > 8) {
+    g_printerr("--frame-step %d: expected 1 to 8\n", frame_step);
+    return 2;
+  }
+  // --frame-step: each sequence's K-th frames, linked under a folder of its own.
+  std::string step_folder;
+  if (frame_step > 1) {
+    gchar* made = g_dir_make_tmp("swarmtrack-evaluate-XXXXXX", &err);
+    if (!made) {
+      g_printerr("--frame-step: %s\n", err->message);
+      return 1;
+    }
+    step_folder = made;
+    g_free(made);
+  }
+  std::vector<Sequence> stepped;
 
   std::vector<Config> configs;
   if (experiments && !readExperiments(experiments, &configs)) {
@@ -193,6 +212,18 @@ int main(int argc, char** argv) {
       g_printerr("skipping %s: no usable ground truth\n", n.c_str());
       continue;
     }
+    if (frame_step > 1) {
+      Sequence every;
+      const bool linked = everyKth(s, frame_step, step_folder, &every);
+      stepped.push_back(every);
+      if (!linked) {
+        g_printerr("--frame-step: cannot link %s's frames under %s\n", n.c_str(),
+                   step_folder.c_str());
+        removeEveryKth(stepped, step_folder);
+        return 1;
+      }
+      s = every;
+    }
     s = scaledBy(s, scale);
     for (int k = 0; k < std::max(1, starts); ++k) {
       size_t at = s.truth.size() * size_t(k) / size_t(std::max(1, starts));
@@ -202,6 +233,7 @@ int main(int argc, char** argv) {
   }
   if (seqs.empty()) {
     g_printerr("no sequences in %s\n", datasets);
+    if (frame_step > 1) removeEveryKth(stepped, step_folder);
     return 2;
   }
 
@@ -231,6 +263,8 @@ int main(int argc, char** argv) {
       printRow(seqs[s].name, configs[c].label, r.score);
       results.push_back(std::move(r));
     }
+
+  if (frame_step > 1) removeEveryKth(stepped, step_folder);
 
   printf("\nmeans over sequences\n");
   for (size_t c = 0; c < configs.size(); ++c) {
@@ -278,9 +312,9 @@ int main(int argc, char** argv) {
       g_printerr("cannot write %s\n", json);
       return 1;
     }
-    fprintf(f, "{\n\"datasets\": %s,\n\"repeat\": %d,\n\"gray\": %s,\n\"format\": %s,\n\"scale\": %d,\n\"sequences\": [",
+    fprintf(f, "{\n\"datasets\": %s,\n\"repeat\": %d,\n\"gray\": %s,\n\"format\": %s,\n\"scale\": %d,\n\"frame_step\": %d,\n\"sequences\": [",
             jsonString(datasets).c_str(), repeat, gray ? "true" : "false",
-            jsonString(input.format).c_str(), scale);
+            jsonString(input.format).c_str(), scale, frame_step);
     for (size_t s = 0; s < seqs.size(); ++s)
       fprintf(f, "%s{\"name\": %s, \"frames\": %zu}", s ? ", " : "", jsonString(seqs[s].name).c_str(),
               seqs[s].truth.size());
