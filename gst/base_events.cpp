@@ -83,12 +83,16 @@ select_with_mouse (GstSwarmtrackBase * self, GstEvent * event)
   guarded (self, Entry::Event,[&] {
         gint button = 0;
         gdouble x = 0, y = 0;
-        if (GST_EVENT_TYPE (event) != GST_EVENT_NAVIGATION ||
+        if (GST_EVENT_TYPE (event) != GST_EVENT_NAVIGATION)
+          return;
+        // Moves, keys and scrolls pass untouched: only the buttons select (parsing any other
+        // navigation event as a button is a GStreamer CRITICAL).
+        const GstNavigationEventType type = gst_navigation_event_get_type (event);
+        const bool press = type == GST_NAVIGATION_EVENT_MOUSE_BUTTON_PRESS;
+        if ((!press && type != GST_NAVIGATION_EVENT_MOUSE_BUTTON_RELEASE) ||
             !gst_navigation_event_parse_mouse_button_event (event, &button, &x, &y) ||
             button != 1)
           return;
-        const bool press =
-            gst_navigation_event_get_type (event) == GST_NAVIGATION_EVENT_MOUSE_BUTTON_PRESS;
         bool selected = false;
         {
           ObjectLock lock (self);

@@ -788,9 +788,35 @@ TEST_P(Element, ADetectionThatLooksNothingLikeItsTrackIsNotMatched) {
   EXPECT_EQ(parents.at(0), 300) << "the checks back: matched again";
 }
 
+// GLib CRITICALs logged under `domain` while alive (a g_return_if_fail failed in there).
+class CriticalCount {
+ public:
+  explicit CriticalCount(const char* domain)
+      : domain_(domain),
+        handler_(g_log_set_handler(domain, GLogLevelFlags(G_LOG_LEVEL_CRITICAL | G_LOG_FLAG_FATAL),
+                                   count, &n_)) {}
+  ~CriticalCount() { g_log_remove_handler(domain_, handler_); }
+  int n() const { return n_; }
+
+ private:
+  static void count(const gchar*, GLogLevelFlags, const gchar*, gpointer n) { ++*static_cast<int*>(n); }
+  const char* domain_;
+  int n_ = 0;
+  guint handler_;
+};
+
 // Press, drag and release in the video window (navigation events from the display sink)
-// sets the target; a click does not; mouse-select=false ignores the mouse.
+// sets the target; a click does not; mouse-select=false ignores the mouse. Moves and keys
+// alone pass without a CRITICAL from GStreamer's parsers.
 TEST_P(Element, MouseSelectsTheTarget) {
+  {
+    CriticalCount criticals("GStreamer-Video");
+    ASSERT_TRUE(gst_harness_push_upstream_event(
+        h_, gst_navigation_event_new_mouse_move(3, 4, GST_NAVIGATION_MODIFIER_NONE)));
+    ASSERT_TRUE(gst_harness_push_upstream_event(
+        h_, gst_navigation_event_new_key_press("a", GST_NAVIGATION_MODIFIER_NONE)));
+    EXPECT_EQ(criticals.n(), 0) << "a move or a key is no button";
+  }
   auto drag = [&](double x0, double y0, double x1, double y1) {
     ASSERT_TRUE(gst_harness_push_upstream_event(
         h_, gst_navigation_event_new_mouse_button_press(1, x0, y0, GST_NAVIGATION_MODIFIER_NONE)));
