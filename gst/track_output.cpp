@@ -20,7 +20,7 @@ void attachTrackMeta(GstBuffer* buf, const char* name, const Track& t, cv::Size 
   span(e.box.y, e.box.height, size.height, &y, &h);
   GstVideoRegionOfInterestMeta* roi = gst_buffer_add_video_region_of_interest_meta(buf, name, x, y, w, h);
   roi->id = gint(t.id);
-  if (t.parent_id >= 0) roi->parent_id = t.parent_id;
+  roi->parent_id = t.parent_id >= 0 ? t.parent_id : -1;  // the meta's 0 could be a real id
   gst_video_region_of_interest_meta_add_param(
       roi, gst_structure_new("tracking", "confidence", G_TYPE_DOUBLE, e.confidence, "lost",
                              G_TYPE_BOOLEAN, gboolean(e.lost), "centre-x", G_TYPE_DOUBLE,

@@ -51,6 +51,7 @@ TEST_P(Element, MetadataOnEveryBuffer) {
     ASSERT_NE(m, nullptr) << "frame " << t;
     EXPECT_EQ(g_quark_to_string(m->roi_type), name_);
     EXPECT_EQ(m->id, 1);
+    EXPECT_EQ(m->parent_id, -1) << "no detection: a user's target";
     const double conf = roiParam(m, "confidence");
     EXPECT_GE(conf, 0.0);
     EXPECT_LE(conf, 1.0);
@@ -681,9 +682,10 @@ TEST_P(Element, TracksSeededFromUpstreamDetections) {
     ASSERT_EQ(ours.size(), t < 11 ? 1u : 2u) << "frame " << t;
     EXPECT_EQ(ours.begin()->first, 1) << "the first track keeps its id";
     EXPECT_TRUE(centreInside(ours.at(1), scene_.box(t))) << t;
-    if (t == 0) {
-      EXPECT_EQ(ours.at(1)->parent_id, 100) << "linked to its detection";
-    }
+    if (t % 3 == 0)
+      EXPECT_EQ(ours.at(1)->parent_id, 100 + t) << "linked to its detection";
+    else
+      EXPECT_EQ(ours.at(1)->parent_id, -1) << "no detection on this frame";
     EXPECT_EQ(roiParam(ours.at(1), "age"), t + 1) << "frames followed";
     if (t >= 11) {
       ASSERT_TRUE(ours.count(2)) << t;
