@@ -398,8 +398,11 @@ void TrackSet::clipStarting(cv::Size frame) {
     if (!t.need_init) continue;
     const cv::Rect2d clipped = t.box & frame_rect;
     if (clipped.width < 1 || clipped.height < 1) {
-      t.estimate = Estimate();
+      t.estimate = Estimate();  // never followed: its box as given, and no confidence
       t.estimate.box = t.box;
+      t.estimate.centre = centreOf(t.box);
+      t.estimate.confidence = 0.0;
+      t.estimate.lost = true;
       end(t.id, EndReason::OutsideFrame);
       continue;
     }

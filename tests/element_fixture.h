@@ -74,6 +74,17 @@ class ElementTest : public ::testing::Test {
     }
     return seen;
   }
+  // The first of the element messages waiting on the bus (all taken) named `name`; free it
+  // with gst_structure_free. Null if none.
+  GstStructure* takeMessage(const char* name) {
+    GstStructure* found = nullptr;
+    while (GstMessage* m = gst_bus_pop_filtered(bus_, GST_MESSAGE_ELEMENT)) {
+      const GstStructure* st = gst_message_get_structure(m);
+      if (!found && gst_structure_has_name(st, name)) found = gst_structure_copy(st);
+      gst_message_unref(m);
+    }
+    return found;
+  }
   bool popWarning(std::string* text) {
     GstMessage* m = gst_bus_pop_filtered(bus_, GST_MESSAGE_WARNING);
     if (!m) return false;

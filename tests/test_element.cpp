@@ -256,6 +256,21 @@ TEST_P(Element, BoxWhollyOutsideWarnsAndBuffersFlow) {
   std::string text;
   ASSERT_TRUE(popWarning(&text));
   EXPECT_NE(text.find("outside"), std::string::npos) << text;
+  // Its ended message gives the box as it was set, its centre, and no confidence.
+  GstStructure* ended = takeMessage(message("-ended").c_str());
+  ASSERT_NE(ended, nullptr);
+  EXPECT_STREQ(gst_structure_get_string(ended, "reason"), "outside-frame");
+  double cx = 0, cy = 0, confidence = 1;
+  gboolean lost = FALSE;
+  gst_structure_get_double(ended, "centre-x", &cx);
+  gst_structure_get_double(ended, "centre-y", &cy);
+  gst_structure_get_double(ended, "confidence", &confidence);
+  gst_structure_get_boolean(ended, "lost", &lost);
+  EXPECT_DOUBLE_EQ(cx, 1010.0);
+  EXPECT_DOUBLE_EQ(cy, 1010.0);
+  EXPECT_DOUBLE_EQ(confidence, 0.0);
+  EXPECT_TRUE(lost);
+  gst_structure_free(ended);
   out = push(1);  // still flowing, still not tracking
   EXPECT_EQ(roiMeta(out), nullptr);
   gst_buffer_unref(out);
