@@ -266,7 +266,7 @@ void prepareWorking(State& st, Track& t, const GstVideoFrame* frame) {
   }
   const cv::Rect own = t.target.readRegion(size);
   frameRegionToScaledBgr(frame, own, s, t.working, st.scratch);
-  const cv::Rect tile = t.target.planSearch(size, own, t.work.in(t.box).size(), st.now.reacquire);
+  const cv::Rect tile = t.target.planSearch(size, own, t.work.in(t.box), st.now.reacquire);
   if ((tile & own) != tile) frameRegionToScaledBgr(frame, tile, s, t.working, st.scratch);
 }
 
@@ -289,7 +289,7 @@ void prepareFrame(State& st, const GstVideoFrame* frame) {
     const cv::Rect own = t.target.readRegion(st.size);
     region |= own;
     if (!t.need_init) {
-      const cv::Rect tile = t.target.planSearch(st.size, own, t.box.size(), st.now.reacquire);
+      const cv::Rect tile = t.target.planSearch(st.size, own, t.box, st.now.reacquire);
       if (!tile.empty()) st.search_tiles.push_back(tile);
     }
   }

@@ -225,6 +225,29 @@ bool FirstLook::recalls(const cv::Mat& frame, const cv::Rect2d& box) {
          answerOf(recent_ncc_, frame, box, true).score >= place_level_;
 }
 
+cv::Rect FirstLook::nearArea(const cv::Size& frame_size, const cv::Rect2d& box) const {
+  const cv::Rect2d r(box.x - box.width, box.y - box.height, 3 * box.width, 3 * box.height);
+  return inside(cv::Rect(r), frame_size);
+}
+
+std::optional<cv::Rect2d> FirstLook::near(const cv::Mat& frame, const cv::Rect2d& box) {
+  if (!ready() || box.empty()) return std::nullopt;
+  const double zoom = zoomOf(box.size());
+  const cv::Rect area = nearArea(frame.size(), box);
+  coarseSearch(frame, area, zoom);
+  for (int k = 0; k < kCandidates; ++k) {
+    const Candidate c = nextPeak(area);
+    if (c.score < coarse_level_) break;
+    Candidate best = fineCheck(fine_ncc_, frame, c.centre, zoom, area, true);
+    if (!recent_.empty()) {
+      const Candidate r = fineCheck(recent_ncc_, frame, c.centre, zoom, area, true);
+      if (r.score > best.score) best = r;
+    }
+    if (best.score >= place_level_) return rectAround(best.centre, first_size_ * zoom);
+  }
+  return std::nullopt;
+}
+
 FirstLook::Candidate FirstLook::fineCheck(const cv::Mat& frame, cv::Point2d near, double zoom,
                                           const cv::Rect& within, bool aligned) {
   return fineCheck(fine_ncc_, frame, near, zoom, within, aligned);

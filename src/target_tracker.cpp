@@ -7,12 +7,12 @@ namespace swarmtrack {
 void TargetTracker::build(std::unique_ptr<Tracker> tracker, const TargetPolicy& policy) {
   tracker_ = std::move(tracker);
   policy_ = policy;
-  resuming_ = false;
+  resuming_ = near_pending_ = false;
 }
 
 void TargetTracker::discard() {
   tracker_.reset();
-  relocated_ = resuming_ = false;
+  relocated_ = resuming_ = near_pending_ = false;
 }
 
 void TargetTracker::start(const cv::Mat& frame, const cv::Rect2d& box, bool corrected) {
@@ -22,7 +22,7 @@ void TargetTracker::start(const cv::Mat& frame, const cv::Rect2d& box, bool corr
   look_.learn(frame, box, corrected && ++restarts_ % kLevelRefresh != 0);
   hold_.start(box);
   verdict_.reset();
-  resuming_ = false;
+  resuming_ = near_pending_ = false;
   since_remembered_ = 0;
 }
 
@@ -52,7 +52,7 @@ std::optional<Estimate> TargetTracker::step(const cv::Mat& frame, const cv::Rect
 }
 
 void TargetTracker::flush() {
-  resuming_ = true;
+  resuming_ = near_pending_ = true;
   verdict_.markLost();
 }
 
@@ -61,10 +61,19 @@ bool TargetTracker::resume(const cv::Mat& frame, const cv::Rect2d& box) {
     // Without a look (a flat first box) only the tracker's confidence can tell: the verdict
     // stays lost until it reaches found-threshold.
     if (look_.ready()) verdict_.reset();
-    resuming_ = false;
+    resuming_ = near_pending_ = false;
     return true;
   }
-  if (const auto find = look_.step(frame, true)) {
+  // The first frame after the flush: near where it was (the tile planned was that area);
+  // without a find there, the sweep over the whole frame starts (from the next frame).
+  std::optional<cv::Rect2d> find;
+  if (near_pending_) {
+    look_.stop();  // a sweep in progress planned no tile for this frame: it starts again
+    find = look_.near(frame, box);
+  }
+  near_pending_ = false;
+  if (!find) find = look_.step(frame, true);
+  if (find) {
     moveTo(*find, frame);
     resuming_ = false;
   }
@@ -81,9 +90,10 @@ double TargetTracker::likeness(const cv::Mat& frame, const cv::Rect2d& box) {
 }
 
 cv::Rect TargetTracker::planSearch(const cv::Size& frame_size, const cv::Rect& tracked,
-                                  const cv::Size2d& size, bool reacquire) {
+                                  const cv::Rect2d& box, bool reacquire) {
   if (!reacquire && !resuming_) return {};
-  return look_.plan(frame_size, tracked, size);
+  if (resuming_ && near_pending_) return look_.nearArea(frame_size, box);
+  return look_.plan(frame_size, tracked, box.size());
 }
 
 }  // namespace swarmtrack

@@ -156,14 +156,14 @@ TEST(TargetTracker, AfterAFlushWaitsForTheLook) {
       box = target.step(f, box, false, false)->box;
     }
     const cv::Rect own = target.readRegion(f.size());
-    EXPECT_TRUE(target.planSearch(f.size(), own, box.size(), false).empty())
+    EXPECT_TRUE(target.planSearch(f.size(), own, box, false).empty())
         << "re-acquisition off: no search";
     target.flush();
     EXPECT_TRUE(target.resuming());
     for (int i = 20; i < 30; ++i) {
       // The sweep starts once the look has failed to confirm the target where it was.
       if (i > 20) {
-        EXPECT_FALSE(target.planSearch(f.size(), own, box.size(), false).empty())
+        EXPECT_FALSE(target.planSearch(f.size(), own, box, false).empty())
             << "a flush searches anyway";
       }
       scene.render(i, f);
@@ -171,7 +171,7 @@ TEST(TargetTracker, AfterAFlushWaitsForTheLook) {
     }
     int back = -1;
     for (int i = 30; i < 150 && back < 0; ++i) {
-      target.planSearch(f.size(), own, box.size(), false);
+      target.planSearch(f.size(), own, box, false);
       scene.render(i, f);
       if (target.step(f, box, false, false) || target.relocated()) back = i;
     }
@@ -185,6 +185,56 @@ TEST(TargetTracker, AfterAFlushWaitsForTheLook) {
       box = e->box;
     }
     EXPECT_LE(cv::norm(e->centre - centreOf(scene.box(back + 5))), 6.0) << "seed " << seed;
+  }
+}
+
+// A seek a few frames on, early in the stream (before any recent look): the target moved a
+// third of its box or more while the stream jumped. Its looks find it near where it was on
+// the first frame after the flush, and the track goes on from there; with the target gone,
+// nothing near is taken for it.
+TEST(TargetTracker, AfterAShortSeekTheTargetIsFoundNearItsBox) {
+  for (const bool gone : {false, true}) {
+    SCOPED_TRACE(gone ? "the target gone" : "the target a third of a box away");
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      SyntheticScene scene({320, 240}, {40, 40}, seed);
+      // Where the stream lands: the first frame with the object 13 px or more from frame 3's.
+      int at = 4;
+      while (cv::norm(centreOf(scene.box(at)) - centreOf(scene.box(3))) < 13.0) ++at;
+      if (gone) scene.hide(at, 1 << 30);
+      for (const bool ragdoll : {true, false}) {
+        const char* which = ragdoll ? "ragdoll" : "swarm";
+        TargetTracker target = ragdoll ? targetOf<RagdollTracker>(RagdollParams())
+                                       : targetOf<SwarmTracker>(SwarmParams());
+        cv::Mat f;
+        scene.render(0, f);
+        target.start(f, scene.box(0));
+        cv::Rect2d box = scene.box(0);
+        for (int i = 1; i <= 3; ++i) {
+          scene.render(i, f);
+          box = target.step(f, box, false, false)->box;
+        }
+        target.flush();
+        const cv::Rect planned =
+            target.planSearch(f.size(), target.readRegion(f.size()), box, false);
+        EXPECT_EQ(planned & cv::Rect(scene.box(at)), cv::Rect(scene.box(at)))
+            << which << " " << seed << ": the area searched holds the object";
+        scene.render(at, f);
+        EXPECT_FALSE(target.step(f, box, false, false)) << which << " " << seed;
+        if (gone) {
+          EXPECT_FALSE(target.relocated()) << which << " " << seed << ": nothing near it";
+          continue;
+        }
+        ASSERT_TRUE(target.relocated()) << which << " " << seed << ": found near its box";
+        std::optional<Estimate> e;
+        for (int i = at + 1; i < at + 7; ++i) {
+          scene.render(i, f);
+          e = target.step(f, box, false, false);
+          ASSERT_TRUE(e);
+          box = e->box;
+        }
+        EXPECT_LE(cv::norm(e->centre - centreOf(scene.box(at + 6))), 6.0) << which << " " << seed;
+      }
+    }
   }
 }
 

@@ -66,6 +66,13 @@ class FirstLook {
   // was, though it may no longer look like its first frame. One place is checked, not a
   // whole frame, so it needs none of the margin a find must clear. False before remember().
   bool recalls(const cv::Mat& frame, const cv::Rect2d& box);
+  // After a flush that left the target a little way from `box` (a short seek, or a stream
+  // that jumped a few frames): where the first or the recent look answers best within one
+  // box of `box` each way, if that is better than the first frame's best look-alike answered
+  // (recalls()' level; that look-alike was searched for beyond the same distance).
+  std::optional<cv::Rect2d> near(const cv::Mat& frame, const cv::Rect2d& box);
+  // What near() reads of a frame of `frame_size`.
+  cv::Rect nearArea(const cv::Size& frame_size, const cv::Rect2d& box) const;
 
  private:
   // How well the coarse look answers at every place of `area` of `frame`, at `zoom` of the

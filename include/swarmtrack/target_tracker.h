@@ -60,9 +60,10 @@ class TargetTracker {
   // A flush (a seek): the target may be anywhere. The tracker keeps what it learnt but is
   // not stepped, so it learns nothing of what its box holds now, and the target is lost,
   // until its first look or its recent look (taken every kRememberEvery frames it was
-  // followed at found-threshold or more) confirms it where it was (step() goes on at once), or its first look
-  // finds it elsewhere (the tracker is moved there, and found again once its confidence
-  // says so).
+  // followed at found-threshold or more) confirms it where it was (step() goes on at once),
+  // or either look finds it within a box of there on the first frame after the flush (a
+  // short seek), or the first look finds it anywhere later (the tracker is moved onto a
+  // find, and found again once its confidence says so).
   void flush();
   bool resuming() const { return resuming_; }
 
@@ -75,9 +76,9 @@ class TargetTracker {
   // The part of the next frame step() reads with the tracker.
   cv::Rect readRegion(const cv::Size& frame_size) const { return tracker_->readRegion(frame_size); }
   // Chooses the tile of the next frame the search reads beyond `tracked` (what the tracker
-  // reads), for a box of `size`, and returns it; empty when it does not search
+  // reads), for the target at `box`, and returns it; empty when it does not search
   // (`reacquire` off, and no flush). Once per frame, before step(), which searches it.
-  cv::Rect planSearch(const cv::Size& frame_size, const cv::Rect& tracked, const cv::Size2d& size,
+  cv::Rect planSearch(const cv::Size& frame_size, const cv::Rect& tracked, const cv::Rect2d& box,
                       bool reacquire);
   // Whether the last step moved the tracker onto a find of the search.
   bool relocated() const { return relocated_; }
@@ -105,6 +106,7 @@ class TargetTracker {
   unsigned restarts_ = 0;  // by detections, since the target was first built
   bool relocated_ = false;
   bool resuming_ = false;
+  bool near_pending_ = false;  // after a flush, the look searches near the box first
   int since_remembered_ = 0;
 };
 
