@@ -73,7 +73,6 @@ bool buildTrackers(GstSwarmtrackBase* self, std::string* error) {
   auto* klass = GST_SWARMTRACK_BASE_GET_CLASS(self);
   Settings& s = priv(self)->settings;
   State& st = priv(self)->state;
-  st.tracks.clipStarting(st.size);
   st.unbuilt.clear();
   for (Track& t : st.tracks.tracks()) {
     try {
@@ -96,6 +95,9 @@ bool buildTrackers(GstSwarmtrackBase* self, std::string* error) {
     }
   }
   for (unsigned id : st.unbuilt) st.tracks.end(id, EndReason::Failed);
+  // After the rebuilds: a track restarted from where it is now (at the frame's edge, its box
+  // may be thinner than a pixel) starts from a clipped box too, or ends.
+  st.tracks.clipStarting(st.size);
   s.params_dirty = false;
   return st.unbuilt.empty();
 }
