@@ -19,7 +19,7 @@ const Property < Settings > kTable[] = {
       nullptr, SWARMTRACK_FIELD (Settings, stream.lost_threshold)},
   {PropertyKind::UInt, "max-targets", "Maximum targets",
       "How many targets are tracked at most (roi boxes beyond are ignored, add-target "
-      "refuses more)", 1, kMaxTargets, nullptr, SWARMTRACK_FIELD (Settings, stream.max_targets)},
+      "refuses more; lowered while tracks run, it ends none of them)", 1, kMaxTargets, nullptr, SWARMTRACK_FIELD (Settings, stream.max_targets)},
   {PropertyKind::Enum, "correction", "Correction",
       "What a roi-from detection matched to a track does to it (always: the tracker "
       "starts again from the detection's box, keeping the track's id; measured best on "

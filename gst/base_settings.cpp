@@ -87,16 +87,18 @@ add_target (GstSwarmtrackBase * self, gdouble x, gdouble y, gdouble w,
         if (!why.empty ())
           return warn_refused (self, "add-target", x, y, w, h, why);
         guint max;
+        size_t running;
         {
           ObjectLock lock (self);
           Settings & s = priv (self)->settings;
           max = s.stream.max_targets;
           id = s.requests.add (cv::Rect2d (x, y, w, h), max);
+          running = s.requests.running ();
         }
         if (!id)
           warn_refused (self, "add-target", x, y, w, h,
-              "already " + std::to_string (max) + (max == 1 ? " track" : " tracks") +
-              " (max-targets)");
+              "already " + std::to_string (running) + (running == 1 ? " track" : " tracks") +
+              " (max-targets is " + std::to_string (max) + ")");
         else
           notify_targets (self);
       });

@@ -35,14 +35,18 @@ void TargetRequests::clear() {
   end_all_ = true;
 }
 
-unsigned TargetRequests::add(const cv::Rect2d& box, size_t max) {
+size_t TargetRequests::running() const {
   // Live tracks not among the targets (detection-seeded ones) count against the maximum too.
-  size_t running = targets_.size();
+  size_t n = targets_.size();
   for (const LiveTrack& t : live_)
     if (std::none_of(targets_.begin(), targets_.end(),
                      [&](const TargetRequest& r) { return r.id == t.id; }))
-      ++running;
-  if (running >= max) return 0;
+      ++n;
+  return n;
+}
+
+unsigned TargetRequests::add(const cv::Rect2d& box, size_t max) {
+  if (running() >= max) return 0;
   targets_.push_back({next_id_++, box});
   targets_changed_ = true;
   return targets_.back().id;

@@ -45,6 +45,8 @@ class TargetRequests {
   void clear();
   // One more target; its id, or 0 when `max` tracks already run or are asked for.
   unsigned add(const cv::Rect2d& box, size_t max);
+  // The tracks that run or are asked for: the targets, and live detection-seeded tracks.
+  size_t running() const;
   // Ends the target or detection-seeded track with this id (it leaves `tracks` at once);
   // whether there was one.
   bool remove(unsigned id);

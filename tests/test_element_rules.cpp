@@ -303,7 +303,16 @@ TEST_P(Rules, RefusedAddTargetWarns) {
   g_signal_emit_by_name(h_->element, "add-target", 30.0, 10.0, 10.0, 10.0, &id);
   EXPECT_EQ(id, 0u);
   ASSERT_TRUE(popWarning(&text));
-  EXPECT_NE(text.find("already 1 track (max-targets)"), std::string::npos) << text;
+  EXPECT_NE(text.find("already 1 track (max-targets is 1)"), std::string::npos) << text;
+  // max-targets lowered below what already runs: the message counts what runs.
+  set("max-targets", "2");
+  g_signal_emit_by_name(h_->element, "add-target", 50.0, 10.0, 10.0, 10.0, &id);
+  EXPECT_EQ(id, 2u);
+  set("max-targets", "1");
+  g_signal_emit_by_name(h_->element, "add-target", 70.0, 10.0, 10.0, 10.0, &id);
+  EXPECT_EQ(id, 0u);
+  ASSERT_TRUE(popWarning(&text));
+  EXPECT_NE(text.find("already 2 tracks (max-targets is 1)"), std::string::npos) << text;
 }
 
 TEST_P(Rules, EvenSizesAreRoundedToOddWithAWarning) {
