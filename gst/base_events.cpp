@@ -55,6 +55,18 @@ stop (GstBaseTransform * trans)
           picture.release ();
         st.scratch = ConvertScratch ();
         st.size = cv::Size ();
+        // No track lives in READY: tracks and live-tracks say so (the targets asked for stay).
+        bool tracks_changed;
+        {
+          ObjectLock lock (self);
+          Settings & s = priv (self)->settings;
+          tracks_changed = s.requests.report ({}, {}).tracks;
+          read_only_changes (s, st.read_only_changed);
+        }
+        if (tracks_changed)
+          notify (self, PROP_TRACKS);
+        for (guint id:st.read_only_changed)
+          notify (self, id);
       });
 }
 

@@ -235,6 +235,27 @@ TEST_P(Rules, LiveTracksCountsTheTracksAndNotifies) {
   EXPECT_EQ(notes, 3);
 }
 
+// Back to READY no track lives: live-tracks is 0 (notified) and tracks lists the targets as
+// they were asked for, to start again from those boxes.
+TEST_P(Rules, ReadyLeavesNoLiveTrack) {
+  set("roi", "60,40,40,40;200,150,40,40");
+  for (int t = 0; t < 5; ++t) gst_buffer_unref(push(t));
+  guint n = 0;
+  g_object_get(h_->element, "live-tracks", &n, NULL);
+  ASSERT_EQ(n, 2u);
+  int notes = 0;
+  auto count = +[](GObject*, GParamSpec*, gpointer c) { ++*static_cast<int*>(c); };
+  g_signal_connect(h_->element, "notify::live-tracks", G_CALLBACK(count), &notes);
+  ASSERT_EQ(gst_element_set_state(h_->element, GST_STATE_READY), GST_STATE_CHANGE_SUCCESS);
+  g_object_get(h_->element, "live-tracks", &n, NULL);
+  EXPECT_EQ(n, 0u);
+  EXPECT_EQ(notes, 1);
+  gchar* tracks = nullptr;
+  g_object_get(h_->element, "tracks", &tracks, NULL);
+  EXPECT_STREQ(tracks, "1:60,40,40,40;2:200,150,40,40");
+  g_free(tracks);
+}
+
 // draw=ids alone: what changes is each track's id, on a dark plate just above its box, in the
 // box's colour (green: not lost), with different digits for different ids.
 TEST_P(Rules, IdsAreWrittenBesideTheBoxes) {
