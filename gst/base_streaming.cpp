@@ -363,7 +363,8 @@ void postMessages(GstSwarmtrackBase* self, GstBuffer* buf) {
       GST_INFO_OBJECT(self, "track %u %s", t.id, t.lost ? "lost" : "found again");
       postTrack(GST_BASE_TRANSFORM(self), buf, name, t, t.lost ? "lost" : "found",
                 !t.lost ? nullptr : t.lost_at_flush ? "flush"
-                                  : t.lostForWantOfDetections() ? "no-detections" : nullptr);
+                                  : t.lostForWantOfDetections() ? "no-detections"
+                                  : t.waiting ? "flat" : nullptr);
       t.lost_at_flush = false;
     }
   }

@@ -90,7 +90,9 @@ void Track::rearm(const cv::Rect2d& from, bool fresh) {
 
 void Track::correct(const cv::Rect2d& detection) {
   const bool was_lost = lost;
+  const bool warned = warned_waiting;  // a track warns once that its box is flat
   rearm(detection, true);
+  warned_waiting = warned;
   corrected = true;
   lost = was_lost;  // a lost track found by a detection says so (a found message)
 }

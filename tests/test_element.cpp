@@ -660,6 +660,36 @@ TEST_P(Element, AddAndRemoveTargets) {
   gst_buffer_unref(out);
 }
 
+// A detector that boxes a flat patch on every frame: the track it starts waits, lost with
+// reason "flat", and the warning comes once, though every round restarts the track from its
+// detection (correction=always, the default).
+TEST_P(Element, AFlatDetectionWarnsOnce) {
+  set("roi-from", "face");
+  const cv::Mat grey(240, 320, CV_8UC3, cv::Scalar::all(128));
+  int warnings = 0;
+  bool flat_lost = false;
+  for (int t = 0; t < 12; ++t) {
+    GstBuffer* in = makeBuffer(grey, info_, GstClockTime(t) * GST_SECOND / 30);
+    gst_buffer_add_video_region_of_interest_meta(in, "face", 100, 100, 30, 30)->id = 7;
+    gst_buffer_unref(gst_harness_push_and_pull(h_, in));
+    while (GstMessage* m = gst_bus_pop(bus_)) {  // each kind of pop drops the others
+      if (GST_MESSAGE_TYPE(m) == GST_MESSAGE_WARNING) {
+        GError* err = nullptr;
+        gst_message_parse_warning(m, &err, nullptr);
+        warnings += std::string(err->message).find("nothing to track") != std::string::npos;
+        g_error_free(err);
+      } else if (GST_MESSAGE_TYPE(m) == GST_MESSAGE_ELEMENT) {
+        const GstStructure* st = gst_message_get_structure(m);
+        flat_lost |= gst_structure_has_name(st, message("-lost").c_str()) &&
+                     g_strcmp0(gst_structure_get_string(st, "reason"), "flat") == 0;
+      }
+      gst_message_unref(m);
+    }
+  }
+  EXPECT_EQ(warnings, 1);
+  EXPECT_TRUE(flat_lost) << "its lost message says why";
+}
+
 // Detections from upstream (GstVideoRegionOfInterestMeta of roi_type "face", as facedetect
 // makes), from a detector run every third frame, start tracks where there is none (reported
 // at once in the stream's first rounds, later after confirm-rounds rounds); ids stay while the
