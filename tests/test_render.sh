@@ -36,6 +36,8 @@ refused "property particles: 999999 is out of its range" --tracker "swarmtrack p
 refused 'no property "nosuch"' --tracker "swarmtrack nosuch=1"
 refused "template-size must be odd" --tracker "ragdolltrack template-size=10"
 refused "does not go in WebM" --codec h264
+refused "expected vp8, vp9 or h264" --codec vp7
+refused "identity is not a tracker" --tracker identity
 refused "no such file or folder" --input "$dir/nonexistent.webm"
 # The generated clip takes the user's --roi: a box outside it tracks nothing (exit 3).
 status=0; "$render" --frames 5 --output "$dir/o.webm" --track "$dir/o.csv" --roi 900,900,10,10 > "$dir/log" 2>&1 || status=$?

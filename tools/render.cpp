@@ -235,6 +235,10 @@ std::string encoderFor(const std::string& output, const char* codec, int kbps, s
     return f != nullptr;
   };
   const std::string want = codec ? codec : "";
+  if (!want.empty() && want != "vp8" && want != "vp9" && want != "h264") {
+    *why = "--codec " + want + ": expected vp8, vp9 or h264";
+    return "";
+  }
   const bool webm = g_str_has_suffix(name.c_str(), ".webm"), mkv = g_str_has_suffix(name.c_str(), ".mkv");
   if (webm || mkv) {
     if (!want.empty() && want != "vp8" && want != "vp9") {
@@ -282,6 +286,11 @@ bool checkTracker(const std::string& line, std::string* why) {
   GstElement* element = gst_element_factory_make(argv[0], nullptr);
   bool ok = element != nullptr;
   if (!ok) *why = std::string("no element \"") + argv[0] + "\"";
+  // A tracker takes its target as roi (the line gets one); identity and the like do not.
+  if (ok && !g_object_class_find_property(G_OBJECT_GET_CLASS(element), "roi")) {
+    *why = std::string(argv[0]) + " is not a tracker: it has no roi property";
+    ok = false;
+  }
   for (int i = 1; ok && argv[i]; ++i) {
     const gchar* eq = strchr(argv[i], '=');
     const std::string key = eq ? std::string(argv[i], size_t(eq - argv[i])) : std::string(argv[i]);
