@@ -22,6 +22,11 @@ class ElementTest : public ::testing::Test {
     setFormat(GST_VIDEO_FORMAT_BGRx, 320, 240);
   }
   void TearDown() override {
+    // The tests' notify handlers count into their own stack: the teardown's stop notifies
+    // that the tracks are gone, after those are out of scope.
+    g_signal_handlers_disconnect_matched(h_->element, G_SIGNAL_MATCH_ID,
+                                         g_signal_lookup("notify", G_TYPE_OBJECT), 0, nullptr,
+                                         nullptr, nullptr);
     gst_harness_teardown(h_);
     gst_object_unref(bus_);
   }
