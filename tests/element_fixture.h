@@ -24,9 +24,11 @@ class ElementTest : public ::testing::Test {
   void TearDown() override {
     // The tests' notify handlers count into their own stack: the teardown's stop notifies
     // that the tracks are gone, after those are out of scope.
-    g_signal_handlers_disconnect_matched(h_->element, G_SIGNAL_MATCH_ID,
-                                         g_signal_lookup("notify", G_TYPE_OBJECT), 0, nullptr,
-                                         nullptr, nullptr);
+    // (g_signal_handlers_disconnect_matched needs a closure, function or data to match.)
+    const guint notify = g_signal_lookup("notify", G_TYPE_OBJECT);
+    while (const gulong id = g_signal_handler_find(h_->element, G_SIGNAL_MATCH_ID, notify, 0,
+                                                   nullptr, nullptr, nullptr))
+      g_signal_handler_disconnect(h_->element, id);
     gst_harness_teardown(h_);
     gst_object_unref(bus_);
   }
