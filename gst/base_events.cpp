@@ -56,17 +56,9 @@ stop (GstBaseTransform * trans)
         st.scratch = ConvertScratch ();
         st.size = cv::Size ();
         // No track lives in READY: tracks and live-tracks say so (the targets asked for stay).
-        bool tracks_changed;
-        {
-          ObjectLock lock (self);
-          Settings & s = priv (self)->settings;
-          tracks_changed = s.requests.report ({}, {}).tracks;
-          read_only_changes (s, st.read_only_changed);
-        }
-        if (tracks_changed)
-          notify (self, PROP_TRACKS);
-        for (guint id:st.read_only_changed)
-          notify (self, id);
+        st.live.clear ();
+        st.ended_ids.clear ();
+        report_tracks (self);
       });
 }
 

@@ -137,6 +137,9 @@ void reset(GstSwarmtrackBase* self);
 // roi and tracks, and read-only rows that changed, other than by g_object_set (without the
 // object lock).
 void notify_targets(GstSwarmtrackBase* self);
+// base_streaming.cpp: tells the user's side the state's live tracks and ended ids (roi,
+// tracks and read-only rows notified where they changed; the ended ids taken).
+void report_tracks(GstSwarmtrackBase* self);
 
 // base_events.cpp: caps, start, stop; before READY, the warnings held back (false: failed);
 // a navigation event (the mouse selects a target); flushes and new streams on the sink pad.

@@ -188,17 +188,7 @@ void publishTracks(GstSwarmtrackBase* self) {
   st.live.clear();
   for (const Track& t : st.tracks.tracks())
     if (t.confirmed) st.live.push_back({t.id, t.box, t.lost});
-  ReportChanges changed;
-  {
-    ObjectLock lock(self);
-    Settings& s = priv(self)->settings;
-    changed = s.requests.report(st.live, st.ended_ids);
-    read_only_changes(s, st.read_only_changed);
-  }
-  st.ended_ids.clear();
-  if (changed.roi) notify(self, PROP_ROI);
-  if (changed.tracks) notify(self, PROP_TRACKS);
-  for (guint id : st.read_only_changed) notify(self, id);
+  report_tracks(self);
 }
 
 // Where a track that is not stepped on this frame reports its box: lost, with no confidence
@@ -435,6 +425,21 @@ GstFlowReturn trackFrame(GstSwarmtrackBase* self, GstBuffer* buf) {
 }
 
 }  // namespace
+
+void report_tracks(GstSwarmtrackBase* self) {
+  State& st = priv(self)->state;
+  ReportChanges changed;
+  {
+    ObjectLock lock(self);
+    Settings& s = priv(self)->settings;
+    changed = s.requests.report(st.live, st.ended_ids);
+    read_only_changes(s, st.read_only_changed);
+  }
+  st.ended_ids.clear();
+  if (changed.roi) notify(self, PROP_ROI);
+  if (changed.tracks) notify(self, PROP_TRACKS);
+  for (guint id : st.read_only_changed) notify(self, id);
+}
 
 void beforeTransform(GstBaseTransform* trans, GstBuffer* buf) {
   GstSwarmtrackBase* self = GST_SWARMTRACK_BASE(trans);

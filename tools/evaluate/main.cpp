@@ -171,18 +171,6 @@ int main(int argc, char** argv) {
     g_printerr("--frame-step %d: expected 1 to 8\n", frame_step);
     return 2;
   }
-  // --frame-step: each sequence's K-th frames, linked under a folder of its own.
-  std::string step_folder;
-  if (frame_step > 1) {
-    gchar* made = g_dir_make_tmp("swarmtrack-evaluate-XXXXXX", &err);
-    if (!made) {
-      g_printerr("--frame-step: %s\n", err->message);
-      return 1;
-    }
-    step_folder = made;
-    g_free(made);
-  }
-  std::vector<Sequence> stepped;
 
   std::vector<Config> configs;
   if (experiments && !readExperiments(experiments, &configs)) {
@@ -205,6 +193,18 @@ int main(int argc, char** argv) {
   } else {
     names = listSequences(datasets);
   }
+  // --frame-step (after every argument is checked: no early return leaves it behind): each sequence's K-th frames, linked under a folder of its own.
+  std::string step_folder;
+  if (frame_step > 1) {
+    gchar* made = g_dir_make_tmp("swarmtrack-evaluate-XXXXXX", &err);
+    if (!made) {
+      g_printerr("--frame-step: %s\n", err->message);
+      return 1;
+    }
+    step_folder = made;
+    g_free(made);
+  }
+  std::vector<Sequence> stepped;
   std::vector<Sequence> seqs;
   for (const auto& n : names) {
     Sequence s;
