@@ -295,6 +295,13 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
       return !t.starved && overlap(t.box, d.box) > kGate;
     });
     if (covered) continue;
+    // Nor does a second box of an object another detection of this round starts a track on
+    // (a detector without non-maximum suppression, two detectors merged): both tracks would
+    // take a detection every round, so neither would ever merge into the other.
+    const bool repeated = std::any_of(born_.begin(), born_.end(), [&](const Track& b) {
+      return overlap(b.box, d.box) > kMerge;
+    });
+    if (repeated) continue;
     Track t;
     t.target_box = t.box = d.box;
     t.parent_id = d.id;
@@ -316,8 +323,9 @@ void TrackSet::endUnmatched(const DetectionRules& rules) {
   // after alone_end_rounds in all.
   for (size_t j = tracks_.size(); j-- > 0;) {
     Track& t = tracks_[j];
-    if (t.matched || !t.seeded) continue;
-    t.hits = 0;
+    if (t.matched) continue;
+    t.hits = 0;  // rounds in a row: a user's target's too
+    if (!t.seeded) continue;
     ++t.missed;
     if (!t.confirmed) {
       end(t.id, EndReason::Unconfirmed);

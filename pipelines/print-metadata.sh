@@ -7,6 +7,11 @@ in="${1:?input video}"; roi="${2:?x,y,w,h of the target}"
 if [ "${PRINT_ONLY:-0}" = 1 ]; then
   run_pipeline filesrc location="$in" ! decodebin ! videoconvert ! $tracker roi="$roi" draw=0 post-messages=true ! fakesink
 else
+  # The track's messages on stdout; the pipeline's warnings (a refused roi, a setting too
+  # slow), which gst-launch prints on stdout, on stderr beside its errors; its exit status.
   gst-launch-1.0 -m filesrc location="$in" ! decodebin ! videoconvert ! \
-    $tracker roi="$roi" draw=0 post-messages=true ! fakesink | grep --line-buffered -E 'track(-lost|-found|-ended)?, timestamp'
+    $tracker roi="$roi" draw=0 post-messages=true ! fakesink |
+    awk '/track(-lost|-found|-ended)?, timestamp/ { print; fflush(); next }
+         /^WARNING: / { print > "/dev/stderr"; fflush("/dev/stderr") }'
+  exit "${PIPESTATUS[0]}"
 fi

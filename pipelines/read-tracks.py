@@ -59,8 +59,13 @@ def main():
     pipeline.get_by_name("sink").get_static_pad("sink").add_probe(Gst.PadProbeType.BUFFER,
                                                                   on_buffer)
     pipeline.set_state(Gst.State.PLAYING)
-    msg = pipeline.get_bus().timed_pop_filtered(Gst.CLOCK_TIME_NONE,
-                                                Gst.MessageType.EOS | Gst.MessageType.ERROR)
+    bus = pipeline.get_bus()
+    while True:  # the element's warnings (a refused roi, a setting too slow) are for the user
+        msg = bus.timed_pop_filtered(Gst.CLOCK_TIME_NONE, Gst.MessageType.EOS |
+                                     Gst.MessageType.ERROR | Gst.MessageType.WARNING)
+        if msg.type != Gst.MessageType.WARNING:
+            break
+        print(f"warning: {msg.parse_warning()[0].message}", file=sys.stderr)
     pipeline.set_state(Gst.State.NULL)
     if msg.type == Gst.MessageType.ERROR:
         print(msg.parse_error()[0].message, file=sys.stderr)

@@ -279,6 +279,20 @@ TEST_F(Pipelines, PrintMetadataPrintsLostMessages) {
   EXPECT_GE(count(log, "swarmtrack-lost, timestamp"), 1) << log.substr(0, 2000);
 }
 
+// The element's warnings reach the user (gst-launch prints them on stdout, among the
+// messages the script keeps only the track's of), and the exit status is gst-launch's.
+TEST_F(Pipelines, PrintMetadataShowsTheElementsWarnings) {
+  std::string log;
+  int status = -1;
+  ASSERT_TRUE(run({"bash", sourceDir() + "/pipelines/print-metadata.sh", clip_, "60,40,0,0"},
+                  &log, &status));
+  EXPECT_EQ(status, 0) << log;
+  EXPECT_NE(log.find("Ignored roi \"60,40,0,0\""), std::string::npos) << log;
+  ASSERT_TRUE(run({"bash", sourceDir() + "/pipelines/print-metadata.sh", clip_ + ".missing",
+                   "60,40,30,30"}, &log, &status));
+  EXPECT_NE(status, 0) << log;
+}
+
 TEST_F(Pipelines, PrintMetadataWithTheRagdoll) {
   const std::string log = printMetadata(clip_, "ragdolltrack");
   EXPECT_EQ(count(log, "ragdolltrack, timestamp"), 30) << log.substr(0, 2000);

@@ -127,6 +127,36 @@ TEST_F(DetectionRounds, DetectionRoundsConfirmEndAndMerge) {
   EXPECT_EQ(endings(set), (Ends{{4, EndReason::Merged}})) << "no detection of its own";
 }
 
+// A detector that boxes an object twice (no non-maximum suppression, or two detectors merged):
+// one track per object, however long the doubles go on, and one for an object that comes in
+// boxed twice later; a box beside another (IoU under kMerge) is another object.
+TEST_F(DetectionRounds, TwoBoxesOfOneObjectStartOneTrack) {
+  const DetectionRules rules;
+  const cv::Rect2d a(20, 20, 40, 40), b(120, 20, 40, 40), c(20, 120, 40, 40);
+  for (int r = 0; r < 10; ++r)
+    set.associate({{1, a}, {2, a}, {3, b}, {4, b + cv::Point2d(3, 2)}}, Correction::Never, 16,
+                  rules, new_id);
+  EXPECT_EQ(ids(set), (std::vector<unsigned>{1, 2}));
+  for (int r = 0; r < 10; ++r)
+    set.associate({{1, a}, {3, b}, {5, c}, {6, c}}, Correction::Never, 16, rules, new_id);
+  EXPECT_EQ(ids(set), (std::vector<unsigned>{1, 2, 3}));
+  const cv::Rect2d beside(200, 20, 40, 40), next_to_it(230, 20, 40, 40);  // IoU 0.14
+  set.associate({{7, beside}, {8, next_to_it}}, Correction::Never, 16, rules, new_id);
+  EXPECT_EQ(set.tracks().size(), 5u);
+}
+
+// `hits` counts the rounds in a row a detection matched a track, a user's target's too.
+TEST_F(DetectionRounds, HitsCountRoundsInARowForAUsersTargetToo) {
+  const DetectionRules rules;
+  set.follow({{1, {20, 20, 40, 40}}});
+  set.tracks()[0].need_init = false;
+  for (int r = 0; r < 3; ++r)
+    set.associate({{9, {21, 20, 40, 40}}}, Correction::Never, 16, rules, new_id);
+  EXPECT_EQ(set.tracks()[0].hits, 3u);
+  set.associate({}, Correction::Never, 16, rules, new_id);
+  EXPECT_EQ(set.tracks()[0].hits, 0u) << "its detections stopped";
+}
+
 // Two people who cross: each track's predicted box (its box moved on by its velocity) takes
 // its own detection as they pass, where boxes alone would swap them.
 TEST_F(DetectionRounds, TracksThatCrossKeepTheirIds) {
