@@ -125,15 +125,23 @@ cv::Point2d CorrelationVisual::gridToFrame(cv::Point2d cell) const {
 }
 
 CorrelationMatch CorrelationVisual::locate(const cv::Mat& frame, cv::Point2d centre,
-                                           double scale) {
+                                           double scale, const cv::Point2d* last) {
   CorrelationMatch m;
   m.at = centre;
   if (translation_.trained()) {
     m = peakAround(frame, centre, scale);
+    if (last && m.sharpness < kLostSharpness) {
+      const CorrelationMatch there = peakAround(frame, *last, scale);
+      if (there.peak > m.peak) {
+        centre = *last;
+        m = there;
+      } else {
+        m = peakAround(frame, centre, scale);  // its window again, for what follows
+      }
+    }
     // Far off the window's centre the cosine window fades the object and pulls the peak
     // inwards: look again with the window centred on what was found.
-    const double cell_px = pixel_scale_ * params_.cell * scale;
-    if (cv::norm(m.at - centre) > kRecentre * cell_px) m = peakAround(frame, m.at, scale);
+    if (cv::norm(m.at - centre) > kRecentre * cellPixels(scale)) m = peakAround(frame, m.at, scale);
     // The canonic filter's answer at the peak, in the window the peak was found in.
     canonic_.respond(window_, surface_);
     const cv::Point2d cell = frameToGrid(m.at);

@@ -110,11 +110,15 @@ cv::Point2d subPixelMinimum(const cv::Mat& surface, cv::Point at) {
 
 Match matchTemplate(SearchWindow& window, const cv::Mat& view, cv::Mat& surface) {
   window.ssd(view, surface);
+  return matchOnSurface(window, surface, view.size());
+}
+
+Match matchOnSurface(const SearchWindow& window, const cv::Mat& surface, cv::Size view) {
   Match m;
   cv::Point at, at2;
   twoBestMinima(surface, &at, &m.m1, &m.m2, 2, &at2);
-  if (at2.x >= 0) m.at2 = window.toFrame(at2, view.size());
-  m.at = window.toFrame(subPixelMinimum(surface, at), view.size());
+  if (at2.x >= 0) m.at2 = window.toFrame(at2, view);
+  m.at = window.toFrame(subPixelMinimum(surface, at), view);
   m.m1 = std::max(0.0, m.m1);
   return m;
 }

@@ -162,7 +162,9 @@ cv::Rect RagdollTracker::readRegion(const cv::Size& frame_size) const {
   const double reach = rooted_ ? 0.5 * visuals_[0].side * scale_ * (params_.search_factor - 1) : 0;
   if (correlated_) {
     const BodyParticle& root = body_.particles[0];
-    region = root_view_.readRegion(toCv(2.0 * root.x - root.x_prev), scale_);
+    const Vec2 step = (1.0 - params_.drag) * (root.x - root.x_prev);  // as Body::integrate
+    region = root_view_.readRegion(toCv(root.x + step), scale_);
+    if (movesFast(step)) region |= root_view_.readRegion(toCv(root.x), scale_);  // its last place
   }
   for (size_t i = 0; i < body_.particles.size(); ++i) {
     const BodyParticle& p = body_.particles[i];
@@ -203,17 +205,23 @@ Match RagdollTracker::matchViews(Visual& v, bool root, size_t* best_index, doubl
   const auto& views = v.bank.views();
   const bool colour = params_.colour_weight > 0.0;
   if (!root || (v.distractors.empty() && !colour)) {  // each view's best; the best of those
-    Match best;
+    // Every view's minimum, but the context (the second minimum) and the sub-pixel place only
+    // of the best view's surface, kept aside in `best_surface`.
+    double best_m1 = 0.0;
     for (size_t k = 0; k < views.size(); ++k) {
-      const Match m = matchTemplate(v.window, views[k].pixels, v.surface);
-      if (k == 0 || m.m1 < best.m1) {
-        best = m;
+      v.window.ssd(views[k].pixels, v.surface);
+      double lo;
+      cv::minMaxLoc(v.surface, &lo);
+      const double m1 = std::max(0.0, lo);
+      if (k == 0 || m1 < best_m1) {
+        best_m1 = m1;
         *best_index = k;
+        cv::swap(v.surface, v.best_surface);
       }
-      if (k == 0) v.first = matchQuality(m.m1);
-      *worst_m1 = std::max(*worst_m1, m.m1);
+      if (k == 0) v.first = matchQuality(m1);
+      *worst_m1 = std::max(*worst_m1, m1);
     }
-    return best;
+    return matchOnSurface(v.window, v.best_surface, views[*best_index].pixels.size());
   }
   while (v.surfaces.size() < views.size()) v.surfaces.push_back(v.surface_pool[v.surfaces.size()]);
   for (size_t k = 0; k < views.size(); ++k) {
@@ -264,12 +272,20 @@ bool RagdollTracker::rootByTemplates(const cv::Mat& frame, bool learn) {
   return true;
 }
 
+bool RagdollTracker::movesFast(const Vec2& step) const {
+  return step.norm() > kTurnStep * root_view_.cellPixels(scale_);
+}
+
 // The root's correlation filter: its place, the object's scale, and whether the first frame's
 // filter (the canonic view) still answers there.
 bool RagdollTracker::rootByCorrelation(const cv::Mat& frame, FrameContext& f) {
   Visual& v = visuals_[0];
   BodyParticle& root = body_.particles[0];
-  const CorrelationMatch m = root_view_.locate(frame, toCv(root.x), scale_);
+  // Moving fast, it may have turned back: its last place is searched too (where the peak at
+  // the prediction says the object is not there).
+  const cv::Point2d last = toCv(root.x_prev);
+  const bool fast = movesFast(root.x - root.x_prev);
+  const CorrelationMatch m = root_view_.locate(frame, toCv(root.x), scale_, fast ? &last : nullptr);
   v.first = std::max(0.0, m.canonic);
   // Its mass from the peak's sharpness: 0.5 at kHalfMassSharpness.
   v.quality = v.worst =

@@ -435,6 +435,43 @@ TEST(RagdollTracker, RootLeadsThePartsThroughJumps) {
   EXPECT_LT(without, 30) << "the test must need the root";
 }
 
+// An object that moves fast and turns back (a bouncing ball, a jumping deer): at the turn the
+// root's motion carries its window a whole step past the object, as far again as the step the
+// object took back. Its last place, searched too, has the object; the default ragdoll follows
+// every turn. (Without that second window it is on the object on half the frames.)
+TEST(RagdollTracker, AFastObjectThatTurnsBackIsFollowed) {
+  // A faint background: the filter, which learns the object's context too, would otherwise
+  // hold on to the background it learnt around the object's first place.
+  const cv::Mat background = texture({480, 200}, 31) * 0.25 + cv::Scalar::all(96);
+  const cv::Mat object = texture({60, 60}, 32);
+  constexpr int kStep = 52;  // pixels a frame: most of the object's width
+  auto frame = [&](int t, cv::Mat& f) {
+    background.copyTo(f);
+    const int leg = t % 8, x = 40 + kStep * (leg <= 4 ? leg : 8 - leg);  // 0 1 2 3 4 3 2 1
+    const cv::Rect box(x, 70, 60, 60);
+    object.copyTo(f(box));
+    return cv::Point2d(x + 30, 100);
+  };
+  // A second tracker sees only what it declares it reads (the element converts no more):
+  // noise everywhere else, its last place included when it turns.
+  RagdollTracker tracker{RagdollParams()}, masked{RagdollParams()};
+  cv::Mat f, noisy(background.size(), background.type());
+  frame(0, f);
+  tracker.init(f, cv::Rect2d(40, 70, 60, 60));
+  masked.init(f, cv::Rect2d(40, 70, 60, 60));
+  int on = 0, frames = 0;
+  for (int t = 1; t < 33; ++t, ++frames) {
+    const cv::Point2d centre = frame(t, f);
+    cv::RNG(unsigned(t)).fill(noisy, cv::RNG::UNIFORM, 0, 255);
+    const cv::Rect region = masked.readRegion(f.size());
+    f(region).copyTo(noisy(region));
+    const Estimate e = tracker.update(f);
+    on += cv::norm(e.centre - centre) < 8.0;
+    ASSERT_EQ(masked.update(noisy).centre, e.centre) << "frame " << t;
+  }
+  EXPECT_GE(on, frames - 1) << "on the object through four turns each way";
+}
+
 // The partner swarm: a ragdoll that cannot search (its windows are its patches) sees the
 // object slide off its particles; the swarm follows it and, being the surer of the two,
 // brings the ragdoll along. Without the swarm the ragdoll stays behind.

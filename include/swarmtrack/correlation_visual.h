@@ -59,7 +59,17 @@ class CorrelationVisual {
   void init(const cv::Mat& frame, const cv::Rect2d& box);
 
   // Searches the window around `centre` for the object at `scale` times the first box's size.
-  CorrelationMatch locate(const cv::Mat& frame, cv::Point2d centre, double scale);
+  // `last`, if given, is where the object was on the frame before, `centre` being where its
+  // motion would have carried it: where the peak around `centre` is no sharper than a lost
+  // object's (kLostSharpness), the object may have turned back or stopped, and the window
+  // around `last` is searched too; the higher peak wins (docs/design/ragdoll.md#turning-back).
+  CorrelationMatch locate(const cv::Mat& frame, cv::Point2d centre, double scale,
+                          const cv::Point2d* last = nullptr);
+  // Bolme et al.'s peak-to-sidelobe ratio of an occluded or lost object: about 7 (a tracked
+  // one's is 20 to 60).
+  static constexpr double kLostSharpness = 7.0;
+  // Frame pixels per cell of the window at `scale`.
+  double cellPixels(double scale) const { return pixel_scale_ * params_.cell * scale; }
 
   // Learns the object at `centre` and `scale` (where locate() found it): the translation
   // filter from a window centred there, the scale filter from the last locate()'s samples.

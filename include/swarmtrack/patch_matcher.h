@@ -59,6 +59,9 @@ cv::Point2d subPixelMinimum(const cv::Mat& surface, cv::Point at);
 
 // Matches one template in a window by SSD, with a sub-pixel refinement of the minimum.
 Match matchTemplate(SearchWindow& window, const cv::Mat& view, cv::Mat& surface);
+// The match that `surface` (the SSD surface of a template of `view` size over `window`)
+// holds: what matchTemplate() gives once the surface is computed.
+Match matchOnSurface(const SearchWindow& window, const cv::Mat& surface, cv::Size view);
 
 // Matching quality in 0..1 from an SSD minimum (1 for a perfect match, 0.5 at an RMS
 // difference of 20 levels).

@@ -120,6 +120,7 @@ class RagdollTracker : public Tracker {
     Distractors distractors;
     SearchWindow window;    // scratch, reused every frame
     cv::Mat surface, patch;
+    cv::Mat best_surface;  // the best view's surface so far (matchViews)
     std::vector<cv::Mat> surfaces;  // one per view, for the relative search
     std::vector<cv::Mat> surface_pool;  // their memory, one per slot of the bank
     cv::Mat colour, colour_pixels, colour_sums;  // object-likeness per place, and its scratch
@@ -147,6 +148,11 @@ class RagdollTracker : public Tracker {
   void holdStill();  // every particle back where it was before this frame
   bool rootByTemplates(const cv::Mat& frame, bool learn);
   bool rootByCorrelation(const cv::Mat& frame, FrameContext& f);
+  // Whether the root's predicted `step` (frame pixels) is long enough that the object may
+  // have turned back: more than kTurnStep of its window's cells (1 and 3 measured alike,
+  // docs/design/ragdoll.md#turning-back).
+  bool movesFast(const Vec2& step) const;
+  static constexpr double kTurnStep = 2.0;
   void rescale(double factor);
   void weigh();
   void adaptScale();
