@@ -149,7 +149,7 @@ class RagdollTracker : public Tracker {
   bool rootByTemplates(const cv::Mat& frame, bool learn);
   bool rootByCorrelation(const cv::Mat& frame, FrameContext& f);
   // Whether the root's predicted `step` (frame pixels) is long enough that the object may
-  // have turned back: more than kTurnStep of its window's cells (1 and 3 measured alike,
+  // have turned back: more than kTurnStep of its window's cells (1 measured alike,
   // docs/design/ragdoll.md#turning-back).
   bool movesFast(const Vec2& step) const;
   static constexpr double kTurnStep = 2.0;
