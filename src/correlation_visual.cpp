@@ -141,7 +141,8 @@ CorrelationMatch CorrelationVisual::locate(const cv::Mat& frame, cv::Point2d cen
     }
     // Far off the window's centre the cosine window fades the object and pulls the peak
     // inwards: look again with the window centred on what was found.
-    if (cv::norm(m.at - centre) > kRecentre * cellPixels(scale)) m = peakAround(frame, m.at, scale);
+    if (cv::norm(m.at - centre) > kRecentre * cellPixels(scale))
+      m = peakAround(frame, m.at, scale);
     // The canonic filter's answer at the peak, in the window the peak was found in.
     canonic_.respond(window_, surface_);
     const cv::Point2d cell = frameToGrid(m.at);
