@@ -296,10 +296,10 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
     });
     if (covered) continue;
     // Nor does a second box of an object another detection of this round starts a track on
-    // (a detector without non-maximum suppression, two detectors merged): both tracks would
-    // take a detection every round, so neither would ever merge into the other.
+    // (a detector without non-maximum suppression, two detectors merged), by the same rule:
+    // both tracks would take a detection every round, so neither would ever merge.
     const bool repeated = std::any_of(born_.begin(), born_.end(), [&](const Track& b) {
-      return overlap(b.box, d.box) > kMerge;
+      return overlap(b.box, d.box) > kGate;
     });
     if (repeated) continue;
     Track t;

@@ -135,9 +135,9 @@ CorrelationMatch CorrelationVisual::locate(const cv::Mat& frame, cv::Point2d cen
       if (there.peak > m.peak) {
         centre = *last;
         m = there;
-      } else {
-        m = peakAround(frame, centre, scale);  // its window again, for what follows
-      }
+      } else if (cv::norm(m.at - centre) <= kRecentre * cellPixels(scale)) {
+        m = peakAround(frame, centre, scale);  // its window again (below, the canonic's)
+      }  // (otherwise the look again around the peak below samples its window)
     }
     // Far off the window's centre the cosine window fades the object and pulls the peak
     // inwards: look again with the window centred on what was found.

@@ -16,7 +16,7 @@ void satisfy(BodyParticle& p, BodyParticle& q, double rest) {
 
 void Body::integrate(double drag) {
   for (BodyParticle& p : particles) {
-    const Vec2 next = p.x + (1.0 - drag) * (p.x - p.x_prev);
+    const Vec2 next = predicted(p, drag);
     p.x_prev = p.x;
     p.x = next;
   }

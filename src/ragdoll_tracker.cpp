@@ -162,13 +162,14 @@ cv::Rect RagdollTracker::readRegion(const cv::Size& frame_size) const {
   const double reach = rooted_ ? 0.5 * visuals_[0].side * scale_ * (params_.search_factor - 1) : 0;
   if (correlated_) {
     const BodyParticle& root = body_.particles[0];
-    const Vec2 step = (1.0 - params_.drag) * (root.x - root.x_prev);  // as Body::integrate
-    region = root_view_.readRegion(toCv(root.x + step), scale_);
-    if (movesFast(step)) region |= root_view_.readRegion(toCv(root.x), scale_);  // its last place
+    const Vec2 next = Body::predicted(root, params_.drag);
+    region = root_view_.readRegion(toCv(next), scale_);
+    if (movesFast(next - root.x))  // its last place, searched too (rootByCorrelation)
+      region |= root_view_.readRegion(toCv(root.x), scale_);
   }
   for (size_t i = 0; i < body_.particles.size(); ++i) {
     const BodyParticle& p = body_.particles[i];
-    const Vec2 next = 2.0 * p.x - p.x_prev;  // where the Verlet step will put it
+    const Vec2 next = Body::predicted(p, params_.drag);  // where the Verlet step will put it
     const double extra = rooted_ && i > 0 ? reach : 0.0;
     const int half =
         int(std::ceil(0.5 * visuals_[i].side * scale_ * params_.search_factor + extra)) + 2;

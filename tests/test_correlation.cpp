@@ -212,6 +212,36 @@ TEST(CorrelationVisual, ReadsNothingOutsideItsRegion) {
   }
 }
 
+// Given the object's last place, where it turned back to, locate() finds it there and reads
+// within readRegion() of the prediction and of that place together; the prediction's alone
+// would leave it reading noise.
+TEST(CorrelationVisual, ATurnedObjectIsFoundWithinTheRegionOfItsLastPlace) {
+  CorrelationVisual clean, masked, unmasked;
+  for (CorrelationVisual* v : {&clean, &masked, &unmasked}) v->init(scene(0, 0), kBox);
+  const cv::Point2d last(162, 121), predicted(282, 121);  // a step of 120 px, turned back
+  const cv::Mat frame = scene(2, 1);
+  const cv::Rect whole(0, 0, 320, 240);
+  auto seen = [&](const cv::Rect& region) {
+    cv::Mat noisy(frame.size(), frame.type());
+    cv::RNG(5).fill(noisy, cv::RNG::UNIFORM, 0, 255);
+    frame(region & whole).copyTo(noisy(region & whole));
+    return noisy;
+  };
+  const CorrelationMatch a = clean.locate(frame, predicted, 1.0, &last);
+  EXPECT_LT(cv::norm(a.at - last), 1.0) << "found where it turned back to";
+  const CorrelationMatch b = masked.locate(
+      seen(masked.readRegion(predicted, 1.0) | masked.readRegion(last, 1.0)), predicted, 1.0,
+      &last);
+  EXPECT_EQ(a.at, b.at);
+  EXPECT_EQ(a.scale, b.scale);
+  EXPECT_EQ(a.canonic, b.canonic);
+  const CorrelationMatch c =
+      unmasked.locate(seen(unmasked.readRegion(predicted, 1.0)), predicted, 1.0, &last);
+  EXPECT_FALSE(a.at == c.at && a.scale == c.scale && a.canonic == c.canonic)
+      << "the test must need the last place's region";
+  EXPECT_GT(clean.locate(frame, predicted, 1.0).at.x, 200.0) << "and the last place searched";
+}
+
 TEST(CorrelationVisual, TheCanonicFilterKnowsTheObjectFromTheBackground) {
   CorrelationVisual v;
   v.init(scene(0, 0), kBox);

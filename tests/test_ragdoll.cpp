@@ -438,13 +438,13 @@ TEST(RagdollTracker, RootLeadsThePartsThroughJumps) {
 // An object that moves fast and turns back (a bouncing ball, a jumping deer): at the turn the
 // root's motion carries its window a whole step past the object, as far again as the step the
 // object took back. Its last place, searched too, has the object; the default ragdoll follows
-// every turn. (Without that second window it is on the object on half the frames.)
+// every turn. (Without that second window it was on the object on 4 of the 32 frames.)
 TEST(RagdollTracker, AFastObjectThatTurnsBackIsFollowed) {
   // A faint background: the filter, which learns the object's context too, would otherwise
   // hold on to the background it learnt around the object's first place.
   const cv::Mat background = texture({480, 200}, 31) * 0.25 + cv::Scalar::all(96);
   const cv::Mat object = texture({60, 60}, 32);
-  constexpr int kStep = 52;  // pixels a frame: most of the object's width
+  constexpr int kStep = 60;  // pixels a frame: the object's width
   auto frame = [&](int t, cv::Mat& f) {
     background.copyTo(f);
     const int leg = t % 8, x = 40 + kStep * (leg <= 4 ? leg : 8 - leg);  // 0 1 2 3 4 3 2 1
@@ -453,7 +453,8 @@ TEST(RagdollTracker, AFastObjectThatTurnsBackIsFollowed) {
     return cv::Point2d(x + 30, 100);
   };
   // A second tracker sees only what it declares it reads (the element converts no more):
-  // noise everywhere else, its last place included when it turns.
+  // noise everywhere else. (CorrelationVisual.ATurnedObjectIsFoundWithinTheRegionOfItsLastPlace
+  // has a step too long for this one to follow, where the last place's region is needed.)
   RagdollTracker tracker{RagdollParams()}, masked{RagdollParams()};
   cv::Mat f, noisy(background.size(), background.type());
   frame(0, f);

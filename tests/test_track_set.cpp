@@ -129,7 +129,8 @@ TEST_F(DetectionRounds, DetectionRoundsConfirmEndAndMerge) {
 
 // A detector that boxes an object twice (no non-maximum suppression, or two detectors merged):
 // one track per object, however long the doubles go on, and one for an object that comes in
-// boxed twice later; a box beside another (IoU under kMerge) is another object.
+// boxed twice later: a box that overlaps one a track starts on (IoU above kGate, as a box
+// a track covers) starts none; a box beside another is another object.
 TEST_F(DetectionRounds, TwoBoxesOfOneObjectStartOneTrack) {
   const DetectionRules rules;
   const cv::Rect2d a(20, 20, 40, 40), b(120, 20, 40, 40), c(20, 120, 40, 40);
@@ -141,8 +142,13 @@ TEST_F(DetectionRounds, TwoBoxesOfOneObjectStartOneTrack) {
     set.associate({{1, a}, {3, b}, {5, c}, {6, c}}, Correction::Never, 16, rules, new_id);
   EXPECT_EQ(ids(set), (std::vector<unsigned>{1, 2, 3}));
   const cv::Rect2d beside(200, 20, 40, 40), next_to_it(230, 20, 40, 40);  // IoU 0.14
-  set.associate({{7, beside}, {8, next_to_it}}, Correction::Never, 16, rules, new_id);
+  set.associate({{1, a}, {3, b}, {5, c}, {7, beside}, {8, next_to_it}}, Correction::Never, 16,
+                rules, new_id);
   EXPECT_EQ(set.tracks().size(), 5u);
+  const cv::Rect2d d(200, 120, 40, 40), loose_double(215, 120, 40, 40);  // IoU 0.45
+  set.associate({{1, a}, {3, b}, {5, c}, {7, beside}, {8, next_to_it}, {9, d}, {10, loose_double}},
+                Correction::Never, 16, rules, new_id);
+  EXPECT_EQ(set.tracks().size(), 6u);
 }
 
 // `hits` counts the rounds in a row a detection matched a track, a user's target's too.

@@ -60,7 +60,7 @@ class CorrelationVisual {
 
   // Searches the window around `centre` for the object at `scale` times the first box's size.
   // `last`, if given, is where the object was on the frame before, `centre` being where its
-  // motion would have carried it: where the peak around `centre` is no sharper than a lost
+  // motion would have carried it: where the peak around `centre` is less sharp than a lost
   // object's (kLostSharpness), the object may have turned back or stopped, and the window
   // around `last` is searched too; the higher peak wins (docs/design/ragdoll.md#turning-back).
   CorrelationMatch locate(const cv::Mat& frame, cv::Point2d centre, double scale,
@@ -76,7 +76,8 @@ class CorrelationVisual {
   void learn(const cv::Mat& frame, cv::Point2d centre, double scale);
 
   // Every frame pixel locate() around `centre` at `scale`, and learn() where it found the
-  // object, may read (the element converts only these).
+  // object, may read (the element converts only these); a locate() given `last` reads
+  // readRegion(last, scale) too.
   cv::Rect readRegion(cv::Point2d centre, double scale) const;
 
   bool colour() const { return colour_; }

@@ -34,6 +34,10 @@ class Body {
   // Equation 5.1 for every particle, with Jakobsen's drag: x' = x + (1 - drag)(x - x*) (drag 0
   // is 5.1 itself, x' = 2x - x*, with no force: the patches move the particles, not forces).
   void integrate(double drag = 0.0);
+  // Where integrate() will put `p`.
+  static Vec2 predicted(const BodyParticle& p, double drag = 0.0) {
+    return p.x + (1.0 - drag) * (p.x - p.x_prev);
+  }
   // Relaxation: every constraint satisfied in turn, `iterations` times.
   void relax(int iterations);
   // (length - rest) / rest of link i.
