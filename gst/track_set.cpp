@@ -290,18 +290,15 @@ size_t TrackSet::associate(const std::vector<Detection>& detections, Correction 
       t.parent_id = d.id;
       continue;
     }
-    // A second detection of a tracked object starts nothing (a lost track is not sure).
-    const bool covered = std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) {
-      return !t.starved && overlap(t.box, d.box) > kGate;
-    });
-    if (covered) continue;
-    // Nor does a second box of an object another detection of this round starts a track on
-    // (a detector without non-maximum suppression, two detectors merged), by the same rule:
-    // both tracks would take a detection every round, so neither would ever merge.
-    const bool repeated = std::any_of(born_.begin(), born_.end(), [&](const Track& b) {
-      return overlap(b.box, d.box) > kGate;
-    });
-    if (repeated) continue;
+    // A second detection of a tracked object starts nothing (a lost track is not sure), nor
+    // a second box of an object another detection of this round starts a track on (a
+    // detector without non-maximum suppression): both tracks would take a detection every
+    // round, so neither would ever merge.
+    auto covers = [&](const Track& t) { return overlap(t.box, d.box) > kGate; };
+    if (std::any_of(tracks_.begin(), tracks_.end(),
+                    [&](const Track& t) { return !t.starved && covers(t); }) ||
+        std::any_of(born_.begin(), born_.end(), covers))
+      continue;
     Track t;
     t.target_box = t.box = d.box;
     t.parent_id = d.id;

@@ -290,7 +290,8 @@ TEST_F(Pipelines, PrintMetadataShowsTheElementsWarnings) {
   EXPECT_NE(log.find("Ignored roi \"60,40,0,0\""), std::string::npos) << log;
   ASSERT_TRUE(run({"bash", sourceDir() + "/pipelines/print-metadata.sh", clip_ + ".missing",
                    "60,40,30,30"}, &log, &status));
-  EXPECT_NE(status, 0) << log;
+  // gst-launch's own failure, not the filter's 1 for "printed nothing".
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0 && WEXITSTATUS(status) != 1) << log;
 }
 
 TEST_F(Pipelines, PrintMetadataWithTheRagdoll) {

@@ -193,7 +193,8 @@ int main(int argc, char** argv) {
   } else {
     names = listSequences(datasets);
   }
-  // --frame-step (after every argument is checked: no early return leaves it behind): each sequence's K-th frames, linked under a folder of its own.
+  // --frame-step: each sequence's K-th frames, linked under a folder of its own (made after
+  // every argument is checked, so no early return leaves it behind).
   std::string step_folder;
   if (frame_step > 1) {
     gchar* made = g_dir_make_tmp("swarmtrack-evaluate-XXXXXX", &err);
