@@ -1,4 +1,5 @@
 core_sources = files(
+  'aperture.cpp',
   'assignment.cpp',
   'bilinear_sampler.cpp',
   'cell_features.cpp',

@@ -94,6 +94,7 @@ void RagdollTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
 
   LayoutResult layout = makeLayout(frame, box, params_.layout, params_.layout_params);
   colours_.build(frame, cv::Rect(box));
+  aperture_.learn(frame, box);
   rooted_ = params_.root;
   correlated_ = rooted_ && params_.visual == VisualProcess::Correlation;
   if (correlated_) {
@@ -372,6 +373,7 @@ Estimate RagdollTracker::update(const cv::Mat& frame) {
     holdStill();       // they looked (their qualities tell when it is back), but stay
   }
   body_.relax(params_.iterations);  // 5.3: the distance constraints
+  crossOnly();
   keepInside();
   Estimate e = estimate();          // 6.2
   last_confidence_ = e.confidence;  // the next frame's: wait or not
@@ -438,13 +440,16 @@ void RagdollTracker::seeAll(const cv::Mat& frame, FrameContext& f) {
 // Whichever of the ragdoll and the swarm is clearly surer puts the other back on its target.
 void RagdollTracker::couple(const cv::Mat& frame, const Estimate& partner, Estimate& e) {
   const Estimate& s = partner;  // seeAll() updated the swarm
-  const Vec2 d(s.centre.x - e.centre.x, s.centre.y - e.centre.y);
+  const Vec2 here(e.centre.x, e.centre.y);
+  const Vec2 to = aperture_.constrain(here, Vec2(s.centre.x, s.centre.y), frame_size_);
+  const Vec2 d = to - here;
+  const cv::Point2d there = toCv(to);
   switch (partnerMove(e, s, params_.partner_reach)) {
     case PartnerMove::SwarmMovesRagdoll:
-      if (!rootAgrees(frame, s.centre)) break;
+      if (!rootAgrees(frame, there)) break;
       jump(d);
-      e.centre = s.centre;
-      e.box = boxAt(s.centre);
+      e.centre = there;
+      e.box = boxAt(there);
       break;
     case PartnerMove::RagdollMovesSwarm: swarm_->shift(-d); break;
     case PartnerMove::None: break;
@@ -494,6 +499,13 @@ Estimate RagdollTracker::estimate() {
   // the first frame's view only matches the object. A correlation root reports its own.
   e.confidence = confidence_(quality / n);
   return e;
+}
+
+// One more constraint on the step (Jakobsen's projection): along the stripes of a texture of
+// one direction nothing is seen, so nothing moves (aperture.h).
+void RagdollTracker::crossOnly() {
+  if (!aperture_.oneDirection()) return;
+  for (auto& p : body_.particles) p.x = aperture_.constrain(p.x_prev, p.x, frame_size_);
 }
 
 void RagdollTracker::keepInside() {

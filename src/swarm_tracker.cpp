@@ -198,6 +198,7 @@ void SwarmTracker::init(const cv::Mat& frame, const cv::Rect2d& box_in) {
   CV_Assert(box.width > 0 && box.height > 0);
   box_size_ = box.size();
   centre_ = Vec2(box.x + box.width / 2, box.y + box.height / 2);
+  aperture_.learn(frame, box);
   setParams(params_);  // an automatic window follows this box
 
   // Lay the swarm out as a regular grid over the box, about `particles` of them.
@@ -343,7 +344,7 @@ double SwarmTracker::move(Particle& p, Vec2 v) {
   const double max_speed = double(window_) * (1 << levels());
   const double speed = v.norm();
   if (speed > max_speed) v *= max_speed / speed;
-  p.v = v;
+  p.v = v = aperture_.constrain(v);
   p.x += v;
   clampToFrame(p.x, frame_size_.width, frame_size_.height);
   return speed;
@@ -374,7 +375,9 @@ Estimate SwarmTracker::estimate() {
     comfort += swarm_[i].comfort;
   }
   const SwarmCentre c = weightedCentre(positions_, velocities_, weights_);
-  const Vec2 centre = c.position;
+  // (Along stripes the particles do not move, but their comforts, which weigh the centroid,
+  // do.)
+  const Vec2 centre = aperture_.constrain(centre_, c.position, frame_size_);
   centre_ = centre;
   e.centre = {centre.x(), centre.y()};
   e.velocity = {c.velocity.x(), c.velocity.y()};

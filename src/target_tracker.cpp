@@ -20,7 +20,7 @@ void TargetTracker::start(const cv::Mat& frame, const cv::Rect2d& box, bool corr
   relocated_ = false;
   tracker_->init(frame, box);
   look_.learn(frame, box, corrected && ++restarts_ % kLevelRefresh != 0);
-  hold_.start(box);
+  hold_.start(frame, box);
   verdict_.reset();
   resuming_ = near_pending_ = false;
   since_remembered_ = 0;

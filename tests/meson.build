@@ -6,6 +6,7 @@ gtest_main_dep = declare_dependency(dependencies : gtest_dep,
     dependencies : [gtest_dep, opencv_dep]))
 
 core_tests = {
+  'aperture' : 'test_aperture.cpp',
   'noise_wave' : 'test_noise_wave.cpp',
   'steering' : 'test_steering.cpp',
   'feature_maps' : 'test_feature_maps.cpp',

@@ -451,6 +451,33 @@ TEST_F(RagdollElement, ASmallTargetMovingFasterThanItsSizeIsFollowed) {
   EXPECT_GT(f.iou, 0.85);
 }
 
+// A frozen frame of colour bars (videotestsrc's first pattern, a camera pointed at a fence):
+// along the bars every place looks alike, and each tracker's motion went wherever noise,
+// inertia or a tie broken in raster order pushed it (to the frame's top within ten frames).
+// The box holds still, on the frozen frame and under a camera's noise.
+TEST_P(Element, AFrozenFrameOfBarsHoldsTheBoxStill) {
+  setFormat(GST_VIDEO_FORMAT_I420, 320, 240);
+  cv::Mat bars(240, 320, CV_8UC3);
+  const cv::Scalar colours[] = {{192, 192, 192}, {0, 192, 192}, {192, 192, 0}, {0, 192, 0},
+                                {192, 0, 192},   {0, 0, 192},   {192, 0, 0}};
+  for (int i = 0; i < 7; ++i)
+    bars(cv::Range::all(), cv::Range(i * 320 / 7, (i + 1) * 320 / 7)).setTo(colours[i]);
+  for (const double noise : {0.0, 3.0}) {
+    set("roi", "100,60,60,60");
+    int still = 0;
+    for (int t = 0; t < 60; ++t) {
+      cv::Mat f = bars.clone();
+      addSensorNoise(f, noise, unsigned(t));
+      GstBuffer* out = gst_harness_push_and_pull(h_, makeBuffer(f, info_, t * GST_SECOND / 30));
+      const GstVideoRegionOfInterestMeta* m = roiMeta(out);
+      ASSERT_NE(m, nullptr);
+      still += std::abs(int(m->x) - 100) <= 3 && std::abs(int(m->y) - 60) <= 2;
+      gst_buffer_unref(out);
+    }
+    EXPECT_EQ(still, 60) << "noise " << noise;
+  }
+}
+
 TEST_P(Element, TracksInEveryFormat) {
   const GstVideoFormat formats[] = {GST_VIDEO_FORMAT_RGB,  GST_VIDEO_FORMAT_BGR,
                                     GST_VIDEO_FORMAT_RGBx, GST_VIDEO_FORMAT_BGRx,

@@ -388,7 +388,7 @@ struct HeldSwarm {
     if (start.area() <= 0) start = scene.box(0);
     tracker.init(f, start);
     look.learn(f, scene.box(0));
-    hold.start(start);
+    hold.start(f, start);
   }
   static SwarmParams params(bool held) {
     SwarmParams p;

@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "swarmtrack/aperture.h"
 #include "swarmtrack/colour_contrast.h"
 #include "swarmtrack/correlation_visual.h"
 #include "swarmtrack/distractors.h"
@@ -158,6 +159,7 @@ class RagdollTracker : public Tracker {
   void adaptScale();
   Estimate estimate();
   void keepInside();  // every particle inside the frame
+  void crossOnly();   // every particle's step this frame across the first box's stripes only
   // The first box's proportions at the ragdoll's scale, centred there (inside the frame).
   cv::Rect2d boxAt(cv::Point2d centre) const;
   // Where the object is: the root, or without one the particles' mean (6.2).
@@ -181,6 +183,7 @@ class RagdollTracker : public Tracker {
   ConfidenceScale confidence_;
   std::unique_ptr<SwarmTracker> swarm_;
   ColourContrast colours_;  // the first box's colours against the ring around it
+  Aperture aperture_;       // the first box's: a texture of one direction, crossed only
 };
 
 }  // namespace swarmtrack

@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "swarmtrack/aperture.h"
 #include "swarmtrack/colour_distances.h"
 #include "swarmtrack/feature_maps.h"
 #include "swarmtrack/kept_buffer.h"
@@ -188,6 +189,7 @@ class SwarmTracker : public Tracker {
   cv::Size frame_size_;
   cv::Size2d box_size_;
   Vec2 centre_ = Vec2::Zero();  // the last estimate's
+  Aperture aperture_;  // the first box's: a texture of one direction, crossed only
   ConfidenceScale confidence_;
   // init()'s objectness of each pixel of the box, worked out once where a particle first asks
   // (NaN until then): the windows of neighbouring particles overlap, and a detector's restarts

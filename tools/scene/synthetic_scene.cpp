@@ -69,10 +69,14 @@ void SyntheticScene::render(int t, cv::Mat& frame) const {
     }
   }
   // Sensor noise, different on every frame but reproducible.
-  if (noise_ <= 0.0) return;
-  cv::RNG rng(seed_ * 7919u + unsigned(t));
+  addSensorNoise(frame, noise_, seed_ * 7919u + unsigned(t));
+}
+
+void addSensorNoise(cv::Mat& frame, double sigma, unsigned seed) {
+  if (sigma <= 0.0) return;
+  cv::RNG rng(seed);
   cv::Mat noise(frame.size(), CV_16SC3);
-  rng.fill(noise, cv::RNG::NORMAL, 0, noise_);
+  rng.fill(noise, cv::RNG::NORMAL, 0, sigma);
   cv::Mat sum;
   frame.convertTo(sum, CV_16SC3);
   sum += noise;

@@ -6,6 +6,9 @@
 
 namespace swarmtrack {
 
+// Gaussian sensor noise of `sigma` levels on an 8-bit BGR frame, the same for the same seed.
+void addSensorNoise(cv::Mat& frame, double sigma, unsigned seed);
+
 class SyntheticScene {
  public:
   SyntheticScene(cv::Size frame = {320, 240}, cv::Size object = {40, 40}, unsigned seed = 1);

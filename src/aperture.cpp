@@ -1,0 +1,44 @@
+#include "swarmtrack/aperture.h"
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace swarmtrack {
+
+void Aperture::learn(const cv::Mat& frame, const cv::Rect2d& box) {
+  forget();
+  ratio_ = 1.0;
+  const cv::Rect r = cv::Rect(box) & cv::Rect(0, 0, frame.cols, frame.rows);
+  if (r.width < kLeastSide || r.height < kLeastSide) return;
+  // Gradients of the box smoothed first: a camera's noise has gradients in every direction,
+  // and unsmoothed they outweigh a few stripes' edges (colour bars at a noise of 3 levels:
+  // a ratio of 0.15 to 0.95 unsmoothed, 0.002 to 0.04 smoothed). A margin around the box keeps
+  // the smoothing's border off it. (A detector's rounds start a target every round: the
+  // buffers are kept.)
+  const int m = int(std::ceil(3 * kSmoothing)) + 1;
+  const cv::Rect around = cv::Rect(r.x - m, r.y - m, r.width + 2 * m, r.height + 2 * m) &
+                          cv::Rect(0, 0, frame.cols, frame.rows);
+  cv::GaussianBlur(frame(around), smoothed_, cv::Size(), kSmoothing);
+  const cv::Mat inner = smoothed_(r - around.tl());
+  cv::Sobel(inner, gx_, CV_32F, 1, 0);
+  cv::Sobel(inner, gy_, CV_32F, 0, 1);
+  // The tensor summed over the box and the channels.
+  auto total = [this](const cv::Mat& a, const cv::Mat& b) {
+    cv::multiply(a, b, product_);
+    const cv::Scalar s = cv::sum(product_);
+    return s[0] + s[1] + s[2] + s[3];
+  };
+  const double xx = total(gx_, gx_), xy = total(gx_, gy_), yy = total(gy_, gy_);
+  const double mean = 0.5 * (xx + yy), half = std::hypot(0.5 * (xx - yy), xy);
+  const double larger = mean + half, smaller = mean - half;
+  if (larger <= 0.0) return;  // flat: no direction at all
+  ratio_ = std::max(0.0, smaller) / larger;
+  one_direction_ = ratio_ < kOneDirection;
+  // The larger eigenvalue's eigenvector, (xy, larger - xx), or (larger - yy, xy): the better
+  // conditioned of the two.
+  const Vec2 v = std::abs(xx - larger) < std::abs(yy - larger) ? Vec2(larger - yy, xy)
+                                                             : Vec2(xy, larger - xx);
+  across_ = v.norm() > 0.0 ? Vec2(v.normalized()) : Vec2::UnitX();
+}
+
+}  // namespace swarmtrack
