@@ -76,7 +76,9 @@ const Property < RagdollParams > kProperties[] = {
       "scale)", 0.02, 1.0, nullptr,
       SWARMTRACK_FIELD (RagdollParams, layout_params.particle_fraction)},
   {PropertyKind::Double, "min-variance", "Minimum variance",
-      "Patches with less colour variance are left out of the layout", 0, 10000, nullptr,
+      "Patches with less colour variance are left out of the layout (with fewer than 3 salient "
+      "or KLT points left, the layout is a Delaunay grid; a grid whose patches are all flatter "
+      "keeps them all)", 0, 10000, nullptr,
       SWARMTRACK_FIELD (RagdollParams, layout_params.min_variance)},
   {PropertyKind::Int, "max-particles", "Maximum particles",
       "At most this many particles", 1, 5000, nullptr,
