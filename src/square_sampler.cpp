@@ -3,6 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/core/hal/intrin.hpp>
+#include <opencv2/core/utility.hpp>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SWARMTRACK_SAMPLER_AVX2 1
+#include <immintrin.h>
+#endif
 
 namespace swarmtrack {
 
@@ -24,6 +30,50 @@ void toBytes(const float* in, uint8_t* out, int n) {
 #endif
   for (; i < n; ++i) out[i] = cv::saturate_cast<uint8_t>(in[i]);
 }
+
+// The vertical pass's two steps over a line of n frame values: line = w x in, and
+// line += w x in (a multiply, then an add: no fused multiply-add, so every path rounds alike).
+void setScaled(const uint8_t* in, float w, float* line, int n) {
+  for (int k = 0; k < n; ++k) line[k] = w * in[k];
+}
+void addScaled(const uint8_t* in, float w, float* line, int n) {
+  for (int k = 0; k < n; ++k) line[k] += w * in[k];
+}
+
+#ifdef SWARMTRACK_SAMPLER_AVX2
+// The same 16 values at a time, where the processor has AVX2 (OpenCV's universal intrinsics
+// are 128 bits wide outside OpenCV's own build): the pass that costs most of a ragdoll's
+// window samples (a third of the sampler on Deer).
+template <bool kAdd>
+__attribute__((target("avx2"))) void scaledAvx2(const uint8_t* in, float w, float* line, int n) {
+  const __m256 weight = _mm256_set1_ps(w);
+  int k = 0;
+  for (; k + 16 <= n; k += 16) {
+    const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + k));
+    const __m256 lo = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(bytes));
+    const __m256 hi = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_srli_si128(bytes, 8)));
+    __m256 a = _mm256_mul_ps(weight, lo), b = _mm256_mul_ps(weight, hi);
+    if (kAdd) {
+      a = _mm256_add_ps(_mm256_loadu_ps(line + k), a);
+      b = _mm256_add_ps(_mm256_loadu_ps(line + k + 8), b);
+    }
+    _mm256_storeu_ps(line + k, a);
+    _mm256_storeu_ps(line + k + 8, b);
+  }
+  if (kAdd)
+    addScaled(in + k, w, line + k, n - k);
+  else
+    setScaled(in + k, w, line + k, n - k);
+}
+
+using Scaled = void (*)(const uint8_t*, float, float*, int);
+const bool kHasAvx2 = cv::checkHardwareSupport(CV_CPU_AVX2);
+const Scaled kSetScaled = kHasAvx2 ? scaledAvx2<false> : setScaled;
+const Scaled kAddScaled = kHasAvx2 ? scaledAvx2<true> : addScaled;
+#else
+constexpr auto kSetScaled = setScaled;
+constexpr auto kAddScaled = addScaled;
+#endif
 
 }  // namespace
 
@@ -114,11 +164,7 @@ void SquareSampler::resample(const cv::Mat& frame, cv::Size size, cv::Mat& out) 
     for (int t = t0; t < t1; ++t) {
       const float w = y_.taps[t].weight;
       const uint8_t* in = frame.ptr<uint8_t>(y_.taps[t].source) + col0 * CN;
-      float* line = line_.data();
-      if (t == t0)
-        for (int k = 0; k < span; ++k) line[k] = w * in[k];
-      else
-        for (int k = 0; k < span; ++k) line[k] += w * in[k];
+      (t == t0 ? kSetScaled : kAddScaled)(in, w, line_.data(), span);
     }
     float* o = sums_.data();
     for (int i = 0; i < size.width; ++i, o += CN) {

@@ -21,7 +21,7 @@ foreach name, src : core_tests
   exe = executable('test_' + name, src, dependencies : [core_dep, scene_dep, gtest_main_dep])
   test(name, exe, suite : 'core', timeout : 120, protocol : 'gtest')
   if name == 'ragdoll'
-    # The SSD's 128-bit path too, where the processor would take the AVX2 one.
+    # The SSD's and the sampler's 128-bit paths too, where the processor would take the AVX2 ones.
     test('ragdoll_matcher_without_avx2', exe, suite : 'core', protocol : 'gtest',
       args : ['--gtest_filter=Matcher.*'], env : ['OPENCV_CPU_DISABLE=AVX2'])
   endif
