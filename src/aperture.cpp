@@ -33,12 +33,33 @@ void Aperture::learn(const cv::Mat& frame, const cv::Rect2d& box) {
   const double larger = mean + half, smaller = mean - half;
   if (larger <= 0.0) return;  // flat: no direction at all
   ratio_ = std::max(0.0, smaller) / larger;
-  one_direction_ = ratio_ < kOneDirection;
   // The larger eigenvalue's eigenvector, (xy, larger - xx), or (larger - yy, xy): the better
   // conditioned of the two.
   const Vec2 v = std::abs(xx - larger) < std::abs(yy - larger) ? Vec2(larger - yy, xy)
                                                              : Vec2(xy, larger - xx);
   across_ = v.norm() > 0.0 ? Vec2(v.normalized()) : Vec2::UnitX();
+  one_direction_ = ratio_ < kOneDirection && sameAlong(frame, r, Vec2(-across_.y(), across_.x()));
+}
+
+bool Aperture::sameAlong(const cv::Mat& frame, const cv::Rect& r, const Vec2& along) {
+  // Half the box's length along the stripes (its extent in that direction).
+  const double half = 0.5 * (std::abs(along.x()) * r.width + std::abs(along.y()) * r.height);
+  const cv::Rect whole(0, 0, frame.cols, frame.rows);
+  const cv::Mat box = frame(r);
+  int compared = 0;
+  for (const int sign : {-1, 1}) {
+    const cv::Point2d step(sign * half * along.x(), sign * half * along.y());
+    const cv::Rect2d moved = cv::Rect2d(r) + step;
+    if ((moved & cv::Rect2d(whole)) != moved) continue;  // past the frame: nothing to compare
+    // (getRectSubPix's centre is its middle pixel's: the box's own is at x + (w - 1) / 2.)
+    const cv::Point2d centre(r.x + 0.5 * (r.width - 1) + step.x,
+                             r.y + 0.5 * (r.height - 1) + step.y);
+    cv::getRectSubPix(frame, r.size(), centre, moved_);
+    cv::matchTemplate(moved_, box, answer_, cv::TM_CCOEFF_NORMED);
+    if (answer_.at<float>(0, 0) < kSameAlong) return false;
+    ++compared;
+  }
+  return compared > 0;
 }
 
 }  // namespace swarmtrack

@@ -45,6 +45,27 @@ cv::Point2d subcellPeak(const cv::Mat& response, cv::Point at) {
   return peak;
 }
 
+// The place of `response`'s maximum; where several places answer it exactly, the nearest to
+// `centre` (response coordinates). A periodic texture (a checkerboard) answers alike a
+// period apart, and the first of them in raster order carried the box a period up and to
+// the left on every frame. (Ties only: answers a hair apart, 10^-4, already change 9 of the
+// swarm's 12 one-pass tracks.)
+cv::Point bestNear(const cv::Mat& response, cv::Point2d centre, double* score) {
+  cv::Point at;
+  cv::minMaxLoc(response, nullptr, score, nullptr, &at);
+  const float level = float(*score);
+  double nearest = cv::norm(cv::Point2d(at) - centre);
+  for (int y = 0; y < response.rows; ++y) {
+    const float* row = response.ptr<float>(y);
+    for (int x = 0; x < response.cols; ++x) {
+      if (row[x] < level) continue;
+      const double d = cv::norm(cv::Point2d(x, y) - centre);
+      if (d < nearest) nearest = d, at = {x, y};
+    }
+  }
+  return at;
+}
+
 cv::Size scaled(const cv::Size2d& s, double f) {
   return {std::max(1, int(std::lround(s.width * f))), std::max(1, int(std::lround(s.height * f)))};
 }
@@ -66,6 +87,7 @@ void FirstLook::learn(const cv::Mat& frame, const cv::Rect2d& box, bool keep_lev
   looks_zoom_ = 0.0;
   searching_ = false;
   const cv::Rect r = inside(cv::Rect(box), frame.size());
+  aperture_.learn(frame, box);
   cv::Scalar mean, sd;
   if (r.width < 3 || r.height < 3) return;
   cv::meanStdDev(frame(r), mean, sd);
@@ -80,7 +102,8 @@ void FirstLook::learn(const cv::Mat& frame, const cv::Rect2d& box, bool keep_lev
   // The best look-alike elsewhere in the first frame: what the background can do.
   const cv::Rect2d away(r.x - r.width, r.y - r.height, 3.0 * r.width, 3.0 * r.height);
   const cv::Rect whole(0, 0, frame.cols, frame.rows);
-  coarseSearch(frame, whole, 1.0, away);
+  const cv::Rect2d first(r);
+  coarseSearch(frame, whole, 1.0, away, &first);
   const Candidate rival = nextPeak(whole);
   const double fine = rival.score > -1.0 ? fineCheck(frame, rival.centre, 1.0, whole).score : 0.0;
   coarse_level_ = std::max(kLeastCoarse, rival.score);
@@ -155,7 +178,7 @@ void FirstLook::zoomLooks(double zoom) {
 }
 
 void FirstLook::coarseSearch(const cv::Mat& frame, const cv::Rect& area, double zoom,
-                             const cv::Rect2d& skip) {
+                             const cv::Rect2d& skip, const cv::Rect2d* stripes_of) {
   zoomLooks(zoom);
   const cv::Mat small = shrink(frame, area, scaled(area.size(), coarse_scale_), small_);
   if (small.cols < coarse_zoomed_.cols || small.rows < coarse_zoomed_.rows) {
@@ -166,8 +189,11 @@ void FirstLook::coarseSearch(const cv::Mat& frame, const cv::Rect& area, double 
   if (skip.area() <= 0) return;
   for (int y = 0; y < response_.rows; ++y) {
     float* row = response_.ptr<float>(y);
-    for (int x = 0; x < response_.cols; ++x)
-      if (skip.contains(centreOf(area, {x, y}))) row[x] = -1.f;
+    for (int x = 0; x < response_.cols; ++x) {
+      const cv::Point2d p = centreOf(area, {x, y});
+      if (skip.contains(p) || (stripes_of && aperture_.onStripesOf(*stripes_of, p)))
+        row[x] = -1.f;
+    }
   }
 }
 
@@ -273,8 +299,9 @@ FirstLook::Candidate FirstLook::fineCheck(NccSurface& ncc, const cv::Mat& frame,
   area.height = n.height / scale;
   const cv::Mat small = shrink(frame, area, n, small_);
   const cv::Mat response = ncc.compute(small);
-  cv::Point at;
-  cv::minMaxLoc(response, nullptr, &best.score, nullptr, &at);
+  const cv::Point2d wanted_at((near.x - area.x) * scale - fine_.cols / 2.0,
+                              (near.y - area.y) * scale - fine_.rows / 2.0);
+  const cv::Point at = bestNear(response, wanted_at, &best.score);
   // To a fraction of a cell (a parabola through the peak's neighbours), and the answer of the
   // look aligned there: misplaced by part of a cell, the look's border meets the background,
   // and a smaller zoom (which keeps its border on the object) would answer better.

@@ -6,10 +6,9 @@
 
 namespace swarmtrack {
 
-void LookHold::start(const cv::Mat& frame, const cv::Rect2d& box) {
+void LookHold::start(const cv::Rect2d& box) {
   size_ = box.size();
   frames_ = 0;
-  aperture_.learn(frame, box);
 }
 
 bool LookHold::step(FirstLook& look, const cv::Mat& frame, Tracker& tracker, Estimate& e) {
@@ -29,7 +28,7 @@ bool LookHold::step(FirstLook& look, const cv::Mat& frame, Tracker& tracker, Est
   }
   if (best.score < kLeast) return false;
   // Along stripes every place answers alike: the first in the search's order would win.
-  const Vec2 to = aperture_.constrain(Vec2(e.centre.x, e.centre.y),
+  const Vec2 to = look.aperture().constrain(Vec2(e.centre.x, e.centre.y),
                                       Vec2(best.centre.x, best.centre.y), frame.size());
   best.centre = {to.x(), to.y()};
   size_ *= zoom;

@@ -2,6 +2,8 @@
 
 #include <cassert>
 
+#include "swarmtrack/geometry.h"
+
 namespace swarmtrack {
 
 void TargetTracker::build(std::unique_ptr<Tracker> tracker, const TargetPolicy& policy) {
@@ -20,7 +22,7 @@ void TargetTracker::start(const cv::Mat& frame, const cv::Rect2d& box, bool corr
   relocated_ = false;
   tracker_->init(frame, box);
   look_.learn(frame, box, corrected && ++restarts_ % kLevelRefresh != 0);
-  hold_.start(frame, box);
+  hold_.start(box);
   verdict_.reset();
   resuming_ = near_pending_ = false;
   since_remembered_ = 0;
@@ -46,7 +48,7 @@ std::optional<Estimate> TargetTracker::step(const cv::Mat& frame, const cv::Rect
   if (!reacquire) {
     look_.stop();
   } else if (const auto find = look_.step(frame, e.lost)) {
-    moveTo(*find, frame);
+    moveTo(*find, e.box, frame);
   }
   return e;
 }
@@ -74,13 +76,20 @@ bool TargetTracker::resume(const cv::Mat& frame, const cv::Rect2d& box) {
   near_pending_ = false;
   if (!find) find = look_.step(frame, true);
   if (find) {
-    moveTo(*find, frame);
+    moveTo(*find, box, frame);
     resuming_ = false;
   }
   return false;
 }
 
-void TargetTracker::moveTo(const cv::Rect2d& find, const cv::Mat& frame) {
+void TargetTracker::moveTo(cv::Rect2d find, const cv::Rect2d& from, const cv::Mat& frame) {
+  // A target of stripes found along them: every place there answers alike, and the search's
+  // order would choose (the frame's top for vertical bars).
+  const cv::Point2d was = centreOf(from), found = centreOf(find);
+  const Vec2 to = look_.aperture().constrain(Vec2(was.x, was.y), Vec2(found.x, found.y),
+                                             frame.size());
+  find.x += to.x() - found.x;
+  find.y += to.y() - found.y;
   tracker_->relocate(find & cv::Rect2d(0, 0, frame.cols, frame.rows));
   relocated_ = true;
 }

@@ -286,7 +286,7 @@ TEST(Allocations, LookHoldAllocatesNothingPerFrame) {
   LookHold hold;
   tracker.init(f[0], scene.box(0));
   look.learn(f[0], scene.box(0));
-  hold.start(f[0], scene.box(0));
+  hold.start(scene.box(0));
   auto run = [&](int from, int to) {
     for (int i = from; i < to; ++i) {
       Estimate e = tracker.update(f[size_t(i)]);

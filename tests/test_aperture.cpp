@@ -12,9 +12,9 @@ using namespace swarmtrack;
 
 namespace {
 
-// Stripes 12 pixels wide, of colours drawn from `seed`, across `direction` (a unit vector),
-// with a camera's noise of `noise` levels.
-cv::Mat stripes(cv::Point2d direction, unsigned seed, double noise = 0.0) {
+// Stripes `width` pixels wide, of colours drawn from `seed`, across `direction` (a unit
+// vector), with a camera's noise of `noise` levels.
+cv::Mat stripes(cv::Point2d direction, unsigned seed, double noise = 0.0, int width = 12) {
   cv::RNG rng(seed);
   std::vector<cv::Vec3b> colours(64);
   for (auto& c : colours)
@@ -22,7 +22,7 @@ cv::Mat stripes(cv::Point2d direction, unsigned seed, double noise = 0.0) {
   cv::Mat f(240, 320, CV_8UC3);
   for (int y = 0; y < f.rows; ++y)
     for (int x = 0; x < f.cols; ++x) {
-      const int stripe = int(x * direction.x + y * direction.y + 400) / 12;
+      const int stripe = int(x * direction.x + y * direction.y + 400) / width;
       f.at<cv::Vec3b>(y, x) = colours[size_t(stripe) % colours.size()];
     }
   addSensorNoise(f, noise, seed);
@@ -77,5 +77,23 @@ TEST(Aperture, BoxesNarrowerThanTheLeastSideAreNeverStripes) {
   }
   Aperture a;
   a.learn(bars, cv::Rect2d(100, 80, Aperture::kLeastSide, Aperture::kLeastSide));
+  EXPECT_TRUE(a.oneDirection());
+}
+
+TEST(Aperture, AStripedObjectWhoseEndsShowMovesFreely) {
+  // Stripes 6 px apart on a 36 x 120 object over blocks of colour: its ends tell where it is
+  // along its stripes (moved down 1.5 px a frame, the box held to one direction fell 88 px
+  // behind). The same stripes over the whole frame are held.
+  cv::Mat small(12, 16, CV_8UC3), f;
+  cv::RNG(5).fill(small, cv::RNG::UNIFORM, 0, 256);
+  cv::resize(small, f, {320, 240}, 0, 0, cv::INTER_NEAREST);
+  const cv::Mat bars = stripes({1, 0}, 6, 0.0, 3);
+  const cv::Rect object(130, 60, 36, 120);
+  bars(object).copyTo(f(object));
+  Aperture a;
+  a.learn(f, object);
+  EXPECT_LT(a.ratio(), Aperture::kOneDirection) << "its tensor alone says stripes";
+  EXPECT_FALSE(a.oneDirection());
+  a.learn(bars, object);
   EXPECT_TRUE(a.oneDirection());
 }

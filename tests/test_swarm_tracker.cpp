@@ -388,7 +388,7 @@ struct HeldSwarm {
     if (start.area() <= 0) start = scene.box(0);
     tracker.init(f, start);
     look.learn(f, scene.box(0));
-    hold.start(f, start);
+    hold.start(start);
   }
   static SwarmParams params(bool held) {
     SwarmParams p;
@@ -458,6 +458,32 @@ TEST(LookHold, MovesTheSwarmOntoItsFirstLookNearby) {
     EXPECT_EQ(away.box, before.box);
 
   }
+}
+
+// A frozen checkerboard answers the first look alike a square apart: the first of those
+// places in raster order carried the box a square up and to the left on every frame (to the
+// frame's corner). The place nearest the box's centre wins a tie: the box stays within a
+// square or two of where it started (the swarm's centroid wanders by about a square).
+TEST(LookHold, AFrozenCheckerboardHoldsTheBox) {
+  cv::Mat f(240, 320, CV_8UC3);
+  for (int y = 0; y < f.rows; ++y)
+    for (int x = 0; x < f.cols; ++x)
+      f.at<cv::Vec3b>(y, x) =
+          ((x / 8 + y / 8) % 2) ? cv::Vec3b(40, 40, 40) : cv::Vec3b(220, 200, 180);
+  const cv::Rect2d first(200, 160, 40, 40);
+  SwarmTracker tracker;
+  FirstLook look;
+  LookHold hold;
+  tracker.init(f, first);
+  look.learn(f, first);
+  hold.start(first);
+  double furthest = 0.0;
+  for (int i = 1; i < 40; ++i) {
+    Estimate e = tracker.update(f);
+    hold.step(look, f, tracker, e);
+    furthest = std::max(furthest, cv::norm(e.box.tl() - first.tl()));
+  }
+  EXPECT_LE(furthest, 2 * 8.0 * std::sqrt(2.0));
 }
 
 // What the hold is for: without it the centroid wanders over the object (its colours are

@@ -188,6 +188,54 @@ TEST(TargetTracker, AfterAFlushWaitsForTheLook) {
   }
 }
 
+// Bars moving across at 2 px a frame, a flushing seek 40 frames on: along the bars every
+// place answers the first look alike, and the search's first place in raster order put both
+// elements' boxes on the frame's top edge. The find keeps the box where it was along them
+// (aperture.h).
+TEST(TargetTracker, AStripedTargetFoundAfterASeekStaysWhereItWasAlongItsStripes) {
+  // Bars of random colours and widths (8 to 40 px), so that no other place across them looks
+  // like the target; they wrap round the frame.
+  std::vector<cv::Vec3b> column(320);
+  cv::RNG rng(3);
+  for (int x = 0; x < 320;) {
+    const cv::Vec3b c(rng.uniform(0, 256), rng.uniform(0, 256), rng.uniform(0, 256));
+    for (int end = std::min(320, x + rng.uniform(8, 41)); x < end; ++x) column[size_t(x)] = c;
+  }
+  auto bars = [&](int t, cv::Mat& f) {
+    f.create(240, 320, CV_8UC3);
+    for (int x = 0; x < 320; ++x) f.col(x).setTo(column[size_t((x + 320 - (2 * t) % 320) % 320)]);
+  };
+  const cv::Rect2d first(100, 60, 60, 60);
+  for (const bool swarm : {true, false}) {
+    SCOPED_TRACE(swarm ? "swarm" : "ragdoll");
+    TargetTracker target = swarm ? targetOf<SwarmTracker>(SwarmParams())
+                                 : targetOf<RagdollTracker>(RagdollParams());
+    cv::Mat f;
+    bars(0, f);
+    target.start(f, first);
+    cv::Rect2d box = first;
+    for (int t = 1; t < 10; ++t) {
+      bars(t, f);
+      box = target.step(f, box, true, false)->box;
+    }
+    target.flush();
+    int followed = 0;
+    for (int t = 50; t < 80; ++t) {
+      const cv::Rect own = target.readRegion(f.size());
+      target.planSearch(f.size(), own, box, true);
+      bars(t, f);
+      if (const auto e = target.step(f, box, true, false)) {
+        box = e->box;
+        EXPECT_NEAR(box.y, first.y, 2.0) << "frame " << t;
+        ++followed;
+      }
+    }
+    // (Across them, an edge between two bars looks like another: where along x it resumes
+    // depends on the element.)
+    EXPECT_GE(followed, 25) << "found again";
+  }
+}
+
 // A seek a few frames on, early in the stream (before any recent look): the target moved a
 // third of its box or more while the stream jumped. Its looks find it near where it was on
 // the first frame after the flush, and the track goes on from there; with the target gone,

@@ -1,9 +1,11 @@
-// Whether a target's texture runs in one direction only (bars, stripes, a fence seen close):
-// a match then cannot tell where along the stripes the target is (the aperture problem;
-// Lucas and Kanade's structure tensor, Shi and Tomasi's smaller eigenvalue), and a tracker
-// that lets motion along them through drifts with whatever pushes it: sensor noise, inertia,
-// ties broken in raster order. A frozen frame of videotestsrc's colour bars ran both trackers
-// off to the frame's edge. Such a target moves only across its stripes.
+// Whether a target's texture runs in one direction only (bars, stripes, a fence seen close),
+// beyond its box as within it: a match then cannot tell where along the stripes the target
+// is (the aperture problem; Lucas and Kanade's structure tensor, Shi and Tomasi's smaller
+// eigenvalue), and a tracker that lets motion along them through drifts with whatever pushes
+// it: sensor noise, inertia, ties broken in raster order. A frozen frame of videotestsrc's
+// colour bars ran both trackers off to the frame's edge. Such a target moves only across its
+// stripes. A striped object whose ends show (the box moved along its stripes by half its
+// length looks otherwise) can be followed along them by its ends, and is not held.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -19,11 +21,14 @@ class Aperture {
   // have 0.13 or more (docs/design/aperture.md); colour bars 0, and under 0.02 with a
   // camera's noise.
   static constexpr double kOneDirection = 0.02;
-  // Boxes narrower than this (pixels, either side) are never taken for stripes: a sliver of
-  // an object, or a small one whose outline is most of its gradients, can measure as one
-  // direction (slivers of the tests' blob texture did, 6 to 38 pixels across), and a target
-  // held to one direction wrongly cannot follow the other.
-  static constexpr int kLeastSide = 24;
+  // ... and the box moved along the stripes by half its length, each way (within the frame),
+  // answers its own look at least this well (normalised cross-correlation): the stripes go on
+  // past the box, and its ends are not what the tracker would follow (colour bars under a
+  // camera's noise: 0.99 or more).
+  static constexpr double kSameAlong = 0.9;
+  // Boxes narrower than this (pixels, either side) are never taken for stripes: too few
+  // pixels to tell a texture from an outline.
+  static constexpr int kLeastSide = 12;
   // The Gaussian (sigma, pixels) the box is smoothed with before its gradients are taken.
   static constexpr double kSmoothing = 1.5;
 
@@ -36,6 +41,15 @@ class Aperture {
   // `step` without its part along the stripes; unchanged unless oneDirection().
   Vec2 constrain(const Vec2& step) const {
     return one_direction_ ? Vec2(across_ * across_.dot(step)) : step;
+  }
+  // Whether `p` lies on `box`'s stripes: on the band through `box` along them (false unless
+  // oneDirection()). The same stripes go on there, so a look-alike found there is the target.
+  bool onStripesOf(const cv::Rect2d& box, const cv::Point2d& p) const {
+    if (!one_direction_) return false;
+    const cv::Point2d c = (box.tl() + box.br()) * 0.5;
+    const double half =
+        0.5 * (std::abs(across_.x()) * box.width + std::abs(across_.y()) * box.height);
+    return std::abs(across_.x() * (p.x - c.x) + across_.y() * (p.y - c.y)) <= half;
   }
   // Where a move from `from` to `to` goes, kept inside a frame of `size`: `to` itself unless
   // oneDirection().
@@ -50,7 +64,10 @@ class Aperture {
   bool one_direction_ = false;
   double ratio_ = 1.0;
   Vec2 across_ = Vec2::UnitX();  // the larger eigenvalue's direction: across the stripes
-  cv::Mat smoothed_, gx_, gy_, product_;  // learn()'s scratch, kept
+  // Whether `frame`'s box `r`, moved along the stripes by half its length each way, looks
+  // like itself (kSameAlong).
+  bool sameAlong(const cv::Mat& frame, const cv::Rect& r, const Vec2& along);
+  cv::Mat smoothed_, gx_, gy_, product_, moved_, answer_;  // learn()'s scratch, kept
 };
 
 }  // namespace swarmtrack

@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "swarmtrack/aperture.h"
 #include "swarmtrack/kept_buffer.h"
 #include "swarmtrack/ncc_surface.h"
 #include "swarmtrack/square_sampler.h"
@@ -23,6 +24,9 @@ class FirstLook {
   // level learnt before stays, and the frame is not searched again.
   void learn(const cv::Mat& frame, const cv::Rect2d& box, bool keep_level = false);
   bool ready() const { return !coarse_.empty(); }
+  // Whether the look is of stripes, and which way (learnt with it): a move onto a place the
+  // look chose keeps only its part across them (aperture.h).
+  const Aperture& aperture() const { return aperture_; }
   // Forgets the sweep in progress (the track is followed again).
   void stop() { searching_ = false; }
 
@@ -76,9 +80,10 @@ class FirstLook {
 
  private:
   // How well the coarse look answers at every place of `area` of `frame`, at `zoom` of the
-  // first size; places centred in `skip` (frame pixels) do not count.
+  // first size; places centred in `skip` (frame pixels), or on the stripes of `stripes_of` (a
+  // look of stripes: Aperture::onStripesOf), do not count.
   void coarseSearch(const cv::Mat& frame, const cv::Rect& area, double zoom,
-                    const cv::Rect2d& skip = {});
+                    const cv::Rect2d& skip = {}, const cv::Rect2d* stripes_of = nullptr);
   // The best place of that answer not taken yet; it is taken.
   Candidate nextPeak(const cv::Rect& area);
   cv::Point2d centreOf(const cv::Rect& area, cv::Point at) const;
@@ -99,6 +104,7 @@ class FirstLook {
                       const cv::Rect& within, bool aligned);
 
   cv::Mat coarse_, fine_;           // the first look at the two resolutions
+  Aperture aperture_;
   // Scratch, in buffers that stop growing (no allocation per frame once the largest sizes
   // were seen): the coarse look at this zoom, the shrunk area, the coarse and fine answers.
   cv::Mat coarse_zoomed_, response_;

@@ -8,7 +8,6 @@
 
 #include <opencv2/core.hpp>
 
-#include "swarmtrack/aperture.h"
 #include "swarmtrack/first_look.h"
 #include "swarmtrack/tracker.h"
 
@@ -32,9 +31,8 @@ class LookHold {
   // answers of neighbouring sizes differ by about as much as the noise does.
   static constexpr double kZoomGain = 0.01;
 
-  // A track starts from `box` of `frame`, the size of its first look; a look with stripes
-  // moves the box only across them (aperture.h).
-  void start(const cv::Mat& frame, const cv::Rect2d& box);
+  // A track starts from `box`, the size of its first look.
+  void start(const cv::Rect2d& box);
   // For a tracker whose policy holds it to its look (TargetPolicy), after its update on
   // `frame`: moves it, and `e` (its estimate there), to the look's best place and size near
   // its centre when the look answers there at least kLeast (other sizes tried from
@@ -46,7 +44,6 @@ class LookHold {
  private:
   cv::Size2d size_;
   int frames_ = 0;
-  Aperture aperture_;
 };
 
 }  // namespace swarmtrack

@@ -96,7 +96,8 @@ class TargetTracker {
   // The first or the recent look confirms the target at `box` after a flush, or the search
   // finds it; whether the tracker steps on this frame.
   bool resume(const cv::Mat& frame, const cv::Rect2d& box);
-  void moveTo(const cv::Rect2d& find, const cv::Mat& frame);
+  // The tracker onto a find of the search, the target having been at `from`.
+  void moveTo(cv::Rect2d find, const cv::Rect2d& from, const cv::Mat& frame);
 
   std::unique_ptr<Tracker> tracker_;
   TargetPolicy policy_;
