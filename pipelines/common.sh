@@ -19,3 +19,10 @@ set -- ${args[@]+"${args[@]}"}
 need() { if [ "${#args[@]}" -lt "$1" ]; then usage >&2; exit 2; fi; }
 # TRACKER=ragdolltrack (or any element line) picks the tracker.
 tracker="${TRACKER:-swarmtrack}"
+# The tracker's element line with a script's properties ($@): those TRACKER sets come last,
+# so they win (TRACKER="ragdolltrack draw=box" draws only the box).
+tracker_with() {
+  local name="${tracker%% *}" own=""
+  [ "$name" != "$tracker" ] && own="${tracker#* }"
+  echo "$name $* $own"
+}

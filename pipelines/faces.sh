@@ -10,5 +10,5 @@ in="${1:-/dev/video0}"
 if [[ "$in" == /dev/video* ]]; then src="v4l2src device=$in"; else src="filesrc location=$in ! decodebin"; fi
 run_pipeline $src ! videoconvert ! videoscale ! video/x-raw,width=640,height=480 ! \
   facedetect display=false updates=every_frame ! videoconvert ! \
-  $tracker roi-from=face max-targets=8 draw=box+ids+trails ! \
+  $(tracker_with roi-from=face max-targets=8 draw=box+ids+trails) ! \
   videoconvert ! autovideosink sync=false

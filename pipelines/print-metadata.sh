@@ -5,12 +5,12 @@ source "$(dirname "$0")/common.sh"
 need 2
 in="${1:?input video}"; roi="${2:?x,y,w,h of the target}"
 if [ "${PRINT_ONLY:-0}" = 1 ]; then
-  run_pipeline filesrc location="$in" ! decodebin ! videoconvert ! $tracker roi="$roi" draw=0 post-messages=true ! fakesink
+  run_pipeline filesrc location="$in" ! decodebin ! videoconvert ! $(tracker_with roi="$roi" draw=0 post-messages=true) ! fakesink
 else
   # The track's messages on stdout; the pipeline's warnings (a refused roi, a setting too
   # slow), which gst-launch prints on stdout, on stderr beside its errors; its exit status.
   gst-launch-1.0 -m filesrc location="$in" ! decodebin ! videoconvert ! \
-    $tracker roi="$roi" draw=0 post-messages=true ! fakesink |
+    $(tracker_with roi="$roi" draw=0 post-messages=true) ! fakesink |
     awk '/track(-lost|-found|-ended)?, timestamp/ { print; fflush(); next }
          /^WARNING: / { print > "/dev/stderr"; fflush("/dev/stderr") }'
   exit "${PIPESTATUS[0]}"

@@ -5,7 +5,10 @@ buffer and, with --plot FILE.png, draws the track and the last particles.
 
 Usage: read-tracks.py [--input VIDEO] [--roi x,y,w,h] [--tracker ragdolltrack|swarmtrack ...]
                       [--frames N] [--plot FILE.png]
-Without --input it tracks videotestsrc's moving ball. Uninstalled, run it with
+Without --input it tracks videotestsrc's moving ball (--frames of it, 120 unless given); with
+it, the whole file, or its first --frames. --roi is in the input's pixels; the lines printed
+are read after a videoscale to 640x480, so their boxes are in those (the metas are rescaled
+with the picture). Uninstalled, run it with
 GST_PLUGIN_PATH=build/gst GI_TYPELIB_PATH=build/gst LD_LIBRARY_PATH=build/gst.
 """
 import argparse
@@ -23,15 +26,18 @@ def main():
     ap.add_argument("--input", help="a video file (default: videotestsrc pattern=ball)")
     ap.add_argument("--roi", default="130,90,60,60", help="target on the first frame")
     ap.add_argument("--tracker", default="ragdolltrack")
-    ap.add_argument("--frames", type=int, default=120)
+    ap.add_argument("--frames", type=int, help="frames to track (default: 120 of the ball, "
+                    "all of an input)")
     ap.add_argument("--plot", help="PNG of the centre's path and the last particles")
     a = ap.parse_args()
 
     Gst.init(None)
     if a.input:
         src = f'filesrc location="{a.input}" ! decodebin ! videoconvert'
+        if a.frames:
+            src += f" ! identity eos-after={a.frames}"
     else:
-        src = (f"videotestsrc pattern=ball num-buffers={a.frames} ! "
+        src = (f"videotestsrc pattern=ball num-buffers={a.frames or 120} ! "
                "video/x-raw,width=320,height=240,framerate=30/1")
     pipeline = Gst.parse_launch(f"{src} ! {a.tracker} name=tracker roi={a.roi} draw=0 ! "
                                 "videoconvert ! videoscale ! video/x-raw,width=640,height=480 ! "
