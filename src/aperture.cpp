@@ -1,20 +1,22 @@
 #include "swarmtrack/aperture.h"
 
 #include <cmath>
+#include <limits>
+#include <vector>
 #include <opencv2/imgproc.hpp>
 
 namespace swarmtrack {
 
 void Aperture::learn(const cv::Mat& frame, const cv::Rect2d& box) {
   forget();
-  ratio_ = 1.0;
-  const cv::Rect r = cv::Rect(box) & cv::Rect(0, 0, frame.cols, frame.rows);
+  // Clipped before it is rounded, so that every caller's box gives the same pixels.
+  const cv::Rect r(box & cv::Rect2d(0, 0, frame.cols, frame.rows));
   if (r.width < kLeastSide || r.height < kLeastSide) return;
   // Gradients of the box smoothed first: a camera's noise has gradients in every direction,
   // and unsmoothed they outweigh a few stripes' edges (colour bars at a noise of 3 levels:
   // a ratio of 0.15 to 0.95 unsmoothed, 0.002 to 0.04 smoothed). A margin around the box keeps
-  // the smoothing's border off it. (A detector's rounds start a target every round: the
-  // buffers are kept.)
+  // the smoothing's border off it. (Once per start; the scratch is kept, though OpenCV's
+  // filters allocate their own.)
   const int m = int(std::ceil(3 * kSmoothing)) + 1;
   const cv::Rect around = cv::Rect(r.x - m, r.y - m, r.width + 2 * m, r.height + 2 * m) &
                           cv::Rect(0, 0, frame.cols, frame.rows);
@@ -42,22 +44,34 @@ void Aperture::learn(const cv::Mat& frame, const cv::Rect2d& box) {
 }
 
 bool Aperture::sameAlong(const cv::Mat& frame, const cv::Rect& r, const Vec2& along) {
-  // Half the box's length along the stripes (its extent in that direction).
-  const double half = 0.5 * (std::abs(along.x()) * r.width + std::abs(along.y()) * r.height);
-  const cv::Rect whole(0, 0, frame.cols, frame.rows);
+  // The box's length along the stripes (its extent in that direction), and how far it can go
+  // each way inside the frame.
+  const double length = std::abs(along.x()) * r.width + std::abs(along.y()) * r.height;
   const cv::Mat box = frame(r);
   int compared = 0;
   for (const int sign : {-1, 1}) {
-    const cv::Point2d step(sign * half * along.x(), sign * half * along.y());
-    const cv::Rect2d moved = cv::Rect2d(r) + step;
-    if ((moved & cv::Rect2d(whole)) != moved) continue;  // past the frame: nothing to compare
-    // (getRectSubPix's centre is its middle pixel's: the box's own is at x + (w - 1) / 2.)
-    const cv::Point2d centre(r.x + 0.5 * (r.width - 1) + step.x,
-                             r.y + 0.5 * (r.height - 1) + step.y);
-    cv::getRectSubPix(frame, r.size(), centre, moved_);
-    cv::matchTemplate(moved_, box, answer_, cv::TM_CCOEFF_NORMED);
-    if (answer_.at<float>(0, 0) < kSameAlong) return false;
-    ++compared;
+    const Vec2 way = sign * along;
+    auto room = [](double step, int from, int size, int limit) {
+      return step > 1e-9 ? (limit - (from + size)) / step
+                         : step < -1e-9 ? from / -step : std::numeric_limits<double>::infinity();
+    };
+    const double most = std::min(room(way.x(), r.x, r.width, frame.cols),
+                                 room(way.y(), r.y, r.height, frame.rows));
+    // Half a length, then twice as far each time, up to the frame's edge (and the edge itself
+    // when not even half a length fits): a box over part of a striped object would look like
+    // itself half a length on, but not where the object ends.
+    std::vector<double> distances;
+    for (double d = 0.5 * length; d <= most; d *= 2) distances.push_back(d);
+    if (distances.empty() && most >= kLeastSide / 2.0) distances.push_back(most);
+    for (const double d : distances) {
+      // (getRectSubPix's centre is its middle pixel's: the box's own is at x + (w - 1) / 2.)
+      const cv::Point2d centre(r.x + 0.5 * (r.width - 1) + d * way.x(),
+                               r.y + 0.5 * (r.height - 1) + d * way.y());
+      cv::getRectSubPix(frame, r.size(), centre, moved_);
+      cv::matchTemplate(moved_, box, answer_, cv::TM_CCOEFF_NORMED);
+      if (answer_.at<float>(0, 0) < kSameAlong) return false;
+      ++compared;
+    }
   }
   return compared > 0;
 }

@@ -4,6 +4,7 @@ core_sources = files(
   'bilinear_sampler.cpp',
   'cell_features.cpp',
   'colour_contrast.cpp',
+  'cpu_features.cpp',
   'colour_distances.cpp',
   'colour_response.cpp',
   'scale_filter.cpp',

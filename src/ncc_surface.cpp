@@ -4,12 +4,8 @@
 #include <cmath>
 
 #include <opencv2/core/hal/intrin.hpp>
-#include <opencv2/core/utility.hpp>
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define SWARMTRACK_NCC_AVX2 1
-#include <immintrin.h>
-#endif
+#include "swarmtrack/cpu_features.h"
 
 namespace swarmtrack {
 
@@ -34,7 +30,7 @@ int64_t crossTerm(const int16_t* a, size_t a_step, const int16_t* b, size_t b_st
   return int64_t(cv::v_reduce_sum(even)) + cv::v_reduce_sum(odd);
 }
 
-#ifdef SWARMTRACK_NCC_AVX2
+#ifdef SWARMTRACK_HAVE_AVX2_PATHS
 // The same with 256-bit vectors where the processor has AVX2 (OpenCV's universal intrinsics
 // are 128 bits wide outside OpenCV's own build): 32 values a step in two sums, then 16, then
 // the last 8 in 128 bits. The same integer sums, so the same answers.
@@ -75,11 +71,12 @@ __attribute__((target("avx2"))) int64_t crossTermAvx2(const int16_t* a, size_t a
 #endif
 
 using CrossTerm = int64_t (*)(const int16_t*, size_t, const int16_t*, size_t, int, int);
-#ifdef SWARMTRACK_NCC_AVX2
-const CrossTerm kCrossTerm = cv::checkHardwareSupport(CV_CPU_AVX2) ? crossTermAvx2 : crossTerm;
-#else
-const CrossTerm kCrossTerm = crossTerm;
+CrossTerm crossTermHere() {
+#ifdef SWARMTRACK_HAVE_AVX2_PATHS
+  if (hasAvx2()) return crossTermAvx2;
 #endif
+  return crossTerm;
+}
 
 // Values widened to 16 bits, then zeros up to `length`.
 void widen(const uint8_t* from, int values, int16_t* to, int length) {
@@ -167,6 +164,7 @@ cv::Mat NccSurface::compute(const cv::Mat& image) {
     for (int k = 0; k < window; k += cn)
       for (int c = 0; c < cn; ++c) sum[c] += column[k + c], sum2[c] += column2[k + c];
     float* out = surface.ptr<float>(y);
+    const CrossTerm cross_term = crossTermHere();
     for (int x = 0; x < w; ++x) {
       if (x > 0)
         for (int c = 0; c < cn; ++c) {
@@ -174,7 +172,7 @@ cv::Mat NccSurface::compute(const cv::Mat& image) {
           sum[c] += column[enter] - column[leave];
           sum2[c] += column2[enter] - column2[leave];
         }
-      const int64_t cross = kCrossTerm(i16.ptr<int16_t>(y) + x * cn, i16_step,
+      const int64_t cross = cross_term(i16.ptr<int16_t>(y) + x * cn, i16_step,
                                        t16.ptr<int16_t>(0), t16_step, ts.height, padded);
       // Centring: sum (I - mean I)(T - mean T) = sum I T - sum_c S_c mean_c.
       double num = double(cross), var = 0.0;

@@ -3,12 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/core/hal/intrin.hpp>
-#include <opencv2/core/utility.hpp>
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define SWARMTRACK_SAMPLER_AVX2 1
-#include <immintrin.h>
-#endif
+#include "swarmtrack/cpu_features.h"
 
 namespace swarmtrack {
 
@@ -40,10 +36,9 @@ void addScaled(const uint8_t* in, float w, float* line, int n) {
   for (int k = 0; k < n; ++k) line[k] += w * in[k];
 }
 
-#ifdef SWARMTRACK_SAMPLER_AVX2
-// The same 16 values at a time, where the processor has AVX2 (OpenCV's universal intrinsics
-// are 128 bits wide outside OpenCV's own build): the pass that costs most of a ragdoll's
-// window samples (a third of the sampler on Deer).
+#ifdef SWARMTRACK_HAVE_AVX2_PATHS
+// The same 16 values at a time where the processor has AVX2 (cpu_features.h): the pass that
+// costs most of a ragdoll's window samples (a third of the sampler on Deer).
 template <bool kAdd>
 __attribute__((target("avx2"))) void scaledAvx2(const uint8_t* in, float w, float* line, int n) {
   const __m256 weight = _mm256_set1_ps(w);
@@ -66,14 +61,17 @@ __attribute__((target("avx2"))) void scaledAvx2(const uint8_t* in, float w, floa
     setScaled(in + k, w, line + k, n - k);
 }
 
-using Scaled = void (*)(const uint8_t*, float, float*, int);
-const bool kHasAvx2 = cv::checkHardwareSupport(CV_CPU_AVX2);
-const Scaled kSetScaled = kHasAvx2 ? scaledAvx2<false> : setScaled;
-const Scaled kAddScaled = kHasAvx2 ? scaledAvx2<true> : addScaled;
-#else
-constexpr auto kSetScaled = setScaled;
-constexpr auto kAddScaled = addScaled;
 #endif
+
+using Scaled = void (*)(const uint8_t*, float, float*, int);
+// The two steps of the vertical pass this processor takes.
+void scaledSteps(Scaled* set, Scaled* add) {
+  *set = setScaled;
+  *add = addScaled;
+#ifdef SWARMTRACK_HAVE_AVX2_PATHS
+  if (hasAvx2()) *set = scaledAvx2<false>, *add = scaledAvx2<true>;
+#endif
+}
 
 }  // namespace
 
@@ -157,6 +155,8 @@ void SquareSampler::resample(const cv::Mat& frame, cv::Size size, cv::Mat& out) 
   line_.resize(size_t(span) + 1);
   sums_.resize(size_t(size.width) * CN + 1);
   line_[size_t(span)] = 0.0f;
+  Scaled set, add;
+  scaledSteps(&set, &add);
   for (int j = 0; j < size.height; ++j) {
     // The first tap sets the line (as adding it to zeros would), the others add to it.
     const int t0 = y_.first[j], t1 = y_.first[j + 1];
@@ -164,7 +164,7 @@ void SquareSampler::resample(const cv::Mat& frame, cv::Size size, cv::Mat& out) 
     for (int t = t0; t < t1; ++t) {
       const float w = y_.taps[t].weight;
       const uint8_t* in = frame.ptr<uint8_t>(y_.taps[t].source) + col0 * CN;
-      (t == t0 ? kSetScaled : kAddScaled)(in, w, line_.data(), span);
+      (t == t0 ? set : add)(in, w, line_.data(), span);
     }
     float* o = sums_.data();
     for (int i = 0; i < size.width; ++i, o += CN) {

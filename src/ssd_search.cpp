@@ -2,12 +2,8 @@
 
 #include <algorithm>
 #include <opencv2/core/hal/intrin.hpp>
-#include <opencv2/core/utility.hpp>
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define SWARMTRACK_SSD_AVX2 1
-#include <immintrin.h>
-#endif
+#include "swarmtrack/cpu_features.h"
 
 namespace swarmtrack {
 
@@ -48,7 +44,7 @@ constexpr CrossRow kCrossRow[kMaxVectors + 1] = {
     nullptr,        crossRow<1>, crossRow<2>, crossRow<3>, crossRow<4>,
     crossRow<5>, crossRow<6>, crossRow<7>, crossRow<8>};
 
-#ifdef SWARMTRACK_SSD_AVX2
+#ifdef SWARMTRACK_HAVE_AVX2_PATHS
 // The same with 256-bit vectors, where the processor has AVX2 (OpenCV's universal intrinsics
 // are 128 bits wide outside OpenCV's own build): twice the places per instruction.
 template <int VECTORS>
@@ -78,7 +74,6 @@ __attribute__((target("avx2"))) void crossRowAvx2(const int16_t* pairs, size_t c
 
 constexpr CrossRow kCrossRowAvx2[kBlock / kWideLanes + 1] = {
     nullptr, crossRowAvx2<1>, crossRowAvx2<2>, crossRowAvx2<3>, crossRowAvx2<4>};
-const bool kHasAvx2 = cv::checkHardwareSupport(CV_CPU_AVX2);
 #endif
 
 // One window row's channels apart, as 16-bit values: `lines` holds `cn` lines `stride` apart.
@@ -199,8 +194,8 @@ void SsdSearch::surface(const cv::Mat& templ, cv::Mat& out) {
     for (int x0 = 0; x0 < w; x0 += kBlock) {
       const int places = std::min(kBlock, places_ - x0);
       const CrossRow cross_row =
-#ifdef SWARMTRACK_SSD_AVX2
-          kHasAvx2 ? kCrossRowAvx2[places / kWideLanes] :
+#ifdef SWARMTRACK_HAVE_AVX2_PATHS
+          hasAvx2() ? kCrossRowAvx2[places / kWideLanes] :
 #endif
                    kCrossRow[places / kLanes];
       cross_row(pairs_.data() + y * row_stride, channel_stride, row_stride, templ.rows, cn_,

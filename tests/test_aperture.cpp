@@ -81,9 +81,10 @@ TEST(Aperture, BoxesNarrowerThanTheLeastSideAreNeverStripes) {
 }
 
 TEST(Aperture, AStripedObjectWhoseEndsShowMovesFreely) {
-  // Stripes 6 px apart on a 36 x 120 object over blocks of colour: its ends tell where it is
-  // along its stripes (moved down 1.5 px a frame, the box held to one direction fell 88 px
-  // behind). The same stripes over the whole frame are held.
+  // Stripes 3 px wide (a period of 6, as the trial's) on a 36 x 120 object over blocks of
+  // colour: its ends tell where it is along its stripes (moved down 1.5 px a frame, a box held
+  // to one direction fell 88 px behind), and a box over part of it sees them move too. The
+  // same stripes over the whole frame are held.
   cv::Mat small(12, 16, CV_8UC3), f;
   cv::RNG(5).fill(small, cv::RNG::UNIFORM, 0, 256);
   cv::resize(small, f, {320, 240}, 0, 0, cv::INTER_NEAREST);
@@ -94,6 +95,18 @@ TEST(Aperture, AStripedObjectWhoseEndsShowMovesFreely) {
   a.learn(f, object);
   EXPECT_LT(a.ratio(), Aperture::kOneDirection) << "its tensor alone says stripes";
   EXPECT_FALSE(a.oneDirection());
+  for (const cv::Rect part : {cv::Rect(130, 100, 36, 40), cv::Rect(130, 90, 36, 60)}) {
+    a.learn(f, part);
+    EXPECT_FALSE(a.oneDirection()) << part << ": half a length on is still the object";
+  }
   a.learn(bars, object);
+  EXPECT_TRUE(a.oneDirection());
+}
+
+TEST(Aperture, ABoxLongerThanHalfTheFrameOnBarsIsHeld) {
+  // Half its length does not fit either way: it is compared as far as the frame allows.
+  const cv::Mat bars = stripes({1, 0}, 7);
+  Aperture a;
+  a.learn(bars, cv::Rect2d(100, 45, 60, 150));
   EXPECT_TRUE(a.oneDirection());
 }

@@ -21,10 +21,10 @@ class Aperture {
   // have 0.13 or more (docs/design/aperture.md); colour bars 0, and under 0.02 with a
   // camera's noise.
   static constexpr double kOneDirection = 0.02;
-  // ... and the box moved along the stripes by half its length, each way (within the frame),
-  // answers its own look at least this well (normalised cross-correlation): the stripes go on
-  // past the box, and its ends are not what the tracker would follow (colour bars under a
-  // camera's noise: 0.99 or more).
+  // ... and the box moved along the stripes by half its length, then twice, four times ...
+  // as far each way up to the frame's edge, answers its own look at least this well
+  // (normalised cross-correlation): the stripes go on past the box, and no end of them is
+  // what the tracker would follow (colour bars under a camera's noise: 0.99 or more).
   static constexpr double kSameAlong = 0.9;
   // Boxes narrower than this (pixels, either side) are never taken for stripes: too few
   // pixels to tell a texture from an outline.
@@ -34,9 +34,13 @@ class Aperture {
 
   // The texture of `box` in `frame` (8-bit, any channels: their tensors add up).
   void learn(const cv::Mat& frame, const cv::Rect2d& box);
-  void forget() { one_direction_ = false; }
+  void forget() {
+    one_direction_ = false;
+    ratio_ = 1.0;
+    across_ = Vec2::UnitX();
+  }
   bool oneDirection() const { return one_direction_; }
-  // Its smaller eigenvalue over its larger (1 for a box with no texture at all).
+  // Its smaller eigenvalue over its larger (1 for a box with no texture, or under kLeastSide).
   double ratio() const { return ratio_; }
   // `step` without its part along the stripes; unchanged unless oneDirection().
   Vec2 constrain(const Vec2& step) const {
@@ -64,8 +68,7 @@ class Aperture {
   bool one_direction_ = false;
   double ratio_ = 1.0;
   Vec2 across_ = Vec2::UnitX();  // the larger eigenvalue's direction: across the stripes
-  // Whether `frame`'s box `r`, moved along the stripes by half its length each way, looks
-  // like itself (kSameAlong).
+  // Whether `frame`'s box `r`, moved along the stripes as kSameAlong says, looks like itself.
   bool sameAlong(const cv::Mat& frame, const cv::Rect& r, const Vec2& along);
   cv::Mat smoothed_, gx_, gy_, product_, moved_, answer_;  // learn()'s scratch, kept
 };
