@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <limits>
-#include <vector>
 #include <opencv2/imgproc.hpp>
 
 namespace swarmtrack {
@@ -57,13 +56,12 @@ bool Aperture::sameAlong(const cv::Mat& frame, const cv::Rect& r, const Vec2& al
     };
     const double most = std::min(room(way.x(), r.x, r.width, frame.cols),
                                  room(way.y(), r.y, r.height, frame.rows));
-    // Half a length, then twice as far each time, up to the frame's edge (and the edge itself
-    // when not even half a length fits): a box over part of a striped object would look like
-    // itself half a length on, but not where the object ends.
-    std::vector<double> distances;
-    for (double d = 0.5 * length; d <= most; d *= 2) distances.push_back(d);
-    if (distances.empty() && most >= kLeastSide / 2.0) distances.push_back(most);
-    for (const double d : distances) {
+    // Half a length, or as far as the frame allows (a box longer than half the frame). Not
+    // further: colour bars end somewhere too (smpte's, 50 px below a box in the middle of
+    // them), and a box within half a length of its stripes' end cannot tell that end by its
+    // own look either.
+    const double d = std::min(0.5 * length, most);
+    if (d >= kLeastSide / 2.0) {
       // (getRectSubPix's centre is its middle pixel's: the box's own is at x + (w - 1) / 2.)
       const cv::Point2d centre(r.x + 0.5 * (r.width - 1) + d * way.x(),
                                r.y + 0.5 * (r.height - 1) + d * way.y());

@@ -83,8 +83,7 @@ TEST(Aperture, BoxesNarrowerThanTheLeastSideAreNeverStripes) {
 TEST(Aperture, AStripedObjectWhoseEndsShowMovesFreely) {
   // Stripes 3 px wide (a period of 6, as the trial's) on a 36 x 120 object over blocks of
   // colour: its ends tell where it is along its stripes (moved down 1.5 px a frame, a box held
-  // to one direction fell 88 px behind), and a box over part of it sees them move too. The
-  // same stripes over the whole frame are held.
+  // to one direction fell 88 px behind). The same stripes over the whole frame are held.
   cv::Mat small(12, 16, CV_8UC3), f;
   cv::RNG(5).fill(small, cv::RNG::UNIFORM, 0, 256);
   cv::resize(small, f, {320, 240}, 0, 0, cv::INTER_NEAREST);
@@ -95,10 +94,6 @@ TEST(Aperture, AStripedObjectWhoseEndsShowMovesFreely) {
   a.learn(f, object);
   EXPECT_LT(a.ratio(), Aperture::kOneDirection) << "its tensor alone says stripes";
   EXPECT_FALSE(a.oneDirection());
-  for (const cv::Rect part : {cv::Rect(130, 100, 36, 40), cv::Rect(130, 90, 36, 60)}) {
-    a.learn(f, part);
-    EXPECT_FALSE(a.oneDirection()) << part << ": half a length on is still the object";
-  }
   a.learn(bars, object);
   EXPECT_TRUE(a.oneDirection());
 }

@@ -457,11 +457,15 @@ TEST_F(RagdollElement, ASmallTargetMovingFasterThanItsSizeIsFollowed) {
 // The box holds still, on the frozen frame and under a camera's noise.
 TEST_P(Element, AFrozenFrameOfBarsHoldsTheBoxStill) {
   setFormat(GST_VIDEO_FORMAT_I420, 320, 240);
-  cv::Mat bars(240, 320, CV_8UC3);
+  // As smpte's: the bars on the top two thirds, other blocks below (where a box 40 px above
+  // them, moved down by its whole length, would no longer look like itself).
+  cv::Mat bars(240, 320, CV_8UC3, cv::Scalar(20, 20, 20));
   const cv::Scalar colours[] = {{192, 192, 192}, {0, 192, 192}, {192, 192, 0}, {0, 192, 0},
                                 {192, 0, 192},   {0, 0, 192},   {192, 0, 0}};
-  for (int i = 0; i < 7; ++i)
-    bars(cv::Range::all(), cv::Range(i * 320 / 7, (i + 1) * 320 / 7)).setTo(colours[i]);
+  for (int i = 0; i < 7; ++i) {
+    bars(cv::Range(0, 160), cv::Range(i * 320 / 7, (i + 1) * 320 / 7)).setTo(colours[i]);
+    bars(cv::Range(180, 240), cv::Range(i * 320 / 7, (i + 1) * 320 / 7)).setTo(colours[6 - i]);
+  }
   for (const double noise : {0.0, 3.0}) {
     set("roi", "100,60,60,60");
     int still = 0;

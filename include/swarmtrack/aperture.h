@@ -21,10 +21,10 @@ class Aperture {
   // have 0.13 or more (docs/design/aperture.md); colour bars 0, and under 0.02 with a
   // camera's noise.
   static constexpr double kOneDirection = 0.02;
-  // ... and the box moved along the stripes by half its length, then twice, four times ...
-  // as far each way up to the frame's edge, answers its own look at least this well
-  // (normalised cross-correlation): the stripes go on past the box, and no end of them is
-  // what the tracker would follow (colour bars under a camera's noise: 0.99 or more).
+  // ... and the box moved along the stripes by half its length each way (as far as the frame
+  // allows), answers its own look at least this well (normalised cross-correlation): the
+  // stripes go on past the box, and no end of them is near enough to follow (colour bars
+  // under a camera's noise: 0.99 or more).
   static constexpr double kSameAlong = 0.9;
   // Boxes narrower than this (pixels, either side) are never taken for stripes: too few
   // pixels to tell a texture from an outline.
