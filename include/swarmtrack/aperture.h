@@ -18,13 +18,13 @@ class Aperture {
  public:
   // The smaller over the larger eigenvalue of a box's structure tensor below which its
   // texture counts as running in one direction. The development sequences' target boxes
-  // have 0.13 or more (docs/design/aperture.md); colour bars 0, and under 0.02 with a
-  // camera's noise.
+  // have 0.13 or more (docs/design/aperture.md); smpte's bars in a 60-px box 0, 0.0014 under
+  // 3 levels of noise, 0.0076 under 8 (a single bars' edge in the box: up to 0.04 under 3).
   static constexpr double kOneDirection = 0.02;
   // ... and the box moved along the stripes by half its length each way (as far as the frame
   // allows), answers its own look at least this well (normalised cross-correlation): the
-  // stripes go on past the box, and no end of them is near enough to follow (colour bars
-  // under a camera's noise: 0.99 or more).
+  // stripes go on past the box, and no end of them is near enough to follow (smpte's bars in
+  // a 60-px box: 0.998 under 3 levels of noise, 0.984 under 8).
   static constexpr double kSameAlong = 0.9;
   // Boxes narrower than this (pixels, either side) are never taken for stripes: too few
   // pixels to tell a texture from an outline.
