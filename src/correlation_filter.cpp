@@ -1,6 +1,5 @@
 #include "swarmtrack/correlation_filter.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace swarmtrack {
@@ -75,124 +74,12 @@ void SpectralWindow::gaussian(cv::Point2d centre, double sigma, cv::Mat& spectru
   forward_->apply(gauss_.data, gauss_.step, spectrum.data, spectrum.step);
 }
 
-void SpectralWindow::inverse(const cv::Mat& spectrum, cv::Mat& real) const {
+void SpectralWindow::inverse(const cv::Mat& spectrum, cv::Mat& real) {
   real.create(grid_, CV_32F);
   backward_->apply(spectrum.data, spectrum.step, real.data, real.step);
 }
 
-void SpectralWindow::forward(const cv::Mat& real, cv::Mat& spectrum) const {
-  CV_Assert(real.size() == grid_ && real.type() == CV_32F);
-  spectrum.create(grid_, CV_32FC2);
-  forward_->apply(real.data, real.step, spectrum.data, spectrum.step);
-}
-
-void CorrelationFilter::limitSupport(const cv::Mat& mask, int iterations, double mu) {
-  CV_Assert(mask.type() == CV_32F && iterations >= 1 && mu > 0);
-  mask.copyTo(mask_);
-  iterations_ = iterations;
-  mu_ = mu;
-  num_.clear();  // untrained: the next train() starts over
-}
-
 void CorrelationFilter::train(const SpectralWindow& window, const cv::Mat& target, double rate) {
-  if (limited())
-    trainOnSupport(window, target, rate);
-  else
-    trainClosedForm(window, target, rate);
-}
-
-// Per frequency, the channels' filter values h (a row) minimise |G - h X|^2 + mu |h - v|^2,
-// v = S - U, where X is the model's spectra there: (Sherman-Morrison)
-//   h = v + (G - v X) conj(X) / (mu + |X|^2).
-// The S-step keeps the mask's part of h + U (in the frame of cells); U gathers h - S.
-void CorrelationFilter::trainOnSupport(const SpectralWindow& window, const cv::Mat& target,
-                                       double rate) {
-  const auto& F = window.spectra();
-  const cv::Size grid = window.grid();
-  const size_t D = F.size();
-  CV_Assert(mask_.size() == grid);
-  if (model_.size() != D || model_[0].size() != grid || num_.size() != D || rate >= 1.0) {
-    rate = 1.0;
-    for (auto* set : {&model_, &num_, &masked_, &dual_}) {
-      set->resize(D);
-      for (auto& m : *set) m.create(grid, CV_32FC2);
-    }
-    energy_.create(grid, CV_32F);
-  }
-  const float r = float(rate), keep = 1.0f - r;
-  double mean_energy = 0;
-  for (int y = 0; y < grid.height; ++y) {
-    float* e = energy_.ptr<float>(y);
-    std::fill_n(e, grid.width, 0.0f);
-    for (size_t l = 0; l < D; ++l) {
-      cv::Vec2f* m = model_[l].ptr<cv::Vec2f>(y);
-      const cv::Vec2f* f = F[l].ptr<cv::Vec2f>(y);
-      for (int x = 0; x < grid.width; ++x) {
-        m[x] = rate >= 1.0 ? f[x] : keep * m[x] + r * f[x];
-        e[x] += m[x][0] * m[x][0] + m[x][1] * m[x][1];
-      }
-    }
-    for (int x = 0; x < grid.width; ++x) mean_energy += e[x];
-  }
-  double mu = mu_ * mean_energy / grid.area();
-  // The first h-step, from S = U = 0: the closed form, softened by mu.
-  for (int y = 0; y < grid.height; ++y) {
-    const cv::Vec2f* g = target.ptr<cv::Vec2f>(y);
-    const float* e = energy_.ptr<float>(y);
-    for (size_t l = 0; l < D; ++l) {
-      const cv::Vec2f* X = model_[l].ptr<cv::Vec2f>(y);
-      cv::Vec2f* h = num_[l].ptr<cv::Vec2f>(y);
-      for (int x = 0; x < grid.width; ++x) {
-        const float d = 1.0f / float(mu + e[x]);
-        h[x] = cv::Vec2f((g[x][0] * X[x][0] + g[x][1] * X[x][1]) * d,
-                         (g[x][1] * X[x][0] - g[x][0] * X[x][1]) * d);
-      }
-    }
-  }
-  for (int it = 1; it < iterations_; ++it) {
-    const bool first = it == 1;  // U is 0 until now
-    for (size_t l = 0; l < D; ++l) {
-      if (first)
-        num_[l].copyTo(sum_);
-      else
-        cv::add(num_[l], dual_[l], sum_);
-      window.inverse(sum_, spatial_);
-      cv::multiply(spatial_, mask_, spatial_, mu / (mu + lambda_));
-      window.forward(spatial_, masked_[l]);
-      for (int y = 0; y < grid.height; ++y) {
-        cv::Vec2f* u = dual_[l].ptr<cv::Vec2f>(y);
-        const cv::Vec2f* h = num_[l].ptr<cv::Vec2f>(y);
-        const cv::Vec2f* s = masked_[l].ptr<cv::Vec2f>(y);
-        for (int x = 0; x < grid.width; ++x) u[x] = (first ? cv::Vec2f(0, 0) : u[x]) + h[x] - s[x];
-      }
-    }
-    mu *= 10.0;
-    for (int y = 0; y < grid.height; ++y) {
-      const cv::Vec2f* g = target.ptr<cv::Vec2f>(y);
-      const float* e = energy_.ptr<float>(y);
-      for (int x = 0; x < grid.width; ++x) {
-        float tr = g[x][0], ti = g[x][1];  // G - v X
-        for (size_t l = 0; l < D; ++l) {
-          const cv::Vec2f s = masked_[l].ptr<cv::Vec2f>(y)[x], u = dual_[l].ptr<cv::Vec2f>(y)[x];
-          const cv::Vec2f X = model_[l].ptr<cv::Vec2f>(y)[x];
-          const float vr = s[0] - u[0], vi = s[1] - u[1];
-          tr -= vr * X[0] - vi * X[1];
-          ti -= vr * X[1] + vi * X[0];
-        }
-        const float d = 1.0f / float(mu + e[x]);
-        for (size_t l = 0; l < D; ++l) {
-          const cv::Vec2f s = masked_[l].ptr<cv::Vec2f>(y)[x], u = dual_[l].ptr<cv::Vec2f>(y)[x];
-          const cv::Vec2f X = model_[l].ptr<cv::Vec2f>(y)[x];
-          num_[l].ptr<cv::Vec2f>(y)[x] = cv::Vec2f(s[0] - u[0] + (tr * X[0] + ti * X[1]) * d,
-                                                   s[1] - u[1] + (ti * X[0] - tr * X[1]) * d);
-        }
-      }
-    }
-  }
-}
-
-void CorrelationFilter::trainClosedForm(const SpectralWindow& window, const cv::Mat& target,
-                                        double rate) {
   const auto& F = window.spectra();
   const cv::Size grid = window.grid();
   if (num_.size() != F.size() || den_.size() != grid || rate >= 1.0) {
@@ -231,23 +118,6 @@ void CorrelationFilter::respond(SpectralWindow& window, cv::Mat& response) {
   CV_Assert(Z.size() == num_.size());
   const cv::Size grid = window.grid();
   sum_.create(grid, CV_32FC2);
-  if (limited()) {  // the filter itself: sum_l H_l Z_l
-    for (int y = 0; y < grid.height; ++y) {
-      cv::Vec2f* s = sum_.ptr<cv::Vec2f>(y);
-      for (int x = 0; x < grid.width; ++x) {
-        float re = 0, im = 0;
-        for (size_t l = 0; l < Z.size(); ++l) {
-          const cv::Vec2f h = num_[l].ptr<cv::Vec2f>(y)[x];
-          const cv::Vec2f z = Z[l].ptr<cv::Vec2f>(y)[x];
-          re += h[0] * z[0] - h[1] * z[1];
-          im += h[0] * z[1] + h[1] * z[0];
-        }
-        s[x] = cv::Vec2f(re, im);
-      }
-    }
-    window.inverse(sum_, response);
-    return;
-  }
   for (int y = 0; y < grid.height; ++y) {
     const float* b = den_.ptr<float>(y);
     cv::Vec2f* s = sum_.ptr<cv::Vec2f>(y);

@@ -46,11 +46,6 @@ void CorrelationVisual::init(const cv::Mat& frame, const cv::Rect2d& box) {
   sigma_ = p.sigma * side / cell_px;
   window_.init(grid_, CellFeatures::channels(colour_));
   translation_ = canonic_ = CorrelationFilter(p.lambda);
-  if (p.support > 0) {
-    const cv::Mat mask = supportMask();
-    translation_.limitSupport(mask, p.support_iterations, p.support_mu);
-    canonic_.limitSupport(mask, p.support_iterations, p.support_mu);
-  }
   ScaleFilterParams sp;
   sp.scales = p.scales;
   sp.step = p.scale_step;
@@ -68,22 +63,6 @@ void CorrelationVisual::init(const cv::Mat& frame, const cv::Rect2d& box) {
   canonic_.train(window_, target_, 1.0);
   colours_ = ColourResponse();
   if (p.colour_merge > 0) colours_.learn(patch_, objectInPatch(centre), 1.0);
-}
-
-// The box times `support` a side, in cells, centred on the grid's origin (wrapping round): a
-// filter's cells are laid out as the shifts it answers for.
-cv::Mat CorrelationVisual::supportMask() const {
-  const double cell_px = pixel_scale_ * params_.cell;
-  const double half_w = 0.5 * params_.support * box_size_.width / cell_px + 0.5;
-  const double half_h = 0.5 * params_.support * box_size_.height / cell_px + 0.5;
-  cv::Mat mask(grid_, CV_32F);
-  for (int y = 0; y < grid_.height; ++y)
-    for (int x = 0; x < grid_.width; ++x) {
-      const double dx = std::abs(std::remainder(double(x), double(grid_.width)));
-      const double dy = std::abs(std::remainder(double(y), double(grid_.height)));
-      mask.at<float>(y, x) = dx <= half_w && dy <= half_h ? 1.0f : 0.0f;
-    }
-  return mask;
 }
 
 // The object's histogram reads the middle of its box: the box's edges hold mostly context.

@@ -2,10 +2,8 @@
 // Gaussian response over every cyclic shift of a training window (MOSSE, Bolme et al. 2010),
 // on several feature channels at once (DSST, Danelljan et al. 2014):
 //   A_l = conj(G) F_l,  B = sum_l conj(F_l) F_l,  response = IDFT(sum_l conj(A_l) Z_l / (B + lambda))
-// with A and B running averages over frames (the learning rate). Or, with its support limited
-// to the object (limitSupport()), the same regression with the filter zero beyond it, solved
-// as BACF does (Kiani Galoogahi et al. 2017). The transforms are OpenCV's (cv::hal::DFT2D
-// plans, made once: cv::dft allocates on every call).
+// with A and B running averages over frames (the learning rate). The transforms are OpenCV's
+// (cv::hal::DFT2D plans, made once: cv::dft allocates on every call).
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -31,10 +29,8 @@ class SpectralWindow {
   // allowed), wrapped cyclically: the response a filter should give to its training window.
   void gaussian(cv::Point2d centre, double sigma, cv::Mat& spectrum);
 
-  // The real signal of a spectrum (scaled inverse DFT), and the spectrum of a real map of the
-  // grid's size (no window).
-  void inverse(const cv::Mat& spectrum, cv::Mat& real) const;
-  void forward(const cv::Mat& real, cv::Mat& spectrum) const;
+  // The real signal of a spectrum (scaled inverse DFT).
+  void inverse(const cv::Mat& spectrum, cv::Mat& real);
 
  private:
   cv::Size grid_;
@@ -53,15 +49,6 @@ class CorrelationFilter {
   explicit CorrelationFilter(double lambda = 1e-4) : lambda_(lambda) {}
   bool trained() const { return !num_.empty(); }
 
-  // From now on the filter may be non-zero only where `mask` (grid sized, CV_32F, 1 or 0) is
-  // 1, the mask laid with the grid's origin at its centre (wrapping round), as the filter's
-  // cells are: a filter of the object alone, which still learns from its whole window what
-  // it must answer low on. Solved on a running average of the window's spectra by
-  // `iterations` of ADMM (the last one ends with the unconstrained step, as BACF's), the
-  // penalty's weight starting at `mu` times the spectra's mean energy and growing tenfold
-  // each iteration. The next train() starts over.
-  void limitSupport(const cv::Mat& mask, int iterations, double mu);
-
   // Learns the window's spectra against the target response spectrum `target`: rate 1 starts
   // over, a smaller rate blends into what was learnt (a running average, as MOSSE).
   void train(const SpectralWindow& window, const cv::Mat& target, double rate);
@@ -70,21 +57,10 @@ class CorrelationFilter {
   void respond(SpectralWindow& window, cv::Mat& response);
 
  private:
-  void trainClosedForm(const SpectralWindow& window, const cv::Mat& target, double rate);
-  void trainOnSupport(const SpectralWindow& window, const cv::Mat& target, double rate);
-  bool limited() const { return !mask_.empty(); }
-
   double lambda_;
-  std::vector<cv::Mat> num_;  // A_l, CV_32FC2; with a limited support, the filter itself
-  cv::Mat den_;               // B, CV_32F (closed form only)
+  std::vector<cv::Mat> num_;  // A_l, CV_32FC2
+  cv::Mat den_;               // B, CV_32F
   cv::Mat sum_;               // scratch: the response's spectrum
-  // A limited support: its mask and solver, the spectra's running average (the model), its
-  // energy per frequency, and the ADMM's variables (the masked filter S, the scaled dual U).
-  cv::Mat mask_;
-  int iterations_ = 2;
-  double mu_ = 0.01;
-  std::vector<cv::Mat> model_, masked_, dual_;
-  cv::Mat energy_, spatial_;
 };
 
 }  // namespace swarmtrack

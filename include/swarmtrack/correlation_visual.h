@@ -24,16 +24,6 @@ struct CorrelationParams {
   int cells = 24;           // the window is about cells x cells cells (its area kept)
   double sigma = 0.1;       // the target response's width, times the box's side in cells
   double lambda = 1e-4;     // ridge regulariser
-  // The translation filter may answer only from the box and a margin round it (`support`
-  // times its sides), as BACF's and CSR-DCF's: a small object's window is mostly context,
-  // which a filter over all of it learns to follow (the object moves, the background stays).
-  // It still learns from the whole window what to answer low on. Solved by
-  // `support_iterations` of ADMM from a penalty of `support_mu` (CorrelationFilter::
-  // limitSupport). 0: the closed form over the whole window. Measured in
-  // docs/design/ragdoll.md#support.
-  double support = 1.5;
-  int support_iterations = 2;
-  double support_mu = 0.01;
   double rate = 0.02;       // learning rate of the translation filter
   int scales = 17;          // scale filter: samples 1.03^-8 .. 1.03^8 of the box
   double scale_step = 1.03;
@@ -105,7 +95,6 @@ class CorrelationVisual {
   cv::Point2d gridToFrame(cv::Point2d cell) const;  // of the last window
   cv::Point2d frameToGrid(cv::Point2d at) const;
   cv::Rect2d objectInPatch(cv::Point2d centre) const;  // the box at `centre`, in the last window
-  cv::Mat supportMask() const;  // where the filters may answer from (CorrelationParams::support)
   const cv::Mat& mergedAnswer();  // the filter's and the colours' answers (Staple)
 
   CorrelationParams params_;
