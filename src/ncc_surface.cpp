@@ -154,6 +154,7 @@ cv::Mat NccSurface::compute(const cv::Mat& image) {
   cv::Mat surface = surface_.view(cv::Size(w, h), CV_32F);
   const size_t i16_step = i16.step1(), t16_step = t16.step1();
   const int window = ts.width * cn;
+  const CrossTerm cross_term = crossTermHere();  // once a surface, not once a row
   for (int y = 0; y < h; ++y) {
     if (y > 0) {
       addRow(image.ptr<uint8_t>(y + ts.height - 1), values, 1, column, column2);
@@ -164,7 +165,6 @@ cv::Mat NccSurface::compute(const cv::Mat& image) {
     for (int k = 0; k < window; k += cn)
       for (int c = 0; c < cn; ++c) sum[c] += column[k + c], sum2[c] += column2[k + c];
     float* out = surface.ptr<float>(y);
-    const CrossTerm cross_term = crossTermHere();
     for (int x = 0; x < w; ++x) {
       if (x > 0)
         for (int c = 0; c < cn; ++c) {

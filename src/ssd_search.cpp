@@ -188,6 +188,9 @@ void SsdSearch::surface(const cv::Mat& templ, cv::Mat& out) {
   const size_t row_stride = row_pairs_ * 2, channel_stride = size_t(window_.height) * row_stride;
   out.create(h, w, CV_32F);
   alignas(32) int32_t cross[kBlock];
+#ifdef SWARMTRACK_HAVE_AVX2_PATHS
+  const bool wide = hasAvx2();  // once a surface, not once a block
+#endif
   for (int y = 0; y < h; ++y) {
     const int32_t* squares = squares_.ptr<int32_t>(y);
     float* row = out.ptr<float>(y);
@@ -195,7 +198,7 @@ void SsdSearch::surface(const cv::Mat& templ, cv::Mat& out) {
       const int places = std::min(kBlock, places_ - x0);
       const CrossRow cross_row =
 #ifdef SWARMTRACK_HAVE_AVX2_PATHS
-          hasAvx2() ? kCrossRowAvx2[places / kWideLanes] :
+          wide ? kCrossRowAvx2[places / kWideLanes] :
 #endif
                    kCrossRow[places / kLanes];
       cross_row(pairs_.data() + y * row_stride, channel_stride, row_stride, templ.rows, cn_,
